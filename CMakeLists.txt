@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+project(gilab VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# -O3 and never fast-math: the estimators rely on IEEE semantics (NaN checks, infinities).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+
+option(GILAB_SANITIZE "Build with -fsanitize=<value> (e.g. address,undefined or thread)" "")
+if(GILAB_SANITIZE)
+  add_compile_options(-fsanitize=${GILAB_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${GILAB_SANITIZE})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(glm REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenImageIO MODULE REQUIRED)
+find_package(OpenColorIO MODULE REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+add_subdirectory(plugin)
+add_subdirectory(host)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,186 @@
+// gilab command line: `gilab render`, `gilab plugins`.
+#include "io/image_io.hpp"
+#include "plugins/registry.hpp"
+#include "render/renderer.hpp"
+#include "scene/loader.hpp"
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace gilab;
+
+namespace {
+
+std::atomic<bool> g_cancel{false};
+std::atomic<int> g_signal{0};
+
+extern "C" void on_signal(int sig) {
+    g_signal = sig;
+    g_cancel = true;
+}
+
+struct RenderArgs {
+    std::string scene;
+    std::string output;
+    std::vector<std::string> defines;
+    int spp = 0;
+    int threads = 0;
+    int64_t seed = -1;
+    std::string integrator;
+    bool allow_unused = false;
+    bool quiet = false;
+    bool no_png = false;
+    std::vector<std::string> plugin_paths;
+    DisplayOptions display;
+};
+
+std::string join_params(const RenderResult& r) {
+    std::string s;
+    for (const auto& [k, v] : r.params) s += (s.empty() ? "" : ",") + k + "=" + v;
+    return s;
+}
+
+// Writes the EXR and (unless disabled) the display image beside it.
+void write_outputs(const std::string& base, const RenderResult& r, const Scene& scene, const RenderArgs& a) {
+    ExrOptions eo;
+    eo.half = scene.film.component_format == "float16";
+    eo.channels = scene.film.pixel_format;
+    eo.metadata = {{"integrator", r.integrator},
+                   {"parameters", join_params(r)},
+                   {"spp", std::to_string(r.spp_done)},
+                   {"seconds", std::to_string(r.seconds)},
+                   {"rays", std::to_string(r.rays)},
+                   {"nonfinite_samples", std::to_string(r.nonfinite)},
+                   {"scene", scene.path},
+                   {"version", GILAB_VERSION}};
+    for (const auto& [k, v] : r.stats) eo.metadata["stat:" + k] = std::to_string(v);
+    fs::path p(base);
+    std::string ext = p.extension().string();
+    fs::path stem = p;
+    stem.replace_extension();
+    std::string exr = is_display_format(base) ? stem.string() + ".exr" : base;
+    std::string png = is_display_format(base) ? base : stem.string() + ".png";
+    write_exr(exr, r.image, eo);
+    if (!a.quiet) info("wrote " + exr);
+    if (!a.no_png) {
+        write_display(png, r.image, a.display);
+        if (!a.quiet) info("wrote " + png);
+    }
+}
+
+int cmd_render(const RenderArgs& a) {
+    LoadOptions lo;
+    for (const std::string& d : a.defines) {
+        size_t eq = d.find('=');
+        if (eq == std::string::npos || eq == 0) throw Error("-D needs name=value, got '" + d + "'");
+        lo.defines[d.substr(0, eq)] = d.substr(eq + 1);
+    }
+    lo.allow_unused = a.allow_unused;
+    if (!a.integrator.empty()) lo.integrator = a.integrator;
+    if (a.spp > 0) lo.spp = a.spp;
+    if (a.seed >= 0) lo.seed = uint64_t(a.seed);
+    Scene scene = load_scene(a.scene, lo);
+
+    PluginRegistry plugins;
+    plugins.load_all(PluginRegistry::search_path(a.plugin_paths));
+
+    std::string out = a.output.empty() ? fs::path(a.scene).stem().string() + ".exr" : a.output;
+    {   // Refuse an unwritable output before spending the render time.
+        fs::path dir = fs::path(out).parent_path();
+        std::error_code ec;
+        if (!dir.empty() && !fs::is_directory(dir, ec)) throw Error("output folder '" + dir.string() + "' does not exist");
+        if (!dir.empty() ? access(dir.c_str(), W_OK) != 0 : access(".", W_OK) != 0)
+            throw Error("cannot write into the output folder of '" + out + "'");
+    }
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    RenderOptions ro;
+    ro.threads = a.threads;
+    ro.allow_unused = a.allow_unused;
+    ro.progress = !a.quiet && isatty(STDERR_FILENO);
+    ro.cancel = &g_cancel;
+    RenderResult r = render(scene, plugins, ro);
+    if (r.cancelled) {
+        fs::path p(out);
+        std::string partial = (p.parent_path() / p.stem()).string() + ".partial" + p.extension().string();
+        write_outputs(partial, r, scene, a);
+        std::fprintf(stderr, "gilab: interrupted after %u of %d spp; partial image in %s\n", r.spp_done,
+                     scene.sampler.sample_count, partial.c_str());
+        return 128 + (g_signal ? g_signal.load() : SIGINT);
+    }
+    write_outputs(out, r, scene, a);
+    if (!a.quiet)
+        info(r.integrator + ": " + std::to_string(r.spp_done) + " spp in " + std::to_string(r.seconds) + " s, " +
+             std::to_string(r.rays / std::max(r.seconds, 1e-9) * 1e-6) + " Mrays/s");
+    return 0;
+}
+
+int cmd_plugins(const std::vector<std::string>& paths) {
+    PluginRegistry plugins;
+    plugins.load_all(PluginRegistry::search_path(paths));
+    if (plugins.integrators().empty()) {
+        std::fprintf(stderr, "gilab: no plugins found (searched next to the binary, $GILAB_PLUGIN_PATH, --plugin-path)\n");
+        return 1;
+    }
+    for (const RegisteredIntegrator& r : plugins.integrators())
+        std::printf("%s  [%s]\n", format_schema(*r.desc).c_str(), r.library.c_str());
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"gilab: a global-illumination renderer for comparing light-transport algorithms"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", GILAB_VERSION);
+
+    RenderArgs ra;
+    CLI::App* render_cmd = app.add_subcommand("render", "Render a Mitsuba scene to EXR (linear) and PNG (display)");
+    render_cmd->add_option("scene", ra.scene, "Scene file (Mitsuba XML)")->required();
+    render_cmd->add_option("-o,--output", ra.output, "Output image (.exr; a .png display image is written beside it)");
+    render_cmd->add_option("-D", ra.defines, "Set a scene parameter: -D name=value (overrides <default>)");
+    render_cmd->add_option("--spp", ra.spp, "Samples per pixel (overrides the scene's sampler)")->check(CLI::Range(1, 1 << 30));
+    render_cmd->add_option("--threads", ra.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+    render_cmd->add_option("--seed", ra.seed, "Sampler seed (overrides the scene's)")->check(CLI::NonNegativeNumber);
+    render_cmd->add_option("--integrator", ra.integrator, "Replace the scene's integrator: TYPE[:k=v,...]");
+    render_cmd->add_flag("--allow-unused", ra.allow_unused, "Unused scene parameters are warnings, not errors");
+    render_cmd->add_option("--plugin-path", ra.plugin_paths, "Extra folder to search for plugins");
+    render_cmd->add_option("--ocio-config", ra.display.config, "OCIO config for the display image (default: $OCIO, else gilab's)");
+    render_cmd->add_option("--display", ra.display.display, "OCIO display (default: the config's default)");
+    render_cmd->add_option("--view", ra.display.view, "OCIO view (default: the display's default)");
+    render_cmd->add_option("--exposure", ra.display.exposure, "Exposure in stops for the display image");
+    render_cmd->add_flag("--no-png", ra.no_png, "Write only the EXR");
+    render_cmd->add_flag("-q,--quiet", ra.quiet, "No progress bar or summary");
+
+    std::vector<std::string> plugin_paths;
+    CLI::App* plugins_cmd = app.add_subcommand("plugins", "List the integrator plugins found and their parameters");
+    plugins_cmd->add_option("--plugin-path", plugin_paths, "Extra folder to search for plugins");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        if (*render_cmd) return cmd_render(ra);
+        if (*plugins_cmd) return cmd_plugins(plugin_paths);
+    } catch (const SceneError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "gilab: error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,197 @@
+#include "image_io.hpp"
+
+#include "scene/spectrum.hpp"
+#include "util/error.hpp"
+
+#include <OpenColorIO/OpenColorIO.h>
+#include <OpenImageIO/imageio.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+namespace OCIO = OCIO_NAMESPACE;
+
+namespace gilab {
+
+namespace {
+
+std::string lower_ext(const std::string& path) {
+    std::string e = fs::path(path).extension().string();
+    for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+
+// Writes through OIIO into a temporary file next to `path`, then renames it over `path`.
+void write_atomic(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc src_type,
+                  const void* pixels) {
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out) throw Error("cannot write '" + path + "': " + OIIO::geterror());
+    std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+    if (!out->open(tmp, spec)) {
+        std::string why = out->geterror();
+        std::remove(tmp.c_str());
+        throw Error("cannot write '" + path + "': " + why);
+    }
+    bool ok = out->write_image(src_type, pixels) && out->close();
+    if (!ok) {
+        std::string why = out->geterror();
+        std::remove(tmp.c_str());
+        throw Error("cannot write '" + path + "': " + why);
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        std::remove(tmp.c_str());
+        throw Error("cannot move the finished image into '" + path + "': " + ec.message());
+    }
+}
+
+std::string exe_dir() {
+    std::error_code ec;
+    fs::path p = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string(".") : p.parent_path().string();
+}
+
+} // namespace
+
+bool is_display_format(const std::string& path) {
+    std::string e = lower_ext(path);
+    return e == ".png" || e == ".jpg" || e == ".jpeg";
+}
+
+std::string default_ocio_config() {
+    fs::path dir = exe_dir();
+    for (fs::path c : {dir / "ocio" / "config.ocio", dir / ".." / "share" / "gilab" / "ocio" / "config.ocio",
+                       dir / ".." / "ocio" / "config.ocio"}) {
+        std::error_code ec;
+        if (fs::exists(c, ec)) return c.lexically_normal().string();
+    }
+#ifdef GILAB_SOURCE_OCIO_CONFIG
+    return GILAB_SOURCE_OCIO_CONFIG;
+#else
+    return "";
+#endif
+}
+
+Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& loc) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw SceneError(loc, "texture file '" + path + "' does not exist or is not a file");
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw SceneError(loc, "cannot read texture '" + path + "': " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||
+        double(spec.width) * spec.height > double(1 << 28))
+        throw SceneError(loc, "texture '" + path + "' has unusable dimensions");
+    int nch = spec.nchannels;
+    std::vector<float> px(size_t(spec.width) * spec.height * nch);
+    bool srgb = !raw && (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
+    if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, px.data()))
+        throw SceneError(loc, "cannot read texture '" + path + "': " + in->geterror());
+    in->close();
+    Texture t;
+    t.width = spec.width;
+    t.height = spec.height;
+    t.pixels.resize(size_t(t.width) * t.height);
+    Color sum(0.f);
+    for (size_t i = 0; i < t.pixels.size(); ++i) {
+        const float* p = &px[i * nch];
+        Color c = nch >= 3 ? Color(p[0], p[1], p[2]) : Color(p[0]);
+        if (srgb) c = Color(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z));
+        if (!is_finite(c)) throw SceneError(loc, "texture '" + path + "' contains non-finite values");
+        t.pixels[i] = c;
+        sum += c;
+    }
+    t.value = sum / float(t.pixels.size());
+    return t;
+}
+
+void write_exr(const std::string& path, const Image& img, const ExrOptions& opts) {
+    int nch = opts.channels == "luminance" ? 1 : opts.channels == "rgba" ? 4 : 3;
+    std::vector<float> data(size_t(img.width) * img.height * nch);
+    for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
+        const float* s = &img.data[i * img.channels];
+        float* d = &data[i * nch];
+        auto clean = [](float v) { return std::isfinite(v) ? v : 0.f; };
+        if (nch == 1) d[0] = clean(luminance(Color(s[0], s[1], s[2])));
+        else {
+            for (int c = 0; c < 3; ++c) d[c] = clean(s[c]);
+            if (nch == 4) d[3] = 1.f;
+        }
+    }
+    OIIO::ImageSpec spec(img.width, img.height, nch, opts.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+    if (nch == 1) spec.channelnames = {"Y"};
+    static const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+    spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), rec709);
+    spec.attribute("compression", "zip");
+    for (const auto& [k, v] : opts.metadata) spec.attribute("gilab:" + k, v);
+    write_atomic(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+}
+
+void write_display(const std::string& path, const Image& img, const DisplayOptions& opts) {
+    std::string cfg_path = opts.config;
+    if (cfg_path.empty()) {
+        const char* env = std::getenv("OCIO");
+        cfg_path = env && *env ? env : default_ocio_config();
+    }
+    if (cfg_path.empty()) throw Error("no OCIO config: set $OCIO or pass --ocio-config");
+    std::vector<float> px(size_t(img.width) * img.height * 3);
+    float scale = std::exp2(opts.exposure);
+    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = img.data[i * img.channels + c] * scale;
+            px[i * 3 + c] = std::isfinite(v) ? v : 0.f;
+        }
+    try {
+        OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(cfg_path.c_str());
+        std::string display = opts.display.empty() ? config->getDefaultDisplay() : opts.display;
+        bool found = false;
+        for (int i = 0; i < config->getNumDisplays(); ++i) found = found || display == config->getDisplay(i);
+        if (!found) throw Error("OCIO config '" + cfg_path + "' has no display '" + display + "'");
+        std::string view = opts.view.empty() ? config->getDefaultView(display.c_str()) : opts.view;
+        found = false;
+        for (int i = 0; i < config->getNumViews(display.c_str()); ++i)
+            found = found || view == config->getView(display.c_str(), i);
+        if (!found) throw Error("OCIO display '" + display + "' has no view '" + view + "'");
+        auto t = OCIO::DisplayViewTransform::Create();
+        t->setSrc(OCIO::ROLE_SCENE_LINEAR);
+        t->setDisplay(display.c_str());
+        t->setView(view.c_str());
+        OCIO::ConstCPUProcessorRcPtr cpu = config->getProcessor(t)->getDefaultCPUProcessor();
+        OCIO::PackedImageDesc desc(px.data(), img.width, img.height, 3);
+        cpu->apply(desc);
+    } catch (const OCIO::Exception& e) {
+        throw Error("OCIO (" + cfg_path + "): " + e.what());
+    }
+    std::vector<unsigned char> bytes(px.size());
+    for (size_t i = 0; i < px.size(); ++i) {
+        float v = std::isfinite(px[i]) ? std::clamp(px[i], 0.f, 1.f) : 0.f;
+        bytes[i] = static_cast<unsigned char>(std::lround(v * 255.f));
+    }
+    OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    write_atomic(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+}
+
+Image read_image(const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw Error("cannot read '" + path + "': " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    Image img;
+    img.width = spec.width;
+    img.height = spec.height;
+    img.channels = 3;
+    std::vector<float> px(size_t(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
+        throw Error("cannot read '" + path + "': " + in->geterror());
+    img.data.resize(size_t(img.width) * img.height * 3);
+    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
+        for (int c = 0; c < 3; ++c) img.data[i * 3 + c] = px[i * spec.nchannels + std::min(c, spec.nchannels - 1)];
+    return img;
+}
+
+} // namespace gilab

@@ -1,0 +1,42 @@
+// Embree 3 acceleration structure over the scene's shapes, and hit-record construction with
+// floating-point error bounds for robust ray spawning.
+#pragma once
+
+#include "render/scene.hpp"
+
+#include <gilab/gilab_api.h>
+
+#include <memory>
+
+namespace gilab {
+
+class Accel {
+  public:
+    explicit Accel(const Scene& scene);
+    ~Accel();
+    Accel(const Accel&) = delete;
+    Accel& operator=(const Accel&) = delete;
+
+    bool intersect(const gl_ray& ray, gl_hit& hit) const;
+    bool occluded(Vec3 org, Vec3 dir, float tmax) const; // dir unnormalized, t in [0, tmax]
+    void intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n) const;
+    void occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const;
+    // Builds the hit record for a primitive of a shape at barycentrics (b1, b2) or, for
+    // spheres, at ray parameter t.
+    void fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl_ray& ray, float t,
+                  gl_hit& hit) const;
+
+    // Raw Embree handles, for the benchmark that compares against rtcIntersect1.
+    void* raw_scene() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    const Scene& scene_;
+};
+
+// Point on a shape's surface: position, geometric normal and error bound.
+gl_point shape_point(const Shape& s, uint32_t prim, float b1, float b2);
+gl_point sphere_point(const Shape& s, Vec3 dir_from_center);
+
+} // namespace gilab

@@ -1,0 +1,38 @@
+// The host side of gl_host_api: one RenderContext per render, reached through api.ctx.
+#pragma once
+
+#include "render/accel.hpp"
+#include "render/film.hpp"
+#include "render/sampler.hpp"
+#include "render/scene.hpp"
+
+#include <gilab/gilab_api.h>
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <string>
+
+namespace gilab {
+
+struct RenderContext {
+    RenderContext(const Scene& scene, const Accel& accel, Film& film, const Sampler& sampler,
+                  uint32_t spp, const std::atomic<bool>* cancel);
+
+    const Scene& scene;
+    const Accel& accel;
+    Film& film;
+    const Sampler& sampler;
+    const std::atomic<bool>* cancel_flag;
+    std::atomic<bool> failed{false};
+    std::atomic<uint64_t> rays{0}; // folded in by the scheduler from thread_ray_count()
+    gl_host_api api{};
+
+    std::mutex stats_mutex;
+    std::map<std::string, double> stats;
+};
+
+// Rays cast by this thread so far; the scheduler folds the deltas into the render's total.
+uint64_t& thread_ray_count();
+
+} // namespace gilab

@@ -1,0 +1,253 @@
+// Emitters: area (on meshes and spheres), point, spot, constant environment, directional.
+// Direct sampling returns solid-angle densities seen from the reference point; emitter rays
+// return area and direction densities separately, as bidirectional methods need them.
+#include "render/accel.hpp"
+#include "render/shading.hpp"
+
+#include <gilab/sampling.hpp>
+
+namespace gilab {
+
+namespace {
+
+constexpr uint32_t kDelta = GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION;
+
+Color area_radiance(const Emitter& e, float u, float v) {
+    return e.radiance_texture ? e.radiance_texture->eval(u, v) : e.radiance;
+}
+
+// Distance at which infinite emitters are placed: outside the scene's bounding sphere.
+float far_distance(const Scene& sc) { return 2.f * std::max(sc.bounds_radius(), 1e-3f) + 1.f; }
+
+} // namespace
+
+uint32_t emitter_flags(const Emitter& e) {
+    switch (e.kind) {
+    case Emitter::Kind::Area: return GL_EMITTER_SURFACE;
+    case Emitter::Kind::Point:
+    case Emitter::Kind::Spot: return GL_EMITTER_DELTA_POSITION;
+    case Emitter::Kind::Constant: return GL_EMITTER_INFINITE;
+    case Emitter::Kind::Directional: return GL_EMITTER_INFINITE | GL_EMITTER_DELTA_DIRECTION;
+    }
+    return 0;
+}
+
+// Mitsuba 3's spot profile: full intensity inside beam_width, linear in angle to the cutoff.
+float spot_falloff(const Emitter& e, float cos_theta) {
+    if (cos_theta <= e.cos_cutoff) return 0.f;
+    if (cos_theta >= e.cos_falloff_start) return 1.f;
+    float theta = std::acos(std::clamp(cos_theta, -1.f, 1.f));
+    return (e.cutoff - theta) / (e.cutoff - e.beam_width);
+}
+
+gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out) {
+    if (s.kind == Shape::Kind::Sphere) {
+        Vec3 d = square_to_uniform_sphere(u);
+        if (uv_out) *uv_out = {std::atan2(d.y, d.x) * (0.5f * kInvPi) + 0.5f,
+                               std::acos(std::clamp(d.z, -1.f, 1.f)) * kInvPi};
+        return sphere_point(s, d);
+    }
+    float pmf;
+    size_t tri = s.triangle_area.sample(u_tri, &pmf);
+    Vec2 b = square_to_uniform_triangle(u);
+    if (uv_out) {
+        const glm::uvec3& t = s.mesh.tris[tri];
+        if (s.mesh.uv.empty()) *uv_out = b;
+        else
+            *uv_out = (1.f - b.x - b.y) * s.mesh.uv[t.x] + b.x * s.mesh.uv[t.y] + b.y * s.mesh.uv[t.z];
+    }
+    return shape_point(s, uint32_t(tri), b.x, b.y);
+}
+
+bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, Vec2 u,
+                           gl_emitter_sample& out) {
+    if (sc.emitters.empty()) return false;
+    float pmf, u_rest;
+    int idx = int(sc.emitter_pick.sample(u_pick, &pmf, &u_rest));
+    const Emitter& e = sc.emitters[idx];
+    Vec3 p_ref = to_vec(ref.p);
+    out.emitter = idx;
+    out.flags = emitter_flags(e);
+    switch (e.kind) {
+    case Emitter::Kind::Area: {
+        const Shape& s = sc.shapes[e.shape];
+        Vec2 uv;
+        gl_point at = sample_shape_point(s, u, u_rest, &uv);
+        Vec3 d = to_vec(at.p) - p_ref;
+        float dist2 = glm::dot(d, d);
+        if (!(dist2 > 0.f)) return false;
+        float dist = std::sqrt(dist2);
+        Vec3 wi = d / dist;
+        float cos_l = -glm::dot(to_vec(at.n), wi);
+        if (cos_l <= 0.f) return false; // one-sided emitter seen from behind
+        out.at = at;
+        out.wi = to_gl(wi);
+        out.dist = dist;
+        out.pdf = pmf * float(dist2 / (s.area * cos_l));
+        Color le = area_radiance(e, uv.x, uv.y);
+        out.radiance = to_gl_color(le);
+        out.weight = to_gl_color(le / out.pdf);
+        return std::isfinite(out.pdf) && out.pdf > 0.f;
+    }
+    case Emitter::Kind::Point:
+    case Emitter::Kind::Spot: {
+        Vec3 d = e.position - p_ref;
+        float dist2 = glm::dot(d, d);
+        if (!(dist2 > 0.f)) return false;
+        float dist = std::sqrt(dist2);
+        Vec3 wi = d / dist;
+        Color le = e.intensity / dist2;
+        if (e.kind == Emitter::Kind::Spot) le *= spot_falloff(e, glm::dot(-wi, e.direction));
+        out.at = {to_gl(e.position), {0, 0, 0}, {0, 0, 0}};
+        out.wi = to_gl(wi);
+        out.dist = dist;
+        out.pdf = pmf;
+        out.radiance = to_gl_color(le);
+        out.weight = to_gl_color(le / pmf);
+        return true;
+    }
+    case Emitter::Kind::Constant: {
+        Vec3 wi = square_to_uniform_sphere(u);
+        float far = far_distance(sc);
+        out.at = {to_gl(p_ref + wi * far), {0, 0, 0}, {0, 0, 0}};
+        out.wi = to_gl(wi);
+        out.dist = far;
+        out.pdf = pmf * uniform_sphere_pdf();
+        out.radiance = to_gl_color(e.radiance);
+        out.weight = to_gl_color(e.radiance / out.pdf);
+        return true;
+    }
+    case Emitter::Kind::Directional: {
+        Vec3 wi = -e.direction;
+        float far = far_distance(sc);
+        out.at = {to_gl(p_ref + wi * far), {0, 0, 0}, {0, 0, 0}};
+        out.wi = to_gl(wi);
+        out.dist = far;
+        out.pdf = pmf;
+        out.radiance = to_gl_color(e.irradiance);
+        out.weight = to_gl_color(e.irradiance / pmf);
+        return true;
+    }
+    }
+    return false;
+}
+
+float emitter_pdf_direct(const Scene& sc, int32_t idx, const gl_point& ref, const gl_point& at) {
+    if (idx < 0 || size_t(idx) >= sc.emitters.size()) return 0.f;
+    const Emitter& e = sc.emitters[idx];
+    float pmf = sc.emitter_pick.pmf(size_t(idx));
+    if (e.kind == Emitter::Kind::Constant) return pmf * uniform_sphere_pdf();
+    if (e.kind != Emitter::Kind::Area) return 0.f; // deltas cannot be hit
+    Vec3 d = to_vec(at.p) - to_vec(ref.p);
+    float dist2 = glm::dot(d, d);
+    float cos_l = -glm::dot(to_vec(at.n), d) / std::sqrt(dist2);
+    if (!(cos_l > 0.f) || !(dist2 > 0.f)) return 0.f;
+    return pmf * float(dist2 / (sc.shapes[e.shape].area * cos_l));
+}
+
+Color emitter_eval(const Scene& sc, int32_t idx, const gl_hit& at, Vec3 w) {
+    if (idx < 0 || size_t(idx) >= sc.emitters.size()) return Color(0.f);
+    const Emitter& e = sc.emitters[idx];
+    if (e.kind != Emitter::Kind::Area || glm::dot(to_vec(at.ng), w) <= 0.f) return Color(0.f);
+    return area_radiance(e, at.u, at.v);
+}
+
+Color environment_eval(const Scene& sc, Vec3, int32_t* emitter) {
+    Color sum(0.f);
+    if (emitter) *emitter = -1;
+    for (int i : sc.infinite_emitters) {
+        const Emitter& e = sc.emitters[i];
+        if (e.kind != Emitter::Kind::Constant) continue;
+        sum += e.radiance;
+        if (emitter) *emitter = i;
+    }
+    return sum;
+}
+
+bool emitter_sample_ray(const Scene& sc, float u_pick, Vec2 u_pos, Vec2 u_dir, gl_emitter_ray& out) {
+    if (sc.emitters.empty()) return false;
+    float pmf, u_rest;
+    int idx = int(sc.emitter_pick.sample(u_pick, &pmf, &u_rest));
+    const Emitter& e = sc.emitters[idx];
+    out.emitter = idx;
+    out.flags = emitter_flags(e);
+    out.pmf = pmf;
+    switch (e.kind) {
+    case Emitter::Kind::Area: {
+        const Shape& s = sc.shapes[e.shape];
+        Vec2 uv;
+        out.origin = sample_shape_point(s, u_pos, u_rest, &uv);
+        Vec3 local = square_to_cosine_hemisphere(u_dir);
+        if (local.z <= 0.f) return false;
+        out.dir = to_gl(Frame(to_vec(out.origin.n)).to_world(local));
+        out.pdf_pos = float(1.0 / s.area);
+        out.pdf_dir = local.z * kInvPi;
+        Color le = area_radiance(e, uv.x, uv.y);
+        out.le = to_gl_color(le);
+        out.weight = to_gl_color(le * float(kPi * s.area / pmf));
+        return true;
+    }
+    case Emitter::Kind::Point:
+    case Emitter::Kind::Spot: {
+        out.origin = {to_gl(e.position), {0, 0, 0}, {0, 0, 0}};
+        Vec3 dir;
+        if (e.kind == Emitter::Kind::Point) {
+            dir = square_to_uniform_sphere(u_dir);
+            out.pdf_dir = uniform_sphere_pdf();
+        } else {
+            dir = Frame(e.direction).to_world(square_to_uniform_cone(u_dir, e.cos_cutoff));
+            out.pdf_dir = uniform_cone_pdf(e.cos_cutoff);
+        }
+        out.dir = to_gl(dir);
+        out.pdf_pos = 1.f;
+        Color le = e.intensity;
+        if (e.kind == Emitter::Kind::Spot) le *= spot_falloff(e, glm::dot(dir, e.direction));
+        out.le = to_gl_color(le);
+        out.weight = to_gl_color(le / (pmf * out.pdf_dir));
+        return true;
+    }
+    case Emitter::Kind::Constant:
+    case Emitter::Kind::Directional: {
+        // Rays enter through a disk of the bounding sphere's radius, facing the scene.
+        Vec3 dir = e.kind == Emitter::Kind::Constant ? -square_to_uniform_sphere(u_dir) : e.direction;
+        float r = std::max(sc.bounds_radius(), 1e-3f);
+        Vec2 d = square_to_uniform_disk_concentric(u_pos) * r;
+        Frame f(dir);
+        Vec3 o = sc.bounds_center() + f.s * d.x + f.t * d.y - dir * r * 1.01f;
+        out.origin = {to_gl(o), to_gl(dir), {0, 0, 0}};
+        out.dir = to_gl(dir);
+        out.pdf_pos = 1.f / (kPi * r * r);
+        out.pdf_dir = e.kind == Emitter::Kind::Constant ? uniform_sphere_pdf() : 1.f;
+        Color le = e.kind == Emitter::Kind::Constant ? e.radiance : e.irradiance;
+        out.le = to_gl_color(le);
+        out.weight = to_gl_color(le / (pmf * out.pdf_pos * out.pdf_dir));
+        return true;
+    }
+    }
+    return false;
+}
+
+void emitter_pdf_ray(const Scene& sc, int32_t idx, const gl_point& at, Vec3 dir, float& pdf_pos,
+                     float& pdf_dir) {
+    pdf_pos = pdf_dir = 0.f;
+    if (idx < 0 || size_t(idx) >= sc.emitters.size()) return;
+    const Emitter& e = sc.emitters[idx];
+    float r = std::max(sc.bounds_radius(), 1e-3f);
+    switch (e.kind) {
+    case Emitter::Kind::Area: {
+        float c = glm::dot(to_vec(at.n), dir);
+        pdf_pos = float(1.0 / sc.shapes[e.shape].area);
+        pdf_dir = c > 0.f ? c * kInvPi : 0.f;
+        return;
+    }
+    case Emitter::Kind::Point: pdf_pos = 1.f; pdf_dir = uniform_sphere_pdf(); return;
+    case Emitter::Kind::Spot:
+        pdf_pos = 1.f;
+        pdf_dir = glm::dot(dir, e.direction) > e.cos_cutoff ? uniform_cone_pdf(e.cos_cutoff) : 0.f;
+        return;
+    case Emitter::Kind::Constant: pdf_pos = 1.f / (kPi * r * r); pdf_dir = uniform_sphere_pdf(); return;
+    case Emitter::Kind::Directional: pdf_pos = 1.f / (kPi * r * r); pdf_dir = 1.f; return;
+    }
+}
+
+} // namespace gilab

@@ -1,0 +1,229 @@
+// gl_host_api entries: thin adapters from the C ABI to the host's scene, film and sampler.
+// Nothing here may throw across the boundary.
+#include "render/context.hpp"
+#include "render/shading.hpp"
+
+#include "util/log.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <xmmintrin.h>
+
+namespace gilab {
+
+uint64_t& thread_ray_count() {
+    static thread_local uint64_t count = 0;
+    return count;
+}
+
+namespace {
+
+RenderContext& C(void* ctx) { return *static_cast<RenderContext*>(ctx); }
+
+// Shadow ray between two points, both ends moved past their error bounds toward each other.
+gl_ray segment(const gl_point& a, const gl_point& b) {
+    Vec3 pa = to_vec(a.p), pb = to_vec(b.p);
+    Vec3 na = to_vec(a.n), nb = to_vec(b.n);
+    Vec3 oa = glm::dot(na, na) > 0.f ? offset_ray_origin(pa, to_vec(a.p_error), na, pb - pa) : pa;
+    Vec3 ob = glm::dot(nb, nb) > 0.f ? offset_ray_origin(pb, to_vec(b.p_error), nb, oa - pb) : pb;
+    return {to_gl(oa), to_gl(ob - oa), 0.f, 1.f - 1e-4f};
+}
+
+int intersect(void* ctx, const gl_ray* ray, gl_hit* hit) {
+    ++thread_ray_count();
+    return C(ctx).accel.intersect(*ray, *hit);
+}
+
+int occluded(void* ctx, const gl_point* a, const gl_point* b) {
+    ++thread_ray_count();
+    gl_ray r = segment(*a, *b);
+    return C(ctx).accel.occluded(to_vec(r.org), to_vec(r.dir), r.tmax);
+}
+
+void intersect_n(void* ctx, const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n) {
+    thread_ray_count() += n;
+    C(ctx).accel.intersect_n(rays, hits, did_hit, n);
+}
+
+void occluded_n(void* ctx, const gl_point* a, const gl_point* b, int32_t* occ, uint32_t n) {
+    thread_ray_count() += n;
+    constexpr uint32_t kChunk = 256;
+    gl_ray rays[kChunk];
+    for (uint32_t base = 0; base < n; base += kChunk) {
+        uint32_t m = std::min(kChunk, n - base);
+        for (uint32_t i = 0; i < m; ++i) rays[i] = segment(a[base + i], b[base + i]);
+        C(ctx).accel.occluded_n(rays, occ + base, m);
+    }
+}
+
+void scene_bounds(void* ctx, gl_vec3* lo, gl_vec3* hi) {
+    *lo = to_gl(C(ctx).scene.bounds_lo);
+    *hi = to_gl(C(ctx).scene.bounds_hi);
+}
+
+int sample_direct(void* ctx, const gl_point* ref, float u_pick, float u1, float u2, gl_emitter_sample* out) {
+    return emitter_sample_direct(C(ctx).scene, *ref, u_pick, {u1, u2}, *out);
+}
+float pdf_direct(void* ctx, int32_t e, const gl_point* ref, const gl_point* at) {
+    return emitter_pdf_direct(C(ctx).scene, e, *ref, *at);
+}
+gl_color eval_emitter(void* ctx, int32_t e, const gl_hit* at, gl_vec3 w) {
+    return to_gl_color(emitter_eval(C(ctx).scene, e, *at, to_vec(w)));
+}
+gl_color eval_env(void* ctx, gl_vec3 dir, int32_t* e) {
+    return to_gl_color(environment_eval(C(ctx).scene, to_vec(dir), e));
+}
+int sample_ray(void* ctx, float up, float u1, float u2, float u3, float u4, gl_emitter_ray* out) {
+    return emitter_sample_ray(C(ctx).scene, up, {u1, u2}, {u3, u4}, *out);
+}
+void pdf_ray(void* ctx, int32_t e, const gl_point* at, gl_vec3 dir, float* pp, float* pd) {
+    emitter_pdf_ray(C(ctx).scene, e, *at, to_vec(dir), *pp, *pd);
+}
+float pmf(void* ctx, int32_t e) {
+    const Scene& s = C(ctx).scene;
+    return e >= 0 && size_t(e) < s.emitters.size() ? s.emitter_pick.pmf(size_t(e)) : 0.f;
+}
+uint32_t flags(void* ctx, int32_t e) {
+    const Scene& s = C(ctx).scene;
+    return e >= 0 && size_t(e) < s.emitters.size() ? emitter_flags(s.emitters[e]) : 0u;
+}
+
+gl_color eval_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi, int mode) {
+    return to_gl_color(bsdf_eval(C(ctx).scene, *h, to_vec(wo), to_vec(wi), mode));
+}
+int sample_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, float, float u1, float u2, int mode, gl_bsdf_sample* out) {
+    return bsdf_sample(C(ctx).scene, *h, to_vec(wo), {u1, u2}, mode, *out);
+}
+float pdf_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi) {
+    return bsdf_pdf(C(ctx).scene, *h, to_vec(wo), to_vec(wi));
+}
+gl_color albedo(void* ctx, const gl_hit* h) { return to_gl_color(bsdf_albedo(C(ctx).scene, *h)); }
+int is_diffuse(void* ctx, int32_t b) { return bsdf_is_diffuse(C(ctx).scene, b); }
+
+int camera_ray(void* ctx, float fx, float fy, float, float, gl_ray* ray, gl_color* weight) {
+    const Camera& cam = C(ctx).scene.camera;
+    Vec3 d = cam.direction(fx, fy);
+    *ray = {to_gl(cam.origin), to_gl(d), cam.tmin(d), cam.tmax(d)};
+    *weight = {1.f, 1.f, 1.f};
+    return 1;
+}
+
+int sensor_direct(void* ctx, const gl_point* ref, float, float, gl_sensor_sample* out) {
+    const Camera& cam = C(ctx).scene.camera;
+    Vec3 d = cam.origin - to_vec(ref->p);
+    float dist2 = glm::dot(d, d);
+    if (!(dist2 > 0.f)) return 0;
+    float dist = std::sqrt(dist2);
+    Vec3 wi = d / dist;
+    float fx, fy;
+    if (!cam.project(-wi, fx, fy)) return 0;
+    float cos_cam = glm::dot(-wi, cam.forward);
+    float we = cam.importance(-wi);
+    out->at = {to_gl(cam.origin), {0, 0, 0}, {0, 0, 0}};
+    out->wi = to_gl(wi);
+    out->dist = dist;
+    out->film_x = fx;
+    out->film_y = fy;
+    out->pdf = dist2 / cos_cam;
+    float w = we / out->pdf;
+    out->weight = {w, w, w};
+    return 1;
+}
+
+void sensor_pdf(void* ctx, gl_vec3 dir, float* pdf_pos, float* pdf_dir) {
+    *pdf_pos = 1.f;
+    *pdf_dir = C(ctx).scene.camera.pdf_direction(to_vec(dir));
+}
+
+gl_point sensor_position(void* ctx) {
+    const Camera& cam = C(ctx).scene.camera;
+    return {to_gl(cam.origin), {0, 0, 0}, {0, 0, 0}};
+}
+
+void film_add(void* ctx, const gl_tile* tile, float fx, float fy, gl_color v) {
+    C(ctx).film.add(*static_cast<Film::Block*>(tile->block), fx, fy, to_color(v));
+}
+void film_splat(void* ctx, float fx, float fy, gl_color v) { C(ctx).film.splat(fx, fy, to_color(v)); }
+
+void sampler_start(void* ctx, gl_sampler* s, uint32_t px, uint32_t py, uint32_t i) {
+    C(ctx).sampler.start(*s, px, py, i);
+}
+float next_1d(void* ctx, gl_sampler* s) { return C(ctx).sampler.next_1d(*s); }
+void next_2d(void* ctx, gl_sampler* s, float* u1, float* u2) { C(ctx).sampler.next_2d(*s, *u1, *u2); }
+
+void parallel_for(void* ctx, uint64_t count, gl_range_fn fn, void* user) {
+    RenderContext& c = C(ctx);
+    tbb::parallel_for(tbb::blocked_range<uint64_t>(0, count), [&](const tbb::blocked_range<uint64_t>& r) {
+        _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
+        uint64_t before = thread_ray_count();
+        fn(user, r.begin(), r.end());
+        c.rays += thread_ray_count() - before;
+    });
+}
+
+int cancelled(void* ctx) {
+    const RenderContext& c = C(ctx);
+    return (c.cancel_flag && c.cancel_flag->load()) || c.failed.load();
+}
+
+void log(void*, int level, const char* msg) {
+    LogLevel l = level >= GL_LOG_ERROR ? LogLevel::Error
+               : level == GL_LOG_WARN  ? LogLevel::Warn
+               : level == GL_LOG_INFO  ? LogLevel::Info
+                                       : LogLevel::Debug;
+    log_message(l, msg ? msg : "");
+}
+
+void report_stat(void* ctx, const char* name, double value) {
+    RenderContext& c = C(ctx);
+    std::lock_guard<std::mutex> lock(c.stats_mutex);
+    c.stats[name ? name : "?"] = value;
+}
+
+} // namespace
+
+RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Sampler& smp, uint32_t spp,
+                             const std::atomic<bool>* cancel)
+    : scene(s), accel(a), film(f), sampler(smp), cancel_flag(cancel) {
+    gl_host_api& h = api;
+    h.version = GILAB_API_VERSION;
+    h.struct_size = sizeof(gl_host_api);
+    h.ctx = this;
+    h.intersect = intersect;
+    h.occluded = occluded;
+    h.intersect_n = intersect_n;
+    h.occluded_n = occluded_n;
+    h.scene_bounds = scene_bounds;
+    h.emitter_count = uint32_t(s.emitters.size());
+    h.emitter_sample_direct = sample_direct;
+    h.emitter_pdf_direct = pdf_direct;
+    h.emitter_eval = eval_emitter;
+    h.environment_eval = eval_env;
+    h.emitter_sample_ray = sample_ray;
+    h.emitter_pdf_ray = pdf_ray;
+    h.emitter_pmf = pmf;
+    h.emitter_flags = flags;
+    h.bsdf_eval = eval_bsdf;
+    h.bsdf_sample = sample_bsdf;
+    h.bsdf_pdf = pdf_bsdf;
+    h.bsdf_albedo = albedo;
+    h.bsdf_is_diffuse = is_diffuse;
+    h.film_width = uint32_t(f.width());
+    h.film_height = uint32_t(f.height());
+    h.samples_per_pixel = spp;
+    h.camera_ray = camera_ray;
+    h.sensor_sample_direct = sensor_direct;
+    h.sensor_pdf = sensor_pdf;
+    h.sensor_position = sensor_position;
+    h.film_add = film_add;
+    h.film_splat = film_splat;
+    h.sampler_start = sampler_start;
+    h.sampler_next_1d = next_1d;
+    h.sampler_next_2d = next_2d;
+    h.parallel_for = parallel_for;
+    h.cancelled = cancelled;
+    h.log = log;
+    h.report_stat = report_stat;
+}
+
+} // namespace gilab

@@ -1,0 +1,156 @@
+#include "renderer.hpp"
+
+#include "render/accel.hpp"
+#include "render/context.hpp"
+#include "render/sampler.hpp"
+#include "util/error.hpp"
+#include "util/log.hpp"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <unistd.h>
+#include <xmmintrin.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+namespace gilab {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double available_memory_bytes() {
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && size > 0 ? double(pages) * double(size) : 1e12;
+}
+
+struct ErrorSink {
+    std::mutex mutex;
+    std::string message;
+    gl_error_sink sink{this, [](void* c, const char* msg) {
+                           auto* self = static_cast<ErrorSink*>(c);
+                           std::lock_guard<std::mutex> lock(self->mutex);
+                           if (self->message.empty()) self->message = msg ? msg : "error";
+                       }};
+};
+
+class Progress {
+  public:
+    Progress(bool enabled, uint32_t spp, size_t tiles) : on_(enabled), spp_(spp), tiles_(tiles) {}
+    void tile_done(uint32_t spp_before, uint32_t pass_spp, uint64_t rays) {
+        if (!on_) return;
+        size_t done = ++done_tiles_;
+        auto now = Clock::now();
+        std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+        if (!lock.owns_lock() || now - last_ < std::chrono::milliseconds(200)) return;
+        last_ = now;
+        double frac = (spp_before + pass_spp * double(done % (tiles_ + 1)) / double(tiles_)) / spp_;
+        double elapsed = std::chrono::duration<double>(now - start_).count();
+        double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
+        int width = 30, fill = int(frac * width);
+        std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%  spp %u/%u  %.1f Mrays/s  ETA %.0fs ", fill,
+                     "##############################", width - fill, "", 100 * frac, spp_before, spp_,
+                     elapsed > 0 ? rays / elapsed * 1e-6 : 0.0, eta);
+    }
+    void pass_done() { done_tiles_ = 0; }
+    void finish() {
+        if (on_) std::fprintf(stderr, "\r%*s\r", 90, "");
+    }
+
+  private:
+    bool on_;
+    uint32_t spp_;
+    size_t tiles_;
+    std::atomic<size_t> done_tiles_{0};
+    std::mutex mutex_;
+    Clock::time_point start_ = Clock::now(), last_ = Clock::now() - std::chrono::seconds(1);
+};
+
+} // namespace
+
+RenderResult render(const Scene& scene, const PluginRegistry& plugins, const RenderOptions& opts) {
+    const RegisteredIntegrator* reg = plugins.find(scene.integrator.type);
+    if (!reg) {
+        std::string names;
+        for (const RegisteredIntegrator& r : plugins.integrators()) names += std::string(names.empty() ? "" : ", ") + r.desc->name;
+        throw SceneError(scene.integrator.loc, "integrator \"" + scene.integrator.type + "\" is not provided by any plugin (found: " +
+                                                   (names.empty() ? "none; check --plugin-path" : names) +
+                                                   "); --integrator TYPE overrides the scene's choice");
+    }
+    ParamBlock params(*reg->desc, scene.integrator, opts.allow_unused);
+
+    double need = Film::bytes_needed(scene.film);
+    if (need > 0.8 * available_memory_bytes())
+        throw Error("the film (" + std::to_string(scene.film.width) + "x" + std::to_string(scene.film.height) +
+                    ") needs " + std::to_string(int64_t(need / (1 << 20))) + " MiB, more than this machine has");
+
+    std::optional<tbb::global_control> threads;
+    if (opts.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, size_t(opts.threads));
+
+    auto t0 = Clock::now();
+    Accel accel(scene);
+    Film film(scene.film);
+    Sampler sampler(scene.sampler);
+    uint32_t spp = uint32_t(scene.sampler.sample_count);
+    RenderContext ctx(scene, accel, film, sampler, spp, opts.cancel);
+
+    ErrorSink err;
+    const gl_integrator_desc& d = *reg->desc;
+    void* self = d.create(&ctx.api, params.set(), &err.sink);
+    if (!self) throw Error("integrator '" + std::string(d.name) + "' could not be created: " + err.message);
+    struct Destroy {
+        const gl_integrator_desc& d;
+        void* self;
+        ~Destroy() { d.destroy(self); }
+    } destroy{d, self};
+
+    if (d.preprocess && d.preprocess(self, &err.sink) != GL_OK)
+        throw Error("integrator '" + std::string(d.name) + "' failed in preprocess: " + err.message);
+
+    RenderResult res;
+    res.integrator = d.name;
+    res.params = params.describe();
+    Progress progress(opts.progress, spp, film.tile_count());
+    uint32_t pass_spp = std::max<uint32_t>(1, spp / 16);
+    uint32_t done = 0;
+    while (done < spp && !ctx.api.cancelled(&ctx)) {
+        uint32_t count = std::min(pass_spp, spp - done);
+        tbb::parallel_for(size_t(0), film.tile_count(), [&](size_t i) {
+            if (ctx.api.cancelled(&ctx)) return;
+            _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
+            const Film::Tile& t = film.tile(i);
+            gl_tile tile{uint32_t(t.x0), uint32_t(t.y0), uint32_t(t.x1), uint32_t(t.y1), uint32_t(i), t.block};
+            uint64_t before = thread_ray_count();
+            if (d.render_tile(self, &tile, done, count, &err.sink) != GL_OK) ctx.failed = true;
+            ctx.rays += thread_ray_count() - before;
+            progress.tile_done(done, count, ctx.rays.load());
+        });
+        if (ctx.failed) break;
+        bool interrupted = ctx.api.cancelled(&ctx);
+        film.merge_blocks();
+        progress.pass_done();
+        if (interrupted) break; // the pass is partial: each pixel is normalized by its own weight
+        done += count;
+    }
+    progress.finish();
+    if (ctx.failed) throw Error("integrator '" + std::string(d.name) + "' failed: " + err.message);
+
+    res.cancelled = opts.cancel && opts.cancel->load();
+    res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    res.spp_done = done;
+    res.rays = ctx.rays.load();
+    res.image = film.develop(std::max<uint32_t>(done, 1));
+    res.variance = film.variance();
+    res.nonfinite = film.nonfinite_count();
+    if (res.nonfinite) {
+        res.nonfinite_report = film.nonfinite_report();
+        warn(std::string(d.name) + ": " + res.nonfinite_report);
+    }
+    res.stats = ctx.stats;
+    return res;
+}
+
+} // namespace gilab

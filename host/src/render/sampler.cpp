@@ -1,0 +1,86 @@
+#include "sampler.hpp"
+
+#include "util/log.hpp"
+
+namespace gilab {
+
+uint64_t mix64(uint64_t x) { // splitmix64 finalizer
+    x ^= x >> 30;
+    x *= 0xbf58476d1ce4e5b9ull;
+    x ^= x >> 27;
+    x *= 0x94d049bb133111ebull;
+    x ^= x >> 31;
+    return x;
+}
+
+uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {
+    uint32_t w = l - 1;
+    w |= w >> 1;
+    w |= w >> 2;
+    w |= w >> 4;
+    w |= w >> 8;
+    w |= w >> 16;
+    do {
+        i ^= p;
+        i *= 0xe170893d;
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i *= 0x0929eb3f;
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i *= 1 | p >> 27;
+        i *= 0x6935fa69;
+        i ^= (i & w) >> 11;
+        i *= 0x74dcb303;
+        i ^= (i & w) >> 2;
+        i *= 0x9e501cc3;
+        i ^= (i & w) >> 2;
+        i *= 0xc860a3df;
+        i &= w;
+        i ^= i >> 5;
+    } while (i >= l);
+    return (i + p) % l;
+}
+
+namespace {
+float to_unit(uint64_t h) { return float(h >> 40) * 0x1p-24f; } // 24 bits: never rounds to 1
+} // namespace
+
+Sampler::Sampler(const SamplerDesc& d) : spp_(uint32_t(std::max(1, d.sample_count))), seed_(d.seed) {
+    if (d.type == "independent") kind_ = Kind::Independent;
+    else if (d.type == "stratified" || d.type == "multijitter") kind_ = Kind::Stratified;
+    else {
+        // ldsampler, halton, sobol: low-discrepancy sequences; stratified is the closest we have.
+        kind_ = Kind::Stratified;
+        warn("sampler '" + d.type + "' is rendered with the stratified sampler");
+    }
+}
+
+// words: [0] pixel key, [1] sample index, [2] dimension
+void Sampler::start(gl_sampler& s, uint32_t px, uint32_t py, uint32_t index) const {
+    s.words[0] = mix64(seed_ * 0x9e3779b97f4a7c15ull ^ mix64((uint64_t(py) << 32) | px));
+    s.words[1] = index;
+    s.words[2] = 0;
+    s.words[3] = 0;
+}
+
+float Sampler::next_1d(gl_sampler& s) const {
+    uint64_t dim = s.words[2]++;
+    uint64_t h = mix64(s.words[0] ^ mix64(dim * 0xd1b54a32d192ed03ull + s.words[1]));
+    if (kind_ == Kind::Stratified && s.words[1] < spp_) {
+        // Each dimension is a jittered stratification of the pixel's spp samples.
+        uint32_t key = uint32_t(mix64(s.words[0] ^ (dim + 0x51ed27ull)));
+        uint32_t stratum = permute(uint32_t(s.words[1]), spp_, key);
+        float u = (float(stratum) + to_unit(h)) / float(spp_);
+        return std::min(u, 0x1.fffffep-1f);
+    }
+    return to_unit(h);
+}
+
+void Sampler::next_2d(gl_sampler& s, float& u1, float& u2) const {
+    u1 = next_1d(s);
+    u2 = next_1d(s);
+}
+
+} // namespace gilab

@@ -1,0 +1,107 @@
+#include "scene.hpp"
+
+#include "render/shading.hpp"
+
+#include <cmath>
+
+namespace gilab {
+
+void Distribution1D::build(const std::vector<double>& weights) {
+    cdf.assign(weights.size() + 1, 0.f);
+    total = 0;
+    for (double w : weights) total += std::max(0.0, w);
+    double run = 0;
+    for (size_t i = 0; i < weights.size(); ++i) {
+        run += total > 0 ? std::max(0.0, weights[i]) : 1.0;
+        cdf[i + 1] = float(run / (total > 0 ? total : double(weights.size())));
+    }
+    if (!weights.empty()) cdf.back() = 1.f;
+}
+
+size_t Distribution1D::sample(float u, float* pmf, float* u_remapped) const {
+    size_t n = size();
+    // First bin whose upper cdf exceeds u; empty bins are never chosen.
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (cdf[mid + 1] <= u) lo = mid + 1;
+        else hi = mid;
+    }
+    float p = cdf[lo + 1] - cdf[lo];
+    if (pmf) *pmf = p;
+    if (u_remapped) *u_remapped = p > 0.f ? std::min((u - cdf[lo]) / p, 0x1.fffffep-1f) : 0.f;
+    return lo;
+}
+
+Color Texture::eval(float u, float v) const {
+    if (width == 0) return value;
+    float x = (u - std::floor(u)) * width - 0.5f;
+    float y = (1.f - (v - std::floor(v))) * height - 0.5f; // v = 0 is the bottom row
+    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    float fx = x - x0, fy = y - y0;
+    auto px = [&](int xi, int yi) {
+        xi = ((xi % width) + width) % width;
+        yi = ((yi % height) + height) % height;
+        return pixels[size_t(yi) * width + xi];
+    };
+    return (1 - fy) * ((1 - fx) * px(x0, y0) + fx * px(x0 + 1, y0)) +
+           fy * ((1 - fx) * px(x0, y0 + 1) + fx * px(x0 + 1, y0 + 1));
+}
+
+void Scene::finalize() {
+    bool any = false;
+    Vec3 lo(kInfinity), hi(-kInfinity);
+    for (const Shape& s : shapes) {
+        if (s.kind == Shape::Kind::Sphere) {
+            lo = glm::min(lo, s.center - Vec3(s.radius));
+            hi = glm::max(hi, s.center + Vec3(s.radius));
+            any = true;
+        } else {
+            for (const Vec3& p : s.mesh.p) {
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
+                any = true;
+            }
+        }
+    }
+    for (const Emitter& e : emitters)
+        if (e.kind == Emitter::Kind::Point || e.kind == Emitter::Kind::Spot) {
+            lo = glm::min(lo, e.position);
+            hi = glm::max(hi, e.position);
+            any = true;
+        }
+    if (!any) lo = hi = Vec3(0.f);
+    bounds_lo = lo;
+    bounds_hi = hi;
+
+    float r = std::max(bounds_radius(), 1e-3f);
+    std::vector<double> power;
+    infinite_emitters.clear();
+    for (size_t i = 0; i < emitters.size(); ++i) {
+        Emitter& e = emitters[i];
+        switch (e.kind) {
+        case Emitter::Kind::Area: {
+            Color mean = e.radiance_texture ? e.radiance_texture->value : e.radiance;
+            e.power = luminance(mean) * kPi * shapes[e.shape].area;
+            break;
+        }
+        case Emitter::Kind::Point: e.power = 4.0 * kPi * luminance(e.intensity); break;
+        case Emitter::Kind::Spot:
+            e.power = 2.0 * kPi * (1.0 - std::cos(0.5 * (e.cutoff + e.beam_width))) * luminance(e.intensity);
+            break;
+        case Emitter::Kind::Constant:
+            e.power = 4.0 * kPi * kPi * r * r * luminance(e.radiance);
+            infinite_emitters.push_back(int(i));
+            break;
+        case Emitter::Kind::Directional:
+            e.power = kPi * r * r * luminance(e.irradiance);
+            infinite_emitters.push_back(int(i));
+            break;
+        }
+        double w = e.power * e.sampling_weight;
+        power.push_back(std::isfinite(w) ? std::max(w, 0.0) : 0.0);
+    }
+    emitter_pick.build(power);
+}
+
+} // namespace gilab

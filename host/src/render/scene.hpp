@@ -1,0 +1,128 @@
+// Phase 3 output: the validated, render-ready scene. Plain data plus the methods that sample
+// it; the Embree acceleration structure lives in Accel, the C interface in host_api.cpp.
+#pragma once
+
+#include "render/camera.hpp"
+#include "scene/properties.hpp"
+
+#include <gilab/math.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gilab {
+
+// Piecewise-constant 1D distribution over n items.
+struct Distribution1D {
+    std::vector<float> cdf; // n + 1 entries, cdf[0] = 0, cdf[n] = 1
+    double total = 0;
+    void build(const std::vector<double>& weights);
+    size_t size() const { return cdf.empty() ? 0 : cdf.size() - 1; }
+    // Index for u in [0,1); `u_remapped` gets u rescaled into [0,1) inside the chosen bin.
+    size_t sample(float u, float* pmf, float* u_remapped = nullptr) const;
+    float pmf(size_t i) const { return cdf[i + 1] - cdf[i]; }
+};
+
+struct Texture {
+    Color value{0.f};              // constant value, or the mean of the bitmap
+    int width = 0, height = 0;     // 0: constant
+    std::vector<Color> pixels;     // row-major, top row first
+    Color eval(float u, float v) const; // bilinear, wrapping
+    bool is_constant() const { return width == 0; }
+};
+
+struct Bsdf {
+    enum class Kind { Diffuse, TwoSided };
+    Kind kind = Kind::Diffuse;
+    std::shared_ptr<const Texture> reflectance;
+    int child = -1;        // for TwoSided
+    std::string name;      // id or type, for messages
+};
+
+struct Mesh {
+    std::vector<Vec3> p;
+    std::vector<Vec3> n;   // per-vertex shading normals, may be empty
+    std::vector<Vec2> uv;  // may be empty
+    std::vector<glm::uvec3> tris;
+};
+
+struct Shape {
+    enum class Kind { Triangles, Sphere };
+    Kind kind = Kind::Triangles;
+    Mesh mesh;
+    Vec3 center{0.f};
+    float radius = 1.f;
+    bool flip_normals = false;
+    int bsdf = -1;
+    int emitter = -1;
+    double area = 0;
+    Distribution1D triangle_area; // for sampling points on an emitting mesh
+    std::string name;             // for messages
+};
+
+struct Emitter {
+    enum class Kind { Area, Point, Spot, Constant, Directional };
+    Kind kind = Kind::Area;
+    Color radiance{0.f};          // area, constant
+    std::shared_ptr<const Texture> radiance_texture; // area (optional)
+    Color intensity{0.f};         // point, spot
+    Color irradiance{0.f};        // directional
+    int shape = -1;               // area
+    Vec3 position{0.f};           // point, spot
+    Vec3 direction{0.f, 0.f, 1.f};// spot axis, directional travel direction
+    float cos_cutoff = 0.f, cos_falloff_start = 1.f, cutoff = 0.f, beam_width = 0.f; // spot
+    double power = 0;             // estimate used to pick emitters
+    float sampling_weight = 1.f;  // user's multiplier on the pick probability
+    std::string name;
+};
+
+struct FilterDesc {
+    enum class Kind { Box, Tent, Gaussian };
+    Kind kind = Kind::Box;
+    float radius = 0.5f;
+    float stddev = 0.5f;
+    float eval(float dx, float dy) const;
+};
+
+struct FilmDesc {
+    int width = 768, height = 576;
+    std::string pixel_format = "rgb";       // rgb, rgba, luminance
+    std::string component_format = "float16";
+    FilterDesc filter;
+};
+
+struct SamplerDesc {
+    std::string type = "independent";
+    int sample_count = 4;
+    uint64_t seed = 0;
+};
+
+struct IntegratorDesc {
+    std::string type = "path";
+    std::vector<std::pair<std::string, Property>> params;
+    SourceLoc loc;
+};
+
+struct Scene {
+    std::string path; // scene file
+    std::vector<Shape> shapes;
+    std::vector<Bsdf> bsdfs;
+    std::vector<Emitter> emitters;
+    Camera camera;
+    FilmDesc film;
+    SamplerDesc sampler;
+    IntegratorDesc integrator;
+    Vec3 bounds_lo{0.f}, bounds_hi{0.f};
+    Distribution1D emitter_pick;
+    std::vector<int> infinite_emitters;
+
+    Vec3 bounds_center() const { return 0.5f * (bounds_lo + bounds_hi); }
+    float bounds_radius() const { return 0.5f * glm::length(bounds_hi - bounds_lo); }
+    // After loading: bounds, emitter powers and the pick distribution.
+    void finalize();
+};
+
+} // namespace gilab

@@ -1,0 +1,251 @@
+#include "scene/loader_internal.hpp"
+
+#include "util/log.hpp"
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace gilab {
+
+Loader::Loader(const XmlScene& xml, const LoadOptions& opts, Scene& scene)
+    : xml_(xml), opts_(opts), scene_(scene) {
+    collect_ids(xml.root);
+}
+
+void Loader::collect_ids(const XmlNode& n) {
+    for (const XmlNode& c : n.children) {
+        if (c.tag != "ref")
+            for (const auto& [k, v] : c.attrs)
+                if (k == "id") {
+                    if (ids_.count(v))
+                        throw SceneError(c.loc, "id \"" + v + "\" is used twice (first at " +
+                                                    ids_[v]->loc.str() + ")");
+                    ids_[v] = &c;
+                }
+        collect_ids(c);
+    }
+}
+
+std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) const {
+    fs::path p(name);
+    if (p.is_absolute()) return p.string();
+    std::vector<fs::path> dirs = {fs::path(loc.file).parent_path()};
+    for (const std::string& d : xml_.search_dirs) dirs.push_back(d);
+    std::error_code ec;
+    for (const fs::path& d : dirs) {
+        fs::path c = d / p;
+        if (fs::exists(c, ec)) return c.lexically_normal().string();
+    }
+    return (dirs.front() / p).lexically_normal().string(); // the error names the first place
+}
+
+void Loader::run() {
+    for (const XmlNode& c : xml_.root.children) {
+        if (c.tag == "integrator") {
+            if (have_integrator_) throw SceneError(c.loc, "the scene has a second <integrator>");
+            have_integrator_ = true;
+            if (!opts_.integrator) build_integrator(c);
+        } else if (c.tag == "sensor") {
+            if (have_sensor_) throw SceneError(c.loc, "the scene has a second <sensor>; gilab renders one");
+            have_sensor_ = true;
+            build_sensor(c);
+        } else if (c.tag == "shape") {
+            build_shape(c);
+        } else if (c.tag == "emitter") {
+            std::string type = c.attr_or("type", "");
+            if (type == "area") {
+                if (c.attr_or("id", "").empty())
+                    throw SceneError(c.loc, "an area emitter must be nested in (or referenced by) a <shape>");
+                continue; // built by the shape that references it
+            }
+            build_emitter(c, -1);
+        } else if (c.tag == "bsdf" || c.tag == "texture") {
+            continue; // built on reference
+        } else {
+            throw SceneError(c.loc, "unknown element <" + c.tag + "> in <scene>; expected integrator, "
+                                    "sensor, shape, emitter, bsdf, texture, include, default or path");
+        }
+    }
+    if (opts_.integrator) scene_.integrator = parse_integrator_spec(*opts_.integrator);
+    if (!have_sensor_) {
+        warn(xml_.root.loc.str() + ": the scene has no <sensor>; using Mitsuba's default camera");
+        scene_.camera.setup(glm::mat4(1.f), 45.f, "x", scene_.film.width, scene_.film.height);
+    }
+    if (opts_.spp) scene_.sampler.sample_count = *opts_.spp;
+    if (opts_.seed) scene_.sampler.seed = *opts_.seed;
+    scene_.finalize();
+}
+
+void Loader::build_integrator(const XmlNode& node) {
+    const XmlNode* n = &node;
+    // Mitsuba's `moment` wraps the real integrator to output variances; we unwrap it.
+    while (n->attr_or("type", "") == "moment") {
+        const XmlNode* child = nullptr;
+        for (const XmlNode& c : n->children)
+            if (c.tag == "integrator") child = &c;
+        if (!child) throw SceneError(n->loc, "<integrator type=\"moment\"> needs a nested integrator");
+        n = child;
+    }
+    scene_.integrator.type = n->attr("type");
+    scene_.integrator.loc = n->loc;
+    n->attr_or("id", "");
+    n->check_attrs_used();
+    for (const XmlNode& c : n->children) {
+        if (c.tag == "integrator" || c.tag == "ref")
+            throw SceneError(c.loc, "nested <" + c.tag + "> in <integrator type=\"" +
+                                        scene_.integrator.type + "\"> is not supported");
+    }
+    Properties p = props(*n);
+    for (const XmlNode& c : n->children) {
+        std::string name = c.attr_or("name", "");
+        if (const Property* prop = p.find(name)) scene_.integrator.params.emplace_back(name, *prop);
+    }
+    // Integrator parameters are checked against the plugin's schema when it is instantiated.
+}
+
+void Loader::build_sensor(const XmlNode& node) {
+    Properties p = props(node);
+    std::string type = p.type();
+    if (type != "perspective")
+        throw SceneError(node.loc, "sensor type \"" + type + "\" is not supported; gilab has \"perspective\"");
+    glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
+    float fov = p.get_float("fov", 45.f);
+    if (!(fov > 0.f && fov < 180.f)) throw SceneError(p.loc_of("fov"), "fov must be in (0, 180) degrees");
+    std::string axis = p.get_string("fov_axis", "x");
+    float near_clip = p.get_float("near_clip", 1e-2f), far_clip = p.get_float("far_clip", 1e4f);
+    if (!(near_clip > 0.f) || !(far_clip > near_clip))
+        throw SceneError(node.loc, "need 0 < near_clip < far_clip");
+    p.get_float("focus_distance", 0.f); // meaningful only for thin lenses; a pinhole ignores it
+    p.get_float("shutter_open", 0.f);
+    p.get_float("shutter_close", 0.f);
+
+    for (const ChildObject& f : p.children("film")) {
+        Properties fp = props(*f.node);
+        if (fp.type() != "hdrfilm" && fp.type() != "ldrfilm")
+            throw SceneError(f.loc, "film type \"" + fp.type() + "\" is not supported; expected hdrfilm or ldrfilm");
+        FilmDesc& film = scene_.film;
+        film.width = int(fp.get_int("width", 768));
+        film.height = int(fp.get_int("height", 576));
+        if (film.width <= 0 || film.height <= 0 || film.width > 1 << 16 || film.height > 1 << 16)
+            throw SceneError(f.loc, "film width and height must be in [1, 65536]");
+        film.pixel_format = fp.get_string("pixel_format", "rgb");
+        if (film.pixel_format != "rgb" && film.pixel_format != "rgba" && film.pixel_format != "luminance")
+            throw SceneError(fp.loc_of("pixel_format"), "pixel_format must be rgb, rgba or luminance");
+        film.component_format = fp.get_string("component_format", "float16");
+        if (film.component_format != "float16" && film.component_format != "float32")
+            throw SceneError(fp.loc_of("component_format"), "component_format must be float16 or float32");
+        std::string ff = fp.get_string("file_format", "openexr");
+        (void)ff; // the output name's extension decides; the scene's choice is advisory
+        fp.get_bool("banner", false);
+        if (fp.type() == "ldrfilm") { // 0.x LDR film: its tonemapping is our OCIO view
+            fp.get_float("gamma", -1.f);
+            fp.get_float("exposure", 0.f);
+            fp.get_string("tonemap_method", "gamma");
+        }
+        for (const ChildObject& r : fp.children("rfilter")) {
+            Properties rp = props(*r.node);
+            FilterDesc& fd = film.filter;
+            if (rp.type() == "box") {
+                fd.kind = FilterDesc::Kind::Box;
+                fd.radius = 0.5f;
+            } else if (rp.type() == "tent") {
+                fd.kind = FilterDesc::Kind::Tent;
+                fd.radius = rp.get_float("radius", 1.f);
+            } else if (rp.type() == "gaussian") {
+                fd.kind = FilterDesc::Kind::Gaussian;
+                fd.stddev = rp.get_float("stddev", 0.5f);
+                fd.radius = 4.f * fd.stddev;
+            } else {
+                throw SceneError(r.loc, "rfilter type \"" + rp.type() + "\" is not supported; expected box, tent or gaussian");
+            }
+            if (!(fd.radius > 0.f) || fd.radius > 16.f) throw SceneError(r.loc, "filter radius must be in (0, 16]");
+            finish(rp);
+        }
+        finish(fp);
+    }
+    for (const ChildObject& s : p.children("sampler")) {
+        Properties sp = props(*s.node);
+        static const std::set<std::string> known = {"independent", "stratified", "multijitter", "ldsampler",
+                                                    "halton", "sobol", "orthogonal"};
+        if (!known.count(sp.type()))
+            throw SceneError(s.loc, "sampler type \"" + sp.type() + "\" is not supported");
+        scene_.sampler.type = sp.type();
+        int64_t n = sp.get_int("sample_count", 4);
+        if (n < 1 || n > (int64_t(1) << 30)) throw SceneError(sp.loc_of("sample_count"), "sample_count must be in [1, 2^30]");
+        scene_.sampler.sample_count = int(n);
+        int64_t seed = sp.get_int("seed", 0);
+        scene_.sampler.seed = uint64_t(seed);
+        sp.get_bool("jitter", true);
+        sp.get_int("dimension", 0);
+        sp.get_int("scramble", 0);
+        finish(sp);
+    }
+    try {
+        scene_.camera.setup(to_world, fov, axis, scene_.film.width, scene_.film.height);
+    } catch (const Error& e) {
+        throw SceneError(p.loc_of("fov_axis"), e.what());
+    }
+    scene_.camera.near_clip = near_clip;
+    scene_.camera.far_clip = far_clip;
+    finish(p);
+}
+
+IntegratorDesc parse_integrator_spec(const std::string& spec) {
+    IntegratorDesc d;
+    size_t colon = spec.find(':');
+    d.type = spec.substr(0, colon);
+    if (d.type.empty()) throw SceneError({}, "--integrator needs a type, e.g. path or path:max_depth=3");
+    if (colon == std::string::npos) return d;
+    std::string rest = spec.substr(colon + 1);
+    size_t start = 0;
+    while (start <= rest.size()) {
+        size_t comma = rest.find(',', start);
+        std::string kv = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        size_t eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw SceneError({}, "--integrator parameter \"" + kv + "\" is not name=value");
+        Property p;
+        std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
+        SourceLoc loc;
+        if (v == "true" || v == "false") {
+            p.kind = Property::Kind::Bool;
+            p.b = v == "true";
+        } else if (v.find_first_not_of("+-0123456789") == std::string::npos && !v.empty()) {
+            p.kind = Property::Kind::Int;
+            p.i = parse_int(v, loc);
+        } else if (v.find_first_not_of("+-0123456789.eE") == std::string::npos && !v.empty()) {
+            p.kind = Property::Kind::Float;
+            p.f = parse_float(v, loc);
+        } else {
+            p.kind = Property::Kind::String;
+            p.s = v;
+        }
+        d.params.emplace_back(k, p);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return d;
+}
+
+Scene load_scene_string(const std::string& text, const std::string& virtual_path, const LoadOptions& opts) {
+    XmlOptions xo;
+    xo.defines = opts.defines;
+    XmlScene xml = load_xml_scene_string(text, virtual_path, xo);
+    Scene scene;
+    scene.path = virtual_path;
+    Loader(xml, opts, scene).run();
+    return scene;
+}
+
+Scene load_scene(const std::string& path, const LoadOptions& opts) {
+    XmlOptions xo;
+    xo.defines = opts.defines;
+    XmlScene xml = load_xml_scene(path, xo);
+    Scene scene;
+    scene.path = path;
+    Loader(xml, opts, scene).run();
+    return scene;
+}
+
+} // namespace gilab

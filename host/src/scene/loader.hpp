@@ -1,0 +1,31 @@
+// Phase 3: validated scene objects from the XML node tree. Objects are built when referenced:
+// a texture or mesh that nothing uses is never read.
+#pragma once
+
+#include "render/scene.hpp"
+#include "scene/xml.hpp"
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace gilab {
+
+struct LoadOptions {
+    std::map<std::string, std::string> defines; // -D name=value
+    bool allow_unused = false;                    // unused parameters warn instead of failing
+    std::optional<std::string> integrator;        // --integrator TYPE[:k=v,...] replaces the scene's
+    std::optional<int> spp;                       // --spp
+    std::optional<uint64_t> seed;                 // --seed
+};
+
+Scene load_scene(const std::string& path, const LoadOptions& options);
+Scene load_scene_string(const std::string& xml, const std::string& virtual_path,
+                        const LoadOptions& options);
+
+// Parses "type:k=v,k=v" into an integrator description (values typed by their spelling:
+// true/false, integers, floats, else strings). Sweeps (k=1,2,3) are the compare tool's business.
+IntegratorDesc parse_integrator_spec(const std::string& spec);
+
+} // namespace gilab

@@ -1,0 +1,42 @@
+// Shared between the loader's translation units; not part of the loader's interface.
+#pragma once
+
+#include "scene/loader.hpp"
+#include "scene/properties.hpp"
+
+#include <set>
+
+namespace gilab {
+
+class Loader {
+  public:
+    Loader(const XmlScene& xml, const LoadOptions& opts, Scene& scene);
+    void run();
+
+    // object builders; each returns an index into the scene's tables
+    int build_bsdf(const ChildObject& obj);
+    std::shared_ptr<const Texture> build_texture(const ChildObject& obj);
+    std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name, Color def);
+    void build_shape(const XmlNode& node);
+    int build_emitter(const XmlNode& node, int shape);
+    void build_sensor(const XmlNode& node);
+    void build_integrator(const XmlNode& node);
+
+    std::string resolve_file(const std::string& name, const SourceLoc& loc) const;
+    Properties props(const XmlNode& node) const { return Properties(node, ids_); }
+    void finish(const Properties& p) const { p.check_unused(opts_.allow_unused); }
+
+  private:
+    void collect_ids(const XmlNode& n);
+
+    const XmlScene& xml_;
+    const LoadOptions& opts_;
+    Scene& scene_;
+    IdTable ids_;
+    std::map<const XmlNode*, int> bsdf_memo_;
+    std::map<const XmlNode*, std::shared_ptr<const Texture>> texture_memo_;
+    std::set<std::string> fallback_warned_;
+    bool have_sensor_ = false, have_integrator_ = false;
+};
+
+} // namespace gilab

@@ -1,0 +1,119 @@
+// `path`: unidirectional path tracing with next-event estimation and MIS (power heuristic).
+// max_depth counts path segments as Mitsuba does: 1 = emitters seen directly, 2 = direct light.
+#include <gilab/mis.hpp>
+#include <gilab/plugin.hpp>
+
+namespace gilab {
+namespace {
+
+const gl_param_def kParams[] = {
+    {"max_depth", GL_PARAM_INT, "-1", -1, 1e9,
+     "Longest path, in segments (1: visible emitters only, 2: direct light); -1 = unbounded."},
+    {"rr_depth", GL_PARAM_INT, "5", 1, 1e9,
+     "Path depth at which Russian roulette starts to terminate paths."},
+    {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1,
+     "Hide emitters that the camera sees directly (their light still reaches the scene)."},
+};
+
+class PathTracer final : public Integrator {
+  public:
+    PathTracer(Host host, Params p)
+        : host_(host), max_depth_(int(p.get_int("max_depth"))), rr_depth_(int(p.get_int("rr_depth"))),
+          hide_emitters_(p.get_bool("hide_emitters")) {}
+
+    void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
+        for (uint32_t y = tile.y0; y < tile.y1; ++y)
+            for (uint32_t x = tile.x0; x < tile.x1; ++x)
+                for (uint32_t s = first; s < first + count; ++s) {
+                    gl_sampler smp;
+                    host_.sampler_start(smp, x, y, s);
+                    Vec2 film = Vec2(float(x), float(y)) + host_.next_2d(smp);
+                    Vec2 lens = host_.next_2d(smp);
+                    Ray ray;
+                    Color weight;
+                    Color value(0.f);
+                    if (host_.camera_ray(film, lens, ray, weight))
+                        value = weight * radiance(ray, smp);
+                    host_.film_add(tile, film, value);
+                }
+    }
+
+  private:
+    Color radiance(Ray ray, gl_sampler& smp) const {
+        Color result(0.f), throughput(1.f);
+        float prev_pdf = 0.f;         // solid-angle pdf of the last BSDF sample
+        bool prev_delta = true;       // camera rays and delta lobes: no MIS with emitter sampling
+        gl_point prev{};
+        for (int depth = 1;; ++depth) {
+            gl_hit hit;
+            bool visible_emitter = !(depth == 1 && hide_emitters_);
+            if (!host_.intersect(ray, hit)) {
+                int32_t env = -1;
+                Color le = host_.environment(ray.dir, &env);
+                if (env >= 0 && visible_emitter) {
+                    gl_point far{to_gl(to_vec(prev.p) + ray.dir), {0, 0, 0}, {0, 0, 0}};
+                    float w = prev_delta ? 1.f
+                                         : power_heuristic(prev_pdf, host_.emitter_pdf(env, prev, far));
+                    result += throughput * le * w;
+                }
+                break;
+            }
+            Vec3 wo = -ray.dir;
+            gl_point here = point_of(hit);
+            if (hit.emitter >= 0 && visible_emitter) {
+                Color le = host_.emitter_eval(hit, wo);
+                if (!is_black(le)) {
+                    float w = prev_delta ? 1.f
+                                         : power_heuristic(prev_pdf,
+                                                           host_.emitter_pdf(hit.emitter, prev, here));
+                    result += throughput * le * w;
+                }
+            }
+            if (max_depth_ >= 0 && depth >= max_depth_) break;
+
+            // Next-event estimation. Always draw the same number of dimensions.
+            float u_pick = host_.next_1d(smp);
+            Vec2 u_light = host_.next_2d(smp);
+            gl_emitter_sample ls;
+            if (host_.emitter_count() > 0 && host_.sample_emitter(here, u_pick, u_light, ls) &&
+                ls.pdf > 0.f) {
+                Vec3 wi = to_vec(ls.wi);
+                Color f = host_.bsdf_eval(hit, wo, wi);
+                if (!is_black(f) && !host_.occluded(here, ls.at)) {
+                    bool delta = ls.flags & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION);
+                    float w = delta ? 1.f : power_heuristic(ls.pdf, host_.bsdf_pdf(hit, wo, wi));
+                    result += throughput * f * to_color(ls.weight) * w;
+                }
+            }
+
+            float u_lobe = host_.next_1d(smp);
+            Vec2 u_dir = host_.next_2d(smp);
+            gl_bsdf_sample bs;
+            if (!host_.bsdf_sample(hit, wo, u_lobe, u_dir, bs)) break;
+            throughput *= to_color(bs.weight);
+            prev_pdf = bs.pdf;
+            prev_delta = (bs.flags & GL_BSDF_DELTA) != 0;
+            prev = here;
+            ray = host_.spawn(hit, to_vec(bs.wi));
+
+            float u_rr = host_.next_1d(smp);
+            if (depth >= rr_depth_) {
+                float q = std::min(max_component(throughput), 0.95f);
+                if (!(u_rr < q)) break;
+                throughput /= q;
+            }
+            if (is_black(throughput)) break;
+        }
+        return result;
+    }
+
+    Host host_;
+    int max_depth_, rr_depth_;
+    bool hide_emitters_;
+};
+
+} // namespace
+} // namespace gilab
+
+GILAB_PLUGIN(gilab::describe<gilab::PathTracer>(
+    "path", "Unidirectional path tracer with next-event estimation and MIS.", gilab::kParams))

@@ -1,0 +1,273 @@
+/* gilab host interface: the C ABI between the gilab host and integrator plugins.
+ *
+ * Only C types cross this boundary. A plugin library exports two functions:
+ *   uint32_t gilab_plugin_api_version(void);           -- the GILAB_API_VERSION it was built with
+ *   int      gilab_plugin_register(gl_registry* reg);  -- registers its integrators
+ * The host calls the first, refuses the library when the number differs from its own, and only
+ * then calls the second. No exception may leave a plugin function: errors are returned as
+ * status codes with a message written through gl_host_api::set_error.
+ *
+ * Conventions
+ *   - Colors are linear Rec.709 RGB. Directions are unit vectors in world space.
+ *   - "wo" points away from a surface toward where light goes (the viewer for radiance
+ *     transport); "wi" points away from the surface toward where light comes from.
+ *   - bsdf_eval returns f(wo, wi) * |cos(wi, shading normal)|; with GL_MODE_IMPORTANCE it
+ *     includes the adjoint shading-normal correction, so bidirectional methods stay consistent.
+ *   - Film coordinates are continuous raster positions: (0,0) is the top-left corner of the
+ *     image, (width, height) the bottom-right one.
+ *   - Index handles: -1 means "none".
+ *
+ * Interface version history
+ *   1  first version: scene queries (single and batched), emitters, BSDFs, sensor, film,
+ *      sampler, tile scheduling, logging.
+ */
+#ifndef GILAB_API_H
+#define GILAB_API_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define GILAB_API_VERSION 1u
+
+typedef struct gl_vec3 {
+    float x, y, z;
+} gl_vec3;
+
+typedef struct gl_color {
+    float r, g, b;
+} gl_color;
+
+typedef struct gl_ray {
+    gl_vec3 org;
+    gl_vec3 dir; /* need not be unit length for batched occlusion; unit for intersect */
+    float tmin, tmax;
+} gl_ray;
+
+/* A point a ray can be spawned from or aimed at, with its floating-point error bound.
+ * n is the geometric normal (zero for points that are not on a surface: point lights, pinhole). */
+typedef struct gl_point {
+    gl_vec3 p;
+    gl_vec3 n;
+    gl_vec3 p_error;
+} gl_point;
+
+typedef struct gl_hit {
+    gl_vec3 p;       /* position, computed from barycentrics */
+    gl_vec3 p_error; /* conservative absolute error bound of p, per component */
+    gl_vec3 ng;      /* unit geometric normal (after flip_normals) */
+    gl_vec3 ns;      /* unit shading normal */
+    float u, v;      /* texture coordinates */
+    float t;         /* ray parameter of the hit */
+    int32_t bsdf;    /* BSDF handle or -1 */
+    int32_t emitter; /* area emitter handle or -1 */
+    uint32_t shape, prim;
+} gl_hit;
+
+enum gl_emitter_flags {
+    GL_EMITTER_DELTA_POSITION = 1u, /* point, spot */
+    GL_EMITTER_DELTA_DIRECTION = 2u, /* directional */
+    GL_EMITTER_INFINITE = 4u,        /* constant environment, directional */
+    GL_EMITTER_SURFACE = 8u          /* area emitter on a shape */
+};
+
+/* Direct (next-event) sample of an emitter seen from a reference point. */
+typedef struct gl_emitter_sample {
+    gl_point at;      /* point on the emitter (p at distance `dist` for infinite emitters) */
+    gl_vec3 wi;       /* unit direction from the reference point toward the emitter */
+    float dist;       /* distance to `at`; large finite value for infinite emitters */
+    gl_color radiance;/* radiance (or intensity / r^2 for delta emitters) arriving along -wi */
+    gl_color weight;  /* radiance / pdf: the estimator's factor, pmf included */
+    float pdf;        /* solid-angle pdf including the emitter pick pmf; pmf alone for deltas */
+    int32_t emitter;
+    uint32_t flags;
+} gl_emitter_sample;
+
+/* A ray leaving an emitter, for light paths. */
+typedef struct gl_emitter_ray {
+    gl_point origin;
+    gl_vec3 dir;
+    gl_color weight;  /* Le * |cos| / (pmf * pdf_pos * pdf_dir): flux carried by the sample */
+    gl_color le;      /* emitted radiance (intensity for delta-position emitters) */
+    float pdf_pos;    /* area density of the origin (delta emitters: 1) */
+    float pdf_dir;    /* solid-angle density of dir (delta-direction emitters: 1) */
+    float pmf;        /* probability of picking this emitter */
+    int32_t emitter;
+    uint32_t flags;
+} gl_emitter_ray;
+
+enum gl_transport_mode { GL_MODE_RADIANCE = 0, GL_MODE_IMPORTANCE = 1 };
+
+enum gl_bsdf_flags { GL_BSDF_DIFFUSE = 1u, GL_BSDF_GLOSSY = 2u, GL_BSDF_DELTA = 4u };
+
+typedef struct gl_bsdf_sample {
+    gl_vec3 wi;
+    gl_color weight; /* f * |cos| / pdf */
+    float pdf;       /* solid-angle pdf of wi */
+    uint32_t flags;  /* lobe that was sampled */
+} gl_bsdf_sample;
+
+/* Direct sample of the sensor seen from a scene point (light tracing, VPL splatting). */
+typedef struct gl_sensor_sample {
+    gl_point at;     /* point on the sensor (the pinhole) */
+    gl_vec3 wi;      /* unit direction from the scene point toward the sensor */
+    float dist;
+    float film_x, film_y; /* raster position the point projects to */
+    gl_color weight; /* We / pdf: importance over the solid-angle pdf */
+    float pdf;       /* solid-angle pdf of wi seen from the scene point */
+} gl_sensor_sample;
+
+typedef struct gl_tile {
+    uint32_t x0, y0, x1, y1; /* pixel rectangle [x0,x1) x [y0,y1) */
+    uint32_t index;          /* tile number, stable for one film size */
+    void* block;             /* host's film block for film_add; opaque */
+} gl_tile;
+
+/* Sampler state: the host owns its meaning. Plugins keep one per path on the stack. */
+typedef struct gl_sampler {
+    uint64_t words[4];
+} gl_sampler;
+
+enum gl_log_level { GL_LOG_DEBUG = 0, GL_LOG_INFO = 1, GL_LOG_WARN = 2, GL_LOG_ERROR = 3 };
+
+typedef void (*gl_range_fn)(void* user, uint64_t begin, uint64_t end);
+
+/* Everything an integrator can ask of the host. `ctx` is passed back to every function. */
+typedef struct gl_host_api {
+    uint32_t version;    /* GILAB_API_VERSION of the host */
+    uint32_t struct_size;
+    void* ctx;
+
+    /* scene queries; each returns nonzero on hit / occlusion */
+    int (*intersect)(void* ctx, const gl_ray* ray, gl_hit* hit);
+    /* occlusion between two points, both ends offset robustly along their normals */
+    int (*occluded)(void* ctx, const gl_point* a, const gl_point* b);
+    void (*intersect_n)(void* ctx, const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n);
+    void (*occluded_n)(void* ctx, const gl_point* a, const gl_point* b, int32_t* occluded,
+                       uint32_t n);
+    void (*scene_bounds)(void* ctx, gl_vec3* lo, gl_vec3* hi);
+
+    /* emitters */
+    uint32_t emitter_count;
+    int (*emitter_sample_direct)(void* ctx, const gl_point* ref, float u_pick, float u1, float u2,
+                                 gl_emitter_sample* out);
+    /* solid-angle pdf (pmf included) that emitter_sample_direct picks point `at` on `emitter` */
+    float (*emitter_pdf_direct)(void* ctx, int32_t emitter, const gl_point* ref,
+                                const gl_point* at);
+    /* radiance leaving an area emitter's point `at` toward direction w */
+    gl_color (*emitter_eval)(void* ctx, int32_t emitter, const gl_hit* at, gl_vec3 w);
+    /* radiance arriving along a ray that left the scene in direction dir (all infinite emitters);
+     * `emitter` receives the handle of the environment emitter or -1 */
+    gl_color (*environment_eval)(void* ctx, gl_vec3 dir, int32_t* emitter);
+    int (*emitter_sample_ray)(void* ctx, float u_pick, float u1, float u2, float u3, float u4,
+                              gl_emitter_ray* out);
+    /* area/solid-angle densities for a ray leaving `emitter` at `at` in direction dir */
+    void (*emitter_pdf_ray)(void* ctx, int32_t emitter, const gl_point* at, gl_vec3 dir,
+                            float* pdf_pos, float* pdf_dir);
+    float (*emitter_pmf)(void* ctx, int32_t emitter);
+    uint32_t (*emitter_flags)(void* ctx, int32_t emitter);
+
+    /* BSDFs, addressed through the hit that carries their handle */
+    gl_color (*bsdf_eval)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 wi, int mode);
+    int (*bsdf_sample)(void* ctx, const gl_hit* hit, gl_vec3 wo, float u1, float u2, float u3,
+                       int mode, gl_bsdf_sample* out);
+    float (*bsdf_pdf)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 wi);
+    gl_color (*bsdf_albedo)(void* ctx, const gl_hit* hit);
+    int (*bsdf_is_diffuse)(void* ctx, int32_t bsdf);
+
+    /* sensor */
+    uint32_t film_width, film_height;
+    uint32_t samples_per_pixel;
+    /* camera ray through raster position (x, y); returns 0 when there is none */
+    int (*camera_ray)(void* ctx, float film_x, float film_y, float u_lens1, float u_lens2,
+                      gl_ray* ray, gl_color* weight);
+    int (*sensor_sample_direct)(void* ctx, const gl_point* ref, float u1, float u2,
+                                gl_sensor_sample* out);
+    /* densities of a camera ray leaving the sensor in direction dir (pdf_pos: area density of
+     * the origin, 1 for a pinhole; pdf_dir: solid-angle density); 0 outside the view */
+    void (*sensor_pdf)(void* ctx, gl_vec3 dir, float* pdf_pos, float* pdf_dir);
+    gl_point (*sensor_position)(void* ctx);
+
+    /* film: film_add inside render_tile only, with the tile it was given; film_splat anywhere,
+     * thread-safe. Non-finite values are counted and dropped by the host. */
+    void (*film_add)(void* ctx, const gl_tile* tile, float film_x, float film_y, gl_color value);
+    void (*film_splat)(void* ctx, float film_x, float film_y, gl_color value);
+
+    /* sampler: deterministic streams keyed by pixel and sample index, independent of threads */
+    void (*sampler_start)(void* ctx, gl_sampler* s, uint32_t px, uint32_t py, uint32_t index);
+    float (*sampler_next_1d)(void* ctx, gl_sampler* s);
+    void (*sampler_next_2d)(void* ctx, gl_sampler* s, float* u1, float* u2);
+
+    /* scheduling and reporting */
+    void (*parallel_for)(void* ctx, uint64_t count, gl_range_fn fn, void* user);
+    int (*cancelled)(void* ctx);
+    void (*log)(void* ctx, int level, const char* message);
+    /* for the output's metadata: a named statistic, e.g. "clamped_energy_fraction" */
+    void (*report_stat)(void* ctx, const char* name, double value);
+} gl_host_api;
+
+/* ---- what a plugin provides ---- */
+
+enum gl_param_type { GL_PARAM_BOOL = 0, GL_PARAM_INT = 1, GL_PARAM_FLOAT = 2, GL_PARAM_STRING = 3 };
+
+typedef struct gl_param_def {
+    const char* name;
+    int type;                  /* gl_param_type */
+    const char* default_value; /* as it would be written in a scene file */
+    double min, max;           /* inclusive range for INT and FLOAT */
+    const char* doc;
+} gl_param_def;
+
+typedef struct gl_param_value {
+    const char* name;
+    int type;
+    int64_t i; /* BOOL and INT */
+    double f;  /* FLOAT */
+    const char* s;
+} gl_param_value;
+
+typedef struct gl_param_set {
+    const gl_param_value* values; /* every parameter of the schema, defaults filled in */
+    uint32_t count;
+} gl_param_set;
+
+enum gl_status { GL_OK = 0, GL_ERROR = 1, GL_CANCELLED = 2 };
+
+typedef struct gl_error_sink {
+    void* ctx;
+    void (*set)(void* ctx, const char* message);
+} gl_error_sink;
+
+typedef struct gl_integrator_desc {
+    const char* name;
+    const char* doc;
+    const gl_param_def* params;
+    uint32_t param_count;
+    /* create an instance for one scene; NULL on error (message through err) */
+    void* (*create)(const gl_host_api* host, const gl_param_set* params, gl_error_sink* err);
+    /* once before rendering (e.g. trace VPLs); may use host->parallel_for */
+    int (*preprocess)(void* self, gl_error_sink* err);
+    /* render samples [first_sample, first_sample + count) of every pixel in the tile.
+     * Called concurrently for different tiles. */
+    int (*render_tile)(void* self, const gl_tile* tile, uint32_t first_sample, uint32_t count,
+                       gl_error_sink* err);
+    void (*destroy)(void* self);
+} gl_integrator_desc;
+
+typedef struct gl_registry {
+    void* ctx;
+    /* copies nothing: desc and everything it points to must live as long as the library */
+    int (*register_integrator)(void* ctx, const gl_integrator_desc* desc);
+} gl_registry;
+
+typedef uint32_t (*gl_plugin_api_version_fn)(void);
+typedef int (*gl_plugin_register_fn)(gl_registry* registry);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

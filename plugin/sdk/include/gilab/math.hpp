@@ -1,0 +1,67 @@
+// Vector math shared by the host and the plugins: GLM types plus the conversions to the C ABI.
+#pragma once
+
+#include "gilab_api.h"
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <glm/common.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gilab {
+
+using Vec2 = glm::vec2;
+using Vec3 = glm::vec3;
+using Color = glm::vec3;
+
+constexpr float kPi = 3.14159265358979323846f;
+constexpr float kInvPi = 0.31830988618379067154f;
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+inline Vec3 to_vec(gl_vec3 v) { return {v.x, v.y, v.z}; }
+inline gl_vec3 to_gl(Vec3 v) { return {v.x, v.y, v.z}; }
+inline Color to_color(gl_color c) { return {c.r, c.g, c.b}; }
+inline gl_color to_gl_color(Color c) { return {c.x, c.y, c.z}; }
+
+inline float luminance(Color c) { return 0.212671f * c.x + 0.715160f * c.y + 0.072169f * c.z; }
+inline float max_component(Color c) { return std::max(c.x, std::max(c.y, c.z)); }
+inline bool is_black(Color c) { return c.x == 0.f && c.y == 0.f && c.z == 0.f; }
+inline bool is_finite(Color c) {
+    return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z);
+}
+
+// Orthonormal basis around a unit normal (Duff et al. 2017, branchless).
+struct Frame {
+    Vec3 s, t, n;
+    explicit Frame(Vec3 normal) : n(normal) {
+        float sign = std::copysign(1.f, n.z);
+        float a = -1.f / (sign + n.z);
+        float b = n.x * n.y * a;
+        s = Vec3(1.f + sign * n.x * n.x * a, sign * b, -sign * n.x);
+        t = Vec3(b, sign + n.y * n.y * a, -n.y);
+    }
+    Vec3 to_local(Vec3 v) const { return {glm::dot(v, s), glm::dot(v, t), glm::dot(v, n)}; }
+    Vec3 to_world(Vec3 v) const { return s * v.x + t * v.y + n * v.z; }
+};
+
+// Ray origin offset past the error bound of p, on the side of n that w points to
+// (pbr-book 4th ed., 6.8.6). Works at any scene scale because the bound scales with p.
+inline Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 n, Vec3 w) {
+    float d = glm::dot(glm::abs(n), p_error);
+    Vec3 offset = d * n;
+    if (glm::dot(w, n) < 0.f) offset = -offset;
+    Vec3 po = p + offset;
+    // Round away from p so the offset point is never rounded back onto the surface.
+    for (int i = 0; i < 3; ++i) {
+        if (offset[i] > 0.f) po[i] = std::nextafter(po[i], kInfinity);
+        else if (offset[i] < 0.f) po[i] = std::nextafter(po[i], -kInfinity);
+    }
+    return po;
+}
+
+} // namespace gilab

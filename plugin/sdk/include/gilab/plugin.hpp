@@ -1,0 +1,199 @@
+// Thin C++ layer over the C ABI for plugin authors: a Host wrapper with GLM types, typed
+// parameter access, an Integrator base class and the macro that exports a plugin library.
+// Exceptions thrown by an integrator are caught here, at the boundary, and become status codes.
+#pragma once
+
+#include "gilab_api.h"
+#include "math.hpp"
+
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace gilab {
+
+struct Ray {
+    Vec3 org, dir;
+    float tmin = 0.f, tmax = kInfinity;
+};
+
+inline gl_point point_of(const gl_hit& h) { return {h.p, h.ng, h.p_error}; }
+
+// Every call is a single indirect call into the host.
+class Host {
+  public:
+    explicit Host(const gl_host_api* api) : api_(api), ctx_(api->ctx) {}
+    const gl_host_api* api() const { return api_; }
+
+    bool intersect(const Ray& r, gl_hit& hit) const {
+        gl_ray ray{to_gl(r.org), to_gl(r.dir), r.tmin, r.tmax};
+        return api_->intersect(ctx_, &ray, &hit) != 0;
+    }
+    bool occluded(const gl_point& a, const gl_point& b) const {
+        return api_->occluded(ctx_, &a, &b) != 0;
+    }
+    // Ray leaving a hit in direction w, its origin offset past the hit's error bound.
+    Ray spawn(const gl_hit& h, Vec3 w) const {
+        return {offset_ray_origin(to_vec(h.p), to_vec(h.p_error), to_vec(h.ng), w), w, 0.f,
+                kInfinity};
+    }
+
+    uint32_t emitter_count() const { return api_->emitter_count; }
+    bool sample_emitter(const gl_point& ref, float u_pick, Vec2 u, gl_emitter_sample& s) const {
+        return api_->emitter_sample_direct(ctx_, &ref, u_pick, u.x, u.y, &s) != 0;
+    }
+    float emitter_pdf(int32_t emitter, const gl_point& ref, const gl_point& at) const {
+        return api_->emitter_pdf_direct(ctx_, emitter, &ref, &at);
+    }
+    Color emitter_eval(const gl_hit& at, Vec3 w) const {
+        return to_color(api_->emitter_eval(ctx_, at.emitter, &at, to_gl(w)));
+    }
+    Color environment(Vec3 dir, int32_t* emitter) const {
+        return to_color(api_->environment_eval(ctx_, to_gl(dir), emitter));
+    }
+    bool sample_emitter_ray(float u_pick, Vec2 u_pos, Vec2 u_dir, gl_emitter_ray& r) const {
+        return api_->emitter_sample_ray(ctx_, u_pick, u_pos.x, u_pos.y, u_dir.x, u_dir.y, &r) != 0;
+    }
+    float emitter_pmf(int32_t emitter) const { return api_->emitter_pmf(ctx_, emitter); }
+    uint32_t emitter_flags(int32_t emitter) const { return api_->emitter_flags(ctx_, emitter); }
+
+    Color bsdf_eval(const gl_hit& h, Vec3 wo, Vec3 wi, int mode = GL_MODE_RADIANCE) const {
+        return to_color(api_->bsdf_eval(ctx_, &h, to_gl(wo), to_gl(wi), mode));
+    }
+    bool bsdf_sample(const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u, gl_bsdf_sample& s,
+                     int mode = GL_MODE_RADIANCE) const {
+        return api_->bsdf_sample(ctx_, &h, to_gl(wo), u_lobe, u.x, u.y, mode, &s) != 0;
+    }
+    float bsdf_pdf(const gl_hit& h, Vec3 wo, Vec3 wi) const {
+        return api_->bsdf_pdf(ctx_, &h, to_gl(wo), to_gl(wi));
+    }
+    Color bsdf_albedo(const gl_hit& h) const { return to_color(api_->bsdf_albedo(ctx_, &h)); }
+    bool bsdf_is_diffuse(int32_t bsdf) const { return api_->bsdf_is_diffuse(ctx_, bsdf) != 0; }
+
+    uint32_t width() const { return api_->film_width; }
+    uint32_t height() const { return api_->film_height; }
+    uint32_t spp() const { return api_->samples_per_pixel; }
+    bool camera_ray(Vec2 film, Vec2 lens, Ray& r, Color& weight) const {
+        gl_ray ray;
+        gl_color w;
+        if (!api_->camera_ray(ctx_, film.x, film.y, lens.x, lens.y, &ray, &w)) return false;
+        r = {to_vec(ray.org), to_vec(ray.dir), ray.tmin, ray.tmax};
+        weight = to_color(w);
+        return true;
+    }
+    bool sample_sensor(const gl_point& ref, Vec2 u, gl_sensor_sample& s) const {
+        return api_->sensor_sample_direct(ctx_, &ref, u.x, u.y, &s) != 0;
+    }
+
+    void film_add(const gl_tile& tile, Vec2 film, Color value) const {
+        api_->film_add(ctx_, &tile, film.x, film.y, to_gl_color(value));
+    }
+    void film_splat(Vec2 film, Color value) const {
+        api_->film_splat(ctx_, film.x, film.y, to_gl_color(value));
+    }
+
+    void sampler_start(gl_sampler& s, uint32_t px, uint32_t py, uint32_t index) const {
+        api_->sampler_start(ctx_, &s, px, py, index);
+    }
+    float next_1d(gl_sampler& s) const { return api_->sampler_next_1d(ctx_, &s); }
+    Vec2 next_2d(gl_sampler& s) const {
+        Vec2 u;
+        api_->sampler_next_2d(ctx_, &s, &u.x, &u.y);
+        return u;
+    }
+
+    bool cancelled() const { return api_->cancelled(ctx_) != 0; }
+    void log(int level, const std::string& msg) const { api_->log(ctx_, level, msg.c_str()); }
+    void report_stat(const char* name, double value) const {
+        api_->report_stat(ctx_, name, value);
+    }
+
+  private:
+    const gl_host_api* api_;
+    void* ctx_;
+};
+
+// Typed view of the parameter set the host validated against the schema.
+class Params {
+  public:
+    explicit Params(const gl_param_set* set) : set_(set) {}
+    int64_t get_int(const char* name) const { return find(name, GL_PARAM_INT).i; }
+    bool get_bool(const char* name) const { return find(name, GL_PARAM_BOOL).i != 0; }
+    double get_float(const char* name) const { return find(name, GL_PARAM_FLOAT).f; }
+    std::string get_string(const char* name) const { return find(name, GL_PARAM_STRING).s; }
+
+  private:
+    const gl_param_value& find(const char* name, int type) const {
+        for (uint32_t i = 0; i < set_->count; ++i)
+            if (std::strcmp(set_->values[i].name, name) == 0) {
+                if (set_->values[i].type != type)
+                    throw std::runtime_error(std::string("parameter '") + name +
+                                             "' read with the wrong type");
+                return set_->values[i];
+            }
+        throw std::runtime_error(std::string("parameter '") + name + "' is not in the schema");
+    }
+    const gl_param_set* set_;
+};
+
+class Integrator {
+  public:
+    virtual ~Integrator() = default;
+    virtual void preprocess() {}
+    virtual void render_tile(const gl_tile& tile, uint32_t first_sample, uint32_t count) = 0;
+};
+
+namespace detail {
+inline int guarded(gl_error_sink* err, const auto& fn) {
+    try {
+        fn();
+        return GL_OK;
+    } catch (const std::exception& e) {
+        if (err) err->set(err->ctx, e.what());
+    } catch (...) {
+        if (err) err->set(err->ctx, "unknown exception in plugin");
+    }
+    return GL_ERROR;
+}
+} // namespace detail
+
+// Fills a descriptor whose entry points construct T(Host, Params) and forward to it.
+template <class T, size_t N>
+constexpr gl_integrator_desc describe(const char* name, const char* doc,
+                                      const gl_param_def (&params)[N]) {
+    gl_integrator_desc d{};
+    d.name = name;
+    d.doc = doc;
+    d.params = params;
+    d.param_count = uint32_t(N);
+    d.create = [](const gl_host_api* host, const gl_param_set* p, gl_error_sink* err) -> void* {
+        T* self = nullptr;
+        detail::guarded(err, [&] { self = new T(Host(host), Params(p)); });
+        return self;
+    };
+    d.preprocess = [](void* self, gl_error_sink* err) {
+        return detail::guarded(err, [&] { static_cast<T*>(self)->preprocess(); });
+    };
+    d.render_tile = [](void* self, const gl_tile* tile, uint32_t first, uint32_t count,
+                       gl_error_sink* err) {
+        return detail::guarded(err,
+                               [&] { static_cast<T*>(self)->render_tile(*tile, first, count); });
+    };
+    d.destroy = [](void* self) { delete static_cast<T*>(self); };
+    return d;
+}
+
+} // namespace gilab
+
+// Exports the two entry points of a plugin library. Arguments: gl_integrator_desc objects.
+#define GILAB_EXPORT extern "C" __attribute__((visibility("default")))
+#define GILAB_PLUGIN(...)                                                                          \
+    GILAB_EXPORT uint32_t gilab_plugin_api_version(void) { return GILAB_API_VERSION; }             \
+    GILAB_EXPORT int gilab_plugin_register(gl_registry* registry) {                                \
+        static const gl_integrator_desc descs[] = {__VA_ARGS__};                                   \
+        for (const gl_integrator_desc& d : descs)                                                  \
+            if (registry->register_integrator(registry->ctx, &d) != GL_OK) return GL_ERROR;        \
+        return GL_OK;                                                                              \
+    }

@@ -1,0 +1,2 @@
+// Plugins build against the gilab host interface only (plugin/sdk/include/gilab).
+#error "gilab plugins may not include tiny_obj_loader.h: ask the host through gilab_api.h instead"
