@@ -1,1 +1,27 @@
+# One GoogleTest binary for unit, statistical and render tests; a second, minimal host that
+# implements the plugin interface without Embree, OIIO, OCIO or tinyxml2.
+add_subdirectory(foreign_host)
+add_subdirectory(bad_plugins)
 
+file(GLOB GILAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+add_executable(gilab_tests ${GILAB_TEST_SOURCES})
+target_include_directories(gilab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gilab_tests PRIVATE gilab_host GTest::gtest_main)
+target_compile_definitions(gilab_tests PRIVATE
+  GILAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
+  GILAB_BINARY="$<TARGET_FILE:gilab>"
+  GILAB_FOREIGN_HOST="$<TARGET_FILE:gilab_foreign_host>"
+  GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GILAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  GILAB_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bad_plugins")
+add_dependencies(gilab_tests gilab gilab_path gilab_foreign_host gilab_wrong_version gilab_no_entry)
+
+include(GoogleTest)
+gtest_discover_tests(gilab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The plugin boundary, checked on the built binaries: plugins need no host library.
+add_test(NAME plugin_links_only_the_sdk
+         COMMAND ${CMAKE_COMMAND} -DPLUGIN=$<TARGET_FILE:gilab_path>
+                 -DFOREIGN=$<TARGET_FILE:gilab_foreign_host>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_boundary.cmake)

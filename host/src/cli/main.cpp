@@ -92,7 +92,7 @@ int cmd_render(const RenderArgs& a) {
     Scene scene = load_scene(a.scene, lo);
 
     PluginRegistry plugins;
-    plugins.load_all(PluginRegistry::search_path(a.plugin_paths));
+    plugins.find_or_load(scene.integrator.type, PluginRegistry::search_path(a.plugin_paths));
 
     std::string out = a.output.empty() ? fs::path(a.scene).stem().string() + ".exr" : a.output;
     {   // Refuse an unwritable output before spending the render time.

@@ -111,6 +111,21 @@ void PluginRegistry::load_library(const std::string& path) {
     loaded_paths_.push_back(canon);
 }
 
+const RegisteredIntegrator* PluginRegistry::find_or_load(const std::string& name,
+                                                          const std::vector<std::string>& dirs) {
+    if (const RegisteredIntegrator* r = find(name)) return r;
+    for (const std::string& d : dirs) {
+        std::error_code ec;
+        fs::path candidate = fs::path(d) / ("gilab_" + name + ".so");
+        if (fs::exists(candidate, ec)) {
+            load_library(candidate.string());
+            if (const RegisteredIntegrator* r = find(name)) return r;
+        }
+    }
+    load_all(dirs);
+    return find(name);
+}
+
 const RegisteredIntegrator* PluginRegistry::find(const std::string& name) const {
     for (const RegisteredIntegrator& r : integrators_)
         if (name == r.desc->name) return &r;

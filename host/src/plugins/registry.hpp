@@ -33,6 +33,8 @@ class PluginRegistry {
     void load_library(const std::string& path);
 
     const RegisteredIntegrator* find(const std::string& name) const;
+    // On demand: gilab_<name>.so first, then every library of the folders.
+    const RegisteredIntegrator* find_or_load(const std::string& name, const std::vector<std::string>& dirs);
     const std::vector<RegisteredIntegrator>& integrators() const { return integrators_; }
 
   private:

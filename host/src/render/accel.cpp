@@ -31,6 +31,10 @@ gl_point shape_point(const Shape& s, uint32_t prim, float b1, float b2) {
     float b0 = 1.f - b1 - b2;
     Vec3 p = b0 * p0 + b1 * p1 + b2 * p2;
     Vec3 err = gamma_n(7) * (glm::abs(b0 * p0) + glm::abs(b1 * p1) + glm::abs(b2 * p2));
+    // Embree's own ray-triangle test rounds relative to the vertices' magnitude on every axis;
+    // without this term a point on an axis-aligned plane through 0 would get no offset at all.
+    Vec3 m = glm::max(glm::abs(p0), glm::max(glm::abs(p1), glm::abs(p2)));
+    err += Vec3(gamma_n(7) * std::max(m.x, std::max(m.y, m.z)));
     Vec3 n = glm::cross(p1 - p0, p2 - p0);
     float len = glm::length(n);
     n = len > 0.f ? n / len : Vec3(0.f, 0.f, 1.f);

@@ -12,6 +12,22 @@ namespace {
 
 constexpr uint32_t kDelta = GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION;
 
+// Seen from outside, a sphere light is sampled uniformly in the cone it subtends (far lower
+// variance than area sampling, whose density diverges at the silhouette). Returns false when
+// the reference point is inside or on the sphere: area sampling then.
+bool sphere_cone(const Shape& s, Vec3 ref, float& cos_max, float& one_minus_cos, Vec3& axis, float& dist_c) {
+    if (s.kind != Shape::Kind::Sphere) return false;
+    Vec3 d = s.center - ref;
+    float dc2 = glm::dot(d, d), r2 = s.radius * s.radius;
+    if (!(dc2 > r2 * 1.0001f)) return false;
+    dist_c = std::sqrt(dc2);
+    axis = d / dist_c;
+    float sin2 = r2 / dc2;
+    cos_max = std::sqrt(std::max(0.f, 1.f - sin2));
+    one_minus_cos = sin2 / (1.f + cos_max); // no cancellation for distant, small spheres
+    return true;
+}
+
 Color area_radiance(const Emitter& e, float u, float v) {
     return e.radiance_texture ? e.radiance_texture->eval(u, v) : e.radiance;
 }
@@ -72,6 +88,29 @@ bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, V
     case Emitter::Kind::Area: {
         const Shape& s = sc.shapes[e.shape];
         Vec2 uv;
+        float cos_max, omc, dc;
+        Vec3 axis;
+        if (sphere_cone(s, p_ref, cos_max, omc, axis, dc)) {
+            float cos_t = 1.f - u.x * omc;
+            float sin2_t = std::max(0.f, 1.f - cos_t * cos_t);
+            float phi = 2.f * kPi * u.y;
+            Vec3 wi = Frame(axis).to_world(
+                {std::sqrt(sin2_t) * std::cos(phi), std::sqrt(sin2_t) * std::sin(phi), cos_t});
+            // nearest intersection of the ray ref + t wi with the sphere
+            float t = dc * cos_t - std::sqrt(std::max(0.f, s.radius * s.radius - dc * dc * sin2_t));
+            gl_point at = sphere_point(s, p_ref + wi * t - s.center);
+            if (glm::dot(to_vec(at.n), wi) >= 0.f) return false; // flipped: the inside emits
+            out.at = at;
+            out.wi = to_gl(wi);
+            out.dist = glm::length(to_vec(at.p) - p_ref);
+            out.pdf = pmf / (2.f * kPi * omc);
+            Vec3 dn = glm::normalize(to_vec(at.p) - s.center);
+            uv = {std::atan2(dn.y, dn.x) * (0.5f * kInvPi) + 0.5f, std::acos(std::clamp(dn.z, -1.f, 1.f)) * kInvPi};
+            Color le = area_radiance(e, uv.x, uv.y);
+            out.radiance = to_gl_color(le);
+            out.weight = to_gl_color(le / out.pdf);
+            return true;
+        }
         gl_point at = sample_shape_point(s, u, u_rest, &uv);
         Vec3 d = to_vec(at.p) - p_ref;
         float dist2 = glm::dot(d, d);
@@ -138,6 +177,12 @@ float emitter_pdf_direct(const Scene& sc, int32_t idx, const gl_point& ref, cons
     float pmf = sc.emitter_pick.pmf(size_t(idx));
     if (e.kind == Emitter::Kind::Constant) return pmf * uniform_sphere_pdf();
     if (e.kind != Emitter::Kind::Area) return 0.f; // deltas cannot be hit
+    float cos_max, omc, dc;
+    Vec3 axis;
+    if (sphere_cone(sc.shapes[e.shape], to_vec(ref.p), cos_max, omc, axis, dc)) {
+        Vec3 w = glm::normalize(to_vec(at.p) - to_vec(ref.p));
+        return glm::dot(to_vec(at.n), w) < 0.f ? pmf / (2.f * kPi * omc) : 0.f;
+    }
     Vec3 d = to_vec(at.p) - to_vec(ref.p);
     float dist2 = glm::dot(d, d);
     float cos_l = -glm::dot(to_vec(at.n), d) / std::sqrt(dist2);

@@ -69,8 +69,7 @@ int Loader::build_bsdf(const ChildObject& obj) {
         if (p.child_named(name) || p.has(name)) b.reflectance = color_or_texture(p, name, Color(0.5f));
         else b.reflectance = color_or_texture(p, "base_color", Color(0.5f));
         for (const ChildObject& c : p.children("bsdf")) build_bsdf(c); // validate nested ones
-        p.children("texture");
-        p.check_unused(true);
+        p.mark_all_used();
     } else {
         throw SceneError(obj.node->loc, "BSDF type \"" + p.type() + "\" is unknown; gilab models diffuse "
                                         "and twosided (other Mitsuba BSDFs fall back to diffuse)");

@@ -51,6 +51,7 @@ class PlyReader {
         std::ostringstream ss;
         ss << in.rdbuf();
         data_ = ss.str();
+        if (data_.rfind("ply", 0) != 0) fail("not a PLY file (it does not start with 'ply')");
         parse_header();
         Mesh m;
         for (const PlyElement& e : elements_) {
@@ -77,7 +78,7 @@ class PlyReader {
     }
 
     void parse_header() {
-        if (next_line() != "ply") fail("not a PLY file (first line is not 'ply')");
+        if (next_line() != "ply") fail("not a PLY file (the first line is not 'ply')");
         for (;;) {
             std::istringstream ls(next_line());
             std::string kw;

@@ -363,6 +363,11 @@ std::optional<ChildObject> Properties::child_named(const std::string& name) cons
     return std::nullopt;
 }
 
+void Properties::mark_all_used() const {
+    for (const auto& [name, p] : props_) p.used = true;
+    for (const Child& c : children_) c.used = true;
+}
+
 void Properties::check_unused(bool allow_unused) const {
     std::string what = "<" + tag_ + (type_.empty() ? "" : " type=\"" + type_ + "\"") + ">";
     for (const auto& [name, p] : props_)

@@ -64,6 +64,8 @@ class Properties {
     // The nested object called `name` (a texture given as parameter), if any; marked used.
     std::optional<ChildObject> child_named(const std::string& name) const;
 
+    // For objects rendered by a stand-in (BSDF fallback): their parameters are theirs, not ours.
+    void mark_all_used() const;
     // Parameters and nested objects nobody asked for: error, or warning when allowed.
     void check_unused(bool allow_unused) const;
 

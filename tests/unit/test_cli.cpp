@@ -1,0 +1,145 @@
+// The gilab executable end to end: outputs, errors, exit codes, atomic writes, interruption.
+#include "io/image_io.hpp"
+#include "scene_helpers.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <csignal>
+#include <fcntl.h>
+#include <cstdio>
+#include <sys/wait.h>
+#include <unistd.h>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+
+struct CliRun {
+    int code;
+    std::string output;
+};
+
+CliRun run(const std::string& args) {
+    std::string cmd = std::string(GILAB_BINARY) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+std::string tmp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+bool exists(const std::string& p) { return std::filesystem::exists(p); }
+std::string box() { return std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml"; }
+
+} // namespace
+
+TEST(Cli, RendersDefaultSceneToExrAndPng) {
+    std::string out = tmp("cli_box.exr");
+    std::filesystem::remove(out);
+    CliRun r = run("render " + box() + " -o " + out + " -D res=32 --spp 4 -q");
+    ASSERT_EQ(r.code, 0) << r.output;
+    ASSERT_TRUE(exists(out));
+    ASSERT_TRUE(exists(tmp("cli_box.png")));
+    auto in = OIIO::ImageInput::open(out);
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().width, 32);
+    EXPECT_EQ(in->spec().get_string_attribute("gilab:integrator"), "path");
+    EXPECT_EQ(in->spec().get_string_attribute("gilab:spp"), "4");
+    EXPECT_NE(in->spec().get_string_attribute("gilab:parameters").find("max_depth=8"), std::string::npos);
+    EXPECT_EQ(in->spec().format, OIIO::TypeDesc::HALF);
+    EXPECT_NE(in->spec().find_attribute("chromaticities"), nullptr);
+}
+
+TEST(Cli, BadSceneGivesLocationAndWritesNothing) {
+    std::string scene = write_temp("cli_bad.xml", "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n"
+                                                  "    <float name=\"radius\" value=\"abc\"/>\n  </shape>\n</scene>\n");
+    std::string out = tmp("cli_bad.exr");
+    std::filesystem::remove(out);
+    CliRun r = run("render " + scene + " -o " + out);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("cli_bad.xml:3:5: error: expected a number"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(out));
+    EXPECT_FALSE(exists(tmp("cli_bad.png")));
+}
+
+TEST(Cli, FailedRenderKeepsAnEarlierResult) {
+    std::string out = tmp("cli_keep.exr");
+    { std::ofstream(out) << "earlier result"; }
+    CliRun r = run("render " + box() + " -o " + out + " --integrator nosuch -q");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("integrator \"nosuch\" is not provided"), std::string::npos) << r.output;
+    std::ifstream in(out);
+    std::string content((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(content, "earlier result");
+}
+
+TEST(Cli, UnknownIntegratorParameterAndRange) {
+    CliRun r = run("render " + box() + " -o " + tmp("x.exr") + " --integrator path:max_dept=3 -q");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("has no parameter 'max_dept'"), std::string::npos) << r.output;
+    r = run("render " + box() + " -o " + tmp("x.exr") + " -D max_depth=-7 -q");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("cornell-box.xml:12:9: error: integrator 'path' parameter 'max_depth': -7 is out of range"),
+              std::string::npos)
+        << r.output;
+}
+
+TEST(Cli, PluginsListsSchemas) {
+    CliRun r = run("plugins");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("path: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("max_depth (integer, default -1"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("hide_emitters (boolean, default false)"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MismatchedOrBrokenPluginsAreRefusedByName) {
+    std::string dir = std::string(GILAB_BAD_PLUGIN_DIR);
+    CliRun r = run("plugins --plugin-path " + dir + "/wrong_version");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("gilab_wrong_version.so' is refused: it was built for host interface version 42, this "
+                            "host implements version 1"),
+              std::string::npos)
+        << r.output;
+    r = run("plugins --plugin-path " + dir + "/no_entry");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("gilab_no_entry.so' is refused: it does not export"), std::string::npos) << r.output;
+}
+
+TEST(Cli, HelpEverywhere) {
+    EXPECT_EQ(run("--help").code, 0);
+    CliRun r = run("render --help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.output.find("--integrator"), std::string::npos);
+    EXPECT_NE(run("render").code, 0); // the scene is required
+}
+
+TEST(Cli, InterruptWritesPartialImageUnderItsOwnName) {
+    std::string out = tmp("cli_int.exr"), partial = tmp("cli_int.partial.exr");
+    std::filesystem::remove(out);
+    std::filesystem::remove(partial);
+    pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        int devnull = open("/dev/null", O_WRONLY);
+        dup2(devnull, 2);
+        execl(GILAB_BINARY, GILAB_BINARY, "render", box().c_str(), "-o", out.c_str(), "-D", "res=64", "--spp",
+              "100000", "-q", (char*)nullptr);
+        _exit(127);
+    }
+    sleep(2);
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_FALSE(exists(out));
+    ASSERT_TRUE(exists(partial));
+    Image img = read_image(partial);
+    double sum = 0;
+    for (float v : img.data) sum += v;
+    EXPECT_GT(sum, 0.0) << "the partial image holds the passes done before the interrupt";
+}

@@ -1,0 +1,303 @@
+// Scene XML: every supported construct, and every class of error with its location.
+#include "scene_helpers.hpp"
+
+#include "util/log.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+const char* kSensor = R"(<sensor type="perspective"><float name="fov" value="45"/>
+  <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/></film></sensor>)";
+
+const Shape& only_shape(const Scene& s) {
+    EXPECT_EQ(s.shapes.size(), 1u);
+    return s.shapes.at(0);
+}
+
+struct WarningCapture {
+    std::vector<std::string> warnings;
+    LogSink old;
+    WarningCapture() {
+        old = set_log_sink([this](LogLevel l, const std::string& m) {
+            if (l == LogLevel::Warn) warnings.push_back(m);
+        });
+    }
+    ~WarningCapture() { set_log_sink(old); }
+    size_t count(const std::string& s) const {
+        size_t n = 0;
+        for (const auto& w : warnings) n += w.find(s) != std::string::npos;
+        return n;
+    }
+};
+} // namespace
+
+TEST(Xml, DefaultsSubstituteEverywhereIncludingType) {
+    Scene s = load_str(scene3(R"(<default name="kind" value="path"/><default name="d" value="7"/>
+        <default name="w" value="12"/>
+        <integrator type="$kind"><integer name="max_depth" value="$d"/></integrator>
+        <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="$w"/></film></sensor>)"));
+    EXPECT_EQ(s.integrator.type, "path");
+    ASSERT_EQ(s.integrator.params.size(), 1u);
+    EXPECT_EQ(s.integrator.params[0].second.i, 7);
+    EXPECT_EQ(s.film.width, 12);
+}
+
+TEST(Xml, CommandLineDefineOverridesDefault) {
+    LoadOptions lo;
+    lo.defines["w"] = "20";
+    Scene s = load_str(scene3(R"(<default name="w" value="12"/>
+        <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="$w"/></film></sensor>)"), lo);
+    EXPECT_EQ(s.film.width, 20);
+}
+
+TEST(Xml, MissingParameterValueNamesIt) {
+    expect_scene_error(scene3(R"(<integrator type="path"><integer name="max_depth" value="$depth"/></integrator>)"),
+                       "'$depth' has no value", 2);
+}
+
+TEST(Xml, IncludeIsRelativeToIncludingFileAndMerged) {
+    write_temp("inc_dir_marker", "");
+    std::string dir = ::testing::TempDir() + "/incl";
+    std::filesystem::create_directories(dir + "/sub");
+    write_temp("incl/sub/bsdfs.xml", scene3(R"(<bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.25"/></bsdf>
+        <include filename="more.xml"/>)"));
+    write_temp("incl/sub/more.xml", scene3(R"(<default name="r" value="0.5"/>)"));
+    std::string main = write_temp("incl/main.xml", scene3(std::string(kSensor) + R"(
+        <include filename="sub/bsdfs.xml"/>
+        <shape type="sphere"><float name="radius" value="$r"/><ref id="grey"/></shape>)"));
+    Scene s = load_scene(main, {});
+    ASSERT_EQ(s.bsdfs.size(), 1u);
+    EXPECT_FLOAT_EQ(s.bsdfs[0].reflectance->value.x, 0.25f);
+    EXPECT_FLOAT_EQ(only_shape(s).radius, 0.5f);
+}
+
+TEST(Xml, RecursiveIncludeIsAnError) {
+    std::string a = write_temp("rec_a.xml", scene3(R"(<include filename="rec_b.xml"/>)"));
+    write_temp("rec_b.xml", scene3(R"(<include filename="rec_a.xml"/>)"));
+    try {
+        load_scene(a, {});
+        ADD_FAILURE() << "recursive include accepted";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("recursive include"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("rec_b.xml:2"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Xml, IncludeOfDirectoryAndMissingFile) {
+    std::filesystem::create_directories(::testing::TempDir() + "/adir");
+    std::string main = write_temp("incdir.xml", scene3(R"(<include filename="adir"/>)"));
+    EXPECT_THROW(load_scene(main, {}), SceneError);
+    expect_scene_error(scene3(R"(<include filename="does-not-exist.xml"/>)"), "cannot open scene file", 2);
+}
+
+TEST(Xml, ForwardReferencesAndNamedRefs) {
+    // The emitter is defined after the shape that references it, as in Mitsuba's cbox-rgb.xml.
+    Scene s = load_str(scene3(std::string(kSensor) + R"(
+        <shape type="rectangle"><ref id="mat"/><ref id="light"/></shape>
+        <bsdf type="diffuse" id="mat"><ref name="reflectance" id="tex"/></bsdf>
+        <texture type="bitmap" id="tex"><string name="filename" value="checker.png"/></texture>
+        <emitter type="area" id="light"><rgb name="radiance" value="2, 3, 4"/></emitter>)"));
+    const Shape& sh = only_shape(s);
+    ASSERT_GE(sh.bsdf, 0);
+    ASSERT_GE(sh.emitter, 0);
+    EXPECT_EQ(s.emitters[sh.emitter].radiance, Color(2, 3, 4));
+    EXPECT_FALSE(s.bsdfs[sh.bsdf].reflectance->is_constant());
+}
+
+TEST(Xml, RefToMissingIdAndWrongKind) {
+    expect_scene_error(scene3(R"(<shape type="sphere"><ref id="nope"/></shape>)"), "names no object", 2);
+    expect_scene_error(scene3(R"(<emitter type="point" id="p"/>
+        <bsdf type="diffuse" id="b"><ref name="reflectance" id="p"/></bsdf>
+        <shape type="sphere"><ref id="b"/></shape>)"), "expected a <texture>", 0);
+}
+
+TEST(Xml, DuplicateIdIsAnError) {
+    expect_scene_error(scene3(R"(<bsdf type="diffuse" id="a"/>
+<bsdf type="diffuse" id="a"/>)"), "used twice", 3);
+}
+
+TEST(Xml, ValueTypes) {
+    Scene s = load_str(scene3(std::string(kSensor) + R"(
+        <emitter type="point"><point name="position" x="1" y="2" z="3"/><rgb name="intensity" value="0.5 0.25 2"/></emitter>
+        <emitter type="point"><point name="position" value="4,5,6"/><rgb name="intensity" value="3"/></emitter>
+        <emitter type="directional"><vector name="direction" value="0, 0, -2"/><spectrum name="irradiance" value="1.5"/></emitter>)"));
+    ASSERT_EQ(s.emitters.size(), 3u);
+    EXPECT_EQ(s.emitters[0].position, Vec3(1, 2, 3));
+    EXPECT_EQ(s.emitters[0].intensity, Color(0.5f, 0.25f, 2.f));
+    EXPECT_EQ(s.emitters[1].position, Vec3(4, 5, 6));
+    EXPECT_EQ(s.emitters[1].intensity, Color(3.f));
+    EXPECT_EQ(s.emitters[2].direction, Vec3(0, 0, -1));
+    EXPECT_EQ(s.emitters[2].irradiance, Color(1.5f));
+}
+
+TEST(Xml, SpectrumListsBecomeRgbLikeMitsuba) {
+    // Mitsuba's cbox.xml and cbox-rgb.xml describe the same reflectances as a spectrum and as
+    // RGB; the conversion must reproduce Mitsuba's RGB values.
+    Scene s = load_str(scene3(std::string(kSensor) + R"(
+        <shape type="sphere"><bsdf type="diffuse">
+          <spectrum name="reflectance" value="400:0.78, 500:0.78, 600:0.78, 700:0.78"/></bsdf></shape>)"));
+    Color c = s.bsdfs[0].reflectance->value;
+    EXPECT_NEAR(c.x, 0.936461f, 0.004f);
+    EXPECT_NEAR(c.y, 0.740433f, 0.004f);
+    EXPECT_NEAR(c.z, 0.705267f, 0.004f);
+}
+
+TEST(Xml, BooleanAndIntegerStrictness) {
+    expect_scene_error(scene3(R"(<integrator type="path"><integer name="max_depth" value="3.5"/></integrator>)"),
+                       "expected an integer", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><boolean name="flip_normals" value="yes"/></shape>)"),
+                       "expected true or false", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><float name="radius" value="1e999"/></shape>)"),
+                       "not finite or overflows", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><float name="radius" value="nan"/></shape>)"),
+                       "not finite", 2);
+    expect_scene_error(scene3(R"(<integrator type="path"><integer name="max_depth" value="99999999999999999999"/></integrator>)"),
+                       "overflows", 2);
+}
+
+TEST(Xml, WrongValueTypeForParameter) {
+    expect_scene_error(scene3(std::string(kSensor) + R"(
+<shape type="sphere"><string name="radius" value="big"/></shape>)"), "must be a float, got string", 4);
+}
+
+TEST(Xml, UnusedParameterIsAnErrorUnlessAllowed) {
+    std::string xml = scene3(std::string(kSensor) + R"(
+<shape type="sphere"><float name="radius" value="1"/><float name="radiuss" value="2"/></shape>)");
+    expect_scene_error(xml, "parameter 'radiuss' is not used by <shape type=\"sphere\">", 4);
+    LoadOptions lo;
+    lo.allow_unused = true;
+    WarningCapture w;
+    Scene s = load_str(xml, lo);
+    EXPECT_EQ(w.count("radiuss"), 1u);
+    EXPECT_FLOAT_EQ(only_shape(s).radius, 1.f);
+}
+
+TEST(Xml, UnexpectedAttributeIsAnError) {
+    expect_scene_error(scene3(R"(<shape type="sphere" colour="red"/>)"), "unexpected attribute 'colour'", 2);
+}
+
+TEST(Xml, MalformedXmlNamesLine) {
+    expect_scene_error("<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n</scene>\n", "malformed XML", 0);
+    expect_scene_error("<scene>\n</scene>\n", "needs the attribute 'version'", 1);
+    expect_scene_error("<notascene version=\"3.0.0\"/>\n", "expected <scene>", 1);
+}
+
+TEST(Xml, UnknownTagsAndPlugins) {
+    expect_scene_error(scene3(R"(<camera type="perspective"/>)"), "unknown element <camera>", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><colour name="x" value="1"/></shape>)"), "unknown element <colour>", 2);
+    expect_scene_error(scene3(R"(<shape type="teapot"/>)"), "shape type \"teapot\" is not supported", 2);
+    expect_scene_error(scene3(R"(<emitter type="sunsky"/>)"), "emitter type \"sunsky\" is not supported", 2);
+    expect_scene_error(scene3(R"(<sensor type="thinlens"/>)"), "sensor type \"thinlens\"", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="velvetine"/></shape>)"), "BSDF type \"velvetine\" is unknown", 2);
+}
+
+TEST(Xml, KnownNonDiffuseBsdfFallsBackWithOneWarning) {
+    WarningCapture w;
+    Scene s = load_str(scene3(std::string(kSensor) + R"(
+        <shape type="sphere"><bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.3"/>
+          <float name="alpha" value="0.1"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="roughplastic"/></shape>)"));
+    EXPECT_EQ(w.count("roughplastic"), 1u);
+    EXPECT_FLOAT_EQ(s.bsdfs[0].reflectance->value.x, 0.3f);
+    EXPECT_FLOAT_EQ(s.bsdfs[1].reflectance->value.x, 0.5f);
+}
+
+TEST(Xml, MomentIntegratorIsUnwrapped) {
+    Scene s = load_str(scene3(R"(<integrator type="moment"><integrator type="path">
+        <integer name="max_depth" value="4"/></integrator></integrator>)"));
+    EXPECT_EQ(s.integrator.type, "path");
+    ASSERT_EQ(s.integrator.params.size(), 1u);
+    EXPECT_EQ(s.integrator.params[0].first, "max_depth");
+}
+
+TEST(Xml, IntegratorOverrideFromCommandLine) {
+    LoadOptions lo;
+    lo.integrator = "path:max_depth=3,hide_emitters=true,clamp=0.5,name=x";
+    Scene s = load_str(scene3(R"(<integrator type="guided_path"><string name="budget_type" value="spp"/></integrator>)"), lo);
+    EXPECT_EQ(s.integrator.type, "path");
+    ASSERT_EQ(s.integrator.params.size(), 4u);
+    EXPECT_EQ(s.integrator.params[0].second.kind, Property::Kind::Int);
+    EXPECT_EQ(s.integrator.params[1].second.kind, Property::Kind::Bool);
+    EXPECT_EQ(s.integrator.params[2].second.kind, Property::Kind::Float);
+    EXPECT_EQ(s.integrator.params[3].second.kind, Property::Kind::String);
+}
+
+TEST(Xml, Version05UpgradeCamelCaseAndTags) {
+    Scene s = load_str(scene3(R"(
+        <integrator type="path"><integer name="maxDepth" value="5"/></integrator>
+        <sensor type="perspective"><string name="fovAxis" value="y"/><float name="fov" value="30"/>
+          <float name="nearClip" value="0.5"/>
+          <transform name="toWorld"><lookAt origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+          <sampler type="independent"><integer name="sampleCount" value="9"/></sampler>
+          <film type="ldrfilm"><integer name="width" value="10"/><integer name="height" value="20"/>
+            <float name="gamma" value="2.2"/><boolean name="banner" value="false"/>
+            <string name="pixelFormat" value="rgb"/></film></sensor>
+        <shape type="sphere"><bsdf type="diffuse"><srgb name="reflectance" value="0.5, 0.5, 0.5"/></bsdf></shape>)",
+                              "0.5.0"));
+    EXPECT_EQ(s.integrator.params.at(0).first, "max_depth");
+    EXPECT_EQ(s.sampler.sample_count, 9);
+    EXPECT_EQ(s.film.width, 10);
+    EXPECT_FLOAT_EQ(s.camera.near_clip, 0.5f);
+    EXPECT_NEAR(s.camera.tan_half_y, std::tan(glm::radians(15.f)), 1e-6f);
+    EXPECT_NEAR(s.camera.origin.z, 5.f, 1e-6f);
+    EXPECT_NEAR(s.bsdfs[0].reflectance->value.x, 0.214041f, 1e-5f); // sRGB 0.5 decoded
+    EXPECT_EQ(camel_to_snake("shadowMapResolution"), "shadow_map_resolution");
+}
+
+TEST(Xml, SamplersAndFilters) {
+    WarningCapture w;
+    Scene s = load_str(scene3(R"(<sensor type="perspective"><sampler type="ldsampler"><integer name="sample_count" value="16"/>
+        <integer name="seed" value="7"/></sampler>
+        <film type="hdrfilm"><rfilter type="gaussian"><float name="stddev" value="0.25"/></rfilter>
+        <string name="pixel_format" value="luminance"/><string name="component_format" value="float32"/></film></sensor>)"));
+    EXPECT_EQ(s.sampler.type, "ldsampler");
+    EXPECT_EQ(s.sampler.seed, 7u);
+    EXPECT_EQ(s.film.filter.kind, FilterDesc::Kind::Gaussian);
+    EXPECT_FLOAT_EQ(s.film.filter.radius, 1.f);
+    EXPECT_EQ(s.film.pixel_format, "luminance");
+    expect_scene_error(scene3(R"(<sensor type="perspective"><film type="hdrfilm"><rfilter type="mitchell"/></film></sensor>)"),
+                       "rfilter type \"mitchell\"", 2);
+    expect_scene_error(scene3(R"(<sensor type="perspective"><sampler type="magic"/></sensor>)"), "sampler type \"magic\"", 2);
+    expect_scene_error(scene3(R"(<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="0"/></film></sensor>)"),
+                       "width and height", 2);
+}
+
+TEST(Xml, EmittersOfEveryKind) {
+    Scene s = load_str(scene3(std::string(kSensor) + R"(
+        <emitter type="spot"><rgb name="intensity" value="10"/><float name="cutoff_angle" value="30"/>
+          <transform name="to_world"><lookat origin="0, 5, 0" target="0, 0, 0" up="0, 0, 1"/></transform></emitter>
+        <emitter type="constant"><rgb name="radiance" value="0.1"/></emitter>
+        <shape type="disk"><emitter type="area"><rgb name="radiance" value="4"/></emitter></shape>)"));
+    ASSERT_EQ(s.emitters.size(), 3u);
+    EXPECT_EQ(s.emitters[0].kind, Emitter::Kind::Spot);
+    EXPECT_NEAR(s.emitters[0].direction.y, -1.f, 1e-6f);
+    EXPECT_NEAR(s.emitters[0].beam_width, glm::radians(22.5f), 1e-6f);
+    EXPECT_EQ(s.emitters[1].kind, Emitter::Kind::Constant);
+    EXPECT_EQ(s.emitters[2].kind, Emitter::Kind::Area);
+    EXPECT_NEAR(s.shapes[0].area, kPi, 1e-3);
+    expect_scene_error(scene3(R"(<shape type="sphere"><emitter type="point"/></shape>)"), "must be type=\"area\"", 2);
+    expect_scene_error(scene3(R"(<emitter type="area"/>)"), "must be nested", 2);
+}
+
+TEST(Xml, ModelOnlyWhatTheSceneUses) {
+    // An unreferenced texture naming a missing file and an unreferenced mesh are never read.
+    Scene s = load_str(scene3(std::string(kSensor) + R"(
+        <texture type="bitmap" id="unused"><string name="filename" value="missing.png"/></texture>
+        <bsdf type="diffuse" id="unused_bsdf"><ref name="reflectance" id="unused"/></bsdf>
+        <shape type="sphere"/>)"));
+    EXPECT_TRUE(s.bsdfs.empty());
+    EXPECT_EQ(s.shapes.size(), 1u);
+}
+
+TEST(Xml, MissingAndCorruptFilesAreNamed) {
+    expect_scene_error(scene3(R"(<shape type="obj"><string name="filename" value="nope.obj"/></shape>)"), "nope.obj", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">
+        <string name="filename" value="nope.png"/></texture></bsdf></shape>)"), "nope.png", 0);
+    write_temp("corrupt.png", "this is not a png");
+    std::string xml = scene3(R"(<shape type="sphere"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">
+        <string name="filename" value=")" + ::testing::TempDir() + R"(/corrupt.png"/></texture></bsdf></shape>)");
+    expect_scene_error(xml, "cannot read texture", 0);
+}
