@@ -33,7 +33,9 @@ inline void expect_scene_error(const std::string& xml, const std::string& what, 
         ADD_FAILURE() << "expected an error containing '" << what << "'";
     } catch (const SceneError& e) {
         EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-        if (line > 0) EXPECT_EQ(e.loc().line, line) << e.what();
+        if (line > 0) {
+            EXPECT_EQ(e.loc().line, line) << e.what();
+        }
         EXPECT_FALSE(e.loc().file.empty()) << e.what();
     }
 }

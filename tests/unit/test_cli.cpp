@@ -143,3 +143,11 @@ TEST(Cli, InterruptWritesPartialImageUnderItsOwnName) {
     for (float v : img.data) sum += v;
     EXPECT_GT(sum, 0.0) << "the partial image holds the passes done before the interrupt";
 }
+
+TEST(Cli, IntegratorDocsAreGeneratedFromTheSchemas) {
+    CliRun r = run("plugins --markdown");
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::ifstream in(std::string(GILAB_SOURCE_DIR) + "/docs/integrators.md");
+    std::string doc((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(doc, r.output) << "regenerate: build/gilab plugins --markdown > docs/integrators.md";
+}

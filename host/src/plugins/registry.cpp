@@ -235,3 +235,20 @@ std::string format_schema(const gl_integrator_desc& d) {
 }
 
 } // namespace gilab
+
+namespace gilab {
+
+std::string format_schema_markdown(const gl_integrator_desc& d) {
+    std::ostringstream ss;
+    ss << "## `" << d.name << "`\n\n" << (d.doc ? d.doc : "") << "\n\n";
+    ss << "| parameter | type | default | range | meaning |\n|---|---|---|---|---|\n";
+    for (uint32_t i = 0; i < d.param_count; ++i) {
+        const gl_param_def& p = d.params[i];
+        ss << "| `" << p.name << "` | " << type_name(p.type) << " | " << p.default_value << " | ";
+        if (p.type == GL_PARAM_INT || p.type == GL_PARAM_FLOAT) ss << "[" << fmt_num(p.min) << ", " << fmt_num(p.max) << "]";
+        ss << " | " << (p.doc ? p.doc : "") << " |\n";
+    }
+    return ss.str();
+}
+
+} // namespace gilab

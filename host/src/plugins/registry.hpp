@@ -57,6 +57,7 @@ class ParamBlock {
     gl_param_set set_{};
 };
 
-std::string format_schema(const gl_integrator_desc& desc); // for `gilab plugins`
+std::string format_schema(const gl_integrator_desc& desc);          // for `gilab plugins`
+std::string format_schema_markdown(const gl_integrator_desc& desc); // docs/integrators.md
 
 } // namespace gilab

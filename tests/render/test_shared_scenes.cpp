@@ -1,0 +1,147 @@
+// The external Mitsuba scenes in ../shared/scenes: those within gilab's feature set load and
+// render; the others fail with a clear message that names the file, line and the feature.
+#include "io/image_io.hpp"
+#include "render_util.hpp"
+#include "stats.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+
+std::string scene(const std::string& rel) { return shared_dir() + "/scenes/" + rel; }
+
+bool have_shared() { return std::filesystem::exists(shared_dir() + "/scenes"); }
+
+#define REQUIRE_SHARED()                                                                           \
+    if (!have_shared()) GTEST_SKIP() << "../shared/scenes is absent: external scenes not tested"
+
+RenderResult quick(const std::string& rel, LoadOptions lo = {}) {
+    lo.spp = 1;
+    return render_file(scene(rel), lo);
+}
+
+void expect_renders(const std::string& rel, LoadOptions lo = {}) {
+    RenderResult r = quick(rel, lo);
+    double sum = 0;
+    for (float v : r.image.data) {
+        ASSERT_TRUE(std::isfinite(v));
+        sum += v;
+    }
+    EXPECT_GT(sum, 0.0) << rel << " rendered black";
+    EXPECT_EQ(r.nonfinite, 0u) << rel;
+}
+
+void expect_clear_error(const std::string& rel, const std::string& what, LoadOptions lo = {}) {
+    try {
+        quick(rel, lo);
+        ADD_FAILURE() << rel << " rendered, expected an error about " << what;
+    } catch (const SceneError& e) {
+        std::string msg = e.what();
+        EXPECT_NE(msg.find(what), std::string::npos) << msg;
+        EXPECT_NE(msg.find(std::filesystem::path(rel).filename().string() + ":"), std::string::npos) << msg;
+        EXPECT_GT(e.loc().line, 0) << msg;
+    }
+}
+
+LoadOptions with_path() {
+    LoadOptions lo;
+    lo.integrator = "path";
+    return lo;
+}
+
+} // namespace
+
+TEST(SharedScenes, Mitsuba3CornellBoxes) {
+    REQUIRE_SHARED();
+    expect_renders("m3-cbox/scenes/cbox/cbox-rgb.xml");
+    expect_renders("m3-cbox/scenes/cbox/cbox.xml");
+    expect_renders("m3-cbox/scenes/cbox/cbox-spectral.xml");
+}
+
+TEST(SharedScenes, Mitsuba04CornellBox) {
+    REQUIRE_SHARED();
+    expect_renders("mts04-cbox/scenes/cbox/cbox.xml");
+}
+
+TEST(SharedScenes, BitterliBothFormats) {
+    REQUIRE_SHARED();
+    expect_renders("bitterli-cornell-box/scene_v3.xml");
+    expect_clear_error("bitterli-cornell-box/scene_v0.5.xml", "integrator \"restirpt\" is not provided");
+    expect_renders("bitterli-cornell-box/scene_v0.5.xml", with_path());
+}
+
+// The 0.5 file, upgraded on load, is the same scene as the 3.0 file: images agree in 32x32 blocks.
+TEST(SharedScenes, BitterliFormatsRenderAlike) {
+    REQUIRE_SHARED();
+    LoadOptions lo;
+    lo.integrator = "path:max_depth=3";
+    lo.spp = 2;
+    RenderResult a = render_file(scene("bitterli-cornell-box/scene_v3.xml"), lo);
+    RenderResult b = render_file(scene("bitterli-cornell-box/scene_v0.5.xml"), lo);
+    ASSERT_EQ(a.image.width, b.image.width);
+    const int block = 32, nb = a.image.width / block;
+    std::vector<float> ma, va, mb, vb;
+    for (int by = 0; by < nb; ++by)
+        for (int bx = 0; bx < nb; ++bx)
+            for (int c = 0; c < 3; ++c) {
+                double sa = 0, sb = 0, qa = 0, qb = 0;
+                for (int y = by * block; y < (by + 1) * block; ++y)
+                    for (int x = bx * block; x < (bx + 1) * block; ++x) {
+                        size_t i = (size_t(y) * a.image.width + x) * 3 + c;
+                        sa += a.image.data[i];
+                        sb += b.image.data[i];
+                        qa += double(a.image.data[i]) * a.image.data[i];
+                        qb += double(b.image.data[i]) * b.image.data[i];
+                    }
+                double n = block * block;
+                // variance of a block mean from the spread of its pixels (neighbours are independent)
+                ma.push_back(float(sa / n));
+                mb.push_back(float(sb / n));
+                va.push_back(float(std::max(0.0, qa / n - (sa / n) * (sa / n)) / n));
+                vb.push_back(float(std::max(0.0, qb / n - (sb / n) * (sb / n)) / n));
+            }
+    ZTestResult z = z_test(ma, va, mb, vb);
+    EXPECT_GE(z.pass_fraction(), 0.9975) << z.summary();
+    EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
+}
+
+TEST(SharedScenes, PracticalPathGuidingBoxWithOurPathTracer) {
+    REQUIRE_SHARED();
+    expect_clear_error("ppg-cbox/scenes/cbox/cbox.xml", "integrator \"guided_path\" is not provided");
+    expect_renders("ppg-cbox/scenes/cbox/cbox.xml", with_path());
+    expect_renders("ppg-cbox/scenes/cbox/cbox-improved.xml", with_path());
+}
+
+TEST(SharedScenes, PeerBoxPassesVplParametersToPath) {
+    REQUIRE_SHARED();
+    expect_clear_error("peer-cbox/cbox.xml", "has no parameter 'clamping'");
+    LoadOptions lo;
+    lo.allow_unused = true; // as Mitsuba 0.6 does, with a warning
+    expect_renders("peer-cbox/cbox.xml", lo);
+}
+
+TEST(SharedScenes, UnsupportedScenesFailClearly) {
+    REQUIRE_SHARED();
+    expect_clear_error("mts06-manylights-cbox/scenes/cbox/cbox.xml", "'$cstrat' has no value");
+}
+
+// External truth: Mitsuba 0.6's own path tracer rendered this file at 16,384 spp.
+TEST(SharedScenes, PeerBoxPathMatchesMitsubaReference) {
+    REQUIRE_SHARED();
+    Image ref = read_image(scene("peer-cbox/refs/path_maxdepth5_16384spp.exr"));
+    LoadOptions lo;
+    lo.allow_unused = true;
+    lo.spp = 128;
+    RenderResult r = render_file(scene("peer-cbox/cbox.xml"), lo);
+    ASSERT_EQ(r.image.width, ref.width);
+    std::vector<float> zero(ref.data.size(), 0.f);
+    ZTestResult z = z_test(r.image.data, r.variance.data, ref.data, zero);
+    EXPECT_GE(z.pass_fraction(), 0.9975) << z.summary();
+    EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
+    EXPECT_NEAR(z.mean_a / z.mean_b, 1.0, 0.005) << z.summary();
+}

@@ -1,0 +1,94 @@
+// Output: OCIO display transforms, EXR channels, atomic writes, and thread-count independence.
+#include "io/image_io.hpp"
+#include "render_util.hpp"
+#include "scene_helpers.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+Image flat(float v, int w = 4, int h = 2) {
+    Image img;
+    img.width = w;
+    img.height = h;
+    img.data.assign(size_t(w) * h * 3, v);
+    return img;
+}
+int first_byte(const std::string& png) {
+    auto in = OIIO::ImageInput::open(png);
+    std::vector<unsigned char> px(size_t(in->spec().width) * in->spec().height * 3);
+    in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data());
+    return px[0];
+}
+} // namespace
+
+TEST(Output, StandardViewIsTheSrgbCurve) {
+    std::string png = ::testing::TempDir() + "/std.png";
+    write_display(png, flat(0.18f), {});
+    // linear 0.18 -> sRGB 0.4614 -> 118
+    EXPECT_EQ(first_byte(png), 118);
+    DisplayOptions stops;
+    stops.exposure = 1.f; // 0.36 -> 0.6343 -> 162
+    write_display(png, flat(0.18f), stops);
+    EXPECT_EQ(first_byte(png), 162);
+}
+
+TEST(Output, AcesViewAndBadNames) {
+    std::string png = ::testing::TempDir() + "/aces.png";
+    DisplayOptions aces;
+    aces.view = "ACES 1.0 - SDR Video";
+    write_display(png, flat(0.18f), aces);
+    int v = first_byte(png);
+    EXPECT_GT(v, 90); // a filmic tone curve: mid grey lands darker than the plain sRGB curve
+    EXPECT_LT(v, 118);
+    DisplayOptions bad;
+    bad.display = "P3";
+    EXPECT_THROW(write_display(png, flat(0.18f), bad), Error);
+    bad.display.clear();
+    bad.view = "Nope";
+    EXPECT_THROW(write_display(png, flat(0.18f), bad), Error);
+    bad.view.clear();
+    bad.config = ::testing::TempDir() + "/missing.ocio";
+    EXPECT_THROW(write_display(png, flat(0.18f), bad), Error);
+}
+
+TEST(Output, ExrChannelsPrecisionAndNoNonFinite) {
+    Image img = flat(0.5f);
+    img.data[0] = std::nanf("");
+    img.data[1] = INFINITY;
+    std::string p = ::testing::TempDir() + "/lum.exr";
+    ExrOptions eo;
+    eo.half = false;
+    eo.channels = "luminance";
+    eo.metadata["integrator"] = "path";
+    write_exr(p, img, eo);
+    auto in = OIIO::ImageInput::open(p);
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().nchannels, 1);
+    EXPECT_EQ(in->spec().format, OIIO::TypeDesc::FLOAT);
+    EXPECT_EQ(in->spec().get_string_attribute("gilab:integrator"), "path");
+    std::vector<float> px(8);
+    in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data());
+    for (float v : px) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(Output, WriteFailureLeavesNoFileBehind) {
+    std::string dir = ::testing::TempDir() + "/no_such_dir/x.exr";
+    EXPECT_THROW(write_exr(dir, flat(1.f), {}), Error);
+    EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+TEST(Output, SameImageForAnyThreadCount) {
+    Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml",
+                         LoadOptions{{{"res", "48"}, {"spp", "8"}}, false, std::nullopt, std::nullopt, std::nullopt});
+    s.film.filter.kind = FilterDesc::Kind::Gaussian; // overlapping footprints across tiles
+    s.film.filter.radius = 2.f;
+    RenderOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    RenderResult a = render(s, plugins(), one), b = render(s, plugins(), two);
+    ASSERT_EQ(a.image.data.size(), b.image.data.size());
+    EXPECT_EQ(0, std::memcmp(a.image.data.data(), b.image.data.data(), a.image.data.size() * sizeof(float)));
+}
