@@ -10,7 +10,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # -O3 and never fast-math: the estimators rely on IEEE semantics (NaN checks, infinities).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+# -Wno-restrict: GCC 12 reports false overlaps in std::string concatenation at -O3 (GCC PR 105329).
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
 
 option(GILAB_SANITIZE "Build with -fsanitize=<value> (e.g. address,undefined or thread)" "")
 if(GILAB_SANITIZE)
@@ -32,6 +33,7 @@ find_package(benchmark REQUIRED)
 
 add_subdirectory(plugin)
 add_subdirectory(host)
+add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)

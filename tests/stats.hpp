@@ -49,11 +49,15 @@ struct Chi2Result {
     }
 };
 
-// Observed vs expected counts; bins with expected < 5 are pooled (as in pbrt's and Mitsuba's tests).
-inline Chi2Result chi2_test(const std::vector<double>& observed, const std::vector<double>& expected) {
+// Observed vs expected counts; bins with expected < 5 are pooled (as in pbrt's and Mitsuba's
+// tests).
+inline Chi2Result chi2_test(const std::vector<double>& observed,
+                            const std::vector<double>& expected) {
     std::vector<size_t> order(observed.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return expected[a] < expected[b]; });
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return expected[a] < expected[b]; });
     Chi2Result r;
     double pooled_obs = 0, pooled_exp = 0;
     for (size_t i : order) {
@@ -81,13 +85,13 @@ inline double normal_p(double z) { return std::erfc(std::abs(z) / std::sqrt(2.0)
 
 struct ZTestResult {
     size_t tested = 0, failed = 0;
-    double aggregate_z = 0;       // z of the mean difference over all values
+    double aggregate_z = 0; // z of the mean difference over all values
     double mean_a = 0, mean_b = 0;
     double pass_fraction() const { return tested ? 1.0 - double(failed) / double(tested) : 0.0; }
     std::string summary() const {
-        return "per-pixel pass " + std::to_string(100 * pass_fraction()) + "% of " + std::to_string(tested) +
-               ", aggregate z " + std::to_string(aggregate_z) + ", means " + std::to_string(mean_a) + " vs " +
-               std::to_string(mean_b);
+        return "per-pixel pass " + std::to_string(100 * pass_fraction()) + "% of " +
+               std::to_string(tested) + ", aggregate z " + std::to_string(aggregate_z) +
+               ", means " + std::to_string(mean_a) + " vs " + std::to_string(mean_b);
     }
 };
 
@@ -95,8 +99,9 @@ struct ZTestResult {
 // Per value: z = (a - b) / sqrt(va + vb), tested at the Sidak-corrected level for alpha.
 // rel_precision: the arithmetic's relative precision (float accumulation), a floor on the
 // standard deviation of each value and of the aggregate mean; far below any estimator bias.
-inline ZTestResult z_test(const std::vector<float>& a, const std::vector<float>& va, const std::vector<float>& b,
-                          const std::vector<float>& vb, double alpha = 0.01, double rel_precision = 1e-5) {
+inline ZTestResult z_test(const std::vector<float>& a, const std::vector<float>& va,
+                          const std::vector<float>& b, const std::vector<float>& vb,
+                          double alpha = 0.01, double rel_precision = 1e-5) {
     ZTestResult r;
     size_t n = a.size();
     double alpha_each = 1.0 - std::pow(1.0 - alpha, 1.0 / double(n));

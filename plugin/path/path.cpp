@@ -18,8 +18,8 @@ const gl_param_def kParams[] = {
 class PathTracer final : public Integrator {
   public:
     PathTracer(Host host, Params p)
-        : host_(host), max_depth_(int(p.get_int("max_depth"))), rr_depth_(int(p.get_int("rr_depth"))),
-          hide_emitters_(p.get_bool("hide_emitters")) {}
+        : host_(host), max_depth_(int(p.get_int("max_depth"))),
+          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {}
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
         for (uint32_t y = tile.y0; y < tile.y1; ++y)
@@ -41,8 +41,8 @@ class PathTracer final : public Integrator {
   private:
     Color radiance(Ray ray, gl_sampler& smp) const {
         Color result(0.f), throughput(1.f);
-        float prev_pdf = 0.f;         // solid-angle pdf of the last BSDF sample
-        bool prev_delta = true;       // camera rays and delta lobes: no MIS with emitter sampling
+        float prev_pdf = 0.f;   // solid-angle pdf of the last BSDF sample
+        bool prev_delta = true; // camera rays and delta lobes: no MIS with emitter sampling
         gl_point prev{};
         for (int depth = 1;; ++depth) {
             gl_hit hit;
@@ -52,8 +52,9 @@ class PathTracer final : public Integrator {
                 Color le = host_.environment(ray.dir, &env);
                 if (env >= 0 && visible_emitter) {
                     gl_point far{to_gl(to_vec(prev.p) + ray.dir), {0, 0, 0}, {0, 0, 0}};
-                    float w = prev_delta ? 1.f
-                                         : power_heuristic(prev_pdf, host_.emitter_pdf(env, prev, far));
+                    float w = prev_delta
+                                  ? 1.f
+                                  : power_heuristic(prev_pdf, host_.emitter_pdf(env, prev, far));
                     result += throughput * le * w;
                 }
                 break;
@@ -63,9 +64,10 @@ class PathTracer final : public Integrator {
             if (hit.emitter >= 0 && visible_emitter) {
                 Color le = host_.emitter_eval(hit, wo);
                 if (!is_black(le)) {
-                    float w = prev_delta ? 1.f
-                                         : power_heuristic(prev_pdf,
-                                                           host_.emitter_pdf(hit.emitter, prev, here));
+                    float w =
+                        prev_delta
+                            ? 1.f
+                            : power_heuristic(prev_pdf, host_.emitter_pdf(hit.emitter, prev, here));
                     result += throughput * le * w;
                 }
             }
@@ -80,7 +82,8 @@ class PathTracer final : public Integrator {
                 Vec3 wi = to_vec(ls.wi);
                 Color f = host_.bsdf_eval(hit, wo, wi);
                 if (!is_black(f) && !host_.occluded(here, ls.at)) {
-                    bool delta = ls.flags & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION);
+                    bool delta =
+                        ls.flags & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION);
                     float w = delta ? 1.f : power_heuristic(ls.pdf, host_.bsdf_pdf(hit, wo, wi));
                     result += throughput * f * to_color(ls.weight) * w;
                 }

@@ -3,4 +3,6 @@
 extern "C" __attribute__((visibility("default"))) uint32_t gilab_plugin_api_version(void) {
     return GILAB_API_VERSION + 41;
 }
-extern "C" __attribute__((visibility("default"))) int gilab_plugin_register(gl_registry*) { return GL_ERROR; }
+extern "C" __attribute__((visibility("default"))) int gilab_plugin_register(gl_registry*) {
+    return GL_ERROR;
+}

@@ -80,7 +80,8 @@ glm::mat4 R(Vec3 axis, float deg) { return glm::rotate(glm::mat4(1.f), glm::radi
 glm::mat4 S(Vec3 s) { return glm::scale(glm::mat4(1.f), s); }
 
 void build_scene() {
-    g.albedo = {{0.725f, 0.71f, 0.68f}, {0.63f, 0.065f, 0.05f}, {0.14f, 0.45f, 0.091f}, {0.f, 0.f, 0.f}};
+    g.albedo = {
+        {0.725f, 0.71f, 0.68f}, {0.63f, 0.065f, 0.05f}, {0.14f, 0.45f, 0.091f}, {0.f, 0.f, 0.f}};
     Vec3 X(1, 0, 0), Y(0, 1, 0);
     rectangle(R(X, -90), 0);
     rectangle(T({0, 2, 0}) * R(X, 90), 0);
@@ -96,7 +97,8 @@ void build_scene() {
 }
 
 // ---- scene queries: brute force ----
-bool hit_tri(const Tri& t, Vec3 o, Vec3 d, float tmin, float tmax, float& tt, float& b1, float& b2) {
+bool hit_tri(const Tri& t, Vec3 o, Vec3 d, float tmin, float tmax, float& tt, float& b1,
+             float& b2) {
     Vec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0, pv = glm::cross(d, e2);
     float det = glm::dot(e1, pv);
     if (std::abs(det) < 1e-12f) return false;
@@ -160,10 +162,12 @@ int occluded(void*, const gl_point* a, const gl_point* b) {
 }
 
 void intersect_n(void* c, const gl_ray* r, gl_hit* h, int32_t* hit, uint32_t n) {
-    for (uint32_t i = 0; i < n; ++i) hit[i] = intersect(c, &r[i], &h[i]);
+    for (uint32_t i = 0; i < n; ++i)
+        hit[i] = intersect(c, &r[i], &h[i]);
 }
 void occluded_n(void* c, const gl_point* a, const gl_point* b, int32_t* o, uint32_t n) {
-    for (uint32_t i = 0; i < n; ++i) o[i] = occluded(c, &a[i], &b[i]);
+    for (uint32_t i = 0; i < n; ++i)
+        o[i] = occluded(c, &a[i], &b[i]);
 }
 void bounds(void*, gl_vec3* lo, gl_vec3* hi) {
     *lo = {-1, 0, -1};
@@ -178,7 +182,8 @@ gl_point light_point(float u_tri, Vec2 u) {
     return {to_gl(p), to_gl(t.n), to_gl(Vec3(4e-6f))};
 }
 
-int sample_direct(void*, const gl_point* ref, float u_pick, float u1, float u2, gl_emitter_sample* s) {
+int sample_direct(void*, const gl_point* ref, float u_pick, float u1, float u2,
+                  gl_emitter_sample* s) {
     gl_point at = light_point(u_pick, {u1, u2});
     Vec3 d = to_vec(at.p) - to_vec(ref->p);
     float dist = glm::length(d);
@@ -228,7 +233,7 @@ void pdf_ray(void*, int32_t, const gl_point* at, gl_vec3 dir, float* pp, float* 
     *pd = std::max(0.f, glm::dot(to_vec(at->n), to_vec(dir))) * kInvPi;
 }
 float pmf(void*, int32_t e) { return e == 0 ? 1.f : 0.f; }
-uint32_t eflags(void*, int32_t e) { return e == 0 ? GL_EMITTER_SURFACE : 0u; }
+uint32_t eflags(void*, int32_t e) { return e == 0 ? uint32_t(GL_EMITTER_SURFACE) : 0u; }
 
 // ---- one-sided diffuse ----
 bool front(const gl_hit* h, Vec3 w) { return glm::dot(to_vec(h->ng), w) > 0.f; }
@@ -236,7 +241,8 @@ gl_color bsdf_eval(void*, const gl_hit* h, gl_vec3 wo, gl_vec3 wi, int) {
     if (!front(h, to_vec(wo)) || !front(h, to_vec(wi))) return {0, 0, 0};
     return to_gl_color(g.albedo[h->bsdf] * kInvPi * glm::dot(to_vec(wi), to_vec(h->ng)));
 }
-int bsdf_sample(void*, const gl_hit* h, gl_vec3 wo, float, float u1, float u2, int, gl_bsdf_sample* s) {
+int bsdf_sample(void*, const gl_hit* h, gl_vec3 wo, float, float u1, float u2, int,
+                gl_bsdf_sample* s) {
     if (!front(h, to_vec(wo))) return 0;
     Vec3 local = square_to_cosine_hemisphere({u1, u2});
     if (local.z <= 0.f) return 0;
@@ -354,10 +360,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "cannot load %s: %s\n", argv[1], dlerror());
         return 1;
     }
-    auto version = reinterpret_cast<gl_plugin_api_version_fn>(dlsym(lib, "gilab_plugin_api_version"));
+    auto version =
+        reinterpret_cast<gl_plugin_api_version_fn>(dlsym(lib, "gilab_plugin_api_version"));
     auto reg_fn = reinterpret_cast<gl_plugin_register_fn>(dlsym(lib, "gilab_plugin_register"));
     if (!version || !reg_fn || version() != GILAB_API_VERSION) {
-        std::fprintf(stderr, "%s is not a gilab plugin of interface version %u\n", argv[1], GILAB_API_VERSION);
+        std::fprintf(stderr, "%s is not a gilab plugin of interface version %u\n", argv[1],
+                     GILAB_API_VERSION);
         return 1;
     }
     struct Found {
@@ -383,7 +391,8 @@ int main(int argc, char** argv) {
         v.name = p.name;
         v.type = p.type;
         v.s = p.default_value;
-        v.i = p.type == GL_PARAM_BOOL ? std::strcmp(p.default_value, "true") == 0 : std::atoll(p.default_value);
+        v.i = p.type == GL_PARAM_BOOL ? std::strcmp(p.default_value, "true") == 0
+                                      : std::atoll(p.default_value);
         v.f = std::atof(p.default_value);
         if (std::strcmp(p.name, "max_depth") == 0) v.i = max_depth;
     }
@@ -436,8 +445,12 @@ int main(int argc, char** argv) {
     }
     for (int y = 0; y < g.res; y += 16)
         for (int x = 0; x < g.res; x += 16) {
-            gl_tile t{uint32_t(x), uint32_t(y), uint32_t(std::min(x + 16, g.res)),
-                      uint32_t(std::min(y + 16, g.res)), 0, nullptr};
+            gl_tile t{uint32_t(x),
+                      uint32_t(y),
+                      uint32_t(std::min(x + 16, g.res)),
+                      uint32_t(std::min(y + 16, g.res)),
+                      0,
+                      nullptr};
             if (d.render_tile(self, &t, 0, g.spp, &sink) != GL_OK) {
                 std::fprintf(stderr, "render failed: %s\n", err.c_str());
                 return 1;

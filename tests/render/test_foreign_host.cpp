@@ -16,8 +16,9 @@ TEST(ForeignHost, PathPluginAgreesWithMainHost) {
     // Path tracing's heavy tails need many samples before variance estimates are trustworthy.
     const int res = 16, spp = 2048, depth = 6;
     std::string out = ::testing::TempDir() + "/foreign.bin";
-    std::string cmd = std::string(GILAB_FOREIGN_HOST) + " " + GILAB_PLUGIN_DIR + "/gilab_path.so path " + out +
-                      " " + std::to_string(res) + " " + std::to_string(spp) + " " + std::to_string(depth);
+    std::string cmd = std::string(GILAB_FOREIGN_HOST) + " " + GILAB_PLUGIN_DIR +
+                      "/gilab_path.so path " + out + " " + std::to_string(res) + " " +
+                      std::to_string(spp) + " " + std::to_string(depth);
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     std::ifstream in(out, std::ios::binary);
     char magic[4];
@@ -32,7 +33,9 @@ TEST(ForeignHost, PathPluginAgreesWithMainHost) {
     ASSERT_TRUE(in.good());
 
     LoadOptions lo;
-    lo.defines = {{"res", std::to_string(res)}, {"spp", std::to_string(spp)}, {"max_depth", std::to_string(depth)}};
+    lo.defines = {{"res", std::to_string(res)},
+                  {"spp", std::to_string(spp)},
+                  {"max_depth", std::to_string(depth)}};
     RenderResult r = render_file(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
     std::vector<float> a, va, b, vb;
     for (size_t i = 0; i < size_t(w) * h; ++i)

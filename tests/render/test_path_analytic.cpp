@@ -13,26 +13,32 @@ namespace {
 
 std::vector<float> channel(const Image& img, int c) {
     std::vector<float> v(size_t(img.width) * img.height);
-    for (size_t i = 0; i < v.size(); ++i) v[i] = img.data[i * 3 + c];
+    for (size_t i = 0; i < v.size(); ++i)
+        v[i] = img.data[i * 3 + c];
     return v;
 }
 
 // Inside a closed sphere of albedo rho emitting Le everywhere, radiance is Le / (1 - rho).
 void furnace(float rho, float le, int max_depth, const char* extra_bsdf) {
     std::string xml = R"(<scene version="3.0.0">
-      <integrator type="path"><integer name="max_depth" value=")" + std::to_string(max_depth) + R"("/>
+      <integrator type="path"><integer name="max_depth" value=")" +
+                      std::to_string(max_depth) + R"("/>
         <integer name="rr_depth" value="3"/></integrator>
       <sensor type="perspective"><float name="fov" value="90"/>
         <sampler type="independent"><integer name="sample_count" value="512"/></sampler>
         <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="24"/>
           <rfilter type="box"/></film></sensor>
       <shape type="sphere"><float name="radius" value="2"/><boolean name="flip_normals" value="true"/>
-        )" + std::string(extra_bsdf) + R"(
-        <bsdf type="diffuse"><rgb name="reflectance" value=")" + std::to_string(rho) + R"("/></bsdf>
-        <emitter type="area"><rgb name="radiance" value=")" + std::to_string(le) + R"("/></emitter>
+        )" + std::string(extra_bsdf) +
+                      R"(
+        <bsdf type="diffuse"><rgb name="reflectance" value=")" +
+                      std::to_string(rho) + R"("/></bsdf>
+        <emitter type="area"><rgb name="radiance" value=")" +
+                      std::to_string(le) + R"("/></emitter>
       </shape></scene>)";
     RenderResult r = render_xml(xml);
-    double expected = max_depth < 0 ? le / (1.0 - rho) : le * (1 - std::pow(rho, max_depth)) / (1 - rho);
+    double expected =
+        max_depth < 0 ? le / (1.0 - rho) : le * (1 - std::pow(rho, max_depth)) / (1 - rho);
     for (int c = 0; c < 3; ++c) {
         std::vector<float> mean = channel(r.image, c), var = channel(r.variance, c);
         std::vector<float> ref(mean.size(), float(expected)), zero(mean.size(), 0.f);
@@ -81,7 +87,8 @@ TEST(PathAnalytic, PointLitPlane) {
             for (int j = 0; j < q; ++j)
                 for (int i = 0; i < q; ++i) {
                     float fx = px + (i + 0.5f) / q, fy = py + (j + 0.5f) / q;
-                    Vec3 d = glm::normalize(left * ((1 - 2 * fx / res) * t) + up * ((1 - 2 * fy / res) * t) + fwd);
+                    Vec3 d = glm::normalize(left * ((1 - 2 * fx / res) * t) +
+                                            up * ((1 - 2 * fy / res) * t) + fwd);
                     if (d.z >= 0) continue;
                     Vec3 p = eye + d * (-eye.z / d.z);
                     Vec3 l = light - p;

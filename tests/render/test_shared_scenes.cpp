@@ -43,7 +43,8 @@ void expect_clear_error(const std::string& rel, const std::string& what, LoadOpt
     } catch (const SceneError& e) {
         std::string msg = e.what();
         EXPECT_NE(msg.find(what), std::string::npos) << msg;
-        EXPECT_NE(msg.find(std::filesystem::path(rel).filename().string() + ":"), std::string::npos) << msg;
+        EXPECT_NE(msg.find(std::filesystem::path(rel).filename().string() + ":"), std::string::npos)
+            << msg;
         EXPECT_GT(e.loc().line, 0) << msg;
     }
 }
@@ -71,7 +72,8 @@ TEST(SharedScenes, Mitsuba04CornellBox) {
 TEST(SharedScenes, BitterliBothFormats) {
     REQUIRE_SHARED();
     expect_renders("bitterli-cornell-box/scene_v3.xml");
-    expect_clear_error("bitterli-cornell-box/scene_v0.5.xml", "integrator \"restirpt\" is not provided");
+    expect_clear_error("bitterli-cornell-box/scene_v0.5.xml",
+                       "integrator \"restirpt\" is not provided");
     expect_renders("bitterli-cornell-box/scene_v0.5.xml", with_path());
 }
 
@@ -99,7 +101,8 @@ TEST(SharedScenes, BitterliFormatsRenderAlike) {
                         qb += double(b.image.data[i]) * b.image.data[i];
                     }
                 double n = block * block;
-                // variance of a block mean from the spread of its pixels (neighbours are independent)
+                // variance of a block mean from the spread of its pixels (neighbours are
+                // independent)
                 ma.push_back(float(sa / n));
                 mb.push_back(float(sb / n));
                 va.push_back(float(std::max(0.0, qa / n - (sa / n) * (sa / n)) / n));
@@ -112,7 +115,8 @@ TEST(SharedScenes, BitterliFormatsRenderAlike) {
 
 TEST(SharedScenes, PracticalPathGuidingBoxWithOurPathTracer) {
     REQUIRE_SHARED();
-    expect_clear_error("ppg-cbox/scenes/cbox/cbox.xml", "integrator \"guided_path\" is not provided");
+    expect_clear_error("ppg-cbox/scenes/cbox/cbox.xml",
+                       "integrator \"guided_path\" is not provided");
     expect_renders("ppg-cbox/scenes/cbox/cbox.xml", with_path());
     expect_renders("ppg-cbox/scenes/cbox/cbox-improved.xml", with_path());
 }

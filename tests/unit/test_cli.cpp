@@ -5,8 +5,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <csignal>
-#include <fcntl.h>
 #include <cstdio>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,7 +26,8 @@ CliRun run(const std::string& args) {
     std::string out;
     char buf[4096];
     size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0)
+        out.append(buf, n);
     int status = pclose(p);
     return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
 }
@@ -49,19 +50,22 @@ TEST(Cli, RendersDefaultSceneToExrAndPng) {
     EXPECT_EQ(in->spec().width, 32);
     EXPECT_EQ(in->spec().get_string_attribute("gilab:integrator"), "path");
     EXPECT_EQ(in->spec().get_string_attribute("gilab:spp"), "4");
-    EXPECT_NE(in->spec().get_string_attribute("gilab:parameters").find("max_depth=8"), std::string::npos);
+    EXPECT_NE(in->spec().get_string_attribute("gilab:parameters").find("max_depth=8"),
+              std::string::npos);
     EXPECT_EQ(in->spec().format, OIIO::TypeDesc::HALF);
     EXPECT_NE(in->spec().find_attribute("chromaticities"), nullptr);
 }
 
 TEST(Cli, BadSceneGivesLocationAndWritesNothing) {
-    std::string scene = write_temp("cli_bad.xml", "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n"
-                                                  "    <float name=\"radius\" value=\"abc\"/>\n  </shape>\n</scene>\n");
+    std::string scene = write_temp(
+        "cli_bad.xml", "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n"
+                       "    <float name=\"radius\" value=\"abc\"/>\n  </shape>\n</scene>\n");
     std::string out = tmp("cli_bad.exr");
     std::filesystem::remove(out);
     CliRun r = run("render " + scene + " -o " + out);
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("cli_bad.xml:3:5: error: expected a number"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("cli_bad.xml:3:5: error: expected a number"), std::string::npos)
+        << r.output;
     EXPECT_FALSE(exists(out));
     EXPECT_FALSE(exists(tmp("cli_bad.png")));
 }
@@ -71,7 +75,8 @@ TEST(Cli, FailedRenderKeepsAnEarlierResult) {
     { std::ofstream(out) << "earlier result"; }
     CliRun r = run("render " + box() + " -o " + out + " --integrator nosuch -q");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("integrator \"nosuch\" is not provided"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("integrator \"nosuch\" is not provided"), std::string::npos)
+        << r.output;
     std::ifstream in(out);
     std::string content((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(content, "earlier result");
@@ -83,7 +88,8 @@ TEST(Cli, UnknownIntegratorParameterAndRange) {
     EXPECT_NE(r.output.find("has no parameter 'max_dept'"), std::string::npos) << r.output;
     r = run("render " + box() + " -o " + tmp("x.exr") + " -D max_depth=-7 -q");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("cornell-box.xml:12:9: error: integrator 'path' parameter 'max_depth': -7 is out of range"),
+    EXPECT_NE(r.output.find("cornell-box.xml:12:9: error: integrator 'path' parameter 'max_depth': "
+                            "-7 is out of range"),
               std::string::npos)
         << r.output;
 }
@@ -93,20 +99,24 @@ TEST(Cli, PluginsListsSchemas) {
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("path: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("max_depth (integer, default -1"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("hide_emitters (boolean, default false)"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("hide_emitters (boolean, default false)"), std::string::npos)
+        << r.output;
 }
 
 TEST(Cli, MismatchedOrBrokenPluginsAreRefusedByName) {
     std::string dir = std::string(GILAB_BAD_PLUGIN_DIR);
     CliRun r = run("plugins --plugin-path " + dir + "/wrong_version");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("gilab_wrong_version.so' is refused: it was built for host interface version 42, this "
-                            "host implements version 1"),
-              std::string::npos)
+    EXPECT_NE(
+        r.output.find(
+            "gilab_wrong_version.so' is refused: it was built for host interface version 42, this "
+            "host implements version 1"),
+        std::string::npos)
         << r.output;
     r = run("plugins --plugin-path " + dir + "/no_entry");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("gilab_no_entry.so' is refused: it does not export"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("gilab_no_entry.so' is refused: it does not export"), std::string::npos)
+        << r.output;
 }
 
 TEST(Cli, HelpEverywhere) {
@@ -126,8 +136,8 @@ TEST(Cli, InterruptWritesPartialImageUnderItsOwnName) {
     if (pid == 0) {
         int devnull = open("/dev/null", O_WRONLY);
         dup2(devnull, 2);
-        execl(GILAB_BINARY, GILAB_BINARY, "render", box().c_str(), "-o", out.c_str(), "-D", "res=64", "--spp",
-              "100000", "-q", (char*)nullptr);
+        execl(GILAB_BINARY, GILAB_BINARY, "render", box().c_str(), "-o", out.c_str(), "-D",
+              "res=64", "--spp", "100000", "-q", (char*)nullptr);
         _exit(127);
     }
     sleep(2);
@@ -140,7 +150,8 @@ TEST(Cli, InterruptWritesPartialImageUnderItsOwnName) {
     ASSERT_TRUE(exists(partial));
     Image img = read_image(partial);
     double sum = 0;
-    for (float v : img.data) sum += v;
+    for (float v : img.data)
+        sum += v;
     EXPECT_GT(sum, 0.0) << "the partial image holds the passes done before the interrupt";
 }
 

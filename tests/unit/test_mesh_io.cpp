@@ -9,7 +9,8 @@ using namespace gilab::test;
 
 namespace {
 std::string binary_ply(bool truncate, uint32_t bad_index = 0) {
-    std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+    std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float "
+                    "x\nproperty float y\n"
                     "property float z\nproperty float u\nproperty float v\nelement face 1\n"
                     "property list uchar int vertex_indices\nend_header\n";
     float v[15] = {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
@@ -25,11 +26,12 @@ SourceLoc here{"test.xml", 1, 1};
 } // namespace
 
 TEST(MeshIo, AsciiPlyWithNormalsAndQuads) {
-    std::string p = write_temp("quad.ply", "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 4\n"
-                                           "property float x\nproperty float y\nproperty float z\n"
-                                           "property float nx\nproperty float ny\nproperty float nz\n"
-                                           "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
-                                           "0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n4 0 1 2 3\n");
+    std::string p = write_temp(
+        "quad.ply", "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 4\n"
+                    "property float x\nproperty float y\nproperty float z\n"
+                    "property float nx\nproperty float ny\nproperty float nz\n"
+                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                    "0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n4 0 1 2 3\n");
     Mesh m = load_ply(p, here);
     EXPECT_EQ(m.p.size(), 4u);
     EXPECT_EQ(m.n.size(), 4u);
@@ -47,8 +49,10 @@ TEST(MeshIo, BinaryPlyWithUv) {
 }
 
 TEST(MeshIo, BigEndianPly) {
-    std::string h = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
-                    "property double z\nelement face 1\nproperty list uchar uint vertex_indices\nend_header\n";
+    std::string h =
+        "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double "
+        "y\n"
+        "property double z\nelement face 1\nproperty list uchar uint vertex_indices\nend_header\n";
     std::string body;
     auto be = [&](const void* p, size_t n) {
         std::string s(static_cast<const char*>(p), n);
@@ -56,9 +60,11 @@ TEST(MeshIo, BigEndianPly) {
         body += s;
     };
     double v[9] = {0, 0, 0, 2, 0, 0, 0, 3, 0};
-    for (double d : v) be(&d, 8);
+    for (double d : v)
+        be(&d, 8);
     body += char(3);
-    for (uint32_t i : {0u, 1u, 2u}) be(&i, 4);
+    for (uint32_t i : {0u, 1u, 2u})
+        be(&i, 4);
     Mesh m = load_ply(write_temp("be.ply", h + body), here);
     EXPECT_EQ(m.p[1], Vec3(2, 0, 0));
     EXPECT_EQ(m.p[2], Vec3(0, 3, 0));
@@ -76,16 +82,19 @@ TEST(MeshIo, CorruptPlyFilesAreRefused) {
     };
     fails("trunc.ply", binary_ply(true), "truncated");
     fails("badidx.ply", binary_ply(false, 7), "out of range");
-    fails("huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\n"
-                      "property float y\nproperty float z\nend_header\n", "too short");
+    fails("huge.ply",
+          "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\n"
+          "property float y\nproperty float z\nend_header\n",
+          "too short");
     fails("noply.ply", "solid ascii stl\n", "not a PLY file");
     fails("empty.ply", "", "not a PLY file");
     fails("noend.ply", "ply\nformat ascii 1.0\n", "end_header");
 }
 
 TEST(MeshIo, ObjWithNormalsAndUv) {
-    std::string p = write_temp("t.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-                                        "f 1/1/1 2/2/1 3/3/1 4/4/1\n");
+    std::string p = write_temp(
+        "t.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                 "f 1/1/1 2/2/1 3/3/1 4/4/1\n");
     Mesh m = load_obj(p, here);
     EXPECT_EQ(m.tris.size(), 2u);
     EXPECT_EQ(m.p.size(), 4u);
@@ -94,8 +103,10 @@ TEST(MeshIo, ObjWithNormalsAndUv) {
 }
 
 TEST(MeshIo, CorruptObjFilesAreRefused) {
-    EXPECT_THROW(load_obj(write_temp("oob.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n"), here), SceneError);
-    EXPECT_THROW(load_obj(write_temp("neg.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 -7\n"), here), SceneError);
+    EXPECT_THROW(load_obj(write_temp("oob.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n"), here),
+                 SceneError);
+    EXPECT_THROW(load_obj(write_temp("neg.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 -7\n"), here),
+                 SceneError);
     EXPECT_THROW(load_obj(write_temp("none.obj", "# nothing\n"), here), SceneError);
     EXPECT_THROW(load_obj(::testing::TempDir(), here), SceneError); // a directory
 }
@@ -106,7 +117,8 @@ TEST(Shapes, BuiltInShapesHaveMitsubaGeometry) {
         <shape type="cube"/>
         <shape type="sphere"><point name="center" value="1,2,3"/><float name="radius" value="0.5"/></shape>
         <shape type="disk"><boolean name="flip_normals" value="true"/></shape>
-        <shape type="ply"><string name="filename" value=")" + write_temp("s.ply", binary_ply(false)) + R"("/>
+        <shape type="ply"><string name="filename" value=")" +
+                              write_temp("s.ply", binary_ply(false)) + R"("/>
           <boolean name="face_normals" value="true"/></shape>)"));
     ASSERT_EQ(s.shapes.size(), 5u);
     EXPECT_NEAR(s.shapes[0].area, 4 * 2 * 3, 1e-4);

@@ -71,7 +71,8 @@ TEST(Output, ExrChannelsPrecisionAndNoNonFinite) {
     EXPECT_EQ(in->spec().get_string_attribute("gilab:integrator"), "path");
     std::vector<float> px(8);
     in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data());
-    for (float v : px) EXPECT_TRUE(std::isfinite(v));
+    for (float v : px)
+        EXPECT_TRUE(std::isfinite(v));
 }
 
 TEST(Output, WriteFailureLeavesNoFileBehind) {
@@ -81,8 +82,10 @@ TEST(Output, WriteFailureLeavesNoFileBehind) {
 }
 
 TEST(Output, SameImageForAnyThreadCount) {
-    Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml",
-                         LoadOptions{{{"res", "48"}, {"spp", "8"}}, false, std::nullopt, std::nullopt, std::nullopt});
+    Scene s = load_scene(
+        std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml",
+        LoadOptions{
+            {{"res", "48"}, {"spp", "8"}}, false, std::nullopt, std::nullopt, std::nullopt});
     s.film.filter.kind = FilterDesc::Kind::Gaussian; // overlapping footprints across tiles
     s.film.filter.radius = 2.f;
     RenderOptions one, two;
@@ -90,5 +93,6 @@ TEST(Output, SameImageForAnyThreadCount) {
     two.threads = 2;
     RenderResult a = render(s, plugins(), one), b = render(s, plugins(), two);
     ASSERT_EQ(a.image.data.size(), b.image.data.size());
-    EXPECT_EQ(0, std::memcmp(a.image.data.data(), b.image.data.data(), a.image.data.size() * sizeof(float)));
+    EXPECT_EQ(0, std::memcmp(a.image.data.data(), b.image.data.data(),
+                             a.image.data.size() * sizeof(float)));
 }

@@ -21,7 +21,8 @@ constexpr int kSamples = 400000;
 
 // Histogram of directions in (cos theta, phi) around frame.n against the integrated pdf.
 Chi2Result direction_chi2(const std::function<bool(std::mt19937_64&, Vec3&)>& sample,
-                          const std::function<double(Vec3)>& pdf, const Frame& frame, int nt = 16, int np = 32) {
+                          const std::function<double(Vec3)>& pdf, const Frame& frame, int nt = 16,
+                          int np = 32) {
     std::vector<double> obs(size_t(nt) * np, 0.0), exp(size_t(nt) * np, 0.0);
     std::mt19937_64 rng(12345);
     for (int i = 0; i < kSamples; ++i) {
@@ -31,7 +32,8 @@ Chi2Result direction_chi2(const std::function<bool(std::mt19937_64&, Vec3&)>& sa
         float ct = std::clamp(l.z, -1.f, 1.f);
         float phi = std::atan2(l.y, l.x);
         if (phi < 0) phi += 2 * kPi;
-        int bt = std::min(nt - 1, int((ct + 1) * 0.5f * nt)), bp = std::min(np - 1, int(phi / (2 * kPi) * np));
+        int bt = std::min(nt - 1, int((ct + 1) * 0.5f * nt)),
+            bp = std::min(np - 1, int(phi / (2 * kPi) * np));
         obs[size_t(bt) * np + bp] += 1;
     }
     // Midpoint quadrature per bin, refined where the pdf jumps (the edge of a light or cone).
@@ -63,26 +65,40 @@ Chi2Result direction_chi2(const std::function<bool(std::mt19937_64&, Vec3&)>& sa
 
 gl_point point_of_hit(const gl_hit& h) { return {h.p, h.ng, h.p_error}; }
 
-float uni(std::mt19937_64& r) { return std::uniform_real_distribution<float>(0.f, 0x1.fffffep-1f)(r); }
+float uni(std::mt19937_64& r) {
+    return std::uniform_real_distribution<float>(0.f, 0x1.fffffep-1f)(r);
+}
 Vec2 uni2(std::mt19937_64& r) { return {uni(r), uni(r)}; }
 
 } // namespace
 
 TEST(Chi2, CosineHemisphere) {
     Frame f(Vec3(0, 0, 1));
-    auto r = direction_chi2([](std::mt19937_64& g, Vec3& d) { d = square_to_cosine_hemisphere(uni2(g)); return true; },
-                            [](Vec3 d) { return double(cosine_hemisphere_pdf(d)); }, f);
+    auto r = direction_chi2(
+        [](std::mt19937_64& g, Vec3& d) {
+            d = square_to_cosine_hemisphere(uni2(g));
+            return true;
+        },
+        [](Vec3 d) { return double(cosine_hemisphere_pdf(d)); }, f);
     EXPECT_GT(r.p_value, kAlpha) << r.summary();
 }
 
 TEST(Chi2, UniformSphereAndCone) {
     Frame f(Vec3(0, 0, 1));
-    auto r = direction_chi2([](std::mt19937_64& g, Vec3& d) { d = square_to_uniform_sphere(uni2(g)); return true; },
-                            [](Vec3) { return double(uniform_sphere_pdf()); }, f);
+    auto r = direction_chi2(
+        [](std::mt19937_64& g, Vec3& d) {
+            d = square_to_uniform_sphere(uni2(g));
+            return true;
+        },
+        [](Vec3) { return double(uniform_sphere_pdf()); }, f);
     EXPECT_GT(r.p_value, kAlpha) << r.summary();
     float cm = 0.75f; // on a bin edge: the cone's discontinuity is not inside a bin
-    auto c = direction_chi2([&](std::mt19937_64& g, Vec3& d) { d = square_to_uniform_cone(uni2(g), cm); return true; },
-                            [&](Vec3 d) { return d.z > cm ? double(uniform_cone_pdf(cm)) : 0.0; }, f, 32, 16);
+    auto c = direction_chi2(
+        [&](std::mt19937_64& g, Vec3& d) {
+            d = square_to_uniform_cone(uni2(g), cm);
+            return true;
+        },
+        [&](Vec3 d) { return d.z > cm ? double(uniform_cone_pdf(cm)) : 0.0; }, f, 32, 16);
     EXPECT_GT(c.p_value, kAlpha) << c.summary();
 }
 
@@ -90,13 +106,19 @@ TEST(Chi2, UniformSphereAndCone) {
 TEST(Chi2, DetectsAWrongDensity) {
     Frame f(Vec3(0, 0, 1));
     auto r = direction_chi2(
-        [](std::mt19937_64& g, Vec3& d) { Vec2 u = uni2(g); u.x = std::pow(u.x, 1.05f); d = square_to_cosine_hemisphere(u); return true; },
+        [](std::mt19937_64& g, Vec3& d) {
+            Vec2 u = uni2(g);
+            u.x = std::pow(u.x, 1.05f);
+            d = square_to_cosine_hemisphere(u);
+            return true;
+        },
         [](Vec3 d) { return double(cosine_hemisphere_pdf(d)); }, f);
     EXPECT_LT(r.p_value, 1e-6) << r.summary();
 }
 
 TEST(Chi2, DiffuseBsdfWithBentShadingNormal) {
-    Scene s = load_str(scene3(R"(<shape type="sphere"><bsdf type="diffuse"><rgb name="reflectance" value="0.7"/></bsdf></shape>)"));
+    Scene s = load_str(scene3(
+        R"(<shape type="sphere"><bsdf type="diffuse"><rgb name="reflectance" value="0.7"/></bsdf></shape>)"));
     gl_hit h{};
     h.bsdf = 0;
     h.ng = {0, 0, 1};
@@ -148,35 +170,40 @@ void emitter_solid_angle_chi2(const std::string& shapes, Vec3 ref_p, Vec3 ref_n)
 }
 
 TEST(Chi2, AreaEmitterRectangleSolidAngle) {
-    emitter_solid_angle_chi2(R"(<shape type="rectangle"><transform name="to_world"><rotate x="1" angle="180"/>
+    emitter_solid_angle_chi2(
+        R"(<shape type="rectangle"><transform name="to_world"><rotate x="1" angle="180"/>
         <translate z="0.7"/></transform><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>)",
-                             Vec3(0.2f, -0.1f, 0.f), Vec3(0, 0, 1));
+        Vec3(0.2f, -0.1f, 0.f), Vec3(0, 0, 1));
 }
 
 TEST(Chi2, AreaEmitterSphereAndTwoLightsSolidAngle) {
     // A sphere light plus a disk: tests the emitter pick pmf as well.
-    emitter_solid_angle_chi2(R"(<shape type="sphere"><point name="center" value="0, 0, 1.5"/><float name="radius" value="0.8"/>
+    emitter_solid_angle_chi2(
+        R"(<shape type="sphere"><point name="center" value="0, 0, 1.5"/><float name="radius" value="0.8"/>
         <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>
         <shape type="disk"><transform name="to_world"><rotate x="1" angle="90"/><translate y="1.2"/></transform>
         <emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>)",
-                             Vec3(0.f, 0.f, 0.f), Vec3(0, 0, 1));
+        Vec3(0.f, 0.f, 0.f), Vec3(0, 0, 1));
 }
 
 TEST(Chi2, AreaEmitterSphereSolidAngle) {
-    emitter_solid_angle_chi2(R"(<shape type="sphere"><point name="center" value="0, 0, 1.5"/><float name="radius" value="0.8"/>
+    emitter_solid_angle_chi2(
+        R"(<shape type="sphere"><point name="center" value="0, 0, 1.5"/><float name="radius" value="0.8"/>
         <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>)",
-                             Vec3(0.f, 0.f, 0.f), Vec3(0, 0, 1));
+        Vec3(0.f, 0.f, 0.f), Vec3(0, 0, 1));
 }
 
 TEST(Chi2, AreaEmitterDiskSolidAngle) {
-    emitter_solid_angle_chi2(R"(<shape type="disk"><transform name="to_world"><rotate x="1" angle="90"/><translate y="1.2"/></transform>
+    emitter_solid_angle_chi2(
+        R"(<shape type="disk"><transform name="to_world"><rotate x="1" angle="90"/><translate y="1.2"/></transform>
         <emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>)",
-                             Vec3(0.f, 0.f, 0.f), Vec3(0, 0, 1));
+        Vec3(0.f, 0.f, 0.f), Vec3(0, 0, 1));
 }
 
 TEST(Chi2, UniformAreaSamplingOfAMesh) {
     // Points on a disk made of 256 triangles, binned in (r^2, phi): uniform by area.
-    Scene s = load_str(scene3(R"(<shape type="disk"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>)"));
+    Scene s = load_str(scene3(
+        R"(<shape type="disk"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>)"));
     const int nr = 16, np = 32;
     std::vector<double> obs(nr * np, 0), exp(nr * np, 0);
     std::mt19937_64 g(7);
@@ -187,14 +214,16 @@ TEST(Chi2, UniformAreaSamplingOfAMesh) {
         obs[std::min(nr - 1, int(r2 * nr)) * np + std::min(np - 1, int(phi / (2 * kPi) * np))] += 1;
     }
     // The 256-gon's area in each bin differs from the circle's by < 1e-4 relative: negligible.
-    for (double& e : exp) e = double(kSamples) / (nr * np);
+    for (double& e : exp)
+        e = double(kSamples) / (nr * np);
     auto r = chi2_test(obs, exp);
     EXPECT_GT(r.p_value, kAlpha) << r.summary();
 }
 
 // cos(41.4096221 deg) = 0.75 lies on a bin edge for 48 bins in cos(theta).
 TEST(Chi2, SpotEmitterRays) {
-    Scene s = load_str(scene3(R"(<emitter type="spot"><float name="cutoff_angle" value="41.4096221"/>
+    Scene s =
+        load_str(scene3(R"(<emitter type="spot"><float name="cutoff_angle" value="41.4096221"/>
         <transform name="to_world"><lookat origin="0,0,0" target="1,1,0" up="0,0,1"/></transform></emitter>)"));
     Frame f(glm::normalize(Vec3(1, 1, 0)));
     auto r = direction_chi2(
@@ -228,5 +257,6 @@ TEST(Sampler, DeterministicAndStratified) {
         EXPECT_EQ(u, s.next_1d(again));
         ++strata[int(u * 16)];
     }
-    for (int c : strata) EXPECT_EQ(c, 1); // one sample per stratum in each dimension
+    for (int c : strata)
+        EXPECT_EQ(c, 1); // one sample per stratum in each dimension
 }

@@ -6,7 +6,8 @@ using namespace gilab::test;
 
 namespace {
 glm::mat4 parse(const std::string& inner) {
-    XmlScene x = load_xml_scene_string(scene3("<transform name=\"t\">" + inner + "</transform>"), virtual_path(), {});
+    XmlScene x = load_xml_scene_string(scene3("<transform name=\"t\">" + inner + "</transform>"),
+                                       virtual_path(), {});
     return parse_transform(x.root.children.at(0));
 }
 Vec3 apply(const glm::mat4& m, Vec3 p) { return Vec3(m * glm::vec4(p, 1.f)); }
@@ -51,16 +52,25 @@ TEST(Transform, LookatBuildsLeftUpForward) {
 }
 
 TEST(Transform, BadTransformsAreErrors) {
-    expect_scene_error(scene3(R"(<shape type="sphere"><transform name="to_world"><scale value="0"/></transform></shape>)"),
-                       "singular", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><transform name="to_world"><matrix value="1 2 3"/></transform></shape>)"),
-                       "16 (or 9) numbers", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><transform name="to_world"><lookat origin="0,0,0" target="0,0,0"/></transform></shape>)"),
-                       "coincide", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><transform name="to_world"><rotate angle="3"/></transform></shape>)"),
-                       "nonzero axis", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><transform name="to_world"><shear/></transform></shape>)"),
-                       "unknown transform step <shear>", 2);
+    expect_scene_error(
+        scene3(
+            R"(<shape type="sphere"><transform name="to_world"><scale value="0"/></transform></shape>)"),
+        "singular", 2);
+    expect_scene_error(
+        scene3(
+            R"(<shape type="sphere"><transform name="to_world"><matrix value="1 2 3"/></transform></shape>)"),
+        "16 (or 9) numbers", 2);
+    expect_scene_error(
+        scene3(
+            R"(<shape type="sphere"><transform name="to_world"><lookat origin="0,0,0" target="0,0,0"/></transform></shape>)"),
+        "coincide", 2);
+    expect_scene_error(
+        scene3(
+            R"(<shape type="sphere"><transform name="to_world"><rotate angle="3"/></transform></shape>)"),
+        "nonzero axis", 2);
+    expect_scene_error(
+        scene3(R"(<shape type="sphere"><transform name="to_world"><shear/></transform></shape>)"),
+        "unknown transform step <shear>", 2);
 }
 
 TEST(Camera, RaysThroughCornersAndCenter) {
@@ -96,7 +106,8 @@ TEST(Camera, FovAxes) {
 }
 
 TEST(Camera, ImportanceIntegratesToOneOverTheImage) {
-    // With the cosine at the sensor, We = 1 / (A cos^4) integrates to 1 over the image's solid angle.
+    // With the cosine at the sensor, We = 1 / (A cos^4) integrates to 1 over the image's solid
+    // angle.
     Camera c;
     c.setup(glm::mat4(1.f), 60.f, "x", 64, 48);
     double sum = 0;
@@ -104,7 +115,8 @@ TEST(Camera, ImportanceIntegratesToOneOverTheImage) {
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
             // integrate over the image plane at z = 1: d omega = cos^3 dA
-            float x = (-1 + 2 * (i + 0.5f) / n) * c.tan_half_x, y = (-1 + 2 * (j + 0.5f) / n) * c.tan_half_y;
+            float x = (-1 + 2 * (i + 0.5f) / n) * c.tan_half_x,
+                  y = (-1 + 2 * (j + 0.5f) / n) * c.tan_half_y;
             Vec3 d = glm::normalize(Vec3(x, y, 1));
             double cos4 = std::pow(d.z, 4.0); // cos at the sensor times d omega = cos^3 dA
             sum += c.importance(d) * cos4 * (4.0 * c.tan_half_x * c.tan_half_y) / (double(n) * n);

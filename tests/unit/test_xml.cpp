@@ -28,7 +28,8 @@ struct WarningCapture {
     ~WarningCapture() { set_log_sink(old); }
     size_t count(const std::string& s) const {
         size_t n = 0;
-        for (const auto& w : warnings) n += w.find(s) != std::string::npos;
+        for (const auto& w : warnings)
+            n += w.find(s) != std::string::npos;
         return n;
     }
 };
@@ -49,20 +50,25 @@ TEST(Xml, CommandLineDefineOverridesDefault) {
     LoadOptions lo;
     lo.defines["w"] = "20";
     Scene s = load_str(scene3(R"(<default name="w" value="12"/>
-        <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="$w"/></film></sensor>)"), lo);
+        <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="$w"/></film></sensor>)"),
+                       lo);
     EXPECT_EQ(s.film.width, 20);
 }
 
 TEST(Xml, MissingParameterValueNamesIt) {
-    expect_scene_error(scene3(R"(<integrator type="path"><integer name="max_depth" value="$depth"/></integrator>)"),
-                       "'$depth' has no value", 2);
+    expect_scene_error(
+        scene3(
+            R"(<integrator type="path"><integer name="max_depth" value="$depth"/></integrator>)"),
+        "'$depth' has no value", 2);
 }
 
 TEST(Xml, IncludeIsRelativeToIncludingFileAndMerged) {
     write_temp("inc_dir_marker", "");
     std::string dir = ::testing::TempDir() + "/incl";
     std::filesystem::create_directories(dir + "/sub");
-    write_temp("incl/sub/bsdfs.xml", scene3(R"(<bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.25"/></bsdf>
+    write_temp(
+        "incl/sub/bsdfs.xml",
+        scene3(R"(<bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.25"/></bsdf>
         <include filename="more.xml"/>)"));
     write_temp("incl/sub/more.xml", scene3(R"(<default name="r" value="0.5"/>)"));
     std::string main = write_temp("incl/main.xml", scene3(std::string(kSensor) + R"(
@@ -90,7 +96,8 @@ TEST(Xml, IncludeOfDirectoryAndMissingFile) {
     std::filesystem::create_directories(::testing::TempDir() + "/adir");
     std::string main = write_temp("incdir.xml", scene3(R"(<include filename="adir"/>)"));
     EXPECT_THROW(load_scene(main, {}), SceneError);
-    expect_scene_error(scene3(R"(<include filename="does-not-exist.xml"/>)"), "cannot open scene file", 2);
+    expect_scene_error(scene3(R"(<include filename="does-not-exist.xml"/>)"),
+                       "cannot open scene file", 2);
 }
 
 TEST(Xml, ForwardReferencesAndNamedRefs) {
@@ -108,15 +115,18 @@ TEST(Xml, ForwardReferencesAndNamedRefs) {
 }
 
 TEST(Xml, RefToMissingIdAndWrongKind) {
-    expect_scene_error(scene3(R"(<shape type="sphere"><ref id="nope"/></shape>)"), "names no object", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><ref id="nope"/></shape>)"),
+                       "names no object", 2);
     expect_scene_error(scene3(R"(<emitter type="point" id="p"/>
         <bsdf type="diffuse" id="b"><ref name="reflectance" id="p"/></bsdf>
-        <shape type="sphere"><ref id="b"/></shape>)"), "expected a <texture>", 0);
+        <shape type="sphere"><ref id="b"/></shape>)"),
+                       "expected a <texture>", 0);
 }
 
 TEST(Xml, DuplicateIdIsAnError) {
     expect_scene_error(scene3(R"(<bsdf type="diffuse" id="a"/>
-<bsdf type="diffuse" id="a"/>)"), "used twice", 3);
+<bsdf type="diffuse" id="a"/>)"),
+                       "used twice", 3);
 }
 
 TEST(Xml, ValueTypes) {
@@ -146,21 +156,27 @@ TEST(Xml, SpectrumListsBecomeRgbLikeMitsuba) {
 }
 
 TEST(Xml, BooleanAndIntegerStrictness) {
-    expect_scene_error(scene3(R"(<integrator type="path"><integer name="max_depth" value="3.5"/></integrator>)"),
-                       "expected an integer", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><boolean name="flip_normals" value="yes"/></shape>)"),
-                       "expected true or false", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><float name="radius" value="1e999"/></shape>)"),
-                       "not finite or overflows", 2);
+    expect_scene_error(
+        scene3(R"(<integrator type="path"><integer name="max_depth" value="3.5"/></integrator>)"),
+        "expected an integer", 2);
+    expect_scene_error(
+        scene3(R"(<shape type="sphere"><boolean name="flip_normals" value="yes"/></shape>)"),
+        "expected true or false", 2);
+    expect_scene_error(
+        scene3(R"(<shape type="sphere"><float name="radius" value="1e999"/></shape>)"),
+        "not finite or overflows", 2);
     expect_scene_error(scene3(R"(<shape type="sphere"><float name="radius" value="nan"/></shape>)"),
                        "not finite", 2);
-    expect_scene_error(scene3(R"(<integrator type="path"><integer name="max_depth" value="99999999999999999999"/></integrator>)"),
-                       "overflows", 2);
+    expect_scene_error(
+        scene3(
+            R"(<integrator type="path"><integer name="max_depth" value="99999999999999999999"/></integrator>)"),
+        "overflows", 2);
 }
 
 TEST(Xml, WrongValueTypeForParameter) {
     expect_scene_error(scene3(std::string(kSensor) + R"(
-<shape type="sphere"><string name="radius" value="big"/></shape>)"), "must be a float, got string", 4);
+<shape type="sphere"><string name="radius" value="big"/></shape>)"),
+                       "must be a float, got string", 4);
 }
 
 TEST(Xml, UnusedParameterIsAnErrorUnlessAllowed) {
@@ -176,22 +192,28 @@ TEST(Xml, UnusedParameterIsAnErrorUnlessAllowed) {
 }
 
 TEST(Xml, UnexpectedAttributeIsAnError) {
-    expect_scene_error(scene3(R"(<shape type="sphere" colour="red"/>)"), "unexpected attribute 'colour'", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere" colour="red"/>)"),
+                       "unexpected attribute 'colour'", 2);
 }
 
 TEST(Xml, MalformedXmlNamesLine) {
-    expect_scene_error("<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n</scene>\n", "malformed XML", 0);
+    expect_scene_error("<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n</scene>\n",
+                       "malformed XML", 0);
     expect_scene_error("<scene>\n</scene>\n", "needs the attribute 'version'", 1);
     expect_scene_error("<notascene version=\"3.0.0\"/>\n", "expected <scene>", 1);
 }
 
 TEST(Xml, UnknownTagsAndPlugins) {
     expect_scene_error(scene3(R"(<camera type="perspective"/>)"), "unknown element <camera>", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><colour name="x" value="1"/></shape>)"), "unknown element <colour>", 2);
-    expect_scene_error(scene3(R"(<shape type="teapot"/>)"), "shape type \"teapot\" is not supported", 2);
-    expect_scene_error(scene3(R"(<emitter type="sunsky"/>)"), "emitter type \"sunsky\" is not supported", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><colour name="x" value="1"/></shape>)"),
+                       "unknown element <colour>", 2);
+    expect_scene_error(scene3(R"(<shape type="teapot"/>)"),
+                       "shape type \"teapot\" is not supported", 2);
+    expect_scene_error(scene3(R"(<emitter type="sunsky"/>)"),
+                       "emitter type \"sunsky\" is not supported", 2);
     expect_scene_error(scene3(R"(<sensor type="thinlens"/>)"), "sensor type \"thinlens\"", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="velvetine"/></shape>)"), "BSDF type \"velvetine\" is unknown", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="velvetine"/></shape>)"),
+                       "BSDF type \"velvetine\" is unknown", 2);
 }
 
 TEST(Xml, KnownNonDiffuseBsdfFallsBackWithOneWarning) {
@@ -216,7 +238,10 @@ TEST(Xml, MomentIntegratorIsUnwrapped) {
 TEST(Xml, IntegratorOverrideFromCommandLine) {
     LoadOptions lo;
     lo.integrator = "path:max_depth=3,hide_emitters=true,clamp=0.5,name=x";
-    Scene s = load_str(scene3(R"(<integrator type="guided_path"><string name="budget_type" value="spp"/></integrator>)"), lo);
+    Scene s = load_str(
+        scene3(
+            R"(<integrator type="guided_path"><string name="budget_type" value="spp"/></integrator>)"),
+        lo);
     EXPECT_EQ(s.integrator.type, "path");
     ASSERT_EQ(s.integrator.params.size(), 4u);
     EXPECT_EQ(s.integrator.params[0].second.kind, Property::Kind::Int);
@@ -249,7 +274,8 @@ TEST(Xml, Version05UpgradeCamelCaseAndTags) {
 
 TEST(Xml, SamplersAndFilters) {
     WarningCapture w;
-    Scene s = load_str(scene3(R"(<sensor type="perspective"><sampler type="ldsampler"><integer name="sample_count" value="16"/>
+    Scene s = load_str(scene3(
+        R"(<sensor type="perspective"><sampler type="ldsampler"><integer name="sample_count" value="16"/>
         <integer name="seed" value="7"/></sampler>
         <film type="hdrfilm"><rfilter type="gaussian"><float name="stddev" value="0.25"/></rfilter>
         <string name="pixel_format" value="luminance"/><string name="component_format" value="float32"/></film></sensor>)"));
@@ -258,11 +284,16 @@ TEST(Xml, SamplersAndFilters) {
     EXPECT_EQ(s.film.filter.kind, FilterDesc::Kind::Gaussian);
     EXPECT_FLOAT_EQ(s.film.filter.radius, 1.f);
     EXPECT_EQ(s.film.pixel_format, "luminance");
-    expect_scene_error(scene3(R"(<sensor type="perspective"><film type="hdrfilm"><rfilter type="mitchell"/></film></sensor>)"),
-                       "rfilter type \"mitchell\"", 2);
-    expect_scene_error(scene3(R"(<sensor type="perspective"><sampler type="magic"/></sensor>)"), "sampler type \"magic\"", 2);
-    expect_scene_error(scene3(R"(<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="0"/></film></sensor>)"),
-                       "width and height", 2);
+    expect_scene_error(
+        scene3(
+            R"(<sensor type="perspective"><film type="hdrfilm"><rfilter type="mitchell"/></film></sensor>)"),
+        "rfilter type \"mitchell\"", 2);
+    expect_scene_error(scene3(R"(<sensor type="perspective"><sampler type="magic"/></sensor>)"),
+                       "sampler type \"magic\"", 2);
+    expect_scene_error(
+        scene3(
+            R"(<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="0"/></film></sensor>)"),
+        "width and height", 2);
 }
 
 TEST(Xml, EmittersOfEveryKind) {
@@ -278,7 +309,8 @@ TEST(Xml, EmittersOfEveryKind) {
     EXPECT_EQ(s.emitters[1].kind, Emitter::Kind::Constant);
     EXPECT_EQ(s.emitters[2].kind, Emitter::Kind::Area);
     EXPECT_NEAR(s.shapes[0].area, kPi, 1e-3);
-    expect_scene_error(scene3(R"(<shape type="sphere"><emitter type="point"/></shape>)"), "must be type=\"area\"", 2);
+    expect_scene_error(scene3(R"(<shape type="sphere"><emitter type="point"/></shape>)"),
+                       "must be type=\"area\"", 2);
     expect_scene_error(scene3(R"(<emitter type="area"/>)"), "must be nested", 2);
 }
 
@@ -293,11 +325,18 @@ TEST(Xml, ModelOnlyWhatTheSceneUses) {
 }
 
 TEST(Xml, MissingAndCorruptFilesAreNamed) {
-    expect_scene_error(scene3(R"(<shape type="obj"><string name="filename" value="nope.obj"/></shape>)"), "nope.obj", 2);
-    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">
-        <string name="filename" value="nope.png"/></texture></bsdf></shape>)"), "nope.png", 0);
+    expect_scene_error(
+        scene3(R"(<shape type="obj"><string name="filename" value="nope.obj"/></shape>)"),
+        "nope.obj", 2);
+    expect_scene_error(
+        scene3(
+            R"(<shape type="sphere"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">
+        <string name="filename" value="nope.png"/></texture></bsdf></shape>)"),
+        "nope.png", 0);
     write_temp("corrupt.png", "this is not a png");
-    std::string xml = scene3(R"(<shape type="sphere"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">
-        <string name="filename" value=")" + ::testing::TempDir() + R"(/corrupt.png"/></texture></bsdf></shape>)");
+    std::string xml = scene3(
+        R"(<shape type="sphere"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">
+        <string name="filename" value=")" +
+        ::testing::TempDir() + R"(/corrupt.png"/></texture></bsdf></shape>)");
     expect_scene_error(xml, "cannot read texture", 0);
 }

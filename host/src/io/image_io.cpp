@@ -22,7 +22,8 @@ namespace {
 
 std::string lower_ext(const std::string& path) {
     std::string e = fs::path(path).extension().string();
-    for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+    for (char& c : e)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
     return e;
 }
 
@@ -66,8 +67,9 @@ bool is_display_format(const std::string& path) {
 
 std::string default_ocio_config() {
     fs::path dir = exe_dir();
-    for (fs::path c : {dir / "ocio" / "config.ocio", dir / ".." / "share" / "gilab" / "ocio" / "config.ocio",
-                       dir / ".." / "ocio" / "config.ocio"}) {
+    for (fs::path c :
+         {dir / "ocio" / "config.ocio", dir / ".." / "share" / "gilab" / "ocio" / "config.ocio",
+          dir / ".." / "ocio" / "config.ocio"}) {
         std::error_code ec;
         if (fs::exists(c, ec)) return c.lexically_normal().string();
     }
@@ -80,7 +82,8 @@ std::string default_ocio_config() {
 
 Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& loc) {
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw SceneError(loc, "texture file '" + path + "' does not exist or is not a file");
+    if (!fs::is_regular_file(path, ec))
+        throw SceneError(loc, "texture file '" + path + "' does not exist or is not a file");
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw SceneError(loc, "cannot read texture '" + path + "': " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
@@ -89,7 +92,8 @@ Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& l
         throw SceneError(loc, "texture '" + path + "' has unusable dimensions");
     int nch = spec.nchannels;
     std::vector<float> px(size_t(spec.width) * spec.height * nch);
-    bool srgb = !raw && (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
+    bool srgb =
+        !raw && (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
     if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, px.data()))
         throw SceneError(loc, "cannot read texture '" + path + "': " + in->geterror());
     in->close();
@@ -102,7 +106,8 @@ Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& l
         const float* p = &px[i * nch];
         Color c = nch >= 3 ? Color(p[0], p[1], p[2]) : Color(p[0]);
         if (srgb) c = Color(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z));
-        if (!is_finite(c)) throw SceneError(loc, "texture '" + path + "' contains non-finite values");
+        if (!is_finite(c))
+            throw SceneError(loc, "texture '" + path + "' contains non-finite values");
         t.pixels[i] = c;
         sum += c;
     }
@@ -117,18 +122,22 @@ void write_exr(const std::string& path, const Image& img, const ExrOptions& opts
         const float* s = &img.data[i * img.channels];
         float* d = &data[i * nch];
         auto clean = [](float v) { return std::isfinite(v) ? v : 0.f; };
-        if (nch == 1) d[0] = clean(luminance(Color(s[0], s[1], s[2])));
+        if (nch == 1)
+            d[0] = clean(luminance(Color(s[0], s[1], s[2])));
         else {
-            for (int c = 0; c < 3; ++c) d[c] = clean(s[c]);
+            for (int c = 0; c < 3; ++c)
+                d[c] = clean(s[c]);
             if (nch == 4) d[3] = 1.f;
         }
     }
-    OIIO::ImageSpec spec(img.width, img.height, nch, opts.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+    OIIO::ImageSpec spec(img.width, img.height, nch,
+                         opts.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
     if (nch == 1) spec.channelnames = {"Y"};
     static const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
     spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), rec709);
     spec.attribute("compression", "zip");
-    for (const auto& [k, v] : opts.metadata) spec.attribute("gilab:" + k, v);
+    for (const auto& [k, v] : opts.metadata)
+        spec.attribute("gilab:" + k, v);
     write_atomic(path, spec, OIIO::TypeDesc::FLOAT, data.data());
 }
 
@@ -150,7 +159,8 @@ void write_display(const std::string& path, const Image& img, const DisplayOptio
         OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(cfg_path.c_str());
         std::string display = opts.display.empty() ? config->getDefaultDisplay() : opts.display;
         bool found = false;
-        for (int i = 0; i < config->getNumDisplays(); ++i) found = found || display == config->getDisplay(i);
+        for (int i = 0; i < config->getNumDisplays(); ++i)
+            found = found || display == config->getDisplay(i);
         if (!found) throw Error("OCIO config '" + cfg_path + "' has no display '" + display + "'");
         std::string view = opts.view.empty() ? config->getDefaultView(display.c_str()) : opts.view;
         found = false;
@@ -190,7 +200,8 @@ Image read_image(const std::string& path) {
         throw Error("cannot read '" + path + "': " + in->geterror());
     img.data.resize(size_t(img.width) * img.height * 3);
     for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
-        for (int c = 0; c < 3; ++c) img.data[i * 3 + c] = px[i * spec.nchannels + std::min(c, spec.nchannels - 1)];
+        for (int c = 0; c < 3; ++c)
+            img.data[i * 3 + c] = px[i * spec.nchannels + std::min(c, spec.nchannels - 1)];
     return img;
 }
 

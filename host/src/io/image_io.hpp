@@ -23,9 +23,9 @@ struct ExrOptions {
 void write_exr(const std::string& path, const Image& img, const ExrOptions& opts);
 
 struct DisplayOptions {
-    std::string config;  // path of an OCIO config; empty: $OCIO, else the one installed with gilab
-    std::string display; // empty: the config's default
-    std::string view;    // empty: the display's default
+    std::string config;   // path of an OCIO config; empty: $OCIO, else the one installed with gilab
+    std::string display;  // empty: the config's default
+    std::string view;     // empty: the display's default
     float exposure = 0.f; // stops
 };
 // PNG or JPEG (by extension), scene-linear -> display through OCIO, 8 bits.

@@ -34,7 +34,8 @@ std::vector<std::string> PluginRegistry::search_path(const std::vector<std::stri
         while (std::getline(ss, d, ':'))
             if (!d.empty()) dirs.push_back(d);
     }
-    for (const std::string& d : extra) dirs.push_back(d);
+    for (const std::string& d : extra)
+        dirs.push_back(d);
     return dirs;
 }
 
@@ -49,7 +50,8 @@ void PluginRegistry::load_all(const std::vector<std::string>& dirs) {
                 files.push_back(entry.path().string());
         }
         std::sort(files.begin(), files.end());
-        for (const std::string& f : files) load_library(f);
+        for (const std::string& f : files)
+            load_library(f);
     }
 }
 
@@ -67,11 +69,13 @@ void PluginRegistry::load_library(const std::string& path) {
     if (std::find(loaded_paths_.begin(), loaded_paths_.end(), canon) != loaded_paths_.end()) return;
     void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!h) throw Error("plugin '" + path + "' cannot be loaded: " + dlerror());
-    auto version_fn = reinterpret_cast<gl_plugin_api_version_fn>(dlsym(h, "gilab_plugin_api_version"));
+    auto version_fn =
+        reinterpret_cast<gl_plugin_api_version_fn>(dlsym(h, "gilab_plugin_api_version"));
     auto register_fn = reinterpret_cast<gl_plugin_register_fn>(dlsym(h, "gilab_plugin_register"));
     if (!version_fn || !register_fn) {
         dlclose(h);
-        throw Error("plugin '" + path + "' is refused: it does not export gilab_plugin_api_version "
+        throw Error("plugin '" + path +
+                    "' is refused: it does not export gilab_plugin_api_version "
                     "and gilab_plugin_register");
     }
     uint32_t v = version_fn();
@@ -92,7 +96,8 @@ void PluginRegistry::load_library(const std::string& path) {
         }
         for (const RegisteredIntegrator& r : *rc->list)
             if (std::string(r.desc->name) == d->name) {
-                rc->error = std::string("integrator '") + d->name + "' is already registered by '" + r.library + "'";
+                rc->error = std::string("integrator '") + d->name + "' is already registered by '" +
+                            r.library + "'";
                 return GL_ERROR;
             }
         rc->list->push_back({d, rc->library});
@@ -101,18 +106,20 @@ void PluginRegistry::load_library(const std::string& path) {
     int status = register_fn(&reg);
     if (status != GL_OK) {
         // Registered entries of this library point into it: drop them before unloading.
-        integrators_.erase(std::remove_if(integrators_.begin(), integrators_.end(),
-                                          [&](const RegisteredIntegrator& r) { return r.library == path; }),
-                           integrators_.end());
+        integrators_.erase(
+            std::remove_if(integrators_.begin(), integrators_.end(),
+                           [&](const RegisteredIntegrator& r) { return r.library == path; }),
+            integrators_.end());
         dlclose(h);
-        throw Error("plugin '" + path + "' failed to register: " + (ctx.error.empty() ? "error status" : ctx.error));
+        throw Error("plugin '" + path +
+                    "' failed to register: " + (ctx.error.empty() ? "error status" : ctx.error));
     }
     handles_.push_back(h);
     loaded_paths_.push_back(canon);
 }
 
 const RegisteredIntegrator* PluginRegistry::find_or_load(const std::string& name,
-                                                          const std::vector<std::string>& dirs) {
+                                                         const std::vector<std::string>& dirs) {
     if (const RegisteredIntegrator* r = find(name)) return r;
     for (const std::string& d : dirs) {
         std::error_code ec;
@@ -135,10 +142,14 @@ const RegisteredIntegrator* PluginRegistry::find(const std::string& name) const 
 namespace {
 const char* type_name(int t) {
     switch (t) {
-    case GL_PARAM_BOOL: return "boolean";
-    case GL_PARAM_INT: return "integer";
-    case GL_PARAM_FLOAT: return "float";
-    case GL_PARAM_STRING: return "string";
+    case GL_PARAM_BOOL:
+        return "boolean";
+    case GL_PARAM_INT:
+        return "integer";
+    case GL_PARAM_FLOAT:
+        return "float";
+    case GL_PARAM_STRING:
+        return "string";
     }
     return "?";
 }
@@ -150,16 +161,21 @@ std::string fmt_num(double v) {
 }
 } // namespace
 
-ParamBlock::ParamBlock(const gl_integrator_desc& desc, const IntegratorDesc& given, bool allow_unused) {
+ParamBlock::ParamBlock(const gl_integrator_desc& desc, const IntegratorDesc& given,
+                       bool allow_unused) {
     std::string who = std::string("integrator '") + desc.name + "'";
     for (const auto& [name, prop] : given.params) {
         bool known = false;
-        for (uint32_t i = 0; i < desc.param_count; ++i) known = known || name == desc.params[i].name;
+        for (uint32_t i = 0; i < desc.param_count; ++i)
+            known = known || name == desc.params[i].name;
         if (known) continue;
         std::string names;
-        for (uint32_t i = 0; i < desc.param_count; ++i) names += std::string(i ? ", " : "") + desc.params[i].name;
-        std::string msg = who + " has no parameter '" + name + "' (it has: " + (names.empty() ? "none" : names) + ")";
-        if (!allow_unused) throw SceneError(prop.loc, msg + "; --allow-unused makes this a warning");
+        for (uint32_t i = 0; i < desc.param_count; ++i)
+            names += std::string(i ? ", " : "") + desc.params[i].name;
+        std::string msg = who + " has no parameter '" + name +
+                          "' (it has: " + (names.empty() ? "none" : names) + ")";
+        if (!allow_unused)
+            throw SceneError(prop.loc, msg + "; --allow-unused makes this a warning");
         warn(prop.loc.str() + ": " + msg + "; ignored");
     }
     values_.resize(desc.param_count);
@@ -178,28 +194,35 @@ ParamBlock::ParamBlock(const gl_integrator_desc& desc, const IntegratorDesc& giv
         };
         switch (d.type) {
         case GL_PARAM_BOOL:
-            if (p && p->kind != Property::Kind::Bool) bad(std::string("expected a boolean, got ") + kind_name(p->kind));
+            if (p && p->kind != Property::Kind::Bool)
+                bad(std::string("expected a boolean, got ") + kind_name(p->kind));
             v.i = p ? p->b : (text == "true" || text == "1");
             break;
         case GL_PARAM_INT:
-            if (p && p->kind != Property::Kind::Int) bad(std::string("expected an integer, got ") + kind_name(p->kind));
+            if (p && p->kind != Property::Kind::Int)
+                bad(std::string("expected an integer, got ") + kind_name(p->kind));
             v.i = p ? p->i : std::strtoll(text.c_str(), nullptr, 10);
             if (double(v.i) < d.min || double(v.i) > d.max)
-                bad(std::to_string(v.i) + " is out of range [" + fmt_num(d.min) + ", " + fmt_num(d.max) + "]");
+                bad(std::to_string(v.i) + " is out of range [" + fmt_num(d.min) + ", " +
+                    fmt_num(d.max) + "]");
             break;
         case GL_PARAM_FLOAT:
             if (p && p->kind != Property::Kind::Float && p->kind != Property::Kind::Int)
                 bad(std::string("expected a float, got ") + kind_name(p->kind));
-            v.f = p ? (p->kind == Property::Kind::Int ? double(p->i) : p->f) : std::strtod(text.c_str(), nullptr);
+            v.f = p ? (p->kind == Property::Kind::Int ? double(p->i) : p->f)
+                    : std::strtod(text.c_str(), nullptr);
             if (!std::isfinite(v.f) || v.f < d.min || v.f > d.max)
-                bad(fmt_num(v.f) + " is out of range [" + fmt_num(d.min) + ", " + fmt_num(d.max) + "]");
+                bad(fmt_num(v.f) + " is out of range [" + fmt_num(d.min) + ", " + fmt_num(d.max) +
+                    "]");
             break;
         case GL_PARAM_STRING:
-            if (p && p->kind != Property::Kind::String) bad(std::string("expected a string, got ") + kind_name(p->kind));
+            if (p && p->kind != Property::Kind::String)
+                bad(std::string("expected a string, got ") + kind_name(p->kind));
             strings_.push_back(p ? p->s : text);
             v.s = strings_.back().c_str();
             break;
-        default: bad("the plugin declares an unknown parameter type");
+        default:
+            bad("the plugin declares an unknown parameter type");
         }
     }
     set_.values = values_.data();
@@ -211,10 +234,18 @@ std::vector<std::pair<std::string, std::string>> ParamBlock::describe() const {
     for (const gl_param_value& v : values_) {
         std::string s;
         switch (v.type) {
-        case GL_PARAM_BOOL: s = v.i ? "true" : "false"; break;
-        case GL_PARAM_INT: s = std::to_string(v.i); break;
-        case GL_PARAM_FLOAT: s = fmt_num(v.f); break;
-        default: s = v.s ? v.s : ""; break;
+        case GL_PARAM_BOOL:
+            s = v.i ? "true" : "false";
+            break;
+        case GL_PARAM_INT:
+            s = std::to_string(v.i);
+            break;
+        case GL_PARAM_FLOAT:
+            s = fmt_num(v.f);
+            break;
+        default:
+            s = v.s ? v.s : "";
+            break;
         }
         out.emplace_back(v.name, s);
     }
@@ -245,7 +276,8 @@ std::string format_schema_markdown(const gl_integrator_desc& d) {
     for (uint32_t i = 0; i < d.param_count; ++i) {
         const gl_param_def& p = d.params[i];
         ss << "| `" << p.name << "` | " << type_name(p.type) << " | " << p.default_value << " | ";
-        if (p.type == GL_PARAM_INT || p.type == GL_PARAM_FLOAT) ss << "[" << fmt_num(p.min) << ", " << fmt_num(p.max) << "]";
+        if (p.type == GL_PARAM_INT || p.type == GL_PARAM_FLOAT)
+            ss << "[" << fmt_num(p.min) << ", " << fmt_num(p.max) << "]";
         ss << " | " << (p.doc ? p.doc : "") << " |\n";
     }
     return ss.str();

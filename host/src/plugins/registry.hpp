@@ -34,7 +34,8 @@ class PluginRegistry {
 
     const RegisteredIntegrator* find(const std::string& name) const;
     // On demand: gilab_<name>.so first, then every library of the folders.
-    const RegisteredIntegrator* find_or_load(const std::string& name, const std::vector<std::string>& dirs);
+    const RegisteredIntegrator* find_or_load(const std::string& name,
+                                             const std::vector<std::string>& dirs);
     const std::vector<RegisteredIntegrator>& integrators() const { return integrators_; }
 
   private:
@@ -46,7 +47,8 @@ class PluginRegistry {
 // Integrator parameters checked against a plugin's schema, in the C form the plugin reads.
 class ParamBlock {
   public:
-    ParamBlock(const gl_integrator_desc& desc, const IntegratorDesc& scene_params, bool allow_unused);
+    ParamBlock(const gl_integrator_desc& desc, const IntegratorDesc& scene_params,
+               bool allow_unused);
     const gl_param_set* set() const { return &set_; }
     // name=value pairs for metadata and reports
     std::vector<std::pair<std::string, std::string>> describe() const;

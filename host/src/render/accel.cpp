@@ -36,8 +36,8 @@ gl_point shape_point(const Shape& s, uint32_t prim, float b1, float b2) {
     Vec3 m = glm::max(glm::abs(p0), glm::max(glm::abs(p1), glm::abs(p2)));
     err += Vec3(gamma_n(7) * std::max(m.x, std::max(m.y, m.z)));
     Vec3 n = glm::cross(p1 - p0, p2 - p0);
-    float len = glm::length(n);
-    n = len > 0.f ? n / len : Vec3(0.f, 0.f, 1.f);
+    float len2 = glm::dot(n, n);
+    n = len2 > 0.f ? n * (1.f / std::sqrt(len2)) : Vec3(0.f, 0.f, 1.f);
     if (s.flip_normals) n = -n;
     return {to_gl(p), to_gl(n), to_gl(err)};
 }
@@ -63,20 +63,16 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
         if (s.kind == Shape::Kind::Triangles) {
             if (s.mesh.tris.empty()) continue;
             g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), s.mesh.p.size()));
-            for (size_t k = 0; k < s.mesh.p.size(); ++k) {
-                v[3 * k] = s.mesh.p[k].x;
-                v[3 * k + 1] = s.mesh.p[k].y;
-                v[3 * k + 2] = s.mesh.p[k].z;
-            }
-            auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), s.mesh.tris.size()));
-            for (size_t k = 0; k < s.mesh.tris.size(); ++k) {
-                idx[3 * k] = s.mesh.tris[k].x;
-                idx[3 * k + 1] = s.mesh.tris[k].y;
-                idx[3 * k + 2] = s.mesh.tris[k].z;
-            }
+            // Embree reads our arrays in place: one copy of the mesh, and the vertices it just
+            // tested are still in cache when the hit record is built from them.
+            if (s.mesh.p.capacity() <= s.mesh.p.size())
+                throw Error("internal: mesh '" + s.name +
+                            "' lacks the vertex padding Embree reads");
+            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                       s.mesh.p.data(), 0, sizeof(Vec3), s.mesh.p.size());
+            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                       s.mesh.tris.data(), 0, sizeof(glm::uvec3),
+                                       s.mesh.tris.size());
         } else {
             g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
             auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
@@ -94,7 +90,8 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
     }
     rtcCommitScene(impl_->scene);
     RTCError err = rtcGetDeviceError(impl_->device);
-    if (err != RTC_ERROR_NONE) throw Error("Embree could not build the scene (error " + std::to_string(int(err)) + ")");
+    if (err != RTC_ERROR_NONE)
+        throw Error("Embree could not build the scene (error " + std::to_string(int(err)) + ")");
 }
 
 Accel::~Accel() {
@@ -202,7 +199,8 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
     RTCRayHit rh[kChunk];
     for (uint32_t base = 0; base < n; base += kChunk) {
         uint32_t m = std::min(kChunk, n - base);
-        for (uint32_t i = 0; i < m; ++i) to_rayhit(rays[base + i], rh[i]);
+        for (uint32_t i = 0; i < m; ++i)
+            to_rayhit(rays[base + i], rh[i]);
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
@@ -230,7 +228,8 @@ void Accel::occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const 
         rtcInitIntersectContext(&ctx);
         ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
         rtcOccluded1M(impl_->scene, &ctx, r, m, sizeof(RTCRay));
-        for (uint32_t i = 0; i < m; ++i) occluded[base + i] = r[i].tfar < 0.f;
+        for (uint32_t i = 0; i < m; ++i)
+            occluded[base + i] = r[i].tfar < 0.f;
     }
 }
 

@@ -15,7 +15,8 @@ constexpr uint32_t kDelta = GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTI
 // Seen from outside, a sphere light is sampled uniformly in the cone it subtends (far lower
 // variance than area sampling, whose density diverges at the silhouette). Returns false when
 // the reference point is inside or on the sphere: area sampling then.
-bool sphere_cone(const Shape& s, Vec3 ref, float& cos_max, float& one_minus_cos, Vec3& axis, float& dist_c) {
+bool sphere_cone(const Shape& s, Vec3 ref, float& cos_max, float& one_minus_cos, Vec3& axis,
+                 float& dist_c) {
     if (s.kind != Shape::Kind::Sphere) return false;
     Vec3 d = s.center - ref;
     float dc2 = glm::dot(d, d), r2 = s.radius * s.radius;
@@ -39,11 +40,15 @@ float far_distance(const Scene& sc) { return 2.f * std::max(sc.bounds_radius(), 
 
 uint32_t emitter_flags(const Emitter& e) {
     switch (e.kind) {
-    case Emitter::Kind::Area: return GL_EMITTER_SURFACE;
+    case Emitter::Kind::Area:
+        return GL_EMITTER_SURFACE;
     case Emitter::Kind::Point:
-    case Emitter::Kind::Spot: return GL_EMITTER_DELTA_POSITION;
-    case Emitter::Kind::Constant: return GL_EMITTER_INFINITE;
-    case Emitter::Kind::Directional: return GL_EMITTER_INFINITE | GL_EMITTER_DELTA_DIRECTION;
+    case Emitter::Kind::Spot:
+        return GL_EMITTER_DELTA_POSITION;
+    case Emitter::Kind::Constant:
+        return GL_EMITTER_INFINITE;
+    case Emitter::Kind::Directional:
+        return GL_EMITTER_INFINITE | GL_EMITTER_DELTA_DIRECTION;
     }
     return 0;
 }
@@ -59,8 +64,9 @@ float spot_falloff(const Emitter& e, float cos_theta) {
 gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out) {
     if (s.kind == Shape::Kind::Sphere) {
         Vec3 d = square_to_uniform_sphere(u);
-        if (uv_out) *uv_out = {std::atan2(d.y, d.x) * (0.5f * kInvPi) + 0.5f,
-                               std::acos(std::clamp(d.z, -1.f, 1.f)) * kInvPi};
+        if (uv_out)
+            *uv_out = {std::atan2(d.y, d.x) * (0.5f * kInvPi) + 0.5f,
+                       std::acos(std::clamp(d.z, -1.f, 1.f)) * kInvPi};
         return sphere_point(s, d);
     }
     float pmf;
@@ -68,9 +74,11 @@ gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out) {
     Vec2 b = square_to_uniform_triangle(u);
     if (uv_out) {
         const glm::uvec3& t = s.mesh.tris[tri];
-        if (s.mesh.uv.empty()) *uv_out = b;
+        if (s.mesh.uv.empty())
+            *uv_out = b;
         else
-            *uv_out = (1.f - b.x - b.y) * s.mesh.uv[t.x] + b.x * s.mesh.uv[t.y] + b.y * s.mesh.uv[t.z];
+            *uv_out =
+                (1.f - b.x - b.y) * s.mesh.uv[t.x] + b.x * s.mesh.uv[t.y] + b.y * s.mesh.uv[t.z];
     }
     return shape_point(s, uint32_t(tri), b.x, b.y);
 }
@@ -105,7 +113,8 @@ bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, V
             out.dist = glm::length(to_vec(at.p) - p_ref);
             out.pdf = pmf / (2.f * kPi * omc);
             Vec3 dn = glm::normalize(to_vec(at.p) - s.center);
-            uv = {std::atan2(dn.y, dn.x) * (0.5f * kInvPi) + 0.5f, std::acos(std::clamp(dn.z, -1.f, 1.f)) * kInvPi};
+            uv = {std::atan2(dn.y, dn.x) * (0.5f * kInvPi) + 0.5f,
+                  std::acos(std::clamp(dn.z, -1.f, 1.f)) * kInvPi};
             Color le = area_radiance(e, uv.x, uv.y);
             out.radiance = to_gl_color(le);
             out.weight = to_gl_color(le / out.pdf);
@@ -209,7 +218,8 @@ Color environment_eval(const Scene& sc, Vec3, int32_t* emitter) {
     return sum;
 }
 
-bool emitter_sample_ray(const Scene& sc, float u_pick, Vec2 u_pos, Vec2 u_dir, gl_emitter_ray& out) {
+bool emitter_sample_ray(const Scene& sc, float u_pick, Vec2 u_pos, Vec2 u_dir,
+                        gl_emitter_ray& out) {
     if (sc.emitters.empty()) return false;
     float pmf, u_rest;
     int idx = int(sc.emitter_pick.sample(u_pick, &pmf, &u_rest));
@@ -254,7 +264,8 @@ bool emitter_sample_ray(const Scene& sc, float u_pick, Vec2 u_pos, Vec2 u_dir, g
     case Emitter::Kind::Constant:
     case Emitter::Kind::Directional: {
         // Rays enter through a disk of the bounding sphere's radius, facing the scene.
-        Vec3 dir = e.kind == Emitter::Kind::Constant ? -square_to_uniform_sphere(u_dir) : e.direction;
+        Vec3 dir =
+            e.kind == Emitter::Kind::Constant ? -square_to_uniform_sphere(u_dir) : e.direction;
         float r = std::max(sc.bounds_radius(), 1e-3f);
         Vec2 d = square_to_uniform_disk_concentric(u_pos) * r;
         Frame f(dir);
@@ -285,13 +296,22 @@ void emitter_pdf_ray(const Scene& sc, int32_t idx, const gl_point& at, Vec3 dir,
         pdf_dir = c > 0.f ? c * kInvPi : 0.f;
         return;
     }
-    case Emitter::Kind::Point: pdf_pos = 1.f; pdf_dir = uniform_sphere_pdf(); return;
+    case Emitter::Kind::Point:
+        pdf_pos = 1.f;
+        pdf_dir = uniform_sphere_pdf();
+        return;
     case Emitter::Kind::Spot:
         pdf_pos = 1.f;
         pdf_dir = glm::dot(dir, e.direction) > e.cos_cutoff ? uniform_cone_pdf(e.cos_cutoff) : 0.f;
         return;
-    case Emitter::Kind::Constant: pdf_pos = 1.f / (kPi * r * r); pdf_dir = uniform_sphere_pdf(); return;
-    case Emitter::Kind::Directional: pdf_pos = 1.f / (kPi * r * r); pdf_dir = 1.f; return;
+    case Emitter::Kind::Constant:
+        pdf_pos = 1.f / (kPi * r * r);
+        pdf_dir = uniform_sphere_pdf();
+        return;
+    case Emitter::Kind::Directional:
+        pdf_pos = 1.f / (kPi * r * r);
+        pdf_dir = 1.f;
+        return;
     }
 }
 

@@ -18,9 +18,11 @@ struct Film::Block {
 
 float FilterDesc::eval(float dx, float dy) const {
     switch (kind) {
-    case Kind::Box: return (std::abs(dx) <= radius && std::abs(dy) <= radius) ? 1.f : 0.f;
+    case Kind::Box:
+        return (std::abs(dx) <= radius && std::abs(dy) <= radius) ? 1.f : 0.f;
     case Kind::Tent:
-        return std::max(0.f, 1.f - std::abs(dx) / radius) * std::max(0.f, 1.f - std::abs(dy) / radius);
+        return std::max(0.f, 1.f - std::abs(dx) / radius) *
+               std::max(0.f, 1.f - std::abs(dy) / radius);
     case Kind::Gaussian: {
         auto g = [&](float d) {
             float a = 1.f / (2.f * stddev * stddev);
@@ -39,7 +41,8 @@ double Film::bytes_needed(const FilmDesc& d) {
 
 Film::Film(const FilmDesc& desc) : desc_(desc), splat_(size_t(desc.width) * desc.height * 3) {
     radius_px_ = desc.filter.kind == FilterDesc::Kind::Box ? 0 : int(std::ceil(desc.filter.radius));
-    for (auto& s : splat_) s.store(0.f, std::memory_order_relaxed);
+    for (auto& s : splat_)
+        s.store(0.f, std::memory_order_relaxed);
     accum_.assign(size_t(desc.width) * desc.height * kStride, 0.0);
     for (int y = 0; y < desc.height; y += kTileSize)
         for (int x = 0; x < desc.width; x += kTileSize) {
@@ -58,14 +61,16 @@ Film::Film(const FilmDesc& desc) : desc_(desc), splat_(size_t(desc.width) * desc
 }
 
 Film::~Film() {
-    for (Block* b : blocks_) delete b;
+    for (Block* b : blocks_)
+        delete b;
 }
 
 void Film::record_nonfinite(float fx, float fy, Color v) {
     uint64_t n = nonfinite_.fetch_add(1);
     if (n < 5) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "pixel (%d, %d): (%g, %g, %g)", int(fx), int(fy), v.x, v.y, v.z);
+        std::snprintf(buf, sizeof buf, "pixel (%d, %d): (%g, %g, %g)", int(fx), int(fy), v.x, v.y,
+                      v.z);
         std::lock_guard<std::mutex> lock(report_mutex_);
         nonfinite_first_.push_back(buf);
     }
@@ -89,7 +94,8 @@ void Film::add(Block& b, float fx, float fy, Color v) {
     py1 = std::min(py1, b.y0 + b.h - 1);
     for (int py = py0; py <= py1; ++py)
         for (int px = px0; px <= px1; ++px) {
-            float w = f.kind == FilterDesc::Kind::Box ? 1.f : f.eval(px + 0.5f - fx, py + 0.5f - fy);
+            float w =
+                f.kind == FilterDesc::Kind::Box ? 1.f : f.eval(px + 0.5f - fx, py + 0.5f - fy);
             if (w == 0.f) continue;
             float* d = &b.data[(size_t(py - b.y0) * b.w + (px - b.x0)) * kStride];
             d[0] += w;
@@ -159,7 +165,8 @@ Image Film::variance() const {
         double n_eff = a[0] * a[0] / a[7]; // Kish's effective sample count
         for (int c = 0; c < 3; ++c) {
             double mean = a[1 + c] / a[0];
-            double var = std::max(0.0, a[4 + c] / a[0] - mean * mean) * n_eff / std::max(1.0, n_eff - 1);
+            double var =
+                std::max(0.0, a[4 + c] / a[0] - mean * mean) * n_eff / std::max(1.0, n_eff - 1);
             double v = var / n_eff;
             img.data[i * 3 + c] = std::isfinite(v) ? float(v) : 0.f;
         }
@@ -172,7 +179,8 @@ std::string Film::nonfinite_report() const {
     std::string s = std::to_string(nonfinite_.load()) + " non-finite samples dropped";
     if (!nonfinite_first_.empty()) {
         s += "; first at";
-        for (const std::string& e : nonfinite_first_) s += " " + e + ";";
+        for (const std::string& e : nonfinite_first_)
+            s += " " + e + ";";
     }
     return s;
 }

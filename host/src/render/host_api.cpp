@@ -51,7 +51,8 @@ void occluded_n(void* ctx, const gl_point* a, const gl_point* b, int32_t* occ, u
     gl_ray rays[kChunk];
     for (uint32_t base = 0; base < n; base += kChunk) {
         uint32_t m = std::min(kChunk, n - base);
-        for (uint32_t i = 0; i < m; ++i) rays[i] = segment(a[base + i], b[base + i]);
+        for (uint32_t i = 0; i < m; ++i)
+            rays[i] = segment(a[base + i], b[base + i]);
         C(ctx).accel.occluded_n(rays, occ + base, m);
     }
 }
@@ -61,7 +62,8 @@ void scene_bounds(void* ctx, gl_vec3* lo, gl_vec3* hi) {
     *hi = to_gl(C(ctx).scene.bounds_hi);
 }
 
-int sample_direct(void* ctx, const gl_point* ref, float u_pick, float u1, float u2, gl_emitter_sample* out) {
+int sample_direct(void* ctx, const gl_point* ref, float u_pick, float u1, float u2,
+                  gl_emitter_sample* out) {
     return emitter_sample_direct(C(ctx).scene, *ref, u_pick, {u1, u2}, *out);
 }
 float pdf_direct(void* ctx, int32_t e, const gl_point* ref, const gl_point* at) {
@@ -91,7 +93,8 @@ uint32_t flags(void* ctx, int32_t e) {
 gl_color eval_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi, int mode) {
     return to_gl_color(bsdf_eval(C(ctx).scene, *h, to_vec(wo), to_vec(wi), mode));
 }
-int sample_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, float, float u1, float u2, int mode, gl_bsdf_sample* out) {
+int sample_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, float, float u1, float u2, int mode,
+                gl_bsdf_sample* out) {
     return bsdf_sample(C(ctx).scene, *h, to_vec(wo), {u1, u2}, mode, *out);
 }
 float pdf_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi) {
@@ -143,22 +146,27 @@ gl_point sensor_position(void* ctx) {
 void film_add(void* ctx, const gl_tile* tile, float fx, float fy, gl_color v) {
     C(ctx).film.add(*static_cast<Film::Block*>(tile->block), fx, fy, to_color(v));
 }
-void film_splat(void* ctx, float fx, float fy, gl_color v) { C(ctx).film.splat(fx, fy, to_color(v)); }
+void film_splat(void* ctx, float fx, float fy, gl_color v) {
+    C(ctx).film.splat(fx, fy, to_color(v));
+}
 
 void sampler_start(void* ctx, gl_sampler* s, uint32_t px, uint32_t py, uint32_t i) {
     C(ctx).sampler.start(*s, px, py, i);
 }
 float next_1d(void* ctx, gl_sampler* s) { return C(ctx).sampler.next_1d(*s); }
-void next_2d(void* ctx, gl_sampler* s, float* u1, float* u2) { C(ctx).sampler.next_2d(*s, *u1, *u2); }
+void next_2d(void* ctx, gl_sampler* s, float* u1, float* u2) {
+    C(ctx).sampler.next_2d(*s, *u1, *u2);
+}
 
 void parallel_for(void* ctx, uint64_t count, gl_range_fn fn, void* user) {
     RenderContext& c = C(ctx);
-    tbb::parallel_for(tbb::blocked_range<uint64_t>(0, count), [&](const tbb::blocked_range<uint64_t>& r) {
-        _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
-        uint64_t before = thread_ray_count();
-        fn(user, r.begin(), r.end());
-        c.rays += thread_ray_count() - before;
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<uint64_t>(0, count), [&](const tbb::blocked_range<uint64_t>& r) {
+            _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
+            uint64_t before = thread_ray_count();
+            fn(user, r.begin(), r.end());
+            c.rays += thread_ray_count() - before;
+        });
 }
 
 int cancelled(void* ctx) {
@@ -167,10 +175,10 @@ int cancelled(void* ctx) {
 }
 
 void log(void*, int level, const char* msg) {
-    LogLevel l = level >= GL_LOG_ERROR ? LogLevel::Error
-               : level == GL_LOG_WARN  ? LogLevel::Warn
-               : level == GL_LOG_INFO  ? LogLevel::Info
-                                       : LogLevel::Debug;
+    LogLevel l = level >= GL_LOG_ERROR  ? LogLevel::Error
+                 : level == GL_LOG_WARN ? LogLevel::Warn
+                 : level == GL_LOG_INFO ? LogLevel::Info
+                                        : LogLevel::Debug;
     log_message(l, msg ? msg : "");
 }
 
@@ -182,8 +190,8 @@ void report_stat(void* ctx, const char* name, double value) {
 
 } // namespace
 
-RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Sampler& smp, uint32_t spp,
-                             const std::atomic<bool>* cancel)
+RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Sampler& smp,
+                             uint32_t spp, const std::atomic<bool>* cancel)
     : scene(s), accel(a), film(f), sampler(smp), cancel_flag(cancel) {
     gl_host_api& h = api;
     h.version = GILAB_API_VERSION;

@@ -52,8 +52,8 @@ class Progress {
         double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
         int width = 30, fill = int(frac * width);
         std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%  spp %u/%u  %.1f Mrays/s  ETA %.0fs ", fill,
-                     "##############################", width - fill, "", 100 * frac, spp_before, spp_,
-                     elapsed > 0 ? rays / elapsed * 1e-6 : 0.0, eta);
+                     "##############################", width - fill, "", 100 * frac, spp_before,
+                     spp_, elapsed > 0 ? rays / elapsed * 1e-6 : 0.0, eta);
     }
     void pass_done() { done_tiles_ = 0; }
     void finish() {
@@ -75,20 +75,25 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
     const RegisteredIntegrator* reg = plugins.find(scene.integrator.type);
     if (!reg) {
         std::string names;
-        for (const RegisteredIntegrator& r : plugins.integrators()) names += std::string(names.empty() ? "" : ", ") + r.desc->name;
-        throw SceneError(scene.integrator.loc, "integrator \"" + scene.integrator.type + "\" is not provided by any plugin (found: " +
-                                                   (names.empty() ? "none; check --plugin-path" : names) +
-                                                   "); --integrator TYPE overrides the scene's choice");
+        for (const RegisteredIntegrator& r : plugins.integrators())
+            names += std::string(names.empty() ? "" : ", ") + r.desc->name;
+        throw SceneError(scene.integrator.loc,
+                         "integrator \"" + scene.integrator.type +
+                             "\" is not provided by any plugin (found: " +
+                             (names.empty() ? "none; check --plugin-path" : names) +
+                             "); --integrator TYPE overrides the scene's choice");
     }
     ParamBlock params(*reg->desc, scene.integrator, opts.allow_unused);
 
     double need = Film::bytes_needed(scene.film);
     if (need > 0.8 * available_memory_bytes())
-        throw Error("the film (" + std::to_string(scene.film.width) + "x" + std::to_string(scene.film.height) +
-                    ") needs " + std::to_string(int64_t(need / (1 << 20))) + " MiB, more than this machine has");
+        throw Error("the film (" + std::to_string(scene.film.width) + "x" +
+                    std::to_string(scene.film.height) + ") needs " +
+                    std::to_string(int64_t(need / (1 << 20))) + " MiB, more than this machine has");
 
     std::optional<tbb::global_control> threads;
-    if (opts.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, size_t(opts.threads));
+    if (opts.threads > 0)
+        threads.emplace(tbb::global_control::max_allowed_parallelism, size_t(opts.threads));
 
     auto t0 = Clock::now();
     Accel accel(scene);
@@ -100,7 +105,9 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
     ErrorSink err;
     const gl_integrator_desc& d = *reg->desc;
     void* self = d.create(&ctx.api, params.set(), &err.sink);
-    if (!self) throw Error("integrator '" + std::string(d.name) + "' could not be created: " + err.message);
+    if (!self)
+        throw Error("integrator '" + std::string(d.name) +
+                    "' could not be created: " + err.message);
     struct Destroy {
         const gl_integrator_desc& d;
         void* self;
@@ -108,7 +115,8 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
     } destroy{d, self};
 
     if (d.preprocess && d.preprocess(self, &err.sink) != GL_OK)
-        throw Error("integrator '" + std::string(d.name) + "' failed in preprocess: " + err.message);
+        throw Error("integrator '" + std::string(d.name) +
+                    "' failed in preprocess: " + err.message);
 
     RenderResult res;
     res.integrator = d.name;
@@ -122,7 +130,8 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
             if (ctx.api.cancelled(&ctx)) return;
             _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
             const Film::Tile& t = film.tile(i);
-            gl_tile tile{uint32_t(t.x0), uint32_t(t.y0), uint32_t(t.x1), uint32_t(t.y1), uint32_t(i), t.block};
+            gl_tile tile{uint32_t(t.x0), uint32_t(t.y0), uint32_t(t.x1),
+                         uint32_t(t.y1), uint32_t(i),    t.block};
             uint64_t before = thread_ray_count();
             if (d.render_tile(self, &tile, done, count, &err.sink) != GL_OK) ctx.failed = true;
             ctx.rays += thread_ray_count() - before;

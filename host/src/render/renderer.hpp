@@ -15,22 +15,22 @@
 namespace gilab {
 
 struct RenderOptions {
-    int threads = 0;                      // 0: all cores
+    int threads = 0; // 0: all cores
     bool allow_unused = false;
-    bool progress = false;                // draw a progress bar on stderr
+    bool progress = false; // draw a progress bar on stderr
     const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RenderResult {
     Image image;
-    Image variance;                       // per-pixel variance of the mean
+    Image variance; // per-pixel variance of the mean
     double seconds = 0;
     uint64_t rays = 0;
     uint32_t spp_done = 0;
     bool cancelled = false;
     uint64_t nonfinite = 0;
     std::string nonfinite_report;
-    std::map<std::string, double> stats;  // reported by the integrator
+    std::map<std::string, double> stats;                     // reported by the integrator
     std::vector<std::pair<std::string, std::string>> params; // effective integrator parameters
     std::string integrator;
 };

@@ -47,9 +47,12 @@ namespace {
 float to_unit(uint64_t h) { return float(h >> 40) * 0x1p-24f; } // 24 bits: never rounds to 1
 } // namespace
 
-Sampler::Sampler(const SamplerDesc& d) : spp_(uint32_t(std::max(1, d.sample_count))), seed_(d.seed) {
-    if (d.type == "independent") kind_ = Kind::Independent;
-    else if (d.type == "stratified" || d.type == "multijitter") kind_ = Kind::Stratified;
+Sampler::Sampler(const SamplerDesc& d)
+    : spp_(uint32_t(std::max(1, d.sample_count))), seed_(d.seed) {
+    if (d.type == "independent")
+        kind_ = Kind::Independent;
+    else if (d.type == "stratified" || d.type == "multijitter")
+        kind_ = Kind::Stratified;
     else {
         // ldsampler, halton, sobol: low-discrepancy sequences; stratified is the closest we have.
         kind_ = Kind::Stratified;

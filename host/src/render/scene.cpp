@@ -9,7 +9,8 @@ namespace gilab {
 void Distribution1D::build(const std::vector<double>& weights) {
     cdf.assign(weights.size() + 1, 0.f);
     total = 0;
-    for (double w : weights) total += std::max(0.0, w);
+    for (double w : weights)
+        total += std::max(0.0, w);
     double run = 0;
     for (size_t i = 0; i < weights.size(); ++i) {
         run += total > 0 ? std::max(0.0, weights[i]) : 1.0;
@@ -24,8 +25,10 @@ size_t Distribution1D::sample(float u, float* pmf, float* u_remapped) const {
     size_t lo = 0, hi = n - 1;
     while (lo < hi) {
         size_t mid = (lo + hi) / 2;
-        if (cdf[mid + 1] <= u) lo = mid + 1;
-        else hi = mid;
+        if (cdf[mid + 1] <= u)
+            lo = mid + 1;
+        else
+            hi = mid;
     }
     float p = cdf[lo + 1] - cdf[lo];
     if (pmf) *pmf = p;
@@ -85,9 +88,12 @@ void Scene::finalize() {
             e.power = luminance(mean) * kPi * shapes[e.shape].area;
             break;
         }
-        case Emitter::Kind::Point: e.power = 4.0 * kPi * luminance(e.intensity); break;
+        case Emitter::Kind::Point:
+            e.power = 4.0 * kPi * luminance(e.intensity);
+            break;
         case Emitter::Kind::Spot:
-            e.power = 2.0 * kPi * (1.0 - std::cos(0.5 * (e.cutoff + e.beam_width))) * luminance(e.intensity);
+            e.power = 2.0 * kPi * (1.0 - std::cos(0.5 * (e.cutoff + e.beam_width))) *
+                      luminance(e.intensity);
             break;
         case Emitter::Kind::Constant:
             e.power = 4.0 * kPi * kPi * r * r * luminance(e.radiance);

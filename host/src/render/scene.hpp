@@ -27,9 +27,9 @@ struct Distribution1D {
 };
 
 struct Texture {
-    Color value{0.f};              // constant value, or the mean of the bitmap
-    int width = 0, height = 0;     // 0: constant
-    std::vector<Color> pixels;     // row-major, top row first
+    Color value{0.f};                   // constant value, or the mean of the bitmap
+    int width = 0, height = 0;          // 0: constant
+    std::vector<Color> pixels;          // row-major, top row first
     Color eval(float u, float v) const; // bilinear, wrapping
     bool is_constant() const { return width == 0; }
 };
@@ -38,14 +38,14 @@ struct Bsdf {
     enum class Kind { Diffuse, TwoSided };
     Kind kind = Kind::Diffuse;
     std::shared_ptr<const Texture> reflectance;
-    int child = -1;        // for TwoSided
-    std::string name;      // id or type, for messages
+    int child = -1;   // for TwoSided
+    std::string name; // id or type, for messages
 };
 
 struct Mesh {
-    std::vector<Vec3> p;
-    std::vector<Vec3> n;   // per-vertex shading normals, may be empty
-    std::vector<Vec2> uv;  // may be empty
+    std::vector<Vec3> p;  // capacity > size: Embree reads the last vertex as 16 bytes
+    std::vector<Vec3> n;  // per-vertex shading normals, may be empty
+    std::vector<Vec2> uv; // may be empty
     std::vector<glm::uvec3> tris;
 };
 
@@ -66,16 +66,16 @@ struct Shape {
 struct Emitter {
     enum class Kind { Area, Point, Spot, Constant, Directional };
     Kind kind = Kind::Area;
-    Color radiance{0.f};          // area, constant
+    Color radiance{0.f};                             // area, constant
     std::shared_ptr<const Texture> radiance_texture; // area (optional)
-    Color intensity{0.f};         // point, spot
-    Color irradiance{0.f};        // directional
-    int shape = -1;               // area
-    Vec3 position{0.f};           // point, spot
-    Vec3 direction{0.f, 0.f, 1.f};// spot axis, directional travel direction
+    Color intensity{0.f};                            // point, spot
+    Color irradiance{0.f};                           // directional
+    int shape = -1;                                  // area
+    Vec3 position{0.f};                              // point, spot
+    Vec3 direction{0.f, 0.f, 1.f};                   // spot axis, directional travel direction
     float cos_cutoff = 0.f, cos_falloff_start = 1.f, cutoff = 0.f, beam_width = 0.f; // spot
-    double power = 0;             // estimate used to pick emitters
-    float sampling_weight = 1.f;  // user's multiplier on the pick probability
+    double power = 0;            // estimate used to pick emitters
+    float sampling_weight = 1.f; // user's multiplier on the pick probability
     std::string name;
 };
 
@@ -89,7 +89,7 @@ struct FilterDesc {
 
 struct FilmDesc {
     int width = 768, height = 576;
-    std::string pixel_format = "rgb";       // rgb, rgba, luminance
+    std::string pixel_format = "rgb"; // rgb, rgba, luminance
     std::string component_format = "float16";
     FilterDesc filter;
 };

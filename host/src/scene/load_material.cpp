@@ -11,10 +11,12 @@ namespace gilab {
 namespace {
 // Mitsuba BSDFs gilab does not model; they render as diffuse with one warning per type.
 const std::set<std::string> kFallbackBsdfs = {
-    "conductor", "roughconductor", "dielectric", "thindielectric", "roughdielectric", "plastic",
-    "roughplastic", "principled", "principledthin", "blendbsdf", "mask", "bumpmap", "normalmap",
-    "coating", "roughcoating", "phong", "ward", "hk", "difftrans", "null", "polarizer", "measured",
-    "pplastic", "retarder", "circular", "roughdiffuse", "irawan", "dipole", "sssbrdf", "mixturebsdf"};
+    "conductor",    "roughconductor", "dielectric", "thindielectric", "roughdielectric",
+    "plastic",      "roughplastic",   "principled", "principledthin", "blendbsdf",
+    "mask",         "bumpmap",        "normalmap",  "coating",        "roughcoating",
+    "phong",        "ward",           "hk",         "difftrans",      "null",
+    "polarizer",    "measured",       "pplastic",   "retarder",       "circular",
+    "roughdiffuse", "irawan",         "dipole",     "sssbrdf",        "mixturebsdf"};
 } // namespace
 
 std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
@@ -24,8 +26,10 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
         throw SceneError(obj.loc, "expected a <texture>, but this names a <" + obj.node->tag + ">");
     Properties p = props(*obj.node);
     if (p.type() != "bitmap")
-        throw SceneError(obj.node->loc, "texture type \"" + p.type() + "\" is not supported; gilab has \"bitmap\"");
-    if (!p.has("filename")) throw SceneError(obj.node->loc, "<texture type=\"bitmap\"> needs a filename");
+        throw SceneError(obj.node->loc, "texture type \"" + p.type() +
+                                            "\" is not supported; gilab has \"bitmap\"");
+    if (!p.has("filename"))
+        throw SceneError(obj.node->loc, "<texture type=\"bitmap\"> needs a filename");
     std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
     bool raw = p.get_bool("raw", false);
     p.get_string("filter_type", "bilinear");
@@ -36,8 +40,8 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
     return tex;
 }
 
-std::shared_ptr<const Texture> Loader::color_or_texture(const Properties& p, const std::string& name,
-                                                        Color def) {
+std::shared_ptr<const Texture> Loader::color_or_texture(const Properties& p,
+                                                        const std::string& name, Color def) {
     if (auto child = p.child_named(name)) return build_texture(*child);
     auto t = std::make_shared<Texture>();
     t->value = p.get_color(name, def);
@@ -57,22 +61,29 @@ int Loader::build_bsdf(const ChildObject& obj) {
         finish(p);
     } else if (p.type() == "twosided") {
         std::vector<ChildObject> kids = p.children("bsdf");
-        if (kids.size() != 1) throw SceneError(obj.node->loc, "twosided needs exactly one nested <bsdf>");
+        if (kids.size() != 1)
+            throw SceneError(obj.node->loc, "twosided needs exactly one nested <bsdf>");
         b.kind = Bsdf::Kind::TwoSided;
         b.child = build_bsdf(kids[0]);
         finish(p);
     } else if (kFallbackBsdfs.count(p.type())) {
         if (fallback_warned_.insert(p.type()).second)
             warn(obj.node->loc.str() + ": BSDF \"" + p.type() +
-                 "\" is not modelled; rendering it as diffuse with its diffuse reflectance (0.5 if none)");
+                 "\" is not modelled; rendering it as diffuse with its diffuse reflectance (0.5 if "
+                 "none)");
         std::string name = p.has("diffuse_reflectance") ? "diffuse_reflectance" : "reflectance";
-        if (p.child_named(name) || p.has(name)) b.reflectance = color_or_texture(p, name, Color(0.5f));
-        else b.reflectance = color_or_texture(p, "base_color", Color(0.5f));
-        for (const ChildObject& c : p.children("bsdf")) build_bsdf(c); // validate nested ones
+        if (p.child_named(name) || p.has(name))
+            b.reflectance = color_or_texture(p, name, Color(0.5f));
+        else
+            b.reflectance = color_or_texture(p, "base_color", Color(0.5f));
+        for (const ChildObject& c : p.children("bsdf"))
+            build_bsdf(c); // validate nested ones
         p.mark_all_used();
     } else {
-        throw SceneError(obj.node->loc, "BSDF type \"" + p.type() + "\" is unknown; gilab models diffuse "
-                                        "and twosided (other Mitsuba BSDFs fall back to diffuse)");
+        throw SceneError(obj.node->loc,
+                         "BSDF type \"" + p.type() +
+                             "\" is unknown; gilab models diffuse "
+                             "and twosided (other Mitsuba BSDFs fall back to diffuse)");
     }
     int index = int(scene_.bsdfs.size());
     scene_.bsdfs.push_back(std::move(b));
@@ -87,7 +98,8 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
     const std::string& type = p.type();
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
     e.sampling_weight = p.get_float("sampling_weight", 1.f);
-    if (!(e.sampling_weight >= 0.f)) throw SceneError(p.loc_of("sampling_weight"), "sampling_weight must be >= 0");
+    if (!(e.sampling_weight >= 0.f))
+        throw SceneError(p.loc_of("sampling_weight"), "sampling_weight must be >= 0");
     auto check_color = [&](const std::string& name, Color c) {
         if (c.x < 0.f || c.y < 0.f || c.z < 0.f)
             warn(p.loc_of(name).str() + ": " + name + " has negative components");
@@ -112,7 +124,8 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
             float cutoff = p.get_float("cutoff_angle", 20.f);
             float beam = p.get_float("beam_width", cutoff * 0.75f);
             if (!(cutoff > 0.f && cutoff <= 180.f) || !(beam > 0.f && beam <= cutoff))
-                throw SceneError(node.loc, "spot needs 0 < beam_width <= cutoff_angle <= 180 degrees");
+                throw SceneError(node.loc,
+                                 "spot needs 0 < beam_width <= cutoff_angle <= 180 degrees");
             e.cutoff = glm::radians(cutoff);
             e.beam_width = glm::radians(beam);
             e.cos_cutoff = std::cos(e.cutoff);
@@ -125,11 +138,13 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
         e.kind = Emitter::Kind::Directional;
         e.irradiance = check_color("irradiance", p.get_color("irradiance", Color(1.f)));
         Vec3 d = p.has("direction") ? p.get_vector("direction", Vec3(0, 0, 1)) : Vec3(to_world[2]);
-        if (glm::length(d) == 0.f) throw SceneError(node.loc, "directional emitter needs a nonzero direction");
+        if (glm::length(d) == 0.f)
+            throw SceneError(node.loc, "directional emitter needs a nonzero direction");
         e.direction = glm::normalize(d);
     } else {
-        throw SceneError(node.loc, "emitter type \"" + type + "\" is not supported; expected area, point, "
-                                   "spot, constant or directional");
+        throw SceneError(node.loc, "emitter type \"" + type +
+                                       "\" is not supported; expected area, point, "
+                                       "spot, constant or directional");
     }
     finish(p);
     scene_.emitters.push_back(std::move(e));

@@ -10,10 +10,10 @@ namespace gilab {
 
 namespace {
 
+// Flat built-in shapes carry no vertex normals: the shading normal is the geometric one.
 Mesh make_rectangle() {
     Mesh m;
     m.p = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
-    m.n.assign(4, Vec3(0, 0, 1));
     m.uv = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     m.tris = {{0, 1, 2}, {0, 2, 3}};
     return m;
@@ -32,7 +32,6 @@ Mesh make_cube() {
             uint32_t base = uint32_t(m.p.size());
             Vec3 c = n;
             m.p.insert(m.p.end(), {c - a - b, c + a - b, c + a + b, c - a + b});
-            m.n.insert(m.n.end(), 4, n);
             m.uv.insert(m.uv.end(), {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
             m.tris.push_back({base, base + 1, base + 2});
             m.tris.push_back({base, base + 2, base + 3});
@@ -50,7 +49,6 @@ Mesh make_disk() {
         m.p.push_back({std::cos(phi), std::sin(phi), 0});
         m.uv.push_back({0.5f + 0.5f * std::cos(phi), 0.5f + 0.5f * std::sin(phi)});
     }
-    m.n.assign(m.p.size(), Vec3(0, 0, 1));
     for (int i = 0; i < kSegments; ++i)
         m.tris.push_back({0u, uint32_t(1 + i), uint32_t(1 + (i + 1) % kSegments)});
     return m;
@@ -58,7 +56,8 @@ Mesh make_disk() {
 
 void transform_mesh(Mesh& m, const glm::mat4& to_world) {
     glm::mat3 normal_m = glm::inverseTranspose(glm::mat3(to_world));
-    for (Vec3& p : m.p) p = Vec3(to_world * glm::vec4(p, 1.f));
+    for (Vec3& p : m.p)
+        p = Vec3(to_world * glm::vec4(p, 1.f));
     for (Vec3& n : m.n) {
         Vec3 t = normal_m * n;
         float len = glm::length(t);
@@ -75,13 +74,16 @@ void Loader::build_shape(const XmlNode& node) {
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
     const std::string& type = p.type();
     if (type == "obj" || type == "ply") {
-        if (!p.has("filename")) throw SceneError(node.loc, "<shape type=\"" + type + "\"> needs a filename");
+        if (!p.has("filename"))
+            throw SceneError(node.loc, "<shape type=\"" + type + "\"> needs a filename");
         std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
-        s.mesh = type == "obj" ? load_obj(file, p.loc_of("filename")) : load_ply(file, p.loc_of("filename"));
+        s.mesh = type == "obj" ? load_obj(file, p.loc_of("filename"))
+                               : load_ply(file, p.loc_of("filename"));
         s.name = file;
         if (p.get_bool("face_normals", false)) s.mesh.n.clear();
         if (!p.get_bool("flip_tex_coords", true))
-            for (Vec2& uv : s.mesh.uv) uv.y = 1.f - uv.y;
+            for (Vec2& uv : s.mesh.uv)
+                uv.y = 1.f - uv.y;
     } else if (type == "rectangle") {
         s.mesh = make_rectangle();
     } else if (type == "cube") {
@@ -96,14 +98,17 @@ void Loader::build_shape(const XmlNode& node) {
         s.center = Vec3(to_world * glm::vec4(center, 1.f));
         s.radius = radius * glm::length(Vec3(to_world[0]));
     } else {
-        throw SceneError(node.loc, "shape type \"" + type + "\" is not supported; expected obj, ply, "
-                                   "rectangle, cube, disk or sphere");
+        throw SceneError(node.loc, "shape type \"" + type +
+                                       "\" is not supported; expected obj, ply, "
+                                       "rectangle, cube, disk or sphere");
     }
     if (s.kind == Shape::Kind::Triangles) {
         transform_mesh(s.mesh, to_world);
+        s.mesh.p.reserve(s.mesh.p.size() + 1); // Embree reads the last vertex as 16 bytes
         for (const Vec3& v : s.mesh.p)
             if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-                throw SceneError(node.loc, "shape '" + s.name + "' has non-finite vertices after to_world");
+                throw SceneError(node.loc,
+                                 "shape '" + s.name + "' has non-finite vertices after to_world");
         std::vector<double> areas;
         areas.reserve(s.mesh.tris.size());
         for (const glm::uvec3& t : s.mesh.tris) {
@@ -122,7 +127,8 @@ void Loader::build_shape(const XmlNode& node) {
     if (bsdfs.size() > 1) throw SceneError(bsdfs[1].loc, "a shape takes at most one <bsdf>");
     if (!bsdfs.empty()) s.bsdf = build_bsdf(bsdfs[0]);
     std::vector<ChildObject> emitters = p.children("emitter");
-    if (emitters.size() > 1) throw SceneError(emitters[1].loc, "a shape takes at most one <emitter>");
+    if (emitters.size() > 1)
+        throw SceneError(emitters[1].loc, "a shape takes at most one <emitter>");
     scene_.shapes.push_back(std::move(s));
     if (!emitters.empty()) {
         if (emitters[0].node->attr_or("type", "") != "area")

@@ -31,7 +31,8 @@ std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) 
     fs::path p(name);
     if (p.is_absolute()) return p.string();
     std::vector<fs::path> dirs = {fs::path(loc.file).parent_path()};
-    for (const std::string& d : xml_.search_dirs) dirs.push_back(d);
+    for (const std::string& d : xml_.search_dirs)
+        dirs.push_back(d);
     std::error_code ec;
     for (const fs::path& d : dirs) {
         fs::path c = d / p;
@@ -47,7 +48,8 @@ void Loader::run() {
             have_integrator_ = true;
             if (!opts_.integrator) build_integrator(c);
         } else if (c.tag == "sensor") {
-            if (have_sensor_) throw SceneError(c.loc, "the scene has a second <sensor>; gilab renders one");
+            if (have_sensor_)
+                throw SceneError(c.loc, "the scene has a second <sensor>; gilab renders one");
             have_sensor_ = true;
             build_sensor(c);
         } else if (c.tag == "shape") {
@@ -56,15 +58,18 @@ void Loader::run() {
             std::string type = c.attr_or("type", "");
             if (type == "area") {
                 if (c.attr_or("id", "").empty())
-                    throw SceneError(c.loc, "an area emitter must be nested in (or referenced by) a <shape>");
+                    throw SceneError(
+                        c.loc, "an area emitter must be nested in (or referenced by) a <shape>");
                 continue; // built by the shape that references it
             }
             build_emitter(c, -1);
         } else if (c.tag == "bsdf" || c.tag == "texture") {
             continue; // built on reference
         } else {
-            throw SceneError(c.loc, "unknown element <" + c.tag + "> in <scene>; expected integrator, "
-                                    "sensor, shape, emitter, bsdf, texture, include, default or path");
+            throw SceneError(c.loc,
+                             "unknown element <" + c.tag +
+                                 "> in <scene>; expected integrator, "
+                                 "sensor, shape, emitter, bsdf, texture, include, default or path");
         }
     }
     if (opts_.integrator) scene_.integrator = parse_integrator_spec(*opts_.integrator);
@@ -84,7 +89,8 @@ void Loader::build_integrator(const XmlNode& node) {
         const XmlNode* child = nullptr;
         for (const XmlNode& c : n->children)
             if (c.tag == "integrator") child = &c;
-        if (!child) throw SceneError(n->loc, "<integrator type=\"moment\"> needs a nested integrator");
+        if (!child)
+            throw SceneError(n->loc, "<integrator type=\"moment\"> needs a nested integrator");
         n = child;
     }
     scene_.integrator.type = n->attr("type");
@@ -108,10 +114,12 @@ void Loader::build_sensor(const XmlNode& node) {
     Properties p = props(node);
     std::string type = p.type();
     if (type != "perspective")
-        throw SceneError(node.loc, "sensor type \"" + type + "\" is not supported; gilab has \"perspective\"");
+        throw SceneError(node.loc, "sensor type \"" + type +
+                                       "\" is not supported; gilab has \"perspective\"");
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
     float fov = p.get_float("fov", 45.f);
-    if (!(fov > 0.f && fov < 180.f)) throw SceneError(p.loc_of("fov"), "fov must be in (0, 180) degrees");
+    if (!(fov > 0.f && fov < 180.f))
+        throw SceneError(p.loc_of("fov"), "fov must be in (0, 180) degrees");
     std::string axis = p.get_string("fov_axis", "x");
     float near_clip = p.get_float("near_clip", 1e-2f), far_clip = p.get_float("far_clip", 1e4f);
     if (!(near_clip > 0.f) || !(far_clip > near_clip))
@@ -123,18 +131,22 @@ void Loader::build_sensor(const XmlNode& node) {
     for (const ChildObject& f : p.children("film")) {
         Properties fp = props(*f.node);
         if (fp.type() != "hdrfilm" && fp.type() != "ldrfilm")
-            throw SceneError(f.loc, "film type \"" + fp.type() + "\" is not supported; expected hdrfilm or ldrfilm");
+            throw SceneError(f.loc, "film type \"" + fp.type() +
+                                        "\" is not supported; expected hdrfilm or ldrfilm");
         FilmDesc& film = scene_.film;
         film.width = int(fp.get_int("width", 768));
         film.height = int(fp.get_int("height", 576));
         if (film.width <= 0 || film.height <= 0 || film.width > 1 << 16 || film.height > 1 << 16)
             throw SceneError(f.loc, "film width and height must be in [1, 65536]");
         film.pixel_format = fp.get_string("pixel_format", "rgb");
-        if (film.pixel_format != "rgb" && film.pixel_format != "rgba" && film.pixel_format != "luminance")
-            throw SceneError(fp.loc_of("pixel_format"), "pixel_format must be rgb, rgba or luminance");
+        if (film.pixel_format != "rgb" && film.pixel_format != "rgba" &&
+            film.pixel_format != "luminance")
+            throw SceneError(fp.loc_of("pixel_format"),
+                             "pixel_format must be rgb, rgba or luminance");
         film.component_format = fp.get_string("component_format", "float16");
         if (film.component_format != "float16" && film.component_format != "float32")
-            throw SceneError(fp.loc_of("component_format"), "component_format must be float16 or float32");
+            throw SceneError(fp.loc_of("component_format"),
+                             "component_format must be float16 or float32");
         std::string ff = fp.get_string("file_format", "openexr");
         (void)ff; // the output name's extension decides; the scene's choice is advisory
         fp.get_bool("banner", false);
@@ -157,22 +169,26 @@ void Loader::build_sensor(const XmlNode& node) {
                 fd.stddev = rp.get_float("stddev", 0.5f);
                 fd.radius = 4.f * fd.stddev;
             } else {
-                throw SceneError(r.loc, "rfilter type \"" + rp.type() + "\" is not supported; expected box, tent or gaussian");
+                throw SceneError(r.loc, "rfilter type \"" + rp.type() +
+                                            "\" is not supported; expected box, tent or gaussian");
             }
-            if (!(fd.radius > 0.f) || fd.radius > 16.f) throw SceneError(r.loc, "filter radius must be in (0, 16]");
+            if (!(fd.radius > 0.f) || fd.radius > 16.f)
+                throw SceneError(r.loc, "filter radius must be in (0, 16]");
             finish(rp);
         }
         finish(fp);
     }
     for (const ChildObject& s : p.children("sampler")) {
         Properties sp = props(*s.node);
-        static const std::set<std::string> known = {"independent", "stratified", "multijitter", "ldsampler",
-                                                    "halton", "sobol", "orthogonal"};
+        static const std::set<std::string> known = {"independent", "stratified", "multijitter",
+                                                    "ldsampler",   "halton",     "sobol",
+                                                    "orthogonal"};
         if (!known.count(sp.type()))
             throw SceneError(s.loc, "sampler type \"" + sp.type() + "\" is not supported");
         scene_.sampler.type = sp.type();
         int64_t n = sp.get_int("sample_count", 4);
-        if (n < 1 || n > (int64_t(1) << 30)) throw SceneError(sp.loc_of("sample_count"), "sample_count must be in [1, 2^30]");
+        if (n < 1 || n > (int64_t(1) << 30))
+            throw SceneError(sp.loc_of("sample_count"), "sample_count must be in [1, 2^30]");
         scene_.sampler.sample_count = int(n);
         int64_t seed = sp.get_int("seed", 0);
         scene_.sampler.seed = uint64_t(seed);
@@ -195,13 +211,15 @@ IntegratorDesc parse_integrator_spec(const std::string& spec) {
     IntegratorDesc d;
     size_t colon = spec.find(':');
     d.type = spec.substr(0, colon);
-    if (d.type.empty()) throw SceneError({}, "--integrator needs a type, e.g. path or path:max_depth=3");
+    if (d.type.empty())
+        throw SceneError({}, "--integrator needs a type, e.g. path or path:max_depth=3");
     if (colon == std::string::npos) return d;
     std::string rest = spec.substr(colon + 1);
     size_t start = 0;
     while (start <= rest.size()) {
         size_t comma = rest.find(',', start);
-        std::string kv = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        std::string kv =
+            rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
         size_t eq = kv.find('=');
         if (eq == std::string::npos || eq == 0)
             throw SceneError({}, "--integrator parameter \"" + kv + "\" is not name=value");
@@ -228,7 +246,8 @@ IntegratorDesc parse_integrator_spec(const std::string& spec) {
     return d;
 }
 
-Scene load_scene_string(const std::string& text, const std::string& virtual_path, const LoadOptions& opts) {
+Scene load_scene_string(const std::string& text, const std::string& virtual_path,
+                        const LoadOptions& opts) {
     XmlOptions xo;
     xo.defines = opts.defines;
     XmlScene xml = load_xml_scene_string(text, virtual_path, xo);

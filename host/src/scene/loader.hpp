@@ -14,10 +14,10 @@ namespace gilab {
 
 struct LoadOptions {
     std::map<std::string, std::string> defines; // -D name=value
-    bool allow_unused = false;                    // unused parameters warn instead of failing
-    std::optional<std::string> integrator;        // --integrator TYPE[:k=v,...] replaces the scene's
-    std::optional<int> spp;                       // --spp
-    std::optional<uint64_t> seed;                 // --seed
+    bool allow_unused = false;                  // unused parameters warn instead of failing
+    std::optional<std::string> integrator;      // --integrator TYPE[:k=v,...] replaces the scene's
+    std::optional<int> spp;                     // --spp
+    std::optional<uint64_t> seed;               // --seed
 };
 
 Scene load_scene(const std::string& path, const LoadOptions& options);

@@ -16,7 +16,8 @@ class Loader {
     // object builders; each returns an index into the scene's tables
     int build_bsdf(const ChildObject& obj);
     std::shared_ptr<const Texture> build_texture(const ChildObject& obj);
-    std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name, Color def);
+    std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name,
+                                                    Color def);
     void build_shape(const XmlNode& node);
     int build_emitter(const XmlNode& node, int shape);
     void build_sensor(const XmlNode& node);

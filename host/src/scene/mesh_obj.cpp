@@ -34,7 +34,8 @@ Mesh load_obj(const std::string& path, const SourceLoc& loc) {
         size_t offset = 0;
         for (auto fv : s.mesh.num_face_vertices) {
             if (fv != 3)
-                throw SceneError(loc, "OBJ '" + path + "': a face has " + std::to_string(int(fv)) + " vertices after triangulation");
+                throw SceneError(loc, "OBJ '" + path + "': a face has " + std::to_string(int(fv)) +
+                                          " vertices after triangulation");
             uint32_t tri[3];
             for (int k = 0; k < 3; ++k) {
                 const tinyobj::index_t& i = ind[offset + k];

@@ -13,10 +13,10 @@ enum class Fmt { Ascii, Little, Big };
 
 struct PlyProp {
     std::string name;
-    int size = 0;          // bytes of the value (or of the list items)
+    int size = 0; // bytes of the value (or of the list items)
     bool is_float = false, is_signed = false;
     bool is_list = false;
-    int count_size = 0;    // bytes of the list count
+    int count_size = 0; // bytes of the list count
 };
 
 struct PlyElement {
@@ -26,11 +26,17 @@ struct PlyElement {
 };
 
 bool type_info(const std::string& t, int& size, bool& is_float, bool& is_signed) {
-    struct T { const char* a; const char* b; int size; bool f, s; };
-    static const T types[] = {{"char", "int8", 1, false, true},     {"uchar", "uint8", 1, false, false},
-                              {"short", "int16", 2, false, true},   {"ushort", "uint16", 2, false, false},
-                              {"int", "int32", 4, false, true},     {"uint", "uint32", 4, false, false},
-                              {"float", "float32", 4, true, true},  {"double", "float64", 8, true, true}};
+    struct T {
+        const char* a;
+        const char* b;
+        int size;
+        bool f, s;
+    };
+    static const T types[] = {
+        {"char", "int8", 1, false, true},    {"uchar", "uint8", 1, false, false},
+        {"short", "int16", 2, false, true},  {"ushort", "uint16", 2, false, false},
+        {"int", "int32", 4, false, true},    {"uint", "uint32", 4, false, false},
+        {"float", "float32", 4, true, true}, {"double", "float64", 8, true, true}};
     for (const T& x : types)
         if (t == x.a || t == x.b) {
             size = x.size;
@@ -55,9 +61,12 @@ class PlyReader {
         parse_header();
         Mesh m;
         for (const PlyElement& e : elements_) {
-            if (e.name == "vertex") read_vertices(e, m);
-            else if (e.name == "face") read_faces(e, m);
-            else skip_element(e);
+            if (e.name == "vertex")
+                read_vertices(e, m);
+            else if (e.name == "face")
+                read_faces(e, m);
+            else
+                skip_element(e);
         }
         if (m.p.empty() || m.tris.empty()) fail("no vertices or no faces");
         return m;
@@ -86,10 +95,14 @@ class PlyReader {
             if (kw == "format") {
                 std::string f;
                 ls >> f;
-                if (f == "ascii") fmt_ = Fmt::Ascii;
-                else if (f == "binary_little_endian") fmt_ = Fmt::Little;
-                else if (f == "binary_big_endian") fmt_ = Fmt::Big;
-                else fail("unknown format '" + f + "'");
+                if (f == "ascii")
+                    fmt_ = Fmt::Ascii;
+                else if (f == "binary_little_endian")
+                    fmt_ = Fmt::Little;
+                else if (f == "binary_big_endian")
+                    fmt_ = Fmt::Big;
+                else
+                    fail("unknown format '" + f + "'");
             } else if (kw == "element") {
                 PlyElement e;
                 std::string count;
@@ -111,12 +124,15 @@ class PlyReader {
                     std::string ct, it;
                     ls >> ct >> it >> p.name;
                     bool f, s;
-                    if (!type_info(ct, p.count_size, f, s) || f) fail("bad list count type '" + ct + "'");
-                    if (!type_info(it, p.size, p.is_float, p.is_signed)) fail("bad list item type '" + it + "'");
+                    if (!type_info(ct, p.count_size, f, s) || f)
+                        fail("bad list count type '" + ct + "'");
+                    if (!type_info(it, p.size, p.is_float, p.is_signed))
+                        fail("bad list item type '" + it + "'");
                     p.is_list = true;
                 } else {
                     ls >> p.name;
-                    if (!type_info(t, p.size, p.is_float, p.is_signed)) fail("bad property type '" + t + "'");
+                    if (!type_info(t, p.size, p.is_float, p.is_signed))
+                        fail("bad property type '" + t + "'");
                 }
                 elements_.back().props.push_back(p);
             } else if (kw == "end_header") {
@@ -131,7 +147,8 @@ class PlyReader {
         uint64_t min_bytes = 0;
         for (const PlyElement& e : elements_) {
             uint64_t row = 0;
-            for (const PlyProp& p : e.props) row += p.is_list ? p.count_size : p.size;
+            for (const PlyProp& p : e.props)
+                row += p.is_list ? p.count_size : p.size;
             if (fmt_ == Fmt::Ascii) row = std::max<uint64_t>(row ? 2 * e.props.size() : 0, 0);
             if (row && e.count > (data_.size() - pos_) / row + 1)
                 fail("element '" + e.name + "' declares " + std::to_string(e.count) +
@@ -143,7 +160,8 @@ class PlyReader {
 
     double read_value(int size, bool is_float, bool is_signed) {
         if (fmt_ == Fmt::Ascii) {
-            while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+            while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_])))
+                ++pos_;
             if (pos_ >= data_.size()) fail("file ends early (truncated)");
             const char* b = data_.c_str() + pos_;
             char* end = nullptr;
@@ -168,7 +186,8 @@ class PlyReader {
             return d;
         }
         uint64_t u = 0;
-        for (int i = size - 1; i >= 0; --i) u = (u << 8) | buf[i];
+        for (int i = size - 1; i >= 0; --i)
+            u = (u << 8) | buf[i];
         if (is_signed && size < 8 && (u >> (size * 8 - 1)) & 1) u |= ~uint64_t(0) << (size * 8);
         return is_signed ? double(int64_t(u)) : double(u);
     }
@@ -178,10 +197,22 @@ class PlyReader {
         for (size_t i = 0; i < e.props.size(); ++i) {
             const std::string& n = e.props[i].name;
             int k = int(i);
-            if (n == "x") ix = k; else if (n == "y") iy = k; else if (n == "z") iz = k;
-            else if (n == "nx") inx = k; else if (n == "ny") iny = k; else if (n == "nz") inz = k;
-            else if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s") iu = k;
-            else if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t") iv = k;
+            if (n == "x")
+                ix = k;
+            else if (n == "y")
+                iy = k;
+            else if (n == "z")
+                iz = k;
+            else if (n == "nx")
+                inx = k;
+            else if (n == "ny")
+                iny = k;
+            else if (n == "nz")
+                inz = k;
+            else if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s")
+                iu = k;
+            else if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t")
+                iv = k;
         }
         if (ix < 0 || iy < 0 || iz < 0) fail("vertices have no x, y, z");
         bool has_n = inx >= 0 && iny >= 0 && inz >= 0, has_uv = iu >= 0 && iv >= 0;
@@ -192,7 +223,8 @@ class PlyReader {
                 const PlyProp& p = e.props[k];
                 if (p.is_list) {
                     uint64_t n = uint64_t(read_value(p.count_size, false, false));
-                    for (uint64_t j = 0; j < n; ++j) read_value(p.size, p.is_float, p.is_signed);
+                    for (uint64_t j = 0; j < n; ++j)
+                        read_value(p.size, p.is_float, p.is_signed);
                     row[k] = 0;
                 } else {
                     row[k] = read_value(p.size, p.is_float, p.is_signed);
@@ -210,7 +242,8 @@ class PlyReader {
     void read_faces(const PlyElement& e, Mesh& m) {
         int list = -1;
         for (size_t i = 0; i < e.props.size(); ++i)
-            if (e.props[i].is_list && (e.props[i].name == "vertex_indices" || e.props[i].name == "vertex_index"))
+            if (e.props[i].is_list &&
+                (e.props[i].name == "vertex_indices" || e.props[i].name == "vertex_index"))
                 list = int(i);
         if (list < 0) fail("faces have no vertex_indices list");
         std::vector<uint32_t> poly;
@@ -223,19 +256,23 @@ class PlyReader {
                 }
                 uint64_t n = uint64_t(read_value(p.count_size, false, false));
                 if (int(k) != list) {
-                    for (uint64_t j = 0; j < n; ++j) read_value(p.size, p.is_float, p.is_signed);
+                    for (uint64_t j = 0; j < n; ++j)
+                        read_value(p.size, p.is_float, p.is_signed);
                     continue;
                 }
-                if (n < 3 || n > 1024) fail("face " + std::to_string(i) + " has " + std::to_string(n) + " vertices");
+                if (n < 3 || n > 1024)
+                    fail("face " + std::to_string(i) + " has " + std::to_string(n) + " vertices");
                 poly.clear();
                 for (uint64_t j = 0; j < n; ++j) {
                     double idx = read_value(p.size, p.is_float, p.is_signed);
                     if (!(idx >= 0) || idx >= double(m.p.size()))
-                        fail("face " + std::to_string(i) + " has vertex index " + std::to_string(int64_t(idx)) +
-                             " out of range [0, " + std::to_string(m.p.size()) + ")");
+                        fail("face " + std::to_string(i) + " has vertex index " +
+                             std::to_string(int64_t(idx)) + " out of range [0, " +
+                             std::to_string(m.p.size()) + ")");
                     poly.push_back(uint32_t(idx));
                 }
-                for (size_t j = 1; j + 1 < poly.size(); ++j) m.tris.emplace_back(poly[0], poly[j], poly[j + 1]);
+                for (size_t j = 1; j + 1 < poly.size(); ++j)
+                    m.tris.emplace_back(poly[0], poly[j], poly[j + 1]);
             }
         }
     }
@@ -244,7 +281,8 @@ class PlyReader {
         for (uint64_t i = 0; i < e.count; ++i)
             for (const PlyProp& p : e.props) {
                 uint64_t n = p.is_list ? uint64_t(read_value(p.count_size, false, false)) : 1;
-                for (uint64_t j = 0; j < n; ++j) read_value(p.size, p.is_float, p.is_signed);
+                for (uint64_t j = 0; j < n; ++j)
+                    read_value(p.size, p.is_float, p.is_signed);
             }
     }
 

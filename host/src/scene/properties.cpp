@@ -14,14 +14,22 @@ namespace gilab {
 
 const char* kind_name(Property::Kind k) {
     switch (k) {
-    case Property::Kind::Bool: return "boolean";
-    case Property::Kind::Int: return "integer";
-    case Property::Kind::Float: return "float";
-    case Property::Kind::String: return "string";
-    case Property::Kind::Color: return "rgb/spectrum";
-    case Property::Kind::Point: return "point";
-    case Property::Kind::Vector: return "vector";
-    case Property::Kind::Transform: return "transform";
+    case Property::Kind::Bool:
+        return "boolean";
+    case Property::Kind::Int:
+        return "integer";
+    case Property::Kind::Float:
+        return "float";
+    case Property::Kind::String:
+        return "string";
+    case Property::Kind::Color:
+        return "rgb/spectrum";
+    case Property::Kind::Point:
+        return "point";
+    case Property::Kind::Vector:
+        return "vector";
+    case Property::Kind::Transform:
+        return "transform";
     }
     return "?";
 }
@@ -31,9 +39,9 @@ double parse_float(const std::string& s, const SourceLoc& loc) {
     char* end = nullptr;
     errno = 0;
     double v = std::strtod(begin, &end);
-    while (end && *end && std::isspace(static_cast<unsigned char>(*end))) ++end;
-    if (end == begin || *end != '\0')
-        throw SceneError(loc, "expected a number, got \"" + s + "\"");
+    while (end && *end && std::isspace(static_cast<unsigned char>(*end)))
+        ++end;
+    if (end == begin || *end != '\0') throw SceneError(loc, "expected a number, got \"" + s + "\"");
     if (!std::isfinite(v) || errno == ERANGE) {
         if (!(errno == ERANGE && std::isfinite(v))) // underflow to 0/denormal is fine
             throw SceneError(loc, "the number \"" + s + "\" is not finite or overflows");
@@ -47,7 +55,8 @@ int64_t parse_int(const std::string& s, const SourceLoc& loc) {
     char* end = nullptr;
     errno = 0;
     long long v = std::strtoll(begin, &end, 10);
-    while (end && *end && std::isspace(static_cast<unsigned char>(*end))) ++end;
+    while (end && *end && std::isspace(static_cast<unsigned char>(*end)))
+        ++end;
     if (end == begin || *end != '\0')
         throw SceneError(loc, "expected an integer, got \"" + s + "\"");
     if (errno == ERANGE) throw SceneError(loc, "the integer \"" + s + "\" overflows");
@@ -68,8 +77,10 @@ std::vector<double> parse_float_list(const std::string& s, const SourceLoc& loc)
         token.clear();
     };
     for (char c : s) {
-        if (c == ',' || std::isspace(static_cast<unsigned char>(c))) flush();
-        else token += c;
+        if (c == ',' || std::isspace(static_cast<unsigned char>(c)))
+            flush();
+        else
+            token += c;
     }
     flush();
     return out;
@@ -133,12 +144,15 @@ glm::mat4 transform_step(const XmlNode& c) {
         glm::mat4 m(1.f);
         if (f.size() == 16) {
             for (int r = 0; r < 4; ++r)
-                for (int k = 0; k < 4; ++k) m[k][r] = float(f[r * 4 + k]); // row-major input
+                for (int k = 0; k < 4; ++k)
+                    m[k][r] = float(f[r * 4 + k]); // row-major input
         } else if (f.size() == 9) {
             for (int r = 0; r < 3; ++r)
-                for (int k = 0; k < 3; ++k) m[k][r] = float(f[r * 3 + k]);
+                for (int k = 0; k < 3; ++k)
+                    m[k][r] = float(f[r * 3 + k]);
         } else {
-            throw SceneError(c.loc, "<matrix> needs 16 (or 9) numbers, got " + std::to_string(f.size()));
+            throw SceneError(c.loc,
+                             "<matrix> needs 16 (or 9) numbers, got " + std::to_string(f.size()));
         }
         return m;
     } else if (c.tag == "lookat") {
@@ -179,8 +193,10 @@ Color parse_color(const XmlNode& n) {
     }
     std::vector<double> f = parse_float_list(value, n.loc);
     Color c;
-    if (f.size() == 1) c = Color(float(f[0]));
-    else if (f.size() == 3 && n.tag != "spectrum") c = Color(float(f[0]), float(f[1]), float(f[2]));
+    if (f.size() == 1)
+        c = Color(float(f[0]));
+    else if (f.size() == 3 && n.tag != "spectrum")
+        c = Color(float(f[0]), float(f[1]), float(f[2]));
     else
         throw SceneError(n.loc, "<" + n.tag + "> needs 1" + (n.tag == "spectrum" ? "" : " or 3") +
                                     " values, got " + std::to_string(f.size()));
@@ -188,8 +204,8 @@ Color parse_color(const XmlNode& n) {
     return c;
 }
 
-const std::set<std::string> kObjectTags = {"bsdf", "emitter", "texture", "shape", "sampler",
-                                           "film", "rfilter", "sensor", "integrator", "ref"};
+const std::set<std::string> kObjectTags = {"bsdf", "emitter", "texture", "shape",      "sampler",
+                                           "film", "rfilter", "sensor",  "integrator", "ref"};
 
 } // namespace
 
@@ -203,7 +219,8 @@ glm::mat4 parse_transform(const XmlNode& node) {
     float det = glm::determinant(glm::mat3(m));
     bool finite = true;
     for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) finite = finite && std::isfinite(m[i][j]);
+        for (int j = 0; j < 4; ++j)
+            finite = finite && std::isfinite(m[i][j]);
     if (!finite || !(std::abs(det) > 1e-36f))
         throw SceneError(node.loc, "singular or non-finite transform (determinant " +
                                        std::to_string(det) + ")");
@@ -227,7 +244,8 @@ Properties::Properties(const XmlNode& node, const IdTable& ids) {
                 ch.obj.name = c.attr_or("name", "");
                 c.check_attrs_used();
                 auto it = ids.find(id);
-                if (it == ids.end()) throw SceneError(c.loc, "<ref id=\"" + id + "\"> names no object");
+                if (it == ids.end())
+                    throw SceneError(c.loc, "<ref id=\"" + id + "\"> names no object");
                 ch.obj.node = it->second;
                 ch.tag = it->second->tag;
             } else {
@@ -265,8 +283,7 @@ Properties::Properties(const XmlNode& node, const IdTable& ids) {
             throw SceneError(c.loc, "unknown element <" + c.tag + "> inside <" + tag_ + ">");
         }
         c.check_attrs_used();
-        if (props_.count(name))
-            throw SceneError(c.loc, "parameter '" + name + "' is given twice");
+        if (props_.count(name)) throw SceneError(c.loc, "parameter '" + name + "' is given twice");
         props_[name] = p;
     }
 }
@@ -285,8 +302,8 @@ SourceLoc Properties::loc_of(const std::string& name) const {
 
 namespace {
 [[noreturn]] void wrong_kind(const Property& p, const std::string& name, const char* expected) {
-    throw SceneError(p.loc, "parameter '" + name + "' must be " + expected + ", got " +
-                                kind_name(p.kind));
+    throw SceneError(p.loc,
+                     "parameter '" + name + "' must be " + expected + ", got " + kind_name(p.kind));
 }
 } // namespace
 
@@ -335,7 +352,9 @@ Vec3 Properties::get_point(const std::string& name, Vec3 def) const {
     return p->v;
 }
 
-Vec3 Properties::get_vector(const std::string& name, Vec3 def) const { return get_point(name, def); }
+Vec3 Properties::get_vector(const std::string& name, Vec3 def) const {
+    return get_point(name, def);
+}
 
 glm::mat4 Properties::get_transform(const std::string& name, const glm::mat4& def) const {
     const Property* p = find(name);
@@ -364,8 +383,10 @@ std::optional<ChildObject> Properties::child_named(const std::string& name) cons
 }
 
 void Properties::mark_all_used() const {
-    for (const auto& [name, p] : props_) p.used = true;
-    for (const Child& c : children_) c.used = true;
+    for (const auto& [name, p] : props_)
+        p.used = true;
+    for (const Child& c : children_)
+        c.used = true;
 }
 
 void Properties::check_unused(bool allow_unused) const {
@@ -373,13 +394,15 @@ void Properties::check_unused(bool allow_unused) const {
     for (const auto& [name, p] : props_)
         if (!p.used) {
             std::string msg = "parameter '" + name + "' is not used by " + what;
-            if (!allow_unused) throw SceneError(p.loc, msg + " (--allow-unused makes this a warning)");
+            if (!allow_unused)
+                throw SceneError(p.loc, msg + " (--allow-unused makes this a warning)");
             warn(p.loc.str() + ": " + msg);
         }
     for (const Child& c : children_)
         if (!c.used) {
             std::string msg = "nested <" + c.tag + "> is not used by " + what;
-            if (!allow_unused) throw SceneError(c.obj.loc, msg + " (--allow-unused makes this a warning)");
+            if (!allow_unused)
+                throw SceneError(c.obj.loc, msg + " (--allow-unused makes this a warning)");
             warn(c.obj.loc.str() + ": " + msg);
         }
 }

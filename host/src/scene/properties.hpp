@@ -33,7 +33,7 @@ const char* kind_name(Property::Kind k);
 struct ChildObject {
     std::string name; // name="..." attribute, may be empty
     const XmlNode* node = nullptr;
-    SourceLoc loc;    // of the element or the <ref> that names it
+    SourceLoc loc; // of the element or the <ref> that names it
 };
 
 using IdTable = std::map<std::string, const XmlNode*>;

@@ -79,7 +79,9 @@ int major_version(const std::string& v, const SourceLoc& loc) {
     } catch (...) {
         used = 0;
     }
-    if (used == 0) throw SceneError(loc, "the scene's version attribute must be like \"3.0.0\", got \"" + v + "\"");
+    if (used == 0)
+        throw SceneError(loc,
+                         "the scene's version attribute must be like \"3.0.0\", got \"" + v + "\"");
     return major;
 }
 
@@ -96,27 +98,30 @@ XmlNode convert(const tinyxml2::XMLElement* e, const SourceText& src) {
 
 std::string read_text_file(const std::string& path, const SourceLoc& from) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) throw SceneError(from, "'" + path + "' is a directory, expected a scene file");
+    if (fs::is_directory(path, ec))
+        throw SceneError(from, "'" + path + "' is a directory, expected a scene file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw SceneError(from, "cannot open scene file '" + path + "'");
     std::ostringstream ss;
     ss << in.rdbuf();
     std::string text = ss.str();
-    if (text.size() > kMaxXmlBytes) throw SceneError(from, "scene file '" + path + "' is larger than 256 MiB");
+    if (text.size() > kMaxXmlBytes)
+        throw SceneError(from, "scene file '" + path + "' is larger than 256 MiB");
     return text;
 }
 
 // Mitsuba 0.x/1.x -> 3.x: property names become snake_case and a few tags change name.
 void upgrade(XmlNode& n) {
     static const std::set<std::string> named_tags = {
-        "integer", "float", "boolean", "string", "rgb", "srgb", "spectrum", "point", "vector",
-        "transform", "ref", "texture", "bsdf", "emitter", "shape", "sampler", "film", "rfilter",
-        "sensor", "integrator", "blackbody"};
+        "integer", "float",   "boolean",   "string",  "rgb",     "srgb",       "spectrum",
+        "point",   "vector",  "transform", "ref",     "texture", "bsdf",       "emitter",
+        "shape",   "sampler", "film",      "rfilter", "sensor",  "integrator", "blackbody"};
     if (n.tag == "lookAt") n.tag = "lookat";
     if (named_tags.count(n.tag))
         for (auto& [k, v] : n.attrs)
             if (k == "name") v = camel_to_snake(v);
-    for (XmlNode& c : n.children) upgrade(c);
+    for (XmlNode& c : n.children)
+        upgrade(c);
 }
 
 class Reader {
@@ -134,7 +139,8 @@ class Reader {
         {
             std::istringstream ls(text);
             std::string line;
-            while (std::getline(ls, line)) src.lines.push_back(line);
+            while (std::getline(ls, line))
+                src.lines.push_back(line);
         }
         tinyxml2::XMLDocument doc;
         if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
@@ -142,7 +148,8 @@ class Reader {
             throw SceneError({path, doc.ErrorLineNum(), 0}, "malformed XML: " + why);
         }
         const tinyxml2::XMLElement* root = doc.RootElement();
-        if (!root) throw SceneError({path, 1, 1}, "no root element; expected <scene version=\"...\">");
+        if (!root)
+            throw SceneError({path, 1, 1}, "no root element; expected <scene version=\"...\">");
         XmlNode node = convert(root, src);
         if (node.tag != "scene")
             throw SceneError(node.loc, "root element is <" + node.tag + ">, expected <scene>");
@@ -166,7 +173,8 @@ class Reader {
                 c.check_attrs_used();
                 fs::path p = fs::path(file).is_absolute() ? fs::path(file) : dir / file;
                 XmlNode sub = read(read_text_file(p.string(), c.loc), p.string(), c.loc, nullptr);
-                for (XmlNode& sc : sub.children) out.push_back(std::move(sc));
+                for (XmlNode& sc : sub.children)
+                    out.push_back(std::move(sc));
             } else if (c.tag == "path") {
                 std::string value = c.attr("value");
                 c.check_attrs_used();
@@ -193,7 +201,8 @@ void substitute(XmlNode& n, const std::map<std::string, std::string>& values,
         for (size_t i = 0; i < v.size(); ++i) {
             if (v[i] == '$' && i + 1 < v.size() && is_name_char(v[i + 1])) {
                 size_t j = i + 1;
-                while (j < v.size() && is_name_char(v[j])) ++j;
+                while (j < v.size() && is_name_char(v[j]))
+                    ++j;
                 std::string name = v.substr(i + 1, j - i - 1);
                 auto it = values.find(name);
                 if (it == values.end())
@@ -209,7 +218,8 @@ void substitute(XmlNode& n, const std::map<std::string, std::string>& values,
         }
         v = out;
     }
-    for (XmlNode& c : n.children) substitute(c, values, used);
+    for (XmlNode& c : n.children)
+        substitute(c, values, used);
 }
 
 XmlScene finish(Reader& reader, XmlNode root, const std::string& path, const std::string& version,

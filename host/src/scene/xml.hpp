@@ -32,9 +32,9 @@ struct XmlOptions {
 };
 
 struct XmlScene {
-    XmlNode root;                        // <scene> with includes merged
+    XmlNode root;                         // <scene> with includes merged
     std::vector<std::string> search_dirs; // from <path>, then the scene's own directory
-    std::string version;                 // of the top file
+    std::string version;                  // of the top file
 };
 
 XmlScene load_xml_scene(const std::string& path, const XmlOptions& options);

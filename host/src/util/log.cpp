@@ -8,7 +8,9 @@ namespace {
 std::mutex g_mutex;
 LogLevel g_min = LogLevel::Info;
 LogSink g_sink = [](LogLevel level, const std::string& msg) {
-    const char* tag = level == LogLevel::Warn ? "warning: " : level == LogLevel::Error ? "error: " : "";
+    const char* tag = level == LogLevel::Warn    ? "warning: "
+                      : level == LogLevel::Error ? "error: "
+                                                 : "";
     std::fprintf(stderr, "%s%s\n", tag, msg.c_str());
 };
 } // namespace

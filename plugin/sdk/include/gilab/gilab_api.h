@@ -68,7 +68,7 @@ typedef struct gl_hit {
 } gl_hit;
 
 enum gl_emitter_flags {
-    GL_EMITTER_DELTA_POSITION = 1u, /* point, spot */
+    GL_EMITTER_DELTA_POSITION = 1u,  /* point, spot */
     GL_EMITTER_DELTA_DIRECTION = 2u, /* directional */
     GL_EMITTER_INFINITE = 4u,        /* constant environment, directional */
     GL_EMITTER_SURFACE = 8u          /* area emitter on a shape */
@@ -76,12 +76,12 @@ enum gl_emitter_flags {
 
 /* Direct (next-event) sample of an emitter seen from a reference point. */
 typedef struct gl_emitter_sample {
-    gl_point at;      /* point on the emitter (p at distance `dist` for infinite emitters) */
-    gl_vec3 wi;       /* unit direction from the reference point toward the emitter */
-    float dist;       /* distance to `at`; large finite value for infinite emitters */
-    gl_color radiance;/* radiance (or intensity / r^2 for delta emitters) arriving along -wi */
-    gl_color weight;  /* radiance / pdf: the estimator's factor, pmf included */
-    float pdf;        /* solid-angle pdf including the emitter pick pmf; pmf alone for deltas */
+    gl_point at;       /* point on the emitter (p at distance `dist` for infinite emitters) */
+    gl_vec3 wi;        /* unit direction from the reference point toward the emitter */
+    float dist;        /* distance to `at`; large finite value for infinite emitters */
+    gl_color radiance; /* radiance (or intensity / r^2 for delta emitters) arriving along -wi */
+    gl_color weight;   /* radiance / pdf: the estimator's factor, pmf included */
+    float pdf;         /* solid-angle pdf including the emitter pick pmf; pmf alone for deltas */
     int32_t emitter;
     uint32_t flags;
 } gl_emitter_sample;
@@ -90,11 +90,11 @@ typedef struct gl_emitter_sample {
 typedef struct gl_emitter_ray {
     gl_point origin;
     gl_vec3 dir;
-    gl_color weight;  /* Le * |cos| / (pmf * pdf_pos * pdf_dir): flux carried by the sample */
-    gl_color le;      /* emitted radiance (intensity for delta-position emitters) */
-    float pdf_pos;    /* area density of the origin (delta emitters: 1) */
-    float pdf_dir;    /* solid-angle density of dir (delta-direction emitters: 1) */
-    float pmf;        /* probability of picking this emitter */
+    gl_color weight; /* Le * |cos| / (pmf * pdf_pos * pdf_dir): flux carried by the sample */
+    gl_color le;     /* emitted radiance (intensity for delta-position emitters) */
+    float pdf_pos;   /* area density of the origin (delta emitters: 1) */
+    float pdf_dir;   /* solid-angle density of dir (delta-direction emitters: 1) */
+    float pmf;       /* probability of picking this emitter */
     int32_t emitter;
     uint32_t flags;
 } gl_emitter_ray;
@@ -112,12 +112,12 @@ typedef struct gl_bsdf_sample {
 
 /* Direct sample of the sensor seen from a scene point (light tracing, VPL splatting). */
 typedef struct gl_sensor_sample {
-    gl_point at;     /* point on the sensor (the pinhole) */
-    gl_vec3 wi;      /* unit direction from the scene point toward the sensor */
+    gl_point at; /* point on the sensor (the pinhole) */
+    gl_vec3 wi;  /* unit direction from the scene point toward the sensor */
     float dist;
     float film_x, film_y; /* raster position the point projects to */
-    gl_color weight; /* We / pdf: importance over the solid-angle pdf */
-    float pdf;       /* solid-angle pdf of wi seen from the scene point */
+    gl_color weight;      /* We / pdf: importance over the solid-angle pdf */
+    float pdf;            /* solid-angle pdf of wi seen from the scene point */
 } gl_sensor_sample;
 
 typedef struct gl_tile {
@@ -137,7 +137,7 @@ typedef void (*gl_range_fn)(void* user, uint64_t begin, uint64_t end);
 
 /* Everything an integrator can ask of the host. `ctx` is passed back to every function. */
 typedef struct gl_host_api {
-    uint32_t version;    /* GILAB_API_VERSION of the host */
+    uint32_t version; /* GILAB_API_VERSION of the host */
     uint32_t struct_size;
     void* ctx;
 

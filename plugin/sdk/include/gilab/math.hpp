@@ -3,14 +3,16 @@
 
 #include "gilab_api.h"
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
-#include <glm/common.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace gilab {
@@ -49,6 +51,18 @@ struct Frame {
     Vec3 to_world(Vec3 v) const { return s * v.x + t * v.y + n * v.z; }
 };
 
+// Next representable float toward +infinity / -infinity (inline: std::nextafter is a libm call).
+inline float next_float_up(float v) {
+    if (std::isinf(v) && v > 0.f) return v;
+    if (v == -0.f) v = 0.f;
+    uint32_t u;
+    std::memcpy(&u, &v, 4);
+    u = v >= 0.f ? u + 1 : u - 1;
+    std::memcpy(&v, &u, 4);
+    return v;
+}
+inline float next_float_down(float v) { return -next_float_up(-v); }
+
 // Ray origin offset past the error bound of p, on the side of n that w points to
 // (pbr-book 4th ed., 6.8.6). Works at any scene scale because the bound scales with p.
 inline Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 n, Vec3 w) {
@@ -58,8 +72,10 @@ inline Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 n, Vec3 w) {
     Vec3 po = p + offset;
     // Round away from p so the offset point is never rounded back onto the surface.
     for (int i = 0; i < 3; ++i) {
-        if (offset[i] > 0.f) po[i] = std::nextafter(po[i], kInfinity);
-        else if (offset[i] < 0.f) po[i] = std::nextafter(po[i], -kInfinity);
+        if (offset[i] > 0.f)
+            po[i] = next_float_up(po[i]);
+        else if (offset[i] < 0.f)
+            po[i] = next_float_down(po[i]);
     }
     return po;
 }

@@ -106,9 +106,7 @@ class Host {
 
     bool cancelled() const { return api_->cancelled(ctx_) != 0; }
     void log(int level, const std::string& msg) const { api_->log(ctx_, level, msg.c_str()); }
-    void report_stat(const char* name, double value) const {
-        api_->report_stat(ctx_, name, value);
-    }
+    void report_stat(const char* name, double value) const { api_->report_stat(ctx_, name, value); }
 
   private:
     const gl_host_api* api_;

@@ -1,2 +1,3 @@
 // Plugins build against the gilab host interface only (plugin/sdk/include/gilab).
-#error "gilab plugins may not include embree3/rtcore_geometry.h: ask the host through gilab_api.h instead"
+#error                                                                                             \
+    "gilab plugins may not include embree3/rtcore_geometry.h: ask the host through gilab_api.h instead"

@@ -1,0 +1,243 @@
+// gilab_bench: ray-query throughput through the host interface against raw Embree
+// (rtcIntersect1 / rtcOccluded1) on the same rays in the same run, and the path integrator's
+// ray rate against that raw rate. Usage: gilab_bench [--rays N] [--threads N]
+#include "plugins/registry.hpp"
+#include "render/accel.hpp"
+#include "render/context.hpp"
+#include "render/renderer.hpp"
+#include "scene/loader.hpp"
+
+#include <embree3/rtcore.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <random>
+
+using namespace gilab;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// A 1M-triangle height field of bumps inside the Cornell box's room.
+std::string big_mesh_scene(int n) {
+    std::string ply = "/tmp/gilab_bench_mesh.ply";
+    FILE* f = std::fopen(ply.c_str(), "wb");
+    int nv = (n + 1) * (n + 1);
+    std::fprintf(
+        f,
+        "ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\nproperty float "
+        "y\n"
+        "property float z\nelement face %d\nproperty list uchar int vertex_indices\nend_header\n",
+        nv, 2 * n * n);
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            float x = -1 + 2.f * i / n, z = -1 + 2.f * j / n;
+            float v[3] = {x, 0.5f + 0.2f * std::sin(17 * x) * std::cos(13 * z), z};
+            std::fwrite(v, 4, 3, f);
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+            unsigned char three = 3;
+            int t1[3] = {a, c, b}, t2[3] = {b, c, d};
+            std::fwrite(&three, 1, 1, f);
+            std::fwrite(t1, 4, 3, f);
+            std::fwrite(&three, 1, 1, f);
+            std::fwrite(t2, 4, 3, f);
+        }
+    std::fclose(f);
+    return R"(<scene version="3.0.0"><sensor type="perspective"/>
+      <shape type="ply"><string name="filename" value=")" +
+           ply + R"("/></shape>
+      <shape type="cube"><transform name="to_world"><scale value="1"/><translate y="1"/></transform>
+        <boolean name="flip_normals" value="true"/></shape></scene>)";
+}
+
+struct RaySet {
+    std::vector<gl_ray> rays;
+    std::vector<gl_point> from, to;
+};
+
+// Incoherent rays like a path tracer's bounces: origins inside the bounds, uniform directions.
+RaySet make_rays(const Scene& s, size_t n) {
+    RaySet r;
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    Vec3 lo = s.bounds_lo + 0.01f * (s.bounds_hi - s.bounds_lo),
+         hi = s.bounds_hi - 0.01f * (s.bounds_hi - s.bounds_lo);
+    for (size_t i = 0; i < n; ++i) {
+        Vec3 o = lo + Vec3(u(rng), u(rng), u(rng)) * (hi - lo);
+        float z = 1 - 2 * u(rng), phi = 2 * kPi * u(rng), rr = std::sqrt(std::max(0.f, 1 - z * z));
+        Vec3 d(rr * std::cos(phi), rr * std::sin(phi), z);
+        r.rays.push_back({to_gl(o), to_gl(d), 0.f, kInfinity});
+        Vec3 e = o + d * (0.5f * glm::length(hi - lo));
+        r.from.push_back({to_gl(o), {0, 0, 0}, {0, 0, 0}});
+        r.to.push_back({to_gl(e), {0, 0, 0}, {0, 0, 0}});
+    }
+    return r;
+}
+
+template <class F> double rate(size_t n, int repeats, F&& body) {
+    double best = 0;
+    for (int k = 0; k < repeats; ++k) {
+        auto t0 = Clock::now();
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024),
+                          [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
+        double s = std::chrono::duration<double>(Clock::now() - t0).count();
+        best = std::max(best, n / s);
+    }
+    return best;
+}
+
+struct QueryRates {
+    double raw_hit, raw_hit_record, host_hit, host_hit_n, raw_occ, host_occ, host_occ_n;
+};
+
+QueryRates measure(const Scene& s, size_t n) {
+    Accel accel(s);
+    Film film(s.film);
+    Sampler sampler(s.sampler);
+    RenderContext ctx(s, accel, film, sampler, 1, nullptr);
+    const gl_host_api& api = ctx.api;
+    RaySet rs = make_rays(s, n);
+    auto scene = static_cast<RTCScene>(accel.raw_scene());
+    volatile int sink = 0;
+    QueryRates q{};
+    q.raw_hit = rate(n, 3, [&](size_t b, size_t e) {
+        int hits = 0;
+        RTCIntersectContext c;
+        rtcInitIntersectContext(&c);
+        for (size_t i = b; i < e; ++i) {
+            const gl_ray& r = rs.rays[i];
+            RTCRayHit rh{};
+            rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin,      r.dir.x, r.dir.y,
+                      r.dir.z, 0.f,     r.tmax,  0xFFFFFFFFu, 0,       0};
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(scene, &c, &rh);
+            hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        }
+        sink = sink + hits;
+    });
+    // The same surface record the host returns, built right after rtcIntersect1 without the
+    // C interface: separates the cost of the record from the cost of the boundary.
+    q.raw_hit_record = rate(n, 3, [&](size_t b, size_t e) {
+        int hits = 0;
+        RTCIntersectContext c;
+        rtcInitIntersectContext(&c);
+        gl_hit h;
+        for (size_t i = b; i < e; ++i) {
+            const gl_ray& r = rs.rays[i];
+            RTCRayHit rh{};
+            rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin,      r.dir.x, r.dir.y,
+                      r.dir.z, 0.f,     r.tmax,  0xFFFFFFFFu, 0,       0};
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(scene, &c, &rh);
+            if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+                accel.fill_hit(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, r, rh.ray.tfar, h);
+                ++hits;
+            }
+        }
+        sink = sink + hits;
+    });
+    q.host_hit = rate(n, 3, [&](size_t b, size_t e) {
+        int hits = 0;
+        gl_hit h;
+        for (size_t i = b; i < e; ++i)
+            hits += api.intersect(api.ctx, &rs.rays[i], &h);
+        sink = sink + hits;
+    });
+    q.host_hit_n = rate(n, 3, [&](size_t b, size_t e) {
+        std::vector<gl_hit> h(e - b);
+        std::vector<int32_t> hit(e - b);
+        api.intersect_n(api.ctx, &rs.rays[b], h.data(), hit.data(), uint32_t(e - b));
+        sink = sink + hit[0];
+    });
+    q.raw_occ = rate(n, 3, [&](size_t b, size_t e) {
+        int occ = 0;
+        RTCIntersectContext c;
+        rtcInitIntersectContext(&c);
+        for (size_t i = b; i < e; ++i) {
+            Vec3 o = to_vec(rs.from[i].p), d = to_vec(rs.to[i].p) - o;
+            RTCRay r{o.x, o.y, o.z, 0.f, d.x, d.y, d.z, 0.f, 1.f - 1e-4f, 0xFFFFFFFFu, 0, 0};
+            rtcOccluded1(scene, &c, &r);
+            occ += r.tfar < 0.f;
+        }
+        sink = sink + occ;
+    });
+    q.host_occ = rate(n, 3, [&](size_t b, size_t e) {
+        int occ = 0;
+        for (size_t i = b; i < e; ++i)
+            occ += api.occluded(api.ctx, &rs.from[i], &rs.to[i]);
+        sink = sink + occ;
+    });
+    q.host_occ_n = rate(n, 3, [&](size_t b, size_t e) {
+        std::vector<int32_t> occ(e - b);
+        api.occluded_n(api.ctx, &rs.from[b], &rs.to[b], occ.data(), uint32_t(e - b));
+        sink = sink + occ[0];
+    });
+    return q;
+}
+
+void print(const char* name, const QueryRates& q) {
+    std::printf("\n%s (Mrays/s)\n", name);
+    std::printf("  %-34s %8.2f\n", "raw Embree rtcIntersect1", q.raw_hit * 1e-6);
+    std::printf("  %-34s %8.2f   ratio %.3f\n", "raw Embree + gilab surface record",
+                q.raw_hit_record * 1e-6, q.raw_hit_record / q.raw_hit);
+    std::printf("  %-34s %8.2f   ratio %.3f (%.3f to raw + record)\n", "host intersect",
+                q.host_hit * 1e-6, q.host_hit / q.raw_hit, q.host_hit / q.raw_hit_record);
+    std::printf("  %-34s %8.2f   ratio %.3f\n", "host intersect_n (batched)", q.host_hit_n * 1e-6,
+                q.host_hit_n / q.raw_hit);
+    std::printf("  %-34s %8.2f\n", "raw Embree rtcOccluded1", q.raw_occ * 1e-6);
+    std::printf("  %-34s %8.2f   ratio %.3f\n", "host occluded", q.host_occ * 1e-6,
+                q.host_occ / q.raw_occ);
+    std::printf("  %-34s %8.2f   ratio %.3f\n", "host occluded_n (batched)", q.host_occ_n * 1e-6,
+                q.host_occ_n / q.raw_occ);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    size_t n = 2000000;
+    int threads = 0;
+    for (int i = 1; i + 1 < argc; ++i) {
+        if (!std::strcmp(argv[i], "--rays")) n = std::stoul(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    }
+    std::optional<tbb::global_control> gc;
+    if (threads > 0) gc.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    std::printf("gilab_bench: %zu incoherent rays per measurement, best of 3, %s threads\n", n,
+                threads > 0 ? std::to_string(threads).c_str() : "all");
+
+    LoadOptions lo;
+    lo.defines = {{"res", "256"}, {"spp", "32"}, {"max_depth", "5"}};
+    Scene box = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
+    QueryRates qb = measure(box, n);
+    print("Cornell box (scenes/cornell-box.xml, 36 triangles)", qb);
+
+    Scene big = load_scene_string(big_mesh_scene(707), "/tmp/gilab_bench_scene.xml", {});
+    size_t tris = 0;
+    for (const Shape& s : big.shapes)
+        tris += s.mesh.tris.size();
+    QueryRates qm = measure(big, n);
+    char title[96];
+    std::snprintf(title, sizeof title, "Height field (%zu triangles)", tris);
+    print(title, qm);
+
+    PluginRegistry plugins;
+    plugins.load_all({GILAB_PLUGIN_DIR});
+    RenderOptions ro;
+    ro.threads = threads;
+    RenderResult r = render(box, plugins, ro);
+    double path_rate = r.rays / r.seconds;
+    std::printf("\npath integrator on the Cornell box, 256x256, 32 spp, max_depth 5\n");
+    std::printf("  %-34s %8.2f   %.2f s, %.1f Mrays\n", "rays per second (Mrays/s)",
+                path_rate * 1e-6, r.seconds, r.rays * 1e-6);
+    std::printf("  %-34s %8.3f\n", "ratio to raw rtcIntersect1", path_rate / qb.raw_hit);
+    double mixed = 2.0 / (1.0 / qb.raw_hit + 1.0 / qb.raw_occ);
+    std::printf("  %-34s %8.3f\n", "ratio to raw 50/50 hit+occluded", path_rate / mixed);
+    return 0;
+}
