@@ -60,20 +60,21 @@ Sampler::Sampler(const SamplerDesc& d)
     }
 }
 
-// words: [0] pixel key, [1] sample index, [2] dimension
+// words: [0] stream key of (seed, pixel, sample), [1] sample index, [2] dimension,
+// [3] key of (seed, pixel) alone, shared by a pixel's samples for stratification.
 void Sampler::start(gl_sampler& s, uint32_t px, uint32_t py, uint32_t index) const {
-    s.words[0] = mix64(seed_ * 0x9e3779b97f4a7c15ull ^ mix64((uint64_t(py) << 32) | px));
+    s.words[3] = mix64(seed_ * 0x9e3779b97f4a7c15ull ^ mix64((uint64_t(py) << 32) | px));
+    s.words[0] = mix64(s.words[3] ^ (uint64_t(index) * 0xd1b54a32d192ed03ull));
     s.words[1] = index;
     s.words[2] = 0;
-    s.words[3] = 0;
 }
 
 float Sampler::next_1d(gl_sampler& s) const {
     uint64_t dim = s.words[2]++;
-    uint64_t h = mix64(s.words[0] ^ mix64(dim * 0xd1b54a32d192ed03ull + s.words[1]));
+    uint64_t h = mix64(s.words[0] + (dim + 1) * 0x9e3779b97f4a7c15ull); // one mix per number
     if (kind_ == Kind::Stratified && s.words[1] < spp_) {
         // Each dimension is a jittered stratification of the pixel's spp samples.
-        uint32_t key = uint32_t(mix64(s.words[0] ^ (dim + 0x51ed27ull)));
+        uint32_t key = uint32_t(mix64(s.words[3] ^ (dim + 0x51ed27ull)));
         uint32_t stratum = permute(uint32_t(s.words[1]), spp_, key);
         float u = (float(stratum) + to_unit(h)) / float(spp_);
         return std::min(u, 0x1.fffffep-1f);
