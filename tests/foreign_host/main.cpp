@@ -340,6 +340,8 @@ void parallel_for(void*, uint64_t n, gl_range_fn fn, void* user) { fn(user, 0, n
 int cancelled(void*) { return 0; }
 void log(void*, int, const char* m) { std::fprintf(stderr, "%s\n", m); }
 void report_stat(void*, const char*, double) {}
+int32_t aux_image(void*, const char*) { return 0; }
+void aux_splat(void*, int32_t, float, float, gl_color) {} // this host writes no auxiliary images
 
 } // namespace
 
@@ -435,6 +437,8 @@ int main(int argc, char** argv) {
     h.cancelled = cancelled;
     h.log = log;
     h.report_stat = report_stat;
+    h.aux_image = aux_image;
+    h.aux_splat = aux_splat;
 
     std::string err;
     gl_error_sink sink{&err, [](void* c, const char* m) { *static_cast<std::string*>(c) = m; }};

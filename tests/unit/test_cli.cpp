@@ -1,6 +1,8 @@
 // The gilab executable end to end: outputs, errors, exit codes, atomic writes, interruption.
 #include "io/image_io.hpp"
+
 #include "scene_helpers.hpp"
+#include <gilab/gilab_api.h>
 
 #include <OpenImageIO/imageio.h>
 
@@ -107,12 +109,11 @@ TEST(Cli, MismatchedOrBrokenPluginsAreRefusedByName) {
     std::string dir = std::string(GILAB_BAD_PLUGIN_DIR);
     CliRun r = run("plugins --plugin-path " + dir + "/wrong_version");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(
-        r.output.find(
-            "gilab_wrong_version.so' is refused: it was built for host interface version 42, this "
-            "host implements version 1"),
-        std::string::npos)
-        << r.output;
+    std::string expected =
+        "gilab_wrong_version.so' is refused: it was built for host interface version " +
+        std::to_string(GILAB_API_VERSION + 41) + ", this host implements version " +
+        std::to_string(GILAB_API_VERSION);
+    EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
     r = run("plugins --plugin-path " + dir + "/no_entry");
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("gilab_no_entry.so' is refused: it does not export"), std::string::npos)

@@ -40,6 +40,8 @@ struct RenderArgs {
     bool allow_unused = false;
     bool quiet = false;
     bool no_png = false;
+    double time_budget = 0;
+    bool variance = false;
     std::vector<std::string> plugin_paths;
     DisplayOptions display;
 };
@@ -75,6 +77,21 @@ void write_outputs(const std::string& base, const RenderResult& r, const Scene& 
     std::string png = is_display_format(base) ? base : stem.string() + ".png";
     write_exr(exr, r.image, eo);
     if (!a.quiet) info("wrote " + exr);
+    ExrOptions aux = eo;
+    aux.half = false;
+    aux.channels = "rgb";
+    if (a.variance || a.time_budget > 0) {
+        std::string path = stem.string() + ".variance.exr";
+        aux.metadata["content"] = "per-pixel variance of the mean";
+        write_exr(path, r.variance, aux);
+        if (!a.quiet) info("wrote " + path);
+    }
+    for (const auto& [name, img] : r.aux) {
+        std::string path = stem.string() + "." + name + ".exr";
+        aux.metadata["content"] = name;
+        write_exr(path, img, aux);
+        if (!a.quiet) info("wrote " + path);
+    }
     if (!a.no_png) {
         write_display(png, r.image, a.display);
         if (!a.quiet) info("wrote " + png);
@@ -114,6 +131,7 @@ int cmd_render(const RenderArgs& a) {
     ro.allow_unused = a.allow_unused;
     ro.progress = !a.quiet && isatty(STDERR_FILENO);
     ro.cancel = &g_cancel;
+    ro.time_budget = a.time_budget;
     RenderResult r = render(scene, plugins, ro);
     if (r.cancelled) {
         fs::path p(out);
@@ -186,6 +204,14 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--view", ra.display.view, "OCIO view (default: the display's default)");
     render_cmd->add_option("--exposure", ra.display.exposure,
                            "Exposure in stops for the display image");
+    render_cmd
+        ->add_option(
+            "--time", ra.time_budget,
+            "Render passes until SECONDS are spent (instead of the scene's spp); also writes "
+            "OUT.variance.exr")
+        ->check(CLI::PositiveNumber);
+    render_cmd->add_flag("--variance", ra.variance,
+                         "Also write the per-pixel variance of the mean (OUT.variance.exr)");
     render_cmd->add_flag("--no-png", ra.no_png, "Write only the EXR");
     render_cmd->add_flag("-q,--quiet", ra.quiet, "No progress bar or summary");
 

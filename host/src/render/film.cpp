@@ -36,10 +36,14 @@ float FilterDesc::eval(float dx, float dy) const {
 
 double Film::bytes_needed(const FilmDesc& d) {
     double pixels = double(d.width) * double(d.height);
-    return pixels * (kStride * 8.0 + 4.0 + kStride * 4.0 * 1.5 + 4.0 * 3 * 3);
+    // accumulation, blocks with margins, splats (this pass and total), batch sums, one pass
+    return pixels * (kStride * 8.0 + kStride * 4.0 * 1.5 + 3 * 4.0 + 3 * 8.0 + 6 * 8.0 + 4 * 8.0);
 }
 
-Film::Film(const FilmDesc& desc) : desc_(desc), splat_(size_t(desc.width) * desc.height * 3) {
+Film::Film(const FilmDesc& desc)
+    : desc_(desc), splat_(size_t(desc.width) * desc.height * 3),
+      splat_total_(size_t(desc.width) * desc.height * 3, 0.0),
+      batch_(size_t(desc.width) * desc.height * 6, 0.0) {
     radius_px_ = desc.filter.kind == FilterDesc::Kind::Box ? 0 : int(std::ceil(desc.filter.radius));
     for (auto& s : splat_)
         s.store(0.f, std::memory_order_relaxed);
@@ -109,6 +113,14 @@ void Film::add(Block& b, float fx, float fy, Color v) {
         }
 }
 
+namespace {
+void atomic_add(std::atomic<float>& a, float v) {
+    float old = a.load(std::memory_order_relaxed);
+    while (!a.compare_exchange_weak(old, old + v, std::memory_order_relaxed)) {
+    }
+}
+} // namespace
+
 void Film::splat(float fx, float fy, Color v) {
     if (!is_finite(v) || !std::isfinite(fx) || !std::isfinite(fy)) {
         record_nonfinite(fx, fy, v);
@@ -116,26 +128,40 @@ void Film::splat(float fx, float fy, Color v) {
     }
     int px = int(fx), py = int(fy);
     if (px < 0 || py < 0 || px >= desc_.width || py >= desc_.height) return;
+    splats_used_.store(true, std::memory_order_relaxed);
     std::atomic<float>* s = &splat_[(size_t(py) * desc_.width + px) * 3];
-    for (int c = 0; c < 3; ++c) {
-        float old = s[c].load(std::memory_order_relaxed);
-        while (!s[c].compare_exchange_weak(old, old + v[c], std::memory_order_relaxed)) {
-        }
-    }
+    for (int c = 0; c < 3; ++c)
+        atomic_add(s[c], v[c]);
 }
 
-void Film::merge_blocks() {
+void Film::end_pass(uint32_t pass_spp) {
+    size_t n = size_t(desc_.width) * desc_.height;
+    std::vector<double> pass(n * 4, 0.0); // w, wr, wg, wb of this pass
     for (Block* b : blocks_) {
         for (int y = 0; y < b->h; ++y)
             for (int x = 0; x < b->w; ++x) {
                 float* s = &b->data[(size_t(y) * b->w + x) * kStride];
-                double* d = &accum_[(size_t(y + b->y0) * desc_.width + (x + b->x0)) * kStride];
-                for (int k = 0; k < kStride; ++k) {
+                size_t i = size_t(y + b->y0) * desc_.width + (x + b->x0);
+                double* d = &accum_[i * kStride];
+                for (int k = 0; k < kStride; ++k)
                     d[k] += s[k];
-                    s[k] = 0.f;
-                }
+                for (int k = 0; k < 4; ++k)
+                    pass[i * 4 + k] += s[k];
+                std::fill(s, s + kStride, 0.f);
             }
     }
+    double nk = pass_spp;
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+            double sp = splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed);
+            splat_total_[i * 3 + c] += sp;
+            double p = (pass[i * 4] > 0 ? pass[i * 4 + 1 + c] / pass[i * 4] : 0.0) +
+                       (nk > 0 ? sp / nk : 0.0);
+            batch_[i * 6 + c] += nk * p;
+            batch_[i * 6 + 3 + c] += nk * p * p;
+        }
+    ++passes_;
+    samples_ += pass_spp;
 }
 
 Image Film::develop(double spp) const {
@@ -147,7 +173,7 @@ Image Film::develop(double spp) const {
         const double* a = &accum_[i * kStride];
         for (int c = 0; c < 3; ++c) {
             double v = a[0] > 0 ? a[1 + c] / a[0] : 0.0;
-            if (spp > 0) v += splat_[i * 3 + c].load(std::memory_order_relaxed) / spp;
+            if (spp > 0) v += splat_total_[i * 3 + c] / spp;
             img.data[i * 3 + c] = std::isfinite(v) ? float(v) : 0.f;
         }
     }
@@ -159,19 +185,65 @@ Image Film::variance() const {
     img.width = desc_.width;
     img.height = desc_.height;
     img.data.assign(size_t(img.width) * img.height * 3, 0.f);
+    bool batch = splats_used_ && passes_ >= 2;
+    double N = double(samples_);
     for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
         const double* a = &accum_[i * kStride];
-        if (!(a[0] > 0)) continue;
-        double n_eff = a[0] * a[0] / a[7]; // Kish's effective sample count
         for (int c = 0; c < 3; ++c) {
-            double mean = a[1 + c] / a[0];
-            double var =
-                std::max(0.0, a[4 + c] / a[0] - mean * mean) * n_eff / std::max(1.0, n_eff - 1);
-            double v = var / n_eff;
+            double v = 0;
+            if (batch) {
+                double mean = batch_[i * 6 + c] / N;
+                v = std::max(0.0, batch_[i * 6 + 3 + c] - N * mean * mean) / ((passes_ - 1) * N);
+            } else if (a[0] > 0) {
+                double n_eff = a[0] * a[0] / a[7]; // Kish's effective sample count
+                double mean = a[1 + c] / a[0];
+                double var =
+                    std::max(0.0, a[4 + c] / a[0] - mean * mean) * n_eff / std::max(1.0, n_eff - 1);
+                v = var / n_eff;
+            }
             img.data[i * 3 + c] = std::isfinite(v) ? float(v) : 0.f;
         }
     }
     return img;
+}
+
+int Film::aux_image(const std::string& name) {
+    std::lock_guard<std::mutex> lock(aux_mutex_);
+    for (size_t i = 0; i < aux_.size(); ++i)
+        if (aux_[i].name == name) return int(i);
+    size_t n = size_t(desc_.width) * desc_.height * 3;
+    Aux a{name, std::make_unique<std::atomic<float>[]>(n)};
+    for (size_t i = 0; i < n; ++i)
+        a.data[i].store(0.f, std::memory_order_relaxed);
+    aux_.push_back(std::move(a));
+    return int(aux_.size()) - 1;
+}
+
+void Film::aux_splat(int image, float fx, float fy, Color v) {
+    if (image < 0 || size_t(image) >= aux_.size()) return;
+    if (!is_finite(v) || !std::isfinite(fx) || !std::isfinite(fy)) {
+        record_nonfinite(fx, fy, v);
+        return;
+    }
+    int px = int(fx), py = int(fy);
+    if (px < 0 || py < 0 || px >= desc_.width || py >= desc_.height) return;
+    std::atomic<float>* s = &aux_[image].data[(size_t(py) * desc_.width + px) * 3];
+    for (int c = 0; c < 3; ++c)
+        atomic_add(s[c], v[c]);
+}
+
+std::vector<std::pair<std::string, Image>> Film::develop_aux(double spp) const {
+    std::vector<std::pair<std::string, Image>> out;
+    for (const Aux& a : aux_) {
+        Image img;
+        img.width = desc_.width;
+        img.height = desc_.height;
+        img.data.resize(size_t(img.width) * img.height * 3);
+        for (size_t i = 0; i < img.data.size(); ++i)
+            img.data[i] = spp > 0 ? float(a.data[i].load(std::memory_order_relaxed) / spp) : 0.f;
+        out.emplace_back(a.name, std::move(img));
+    }
+    return out;
 }
 
 std::string Film::nonfinite_report() const {

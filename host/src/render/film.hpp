@@ -5,6 +5,7 @@
 #include "render/scene.hpp"
 
 #include <atomic>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -38,13 +39,22 @@ class Film {
 
     void add(Block& block, float fx, float fy, Color value);
     void splat(float fx, float fy, Color value);
-    // Adds every tile block into the image in tile order, then clears the blocks.
-    void merge_blocks();
+    // Ends a pass of `pass_spp` samples per pixel: adds every tile block into the image in tile
+    // order, clears the blocks, and records the pass's own estimate for the batch variance.
+    void end_pass(uint32_t pass_spp);
 
     // Mean per pixel: filtered samples plus splats / samples_per_pixel.
     Image develop(double samples_per_pixel) const;
-    // Per-pixel variance of the mean (box-filter exact; an estimate for wider filters).
+    // Per-pixel variance of the mean. Without splats, from the samples themselves (exact for
+    // the box filter); with splats (light tracing), from the spread of the passes' estimates,
+    // which accounts for every contribution to a pixel.
     Image variance() const;
+    uint32_t passes() const { return passes_; }
+
+    // Auxiliary images: splat-only accumulators developed like splats.
+    int aux_image(const std::string& name);
+    void aux_splat(int image, float fx, float fy, Color value);
+    std::vector<std::pair<std::string, Image>> develop_aux(double samples_per_pixel) const;
 
     uint64_t nonfinite_count() const { return nonfinite_.load(); }
     std::string nonfinite_report() const;
@@ -59,8 +69,19 @@ class Film {
     int radius_px_;
     std::vector<Tile> tiles_;
     std::vector<Block*> blocks_;
-    std::vector<double> accum_; // per pixel: w, wr, wg, wb, wr2, wg2, wb2, w2
-    std::vector<std::atomic<float>> splat_;
+    std::vector<double> accum_;             // per pixel: w, wr, wg, wb, wr2, wg2, wb2, w2
+    std::vector<std::atomic<float>> splat_; // this pass
+    std::vector<double> splat_total_;       // earlier passes
+    std::atomic<bool> splats_used_{false};
+    std::vector<double> batch_; // per pixel and channel: sum n_k P_k, sum n_k P_k^2
+    uint32_t passes_ = 0;
+    uint64_t samples_ = 0;
+    struct Aux {
+        std::string name;
+        std::unique_ptr<std::atomic<float>[]> data;
+    };
+    std::vector<Aux> aux_;
+    std::mutex aux_mutex_;
     std::atomic<uint64_t> nonfinite_{0};
     mutable std::mutex report_mutex_;
     std::vector<std::string> nonfinite_first_;

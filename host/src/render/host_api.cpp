@@ -188,6 +188,13 @@ void report_stat(void* ctx, const char* name, double value) {
     c.stats[name ? name : "?"] = value;
 }
 
+int32_t aux_image(void* ctx, const char* name) {
+    return C(ctx).film.aux_image(name ? name : "aux");
+}
+void aux_splat(void* ctx, int32_t image, float fx, float fy, gl_color v) {
+    C(ctx).film.aux_splat(image, fx, fy, to_color(v));
+}
+
 } // namespace
 
 RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Sampler& smp,
@@ -232,6 +239,8 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.cancelled = cancelled;
     h.log = log;
     h.report_stat = report_stat;
+    h.aux_image = aux_image;
+    h.aux_splat = aux_splat;
 }
 
 } // namespace gilab

@@ -39,7 +39,8 @@ struct ErrorSink {
 
 class Progress {
   public:
-    Progress(bool enabled, uint32_t spp, size_t tiles) : on_(enabled), spp_(spp), tiles_(tiles) {}
+    Progress(bool enabled, uint32_t spp, size_t tiles, double budget)
+        : on_(enabled), spp_(spp), tiles_(tiles), budget_(budget) {}
     void tile_done(uint32_t spp_before, uint32_t pass_spp, uint64_t rays) {
         if (!on_) return;
         size_t done = ++done_tiles_;
@@ -47,8 +48,11 @@ class Progress {
         std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
         if (!lock.owns_lock() || now - last_ < std::chrono::milliseconds(200)) return;
         last_ = now;
-        double frac = (spp_before + pass_spp * double(done % (tiles_ + 1)) / double(tiles_)) / spp_;
         double elapsed = std::chrono::duration<double>(now - start_).count();
+        double frac =
+            budget_ > 0
+                ? std::min(1.0, elapsed / budget_)
+                : (spp_before + pass_spp * double(done % (tiles_ + 1)) / double(tiles_)) / spp_;
         double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
         int width = 30, fill = int(frac * width);
         std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%  spp %u/%u  %.1f Mrays/s  ETA %.0fs ", fill,
@@ -64,6 +68,7 @@ class Progress {
     bool on_;
     uint32_t spp_;
     size_t tiles_;
+    double budget_;
     std::atomic<size_t> done_tiles_{0};
     std::mutex mutex_;
     Clock::time_point start_ = Clock::now(), last_ = Clock::now() - std::chrono::seconds(1);
@@ -121,11 +126,18 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
     RenderResult res;
     res.integrator = d.name;
     res.params = params.describe();
-    Progress progress(opts.progress, spp, film.tile_count());
-    uint32_t pass_spp = std::max<uint32_t>(1, spp / 16);
+    Progress progress(opts.progress, spp, film.tile_count(), opts.time_budget);
+    // At least 32 passes when spp allows: the batch variance of splatting integrators needs
+    // them, and Ctrl-C loses at most one pass. A time budget renders 1-spp passes until spent.
+    bool timed = opts.time_budget > 0;
+    uint32_t pass_spp = timed ? 1 : std::max<uint32_t>(1, spp / 32);
     uint32_t done = 0;
-    while (done < spp && !ctx.api.cancelled(&ctx)) {
-        uint32_t count = std::min(pass_spp, spp - done);
+    auto budget_left = [&] {
+        return !timed ||
+               std::chrono::duration<double>(Clock::now() - t0).count() < opts.time_budget;
+    };
+    while ((timed ? budget_left() : done < spp) && !ctx.api.cancelled(&ctx)) {
+        uint32_t count = timed ? pass_spp : std::min(pass_spp, spp - done);
         tbb::parallel_for(size_t(0), film.tile_count(), [&](size_t i) {
             if (ctx.api.cancelled(&ctx)) return;
             _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
@@ -139,10 +151,10 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
         });
         if (ctx.failed) break;
         bool interrupted = ctx.api.cancelled(&ctx);
-        film.merge_blocks();
+        film.end_pass(count);
         progress.pass_done();
-        if (interrupted) break; // the pass is partial: each pixel is normalized by its own weight
         done += count;
+        if (interrupted) break; // a partial pass: each pixel is still normalized by its own weights
     }
     progress.finish();
     if (ctx.failed) throw Error("integrator '" + std::string(d.name) + "' failed: " + err.message);
@@ -159,6 +171,7 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
         warn(std::string(d.name) + ": " + res.nonfinite_report);
     }
     res.stats = ctx.stats;
+    res.aux = film.develop_aux(std::max<uint32_t>(done, 1));
     return res;
 }
 

@@ -19,6 +19,7 @@ struct RenderOptions {
     bool allow_unused = false;
     bool progress = false; // draw a progress bar on stderr
     const std::atomic<bool>* cancel = nullptr;
+    double time_budget = 0; // > 0: render passes until this many seconds are spent
 };
 
 struct RenderResult {
@@ -33,6 +34,7 @@ struct RenderResult {
     std::map<std::string, double> stats;                     // reported by the integrator
     std::vector<std::pair<std::string, std::string>> params; // effective integrator parameters
     std::string integrator;
+    std::vector<std::pair<std::string, Image>> aux; // auxiliary images by name
 };
 
 RenderResult render(const Scene& scene, const PluginRegistry& plugins, const RenderOptions& opts);

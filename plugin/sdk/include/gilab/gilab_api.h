@@ -20,6 +20,7 @@
  * Interface version history
  *   1  first version: scene queries (single and batched), emitters, BSDFs, sensor, film,
  *      sampler, tile scheduling, logging.
+ *   2  auxiliary images (aux_image, aux_splat), e.g. bdpt's per-strategy images.
  */
 #ifndef GILAB_API_H
 #define GILAB_API_H
@@ -31,7 +32,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 1u
+#define GILAB_API_VERSION 2u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -207,6 +208,12 @@ typedef struct gl_host_api {
     void (*log)(void* ctx, int level, const char* message);
     /* for the output's metadata: a named statistic, e.g. "clamped_energy_fraction" */
     void (*report_stat)(void* ctx, const char* name, double value);
+
+    /* auxiliary images, written beside the main output as <output>.<name>.exr: splats at raster
+     * positions, divided by the samples per pixel like film_splat. aux_image returns a handle
+     * (the same one for the same name); call it from create or preprocess. Thread-safe. */
+    int32_t (*aux_image)(void* ctx, const char* name);
+    void (*aux_splat)(void* ctx, int32_t image, float film_x, float film_y, gl_color value);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

@@ -104,6 +104,11 @@ class Host {
         return u;
     }
 
+    int32_t aux_image(const char* name) const { return api_->aux_image(ctx_, name); }
+    void aux_splat(int32_t image, Vec2 film, Color v) const {
+        api_->aux_splat(ctx_, image, film.x, film.y, to_gl_color(v));
+    }
+
     bool cancelled() const { return api_->cancelled(ctx_) != 0; }
     void log(int level, const std::string& msg) const { api_->log(ctx_, level, msg.c_str()); }
     void report_stat(const char* name, double value) const { api_->report_stat(ctx_, name, value); }
