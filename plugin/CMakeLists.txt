@@ -20,5 +20,6 @@ function(gilab_add_plugin name)
 endfunction()
 
 add_subdirectory(path)
+add_subdirectory(bdpt)
 
 install(DIRECTORY sdk/include/gilab DESTINATION include)

@@ -5,10 +5,13 @@
 
 namespace gilab {
 
+// The heuristic's exponent applied to a density (or a ratio of densities): beta = 2.
+inline double mis_power(double x) { return x * x; }
+
 // Power heuristic (beta = 2) for one sample of each of two strategies.
 inline float power_heuristic(float pdf_a, float pdf_b) {
     if (std::isinf(pdf_a)) return 1.f; // a delta strategy wins outright
-    double a = double(pdf_a) * pdf_a, b = double(pdf_b) * pdf_b;
+    double a = mis_power(pdf_a), b = mis_power(pdf_b);
     return (a + b) > 0.0 ? float(a / (a + b)) : 0.f;
 }
 

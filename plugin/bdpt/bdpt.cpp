@@ -1,0 +1,385 @@
+// `bdpt`: bidirectional path tracing (Veach 1997). Every strategy (s, t) with t >= 1 is used:
+// s = 0 (the camera path hits an emitter), s = 1 (a fresh emitter sample: next-event
+// estimation), t = 1 (a light vertex connected to the camera and splatted: light tracing) and
+// all interior connections, weighted by the power heuristic (mis_weight.hpp).
+#include "mis_weight.hpp"
+
+#include <gilab/plugin.hpp>
+
+#include <string>
+#include <vector>
+
+namespace gilab::bdpt {
+namespace {
+
+const gl_param_def kParams[] = {
+    {"max_depth", GL_PARAM_INT, "-1", -1, 1e9,
+     "Longest path, in segments (1: visible emitters only, 2: direct light); -1 = unbounded "
+     "(Russian roulette ends paths; subpaths stop at 1024 vertices)."},
+    {"rr_depth", GL_PARAM_INT, "5", 1, 1e9,
+     "Subpath depth at which Russian roulette starts to terminate subpaths."},
+    {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1,
+     "Hide emitters that the camera sees directly (their light still reaches the scene)."},
+    {"strategy_images", GL_PARAM_BOOL, "false", 0, 1,
+     "Also write one image per strategy (s, t), weighted and unweighted, as "
+     "<output>.s<S>_t<T>_weighted.exr and ..._unweighted.exr, for path lengths up to 6."},
+};
+
+constexpr int kMaxVertices = 1024;
+constexpr int kStrategyImageDepth = 6;
+
+// Density queries of mis_weight.hpp, answered by the host.
+class HostModel {
+  public:
+    explicit HostModel(const Host& host) : host_(host) {
+        for (uint32_t i = 0; i < host.emitter_count(); ++i) {
+            uint32_t f = host.emitter_flags(int32_t(i));
+            if ((f & GL_EMITTER_INFINITE) && !(f & GL_EMITTER_DELTA_DIRECTION))
+                environment_.push_back(int32_t(i));
+        }
+    }
+
+    // Solid-angle density at `cur` toward `next`, converted to area measure at `next`.
+    float convert(float pdf, const Vertex& cur, const Vertex& next) const {
+        if (next.is_infinite_light()) return pdf;
+        Vec3 w = next.p - cur.p;
+        float d2 = glm::dot(w, w);
+        if (!(d2 > 0.f)) return 0.f;
+        if (next.on_surface()) pdf *= std::abs(glm::dot(next.ng, w)) / std::sqrt(d2);
+        return pdf / d2;
+    }
+
+    float pdf(const Vertex& cur, const Vertex* prev, const Vertex& next) const {
+        if (cur.type == VertexType::Light) return pdf_light(cur, next);
+        Vec3 wn = next.p - cur.p;
+        float d2 = glm::dot(wn, wn);
+        if (!(d2 > 0.f)) return 0.f;
+        wn /= std::sqrt(d2);
+        float pdf_sa = 0.f;
+        if (cur.type == VertexType::Camera) {
+            float pp;
+            host_.api()->sensor_pdf(host_.api()->ctx, to_gl(wn), &pp, &pdf_sa);
+        } else {
+            Vec3 wp = glm::normalize(prev->p - cur.p);
+            pdf_sa = host_.bsdf_pdf(cur.hit, wp, wn);
+        }
+        return convert(pdf_sa, cur, next);
+    }
+
+    float pdf_light(const Vertex& cur, const Vertex& next) const {
+        Vec3 w = next.p - cur.p;
+        float d2 = glm::dot(w, w);
+        if (!(d2 > 0.f)) return 0.f;
+        w /= std::sqrt(d2);
+        float pdf;
+        if (cur.is_infinite_light()) {
+            float pd; // rays from infinity start on a disk: its area density, no 1/d^2
+            gl_point at = cur.point();
+            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(-w), &pdf, &pd);
+        } else {
+            float pp, pd;
+            gl_point at = cur.point();
+            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
+            pdf = pd / d2;
+        }
+        if (next.on_surface()) pdf *= std::abs(glm::dot(next.ng, w));
+        return pdf;
+    }
+
+    float pdf_light_origin(const Vertex& cur, const Vertex& next) const {
+        Vec3 w = glm::normalize(next.p - cur.p);
+        if (cur.is_infinite_light()) { // solid-angle density of the direction, all environments
+            float sum = 0.f;
+            for (int32_t e : environment_) {
+                float pp, pd;
+                gl_point at = cur.point();
+                host_.api()->emitter_pdf_ray(host_.api()->ctx, e, &at, to_gl(-w), &pp, &pd);
+                sum += host_.emitter_pmf(e) * pd;
+            }
+            return sum;
+        }
+        float pp, pd;
+        gl_point at = cur.point();
+        host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
+        return host_.emitter_pmf(cur.emitter) * pp;
+    }
+
+  private:
+    const Host& host_;
+    std::vector<int32_t> environment_;
+};
+
+class Bdpt final : public Integrator {
+  public:
+    Bdpt(Host host, Params p)
+        : host_(host), model_(host_), max_depth_(int(p.get_int("max_depth"))),
+          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {
+        if (p.get_bool("strategy_images")) {
+            int depth =
+                max_depth_ < 0 ? kStrategyImageDepth : std::min(max_depth_, kStrategyImageDepth);
+            for (int len = 1; len <= depth; ++len)
+                for (int s = 0; s <= len + 1; ++s) {
+                    int t = len + 1 - s;
+                    if (t < 1 || (s == 1 && t == 1)) continue;
+                    std::string n = "s" + std::to_string(s) + "_t" + std::to_string(t);
+                    images_.push_back({s, t, host_.aux_image((n + "_weighted").c_str()),
+                                       host_.aux_image((n + "_unweighted").c_str())});
+                }
+        }
+    }
+
+    void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
+        int cap = max_depth_ < 0 ? kMaxVertices : std::min(max_depth_ + 1, kMaxVertices);
+        std::vector<Vertex> cam(size_t(cap) + 1), light(size_t(cap) + 1);
+        for (uint32_t y = tile.y0; y < tile.y1; ++y)
+            for (uint32_t x = tile.x0; x < tile.x1; ++x)
+                for (uint32_t i = first; i < first + count; ++i) {
+                    gl_sampler smp;
+                    host_.sampler_start(smp, x, y, i);
+                    Vec2 film = Vec2(float(x), float(y)) + host_.next_2d(smp);
+                    host_.film_add(tile, film, sample(film, smp, cam.data(), light.data()));
+                }
+    }
+
+  private:
+    struct StrategyImage {
+        int s, t;
+        int32_t weighted, unweighted;
+    };
+
+    // Returns the contribution of the camera-side strategies; light tracing splats its own.
+    Color sample(Vec2 film, gl_sampler& smp, Vertex* cam, Vertex* light) const {
+        int max_cam = max_depth_ < 0 ? kMaxVertices : max_depth_ + 1; // vertices incl. the camera
+        int max_light = max_depth_ < 0 ? kMaxVertices : max_depth_;
+        int n_cam = camera_subpath(film, smp, cam, max_cam);
+        int n_light = light_subpath(smp, light, max_light);
+        Color sum(0.f);
+        for (int t = 1; t <= n_cam; ++t)
+            for (int s = 0; s <= n_light; ++s) {
+                int depth = s + t - 1; // segments
+                if ((s == 1 && t == 1) || (t == 1 && s == 0) ||
+                    (max_depth_ >= 0 && depth > max_depth_))
+                    continue;
+                if (hide_emitters_ && s == 0 && t == 2) continue;
+                Vec2 raster = film;
+                float weight = 0.f;
+                Color unweighted = connect(light, cam, s, t, smp, raster, weight);
+                Color c = unweighted * weight;
+                if (t == 1) {
+                    if (!is_black(c)) host_.film_splat(raster, c);
+                } else {
+                    sum += c;
+                }
+                record(s, t, raster, c, unweighted);
+            }
+        return sum;
+    }
+
+    void record(int s, int t, Vec2 raster, Color weighted, Color unweighted) const {
+        for (const StrategyImage& im : images_)
+            if (im.s == s && im.t == t) {
+                if (!is_black(weighted)) host_.aux_splat(im.weighted, raster, weighted);
+                if (!is_black(unweighted)) host_.aux_splat(im.unweighted, raster, unweighted);
+            }
+    }
+
+    int camera_subpath(Vec2 film, gl_sampler& smp, Vertex* path, int max_vertices) const {
+        Vec2 lens = host_.next_2d(smp);
+        Ray ray;
+        Color w;
+        if (max_vertices < 2 || !host_.camera_ray(film, lens, ray, w)) return 0;
+        Vertex& c = path[0];
+        c = Vertex{};
+        c.type = VertexType::Camera;
+        gl_point sp = host_.api()->sensor_position(host_.api()->ctx);
+        c.p = to_vec(sp.p);
+        c.beta = w;
+        float pp, pdf_dir;
+        host_.api()->sensor_pdf(host_.api()->ctx, to_gl(ray.dir), &pp, &pdf_dir);
+        return 1 +
+               random_walk(ray, w, pdf_dir, smp, GL_MODE_RADIANCE, path, max_vertices - 1, false);
+    }
+
+    int light_subpath(gl_sampler& smp, Vertex* path, int max_vertices) const {
+        float u_pick = host_.next_1d(smp);
+        Vec2 u_pos = host_.next_2d(smp), u_dir = host_.next_2d(smp);
+        gl_emitter_ray er;
+        if (max_vertices < 1 || host_.emitter_count() == 0 ||
+            !host_.sample_emitter_ray(u_pick, u_pos, u_dir, er) || er.pdf_pos <= 0.f ||
+            er.pdf_dir <= 0.f || er.pmf <= 0.f)
+            return 0;
+        Vertex& l = path[0];
+        l = Vertex{};
+        l.type = VertexType::Light;
+        l.p = to_vec(er.origin.p);
+        l.light_flags = er.flags;
+        l.emitter = er.emitter;
+        l.hit.p_error = er.origin.p_error;
+        bool infinite = er.flags & GL_EMITTER_INFINITE;
+        if (er.flags & GL_EMITTER_SURFACE) l.ng = to_vec(er.origin.n);
+        l.beta = to_color(er.le) / (er.pmf * er.pdf_pos);
+        Vec3 dir = to_vec(er.dir);
+        if (infinite) {
+            Vertex probe = l; // direction density of every environment toward the scene
+            probe.p = l.p + dir;
+            l.pdf_fwd = model_.pdf_light_origin(l, probe);
+            if (er.flags & GL_EMITTER_DELTA_DIRECTION) l.pdf_fwd = er.pmf;
+        } else {
+            l.pdf_fwd = er.pmf * er.pdf_pos;
+        }
+        Ray ray{to_vec(er.origin.p), dir, 0.f, kInfinity};
+        if (er.flags & GL_EMITTER_SURFACE)
+            ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), l.ng, dir);
+        float first_pdf = infinite ? er.pdf_pos : er.pdf_dir; // infinite: the disk's area density
+        return 1 + random_walk(ray, to_color(er.weight), first_pdf, smp, GL_MODE_IMPORTANCE, path,
+                               max_vertices - 1, infinite);
+    }
+
+    // Extends path[0] by up to max_new vertices; returns how many were added.
+    int random_walk(Ray ray, Color beta, float pdf_fwd, gl_sampler& smp, int mode, Vertex* path,
+                    int max_new, bool from_infinity) const {
+        int n = 0;
+        while (n < max_new && !is_black(beta)) {
+            Vertex& prev = path[n];
+            Vertex& v = path[n + 1];
+            gl_hit hit;
+            if (!host_.intersect(ray, hit)) {
+                if (mode == GL_MODE_RADIANCE) { // an escaped camera path ends on the environment
+                    int32_t env = -1;
+                    host_.environment(ray.dir, &env);
+                    if (env >= 0) {
+                        v = Vertex{};
+                        v.type = VertexType::Light;
+                        v.light_flags = host_.emitter_flags(env);
+                        v.emitter = env;
+                        v.p = ray.org + ray.dir;
+                        v.beta = beta;
+                        v.pdf_fwd = pdf_fwd;
+                        ++n;
+                    }
+                }
+                break;
+            }
+            v = Vertex{};
+            v.type = VertexType::Surface;
+            v.hit = hit;
+            v.p = to_vec(hit.p);
+            v.ng = to_vec(hit.ng);
+            v.wo = -ray.dir;
+            v.emitter = hit.emitter;
+            v.beta = beta;
+            if (from_infinity && n == 0)
+                v.pdf_fwd = pdf_fwd * std::abs(glm::dot(v.ng, ray.dir));
+            else
+                v.pdf_fwd = model_.convert(pdf_fwd, prev, v);
+            ++n;
+            if (n >= max_new) break;
+
+            float u_lobe = host_.next_1d(smp);
+            Vec2 u = host_.next_2d(smp);
+            float u_rr = host_.next_1d(smp);
+            gl_bsdf_sample bs;
+            if (!host_.bsdf_sample(hit, v.wo, u_lobe, u, bs, mode) || !(bs.pdf > 0.f)) break;
+            Vec3 wi = to_vec(bs.wi);
+            pdf_fwd = bs.pdf;
+            float pdf_rev = host_.bsdf_pdf(hit, wi, v.wo);
+            if (bs.flags & GL_BSDF_DELTA) {
+                v.delta = true;
+                pdf_fwd = pdf_rev = 0.f;
+            }
+            beta *= to_color(bs.weight);
+            prev.pdf_rev = model_.convert(pdf_rev, v, prev);
+            ray = host_.spawn(hit, wi);
+            if (n >= rr_depth_) {
+                float q = std::min(max_component(beta), 0.95f);
+                if (!(u_rr < q)) break;
+                beta /= q;
+            }
+        }
+        return n;
+    }
+
+    // f * |cos| at v toward next (cosine included, as the host's bsdf_eval returns it).
+    Color f(const Vertex& v, const Vertex& next, int mode) const {
+        Vec3 wi = glm::normalize(next.p - v.p);
+        return host_.bsdf_eval(v.hit, v.wo, wi, mode);
+    }
+
+    // Radiance the light vertex v emits toward `to`.
+    Color le(const Vertex& v, const Vertex& to) const {
+        if (v.is_infinite_light()) {
+            int32_t env;
+            return host_.environment(glm::normalize(v.p - to.p), &env);
+        }
+        return host_.emitter_eval(v.hit, glm::normalize(to.p - v.p));
+    }
+
+    Color connect(const Vertex* light, const Vertex* cam, int s, int t, gl_sampler& smp,
+                  Vec2& raster, float& weight) const {
+        weight = 0.f;
+        Vertex sampled;
+        Color L(0.f);
+        const Vertex& pt = cam[t - 1];
+        if (t > 1 && s != 0 && pt.type == VertexType::Light) return L;
+        // Always draw the same dimensions: samples stay aligned whichever strategy runs.
+        float u_pick = host_.next_1d(smp);
+        Vec2 u = host_.next_2d(smp);
+        if (s == 0) {
+            if (pt.is_light()) L = pt.beta * le(pt, cam[t - 2]);
+        } else if (t == 1) {
+            const Vertex& qs = light[s - 1];
+            gl_sensor_sample ss;
+            if (qs.connectible() && host_.sample_sensor(qs.point(), u, ss) && ss.pdf > 0.f) {
+                sampled = Vertex{};
+                sampled.type = VertexType::Camera;
+                sampled.p = to_vec(ss.at.p);
+                sampled.beta = to_color(ss.weight);
+                L = qs.beta * f(qs, sampled, GL_MODE_IMPORTANCE) * sampled.beta;
+                if (!is_black(L) && host_.occluded(qs.point(), ss.at)) L = Color(0.f);
+                raster = Vec2(ss.film_x, ss.film_y);
+            }
+        } else if (s == 1) {
+            gl_emitter_sample es;
+            if (pt.connectible() && host_.sample_emitter(pt.point(), u_pick, u, es) &&
+                es.pdf > 0.f) {
+                sampled = Vertex{};
+                sampled.type = VertexType::Light;
+                sampled.p = to_vec(es.at.p);
+                sampled.ng = (es.flags & GL_EMITTER_SURFACE) ? to_vec(es.at.n) : Vec3(0.f);
+                sampled.hit.p_error = es.at.p_error;
+                sampled.emitter = es.emitter;
+                sampled.light_flags = es.flags;
+                sampled.beta = to_color(es.weight);
+                sampled.pdf_fwd = model_.pdf_light_origin(sampled, pt);
+                L = pt.beta * f(pt, sampled, GL_MODE_RADIANCE) * sampled.beta;
+                if (!is_black(L) && host_.occluded(pt.point(), es.at)) L = Color(0.f);
+            }
+        } else {
+            const Vertex& qs = light[s - 1];
+            if (qs.connectible() && pt.connectible()) {
+                L = qs.beta * f(qs, pt, GL_MODE_IMPORTANCE) * f(pt, qs, GL_MODE_RADIANCE) * pt.beta;
+                if (!is_black(L)) {
+                    Vec3 d = qs.p - pt.p;
+                    L *= 1.f / glm::dot(d, d); // the cosines are inside f
+                    if (host_.occluded(qs.point(), pt.point())) L = Color(0.f);
+                }
+            }
+        }
+        if (is_black(L)) return L;
+        weight = float(mis_weight(model_, light, cam, sampled, s, t));
+        return L;
+    }
+
+    Host host_;
+    HostModel model_;
+    int max_depth_, rr_depth_;
+    bool hide_emitters_;
+    std::vector<StrategyImage> images_;
+};
+
+} // namespace
+} // namespace gilab::bdpt
+
+GILAB_PLUGIN(gilab::describe<gilab::bdpt::Bdpt>(
+    "bdpt", "Bidirectional path tracer: every strategy (s, t), MIS by the power heuristic.",
+    gilab::bdpt::kParams))

@@ -1,0 +1,47 @@
+// Path vertices of the bidirectional path tracer. Densities are stored in area measure (solid
+// angle for infinite lights, which have no position), forward along the subpath that created
+// the vertex and reverse, as MIS needs both.
+#pragma once
+
+#include <gilab/gilab_api.h>
+#include <gilab/math.hpp>
+
+namespace gilab::bdpt {
+
+enum class VertexType : uint8_t { Camera, Light, Surface };
+
+struct Vertex {
+    VertexType type = VertexType::Surface;
+    Vec3 p{0.f};
+    Vec3 ng{0.f};        // geometric normal; zero off surfaces (pinhole, point light, infinity)
+    Vec3 wo{0.f};        // toward the previous vertex of this subpath (surface vertices)
+    Color beta{0.f};     // path throughput up to and including this vertex
+    float pdf_fwd = 0.f; // density of this vertex, sampled from its predecessor
+    float pdf_rev = 0.f; // density of this vertex, sampled from its successor
+    bool delta = false;  // scattered by a delta lobe
+    uint32_t light_flags = 0; // gl_emitter_flags of a Light vertex
+    int32_t emitter = -1;     // Light vertex: its emitter; Surface: the area emitter on it
+    gl_hit hit{};             // Surface vertices
+
+    bool on_surface() const {
+        return type == VertexType::Surface ||
+               (type == VertexType::Light && (light_flags & GL_EMITTER_SURFACE));
+    }
+    bool is_light() const {
+        return type == VertexType::Light || (type == VertexType::Surface && emitter >= 0);
+    }
+    bool is_delta_light() const {
+        return type == VertexType::Light &&
+               (light_flags & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION));
+    }
+    bool is_infinite_light() const {
+        return type == VertexType::Light && (light_flags & GL_EMITTER_INFINITE);
+    }
+    bool connectible() const {
+        if (type == VertexType::Light) return (light_flags & GL_EMITTER_DELTA_DIRECTION) == 0;
+        return !delta; // gilab's BSDFs are diffuse: only a delta-scattering vertex refuses
+    }
+    gl_point point() const { return {to_gl(p), to_gl(ng), hit.p_error}; }
+};
+
+} // namespace gilab::bdpt
