@@ -6,7 +6,8 @@ add_subdirectory(bad_plugins)
 file(GLOB GILAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
 add_executable(gilab_tests ${GILAB_TEST_SOURCES})
-target_include_directories(gilab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# plugin/ too: the MIS tests exercise bdpt/mis_weight.hpp on synthetic paths
+target_include_directories(gilab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/plugin)
 target_link_libraries(gilab_tests PRIVATE gilab_host GTest::gtest_main)
 target_compile_definitions(gilab_tests PRIVATE
   GILAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
@@ -15,7 +16,7 @@ target_compile_definitions(gilab_tests PRIVATE
   GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GILAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   GILAB_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bad_plugins")
-add_dependencies(gilab_tests gilab gilab_path gilab_foreign_host gilab_wrong_version gilab_no_entry)
+add_dependencies(gilab_tests gilab gilab_path gilab_bdpt gilab_foreign_host gilab_wrong_version gilab_no_entry)
 
 include(GoogleTest)
 gtest_discover_tests(gilab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

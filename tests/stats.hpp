@@ -85,13 +85,16 @@ inline double normal_p(double z) { return std::erfc(std::abs(z) / std::sqrt(2.0)
 
 struct ZTestResult {
     size_t tested = 0, failed = 0;
-    double aggregate_z = 0; // z of the mean difference over all values
+    std::string first_failure; // index, values and z of the first failing value
+    double aggregate_z = 0;    // z of the mean difference over all values
     double mean_a = 0, mean_b = 0;
     double pass_fraction() const { return tested ? 1.0 - double(failed) / double(tested) : 0.0; }
     std::string summary() const {
         return "per-pixel pass " + std::to_string(100 * pass_fraction()) + "% of " +
-               std::to_string(tested) + ", aggregate z " + std::to_string(aggregate_z) +
-               ", means " + std::to_string(mean_a) + " vs " + std::to_string(mean_b);
+               std::to_string(tested) +
+               (first_failure.empty() ? "" : " (first failure " + first_failure + ")") +
+               ", aggregate z " + std::to_string(aggregate_z) + ", means " +
+               std::to_string(mean_a) + " vs " + std::to_string(mean_b);
     }
 };
 
@@ -116,10 +119,16 @@ inline ZTestResult z_test(const std::vector<float>& a, const std::vector<float>&
         sum_v += double(va[i]) + double(vb[i]);
         ++r.tested;
         if (v <= 0) {
-            if (d != 0) ++r.failed;
+            if (d != 0 && r.failed++ == 0)
+                r.first_failure = "#" + std::to_string(i) + ": " + std::to_string(a[i]) +
+                                  " vs exact " + std::to_string(b[i]);
             continue;
         }
-        if (normal_p(d / std::sqrt(v)) < alpha_each) ++r.failed;
+        if (normal_p(d / std::sqrt(v)) < alpha_each) {
+            if (r.failed++ == 0)
+                r.first_failure = "#" + std::to_string(i) + ": " + std::to_string(a[i]) + " vs " +
+                                  std::to_string(b[i]) + ", z " + std::to_string(d / std::sqrt(v));
+        }
     }
     r.mean_a /= double(n);
     r.mean_b /= double(n);

@@ -127,10 +127,10 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
     res.integrator = d.name;
     res.params = params.describe();
     Progress progress(opts.progress, spp, film.tile_count(), opts.time_budget);
-    // At least 32 passes when spp allows: the batch variance of splatting integrators needs
+    // At least 64 passes when spp allows: the batch variance of splatting integrators needs
     // them, and Ctrl-C loses at most one pass. A time budget renders 1-spp passes until spent.
     bool timed = opts.time_budget > 0;
-    uint32_t pass_spp = timed ? 1 : std::max<uint32_t>(1, spp / 32);
+    uint32_t pass_spp = timed ? 1 : std::max<uint32_t>(1, spp / 64);
     uint32_t done = 0;
     auto budget_left = [&] {
         return !timed ||
