@@ -90,3 +90,33 @@ TEST(Bdpt, EveryStrategyIsUnbiased) {
         }
     }
 }
+
+// Light that reaches the visible surfaces only through a bright patch (light turned toward the
+// ceiling): light tracing and the s = 2 connections make bdpt far better at equal time.
+TEST(Bdpt, BeatsPathAtEqualTimeWhenLightArrivesIndirectly) {
+    LoadOptions lo;
+    lo.defines = {{"res", "32"}, {"spp", "1024"}, {"integrator", "bdpt"}};
+    RenderResult ref = render_file(scene_file("cornell-box-indirect.xml"), lo);
+    auto rel_mse = [&](const Image& img) {
+        double e = 0;
+        for (size_t i = 0; i < img.data.size(); ++i) {
+            double d = img.data[i] - ref.image.data[i];
+            e += d * d / (double(ref.image.data[i]) * ref.image.data[i] + 1e-2);
+        }
+        return e / double(img.data.size());
+    };
+    double err[2];
+    const char* names[2] = {"path", "bdpt"};
+    for (int k = 0; k < 2; ++k) {
+        lo.defines["integrator"] = names[k];
+        lo.seed = 99; // independent of the reference
+        Scene s = load_scene(scene_file("cornell-box-indirect.xml"), lo);
+        RenderOptions ro;
+        ro.time_budget = 0.5;
+        RenderResult r = render(s, plugins(), ro);
+        err[k] = rel_mse(r.image);
+        std::printf("%s: %u spp in %.2f s, relMSE %.4g\n", names[k], r.spp_done, r.seconds, err[k]);
+    }
+    std::printf("relMSE path / bdpt at equal time: %.1f\n", err[0] / err[1]);
+    EXPECT_LT(err[1], err[0]);
+}

@@ -163,3 +163,25 @@ TEST(Cli, IntegratorDocsAreGeneratedFromTheSchemas) {
     std::string doc((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(doc, r.output) << "regenerate: build/gilab plugins --markdown > docs/integrators.md";
 }
+
+TEST(Cli, TimeBudgetWritesImageAndVariance) {
+    std::string out = tmp("cli_time.exr"), var = tmp("cli_time.variance.exr");
+    std::filesystem::remove(out);
+    std::filesystem::remove(var);
+    CliRun r = run("render " + box() + " -o " + out + " -D res=16 --time 0.3 --no-png -q");
+    ASSERT_EQ(r.code, 0) << r.output;
+    ASSERT_TRUE(exists(out));
+    ASSERT_TRUE(exists(var));
+    auto in = OIIO::ImageInput::open(out);
+    EXPECT_GE(std::stoi(in->spec().get_string_attribute("gilab:spp")), 1);
+    // a budget far below one pass still renders one pass
+    r = run("render " + box() + " -o " + out + " -D res=16 --time 0.000001 --no-png -q");
+    ASSERT_EQ(r.code, 0) << r.output;
+    auto tiny = OIIO::ImageInput::open(out);
+    EXPECT_GE(std::stoi(tiny->spec().get_string_attribute("gilab:spp")), 1);
+    Image img = read_image(out);
+    double sum = 0;
+    for (float x : img.data)
+        sum += x;
+    EXPECT_GT(sum, 0.0);
+}

@@ -136,7 +136,8 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
         return !timed ||
                std::chrono::duration<double>(Clock::now() - t0).count() < opts.time_budget;
     };
-    while ((timed ? budget_left() : done < spp) && !ctx.api.cancelled(&ctx)) {
+    while ((timed ? done == 0 || budget_left() : done < spp) &&
+           !ctx.api.cancelled(&ctx)) { // timed: at least one pass
         uint32_t count = timed ? pass_spp : std::min(pass_spp, spp - done);
         tbb::parallel_for(size_t(0), film.tile_count(), [&](size_t i) {
             if (ctx.api.cancelled(&ctx)) return;
