@@ -149,3 +149,32 @@ TEST(SharedScenes, PeerBoxPathMatchesMitsubaReference) {
     EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
     EXPECT_NEAR(z.mean_a / z.mean_b, 1.0, 0.005) << z.summary();
 }
+
+// External truth with variance: Mitsuba 3's reference mean and per-sample variance for planes
+// under rectangle, mesh and sphere area lights (bitmap radiance), spots (one textured), a
+// projector and a point light. Mitsuba's criterion: per-pixel z with Sidak correction at
+// alpha = 0.01, at least 99.75 % passing, the variance of a pixel being Mitsuba's per-sample
+// variance (floored at 1e-4) over our spp. gilab picks emitters by power where Mitsuba picks them
+// uniformly, so where our estimator is the noisier one its own variance is used instead.
+void various_emitters(const std::string& integrator, int spp) {
+    REQUIRE_SHARED();
+    std::string dir = scene("m3-test-various-emitters/tests/scenes/various_emitters/");
+    Image ref = read_image(dir + "refs/test_various_emitters_ref_rgb.exr");
+    Image ref_var = read_image(dir + "refs/test_various_emitters_ref_rgb_var.exr");
+    LoadOptions lo;
+    lo.integrator = integrator + ":max_depth=4";
+    lo.spp = spp;
+    RenderResult r = render_file(dir + "test_various_emitters_ptracer.xml", lo);
+    ASSERT_EQ(r.image.width, ref.width);
+    std::vector<float> var(ref_var.data.size()), zero(ref_var.data.size(), 0.f);
+    for (size_t i = 0; i < var.size(); ++i)
+        var[i] = std::max(r.variance.data[i], std::max(ref_var.data[i], 1e-4f) / float(r.spp_done));
+    ZTestResult z = z_test(r.image.data, var, ref.data, zero);
+    std::printf("%s on various_emitters: %s\n", integrator.c_str(), z.summary().c_str());
+    EXPECT_GE(z.pass_fraction(), 0.9975) << z.summary();
+    EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
+    EXPECT_EQ(r.nonfinite, 0u);
+}
+
+TEST(SharedScenes, VariousEmittersPathMatchesMitsubaReference) { various_emitters("path", 128); }
+TEST(SharedScenes, VariousEmittersBdptMatchesMitsubaReference) { various_emitters("bdpt", 64); }

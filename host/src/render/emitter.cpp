@@ -44,6 +44,7 @@ uint32_t emitter_flags(const Emitter& e) {
         return GL_EMITTER_SURFACE;
     case Emitter::Kind::Point:
     case Emitter::Kind::Spot:
+    case Emitter::Kind::Projector:
         return GL_EMITTER_DELTA_POSITION;
     case Emitter::Kind::Constant:
         return GL_EMITTER_INFINITE;
@@ -59,6 +60,35 @@ float spot_falloff(const Emitter& e, float cos_theta) {
     if (cos_theta >= e.cos_falloff_start) return 1.f;
     float theta = std::acos(std::clamp(cos_theta, -1.f, 1.f));
     return (e.cutoff - theta) / (e.cutoff - e.beam_width);
+}
+
+Color delta_intensity(const Emitter& e, Vec3 d) {
+    switch (e.kind) {
+    case Emitter::Kind::Point:
+        return e.intensity;
+    case Emitter::Kind::Spot: {
+        Vec3 l(glm::dot(d, e.axis_x), glm::dot(d, e.axis_y), glm::dot(d, e.direction));
+        Color c = e.intensity * spot_falloff(e, l.z);
+        if (e.texture && l.z > 0.f) { // Mitsuba maps the cone's tangent square onto the texture
+            float t = std::tan(e.cutoff);
+            c *= e.texture->eval_top_down(0.5f + 0.5f * l.x / (l.z * t),
+                                          0.5f + 0.5f * l.y / (l.z * t));
+        }
+        return c;
+    }
+    case Emitter::Kind::Projector: {
+        // The reciprocal of the perspective camera: irradiance E(uv) on the plane z = 1, so the
+        // intensity is pi * scale * E / cos^3 (Mitsuba's normalization, pi included).
+        Vec3 l(glm::dot(d, e.axis_x), glm::dot(d, e.axis_y), glm::dot(d, e.direction));
+        if (l.z <= 0.f) return Color(0.f);
+        float x = l.x / l.z, y = l.y / l.z;
+        if (std::abs(x) > e.tan_x || std::abs(y) > e.tan_y) return Color(0.f);
+        Color irr = e.texture->eval_top_down(0.5f - 0.5f * x / e.tan_x, 0.5f - 0.5f * y / e.tan_y);
+        return irr * (kPi * e.scale / (l.z * l.z * l.z));
+    }
+    default:
+        return Color(0.f);
+    }
 }
 
 gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out) {
@@ -138,14 +168,14 @@ bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, V
         return std::isfinite(out.pdf) && out.pdf > 0.f;
     }
     case Emitter::Kind::Point:
-    case Emitter::Kind::Spot: {
+    case Emitter::Kind::Spot:
+    case Emitter::Kind::Projector: {
         Vec3 d = e.position - p_ref;
         float dist2 = glm::dot(d, d);
         if (!(dist2 > 0.f)) return false;
         float dist = std::sqrt(dist2);
         Vec3 wi = d / dist;
-        Color le = e.intensity / dist2;
-        if (e.kind == Emitter::Kind::Spot) le *= spot_falloff(e, glm::dot(-wi, e.direction));
+        Color le = delta_intensity(e, -wi) / dist2;
         out.at = {to_gl(e.position), {0, 0, 0}, {0, 0, 0}};
         out.wi = to_gl(wi);
         out.dist = dist;
@@ -243,20 +273,25 @@ bool emitter_sample_ray(const Scene& sc, float u_pick, Vec2 u_pos, Vec2 u_dir,
         return true;
     }
     case Emitter::Kind::Point:
-    case Emitter::Kind::Spot: {
+    case Emitter::Kind::Spot:
+    case Emitter::Kind::Projector: {
         out.origin = {to_gl(e.position), {0, 0, 0}, {0, 0, 0}};
         Vec3 dir;
         if (e.kind == Emitter::Kind::Point) {
             dir = square_to_uniform_sphere(u_dir);
             out.pdf_dir = uniform_sphere_pdf();
-        } else {
+        } else if (e.kind == Emitter::Kind::Spot) {
             dir = Frame(e.direction).to_world(square_to_uniform_cone(u_dir, e.cos_cutoff));
             out.pdf_dir = uniform_cone_pdf(e.cos_cutoff);
+        } else { // uniform over the projector's image plane: pdf 1 / (A cos^3)
+            Vec3 l((2.f * u_dir.x - 1.f) * e.tan_x, (2.f * u_dir.y - 1.f) * e.tan_y, 1.f);
+            l = glm::normalize(l);
+            dir = e.axis_x * l.x + e.axis_y * l.y + e.direction * l.z;
+            out.pdf_dir = 1.f / (4.f * e.tan_x * e.tan_y * l.z * l.z * l.z);
         }
         out.dir = to_gl(dir);
         out.pdf_pos = 1.f;
-        Color le = e.intensity;
-        if (e.kind == Emitter::Kind::Spot) le *= spot_falloff(e, glm::dot(dir, e.direction));
+        Color le = delta_intensity(e, dir);
         out.le = to_gl_color(le);
         out.weight = to_gl_color(le / (pmf * out.pdf_dir));
         return true;
@@ -304,6 +339,14 @@ void emitter_pdf_ray(const Scene& sc, int32_t idx, const gl_point& at, Vec3 dir,
         pdf_pos = 1.f;
         pdf_dir = glm::dot(dir, e.direction) > e.cos_cutoff ? uniform_cone_pdf(e.cos_cutoff) : 0.f;
         return;
+    case Emitter::Kind::Projector: {
+        pdf_pos = 1.f;
+        float z = glm::dot(dir, e.direction);
+        float x = glm::dot(dir, e.axis_x) / z, y = glm::dot(dir, e.axis_y) / z;
+        bool inside = z > 0.f && std::abs(x) <= e.tan_x && std::abs(y) <= e.tan_y;
+        pdf_dir = inside ? 1.f / (4.f * e.tan_x * e.tan_y * z * z * z) : 0.f;
+        return;
+    }
     case Emitter::Kind::Constant:
         pdf_pos = 1.f / (kPi * r * r);
         pdf_dir = uniform_sphere_pdf();

@@ -68,7 +68,8 @@ void Scene::finalize() {
         }
     }
     for (const Emitter& e : emitters)
-        if (e.kind == Emitter::Kind::Point || e.kind == Emitter::Kind::Spot) {
+        if (e.kind == Emitter::Kind::Point || e.kind == Emitter::Kind::Spot ||
+            e.kind == Emitter::Kind::Projector) {
             lo = glm::min(lo, e.position);
             hi = glm::max(hi, e.position);
             any = true;
@@ -92,8 +93,11 @@ void Scene::finalize() {
             e.power = 4.0 * kPi * luminance(e.intensity);
             break;
         case Emitter::Kind::Spot:
-            e.power = 2.0 * kPi * (1.0 - std::cos(0.5 * (e.cutoff + e.beam_width))) *
-                      luminance(e.intensity);
+            e.power = (e.texture ? luminance(e.texture->value) : 1.f) * 2.0 * kPi *
+                      (1.0 - std::cos(0.5 * (e.cutoff + e.beam_width))) * luminance(e.intensity);
+            break;
+        case Emitter::Kind::Projector: // pi * scale * mean(E) over the image plane's area
+            e.power = kPi * e.scale * luminance(e.texture->value) * 4.0 * e.tan_x * e.tan_y;
             break;
         case Emitter::Kind::Constant:
             e.power = 4.0 * kPi * kPi * r * r * luminance(e.radiance);

@@ -30,7 +30,9 @@ struct Texture {
     Color value{0.f};                   // constant value, or the mean of the bitmap
     int width = 0, height = 0;          // 0: constant
     std::vector<Color> pixels;          // row-major, top row first
-    Color eval(float u, float v) const; // bilinear, wrapping
+    Color eval(float u, float v) const; // bilinear, wrapping; v = 0 is the bottom row
+    // Mitsuba's convention for emitter-space coordinates: v = 0 is the top row.
+    Color eval_top_down(float u, float v) const { return eval(u, 1.f - v); }
     bool is_constant() const { return width == 0; }
 };
 
@@ -64,18 +66,22 @@ struct Shape {
 };
 
 struct Emitter {
-    enum class Kind { Area, Point, Spot, Constant, Directional };
+    enum class Kind { Area, Point, Spot, Projector, Constant, Directional };
     Kind kind = Kind::Area;
     Color radiance{0.f};                             // area, constant
     std::shared_ptr<const Texture> radiance_texture; // area (optional)
     Color intensity{0.f};                            // point, spot
     Color irradiance{0.f};                           // directional
     int shape = -1;                                  // area
-    Vec3 position{0.f};                              // point, spot
-    Vec3 direction{0.f, 0.f, 1.f};                   // spot axis, directional travel direction
+    Vec3 position{0.f};                              // point, spot, projector
+    Vec3 direction{0.f, 0.f, 1.f}; // spot and projector axis, directional travel direction
+    Vec3 axis_x{1.f, 0.f, 0.f}, axis_y{0.f, 1.f, 0.f}; // spot and projector frame (to_world)
     float cos_cutoff = 0.f, cos_falloff_start = 1.f, cutoff = 0.f, beam_width = 0.f; // spot
-    double power = 0;            // estimate used to pick emitters
-    float sampling_weight = 1.f; // user's multiplier on the pick probability
+    std::shared_ptr<const Texture> texture; // spot: modulates intensity; projector: irradiance
+    float scale = 1.f;                      // projector
+    float tan_x = 1.f, tan_y = 1.f;         // projector image plane half-extent at z = 1
+    double power = 0;                       // estimate used to pick emitters
+    float sampling_weight = 1.f;            // user's multiplier on the pick probability
     std::string name;
 };
 

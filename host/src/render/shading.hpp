@@ -24,6 +24,8 @@ void emitter_pdf_ray(const Scene& sc, int32_t emitter, const gl_point& at, Vec3 
                      float& pdf_dir);
 uint32_t emitter_flags(const Emitter& e);
 float spot_falloff(const Emitter& e, float cos_theta);
+// Radiant intensity of a point-like emitter (point, spot, projector) in world direction d.
+Color delta_intensity(const Emitter& e, Vec3 d);
 
 // Uniform point on an emitting shape (area measure pdf = 1 / area).
 gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out);

@@ -1,5 +1,6 @@
 // BSDFs, textures and emitters.
 #include "io/image_io.hpp"
+#include "render/camera.hpp"
 #include "scene/loader_internal.hpp"
 
 #include "util/log.hpp"
@@ -121,6 +122,9 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
         e.position = p.has("position") ? p.get_point("position", Vec3(0.f)) : Vec3(to_world[3]);
         if (type == "spot") {
             e.direction = glm::normalize(Vec3(to_world[2]));
+            e.axis_x = glm::normalize(Vec3(to_world[0]));
+            e.axis_y = glm::normalize(Vec3(to_world[1]));
+            if (auto tex = p.child_named("texture")) e.texture = build_texture(*tex);
             float cutoff = p.get_float("cutoff_angle", 20.f);
             float beam = p.get_float("beam_width", cutoff * 0.75f);
             if (!(cutoff > 0.f && cutoff <= 180.f) || !(beam > 0.f && beam <= cutoff))
@@ -131,6 +135,36 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
             e.cos_cutoff = std::cos(e.cutoff);
             e.cos_falloff_start = std::cos(e.beam_width);
         }
+    } else if (type == "projector") {
+        e.kind = Emitter::Kind::Projector;
+        e.texture = color_or_texture(p, "irradiance", Color(1.f));
+        e.scale = p.get_float("scale", 1.f);
+        e.position = Vec3(to_world[3]);
+        e.direction = glm::normalize(Vec3(to_world[2]));
+        e.axis_x = glm::normalize(Vec3(to_world[0]));
+        e.axis_y = glm::normalize(Vec3(to_world[1]));
+        Camera frustum; // the projector shares the perspective camera's fov conventions
+        float fov;
+        std::string axis = p.get_string("fov_axis", "x");
+        if (p.has("fov")) {
+            fov = p.get_float("fov", 0.f);
+        } else { // Mitsuba: a 35 mm focal length, measured along the film's diagonal
+            std::string fl = p.get_string("focal_length", "50mm");
+            float mm = float(parse_float(fl.substr(0, fl.find("mm")), p.loc_of("focal_length")));
+            fov = glm::degrees(2.f * std::atan(std::sqrt(36.f * 36.f + 24.f * 24.f) / (2.f * mm)));
+            axis = "diagonal";
+        }
+        if (!(fov > 0.f && fov < 180.f))
+            throw SceneError(p.loc_of("fov"), "projector fov must be in (0, 180) degrees");
+        int w = e.texture->is_constant() ? 1 : e.texture->width,
+            h = e.texture->is_constant() ? 1 : e.texture->height;
+        try {
+            frustum.setup(glm::mat4(1.f), fov, axis, w, h);
+        } catch (const Error& err) {
+            throw SceneError(p.loc_of("fov_axis"), err.what());
+        }
+        e.tan_x = frustum.tan_half_x;
+        e.tan_y = frustum.tan_half_y;
     } else if (type == "constant") {
         e.kind = Emitter::Kind::Constant;
         e.radiance = check_color("radiance", p.get_color("radiance", Color(1.f)));
@@ -144,7 +178,7 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
     } else {
         throw SceneError(node.loc, "emitter type \"" + type +
                                        "\" is not supported; expected area, point, "
-                                       "spot, constant or directional");
+                                       "spot, projector, constant or directional");
     }
     finish(p);
     scene_.emitters.push_back(std::move(e));

@@ -11,10 +11,13 @@ namespace gilab {
 namespace {
 
 // Flat built-in shapes carry no vertex normals: the shading normal is the geometric one.
+// Texture coordinates follow Mitsuba 3, whose v = 0 is an image's top row: in gilab's
+// bottom-up convention the rectangle's local +y edge is v = 0 (checked against Mitsuba's
+// reference render of a textured rectangle light).
 Mesh make_rectangle() {
     Mesh m;
     m.p = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
-    m.uv = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    m.uv = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
     m.tris = {{0, 1, 2}, {0, 2, 3}};
     return m;
 }
