@@ -6,6 +6,7 @@
 #include "render/context.hpp"
 #include "render/renderer.hpp"
 #include "scene/loader.hpp"
+#include "bench_common.hpp"
 
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
@@ -18,7 +19,7 @@
 #include <random>
 
 using namespace gilab;
-using Clock = std::chrono::steady_clock;
+using namespace gilab::bench;
 
 namespace {
 
@@ -57,42 +58,6 @@ std::string big_mesh_scene(int n) {
         <boolean name="flip_normals" value="true"/></shape></scene>)";
 }
 
-struct RaySet {
-    std::vector<gl_ray> rays;
-    std::vector<gl_point> from, to;
-};
-
-// Incoherent rays like a path tracer's bounces: origins inside the bounds, uniform directions.
-RaySet make_rays(const Scene& s, size_t n) {
-    RaySet r;
-    std::mt19937 rng(1);
-    std::uniform_real_distribution<float> u(0.f, 1.f);
-    Vec3 lo = s.bounds_lo + 0.01f * (s.bounds_hi - s.bounds_lo),
-         hi = s.bounds_hi - 0.01f * (s.bounds_hi - s.bounds_lo);
-    for (size_t i = 0; i < n; ++i) {
-        Vec3 o = lo + Vec3(u(rng), u(rng), u(rng)) * (hi - lo);
-        float z = 1 - 2 * u(rng), phi = 2 * kPi * u(rng), rr = std::sqrt(std::max(0.f, 1 - z * z));
-        Vec3 d(rr * std::cos(phi), rr * std::sin(phi), z);
-        r.rays.push_back({to_gl(o), to_gl(d), 0.f, kInfinity});
-        Vec3 e = o + d * (0.5f * glm::length(hi - lo));
-        r.from.push_back({to_gl(o), {0, 0, 0}, {0, 0, 0}});
-        r.to.push_back({to_gl(e), {0, 0, 0}, {0, 0, 0}});
-    }
-    return r;
-}
-
-template <class F> double rate(size_t n, int repeats, F&& body) {
-    double best = 0;
-    for (int k = 0; k < repeats; ++k) {
-        auto t0 = Clock::now();
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024),
-                          [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
-        double s = std::chrono::duration<double>(Clock::now() - t0).count();
-        best = std::max(best, n / s);
-    }
-    return best;
-}
-
 struct QueryRates {
     double raw_hit, raw_hit_record, host_hit, host_hit_n, raw_occ, host_occ, host_occ_n;
 };
@@ -107,21 +72,7 @@ QueryRates measure(const Scene& s, size_t n) {
     auto scene = static_cast<RTCScene>(accel.raw_scene());
     volatile int sink = 0;
     QueryRates q{};
-    q.raw_hit = rate(n, 3, [&](size_t b, size_t e) {
-        int hits = 0;
-        RTCIntersectContext c;
-        rtcInitIntersectContext(&c);
-        for (size_t i = b; i < e; ++i) {
-            const gl_ray& r = rs.rays[i];
-            RTCRayHit rh{};
-            rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin,      r.dir.x, r.dir.y,
-                      r.dir.z, 0.f,     r.tmax,  0xFFFFFFFFu, 0,       0};
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(scene, &c, &rh);
-            hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-        }
-        sink = sink + hits;
-    });
+    q.raw_hit = raw_intersect_rate(scene, rs);
     // The same surface record the host returns, built right after rtcIntersect1 without the
     // C interface: separates the cost of the record from the cost of the boundary.
     q.raw_hit_record = rate(n, 3, [&](size_t b, size_t e) {

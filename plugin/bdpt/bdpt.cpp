@@ -321,14 +321,12 @@ class Bdpt final : public Integrator {
         Color L(0.f);
         const Vertex& pt = cam[t - 1];
         if (t > 1 && s != 0 && pt.type == VertexType::Light) return L;
-        // Always draw the same dimensions: samples stay aligned whichever strategy runs.
-        float u_pick = host_.next_1d(smp);
-        Vec2 u = host_.next_2d(smp);
         if (s == 0) {
             if (pt.is_light()) L = pt.beta * le(pt, cam[t - 2]);
         } else if (t == 1) {
             const Vertex& qs = light[s - 1];
             gl_sensor_sample ss;
+            Vec2 u = host_.next_2d(smp);
             if (qs.connectible() && host_.sample_sensor(qs.point(), u, ss) && ss.pdf > 0.f) {
                 sampled = Vertex{};
                 sampled.type = VertexType::Camera;
@@ -340,6 +338,8 @@ class Bdpt final : public Integrator {
             }
         } else if (s == 1) {
             gl_emitter_sample es;
+            float u_pick = host_.next_1d(smp);
+            Vec2 u = host_.next_2d(smp);
             if (pt.connectible() && host_.sample_emitter(pt.point(), u_pick, u, es) &&
                 es.pdf > 0.f) {
                 sampled = Vertex{};

@@ -1,0 +1,73 @@
+// Shared by the benchmarks: incoherent ray sets, best-of-N rates, raw Embree baselines.
+#pragma once
+
+#include "render/scene.hpp"
+
+#include <embree3/rtcore.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <random>
+#include <vector>
+
+namespace gilab::bench {
+
+using Clock = std::chrono::steady_clock;
+
+struct RaySet {
+    std::vector<gl_ray> rays;
+    std::vector<gl_point> from, to;
+};
+
+// Incoherent rays like a path tracer's bounces: origins inside the bounds, uniform directions.
+inline RaySet make_rays(const Scene& s, size_t n) {
+    RaySet r;
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    Vec3 lo = s.bounds_lo + 0.01f * (s.bounds_hi - s.bounds_lo),
+         hi = s.bounds_hi - 0.01f * (s.bounds_hi - s.bounds_lo);
+    for (size_t i = 0; i < n; ++i) {
+        Vec3 o = lo + Vec3(u(rng), u(rng), u(rng)) * (hi - lo);
+        float z = 1 - 2 * u(rng), phi = 2 * kPi * u(rng), rr = std::sqrt(std::max(0.f, 1 - z * z));
+        Vec3 d(rr * std::cos(phi), rr * std::sin(phi), z);
+        r.rays.push_back({to_gl(o), to_gl(d), 0.f, kInfinity});
+        Vec3 e = o + d * (0.5f * glm::length(hi - lo));
+        r.from.push_back({to_gl(o), {0, 0, 0}, {0, 0, 0}});
+        r.to.push_back({to_gl(e), {0, 0, 0}, {0, 0, 0}});
+    }
+    return r;
+}
+
+template <class F> double rate(size_t n, int repeats, F&& body) {
+    double best = 0;
+    for (int k = 0; k < repeats; ++k) {
+        auto t0 = Clock::now();
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024),
+                          [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
+        double s = std::chrono::duration<double>(Clock::now() - t0).count();
+        best = std::max(best, n / s);
+    }
+    return best;
+}
+
+
+// Rays per second of bare rtcIntersect1 on a scene's Embree handle.
+inline double raw_intersect_rate(RTCScene scene, const RaySet& rs) {
+    volatile int sink = 0;
+    return rate(rs.rays.size(), 3, [&](size_t b, size_t e) {
+        int hits = 0;
+        RTCIntersectContext c;
+        rtcInitIntersectContext(&c);
+        for (size_t i = b; i < e; ++i) {
+            const gl_ray& r = rs.rays[i];
+            RTCRayHit rh{};
+            rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin, r.dir.x, r.dir.y, r.dir.z, 0.f, r.tmax, 0xFFFFFFFFu, 0, 0};
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(scene, &c, &rh);
+            hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        }
+        sink = sink + hits;
+    });
+}
+
+} // namespace gilab::bench
