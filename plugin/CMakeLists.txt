@@ -21,5 +21,6 @@ endfunction()
 
 add_subdirectory(path)
 add_subdirectory(bdpt)
+add_subdirectory(ir)
 
 install(DIRECTORY sdk/include/gilab DESTINATION include)

@@ -99,6 +99,7 @@ void write_outputs(const std::string& base, const RenderResult& r, const Scene& 
 }
 
 int cmd_render(const RenderArgs& a) {
+    if (a.quiet) set_log_verbosity(LogLevel::Warn);
     LoadOptions lo;
     for (const std::string& d : a.defines) {
         size_t eq = d.find('=');

@@ -1,0 +1,360 @@
+// Instant radiosity (Keller 1997) and its clamped form: `ir`, `clamped_ir`, and `vpl`, which
+// takes Mitsuba 0.6's vpl parameters. At the first camera hit: emission, direct light from the
+// real emitters (next-event estimation), and the sum over VPLs of their light, with visibility
+// by batched shadow rays or by per-VPL shadow maps. clamped_ir bounds each VPL's geometry term
+// (eq. 12) and can recover the clamped energy (Kollig & Keller 2004) without bias.
+#include "../vpl/shadow_map.hpp"
+#include "../vpl/vpl.hpp"
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <set>
+
+namespace gilab::vpl {
+namespace {
+
+#define GILAB_VPL_COMMON_PARAMS                                                                    \
+    {                                                                                              \
+        "vpl_count",                                                                               \
+        GL_PARAM_INT,                                                                              \
+        "1024",                                                                                    \
+        0,                                                                                         \
+        1e8,                                                                                       \
+        "Light paths traced from the emitters; each leaves a VPL at every diffuse hit."},          \
+        {"seed", GL_PARAM_INT, "0",                                                                \
+         0,      1e9,          "Seed of the light paths (with the scene's sampler seed)."},        \
+        {"quasi_random",                                                                           \
+         GL_PARAM_BOOL,                                                                            \
+         "false",                                                                                  \
+         0,                                                                                        \
+         1,                                                                                        \
+         "Halton light paths (as Keller used) instead of independent ones."},                      \
+        {"visibility",                                                                             \
+         GL_PARAM_STRING,                                                                          \
+         "ray",                                                                                    \
+         0,                                                                                        \
+         0,                                                                                        \
+         "VPL visibility: ray (exact shadow rays) or shadowmap (per-VPL paraboloid depth maps)."}, \
+        {"shadow_map_resolution",                                                                  \
+         GL_PARAM_INT,                                                                             \
+         "64",                                                                                     \
+         4,                                                                                        \
+         4096,                                                                                     \
+         "Texels per side of each VPL's shadow map."},                                             \
+        {"shadow_bias",                                                                            \
+         GL_PARAM_FLOAT,                                                                           \
+         "0.01",                                                                                   \
+         0,                                                                                        \
+         1,                                                                                        \
+         "Shadow-map depth bias, relative to the distance."},                                      \
+    {                                                                                              \
+        "hide_emitters", GL_PARAM_BOOL, "false", 0, 1,                                             \
+            "Hide emitters that the camera sees directly."                                         \
+    }
+
+const gl_param_def kIrParams[] = {
+    {"max_depth", GL_PARAM_INT, "5", -1, 1e9,
+     "Longest path, in segments (2: direct light only); -1 = unbounded."},
+    GILAB_VPL_COMMON_PARAMS,
+};
+
+const gl_param_def kClampedParams[] = {
+    {"max_depth", GL_PARAM_INT, "5", -1, 1e9,
+     "Longest path, in segments (2: direct light only); -1 = unbounded."},
+    GILAB_VPL_COMMON_PARAMS,
+    {"clamp", GL_PARAM_FLOAT, "0", 0, 1e30,
+     "Absolute bound c on G(y,x) fr(x) per VPL (eq. 12); 0: use clamping."},
+    {"clamping", GL_PARAM_FLOAT, "0.1", 0, 1,
+     "Relative clamping as Mitsuba 0.6: distances below clamping x the scene's bounding radius "
+     "count as that distance."},
+    {"bias_compensation", GL_PARAM_BOOL, "false", 0, 1,
+     "Recover the clamped energy by BSDF sampling (Kollig & Keller 2004): unbiased again."},
+    {"compensation_depth", GL_PARAM_INT, "8", 1, 64, "Recursion limit of the bias compensation."},
+};
+
+// Mitsuba 0.6's `vpl`: its sample count is the number of VPL light paths, each pixel is gathered
+// once.
+const gl_param_def kMitsubaParams[] = {
+    {"max_depth", GL_PARAM_INT, "5", -1, 1e9,
+     "Longest path, in segments, as Mitsuba 0.6's maxDepth."},
+    {"shadow_map_resolution", GL_PARAM_INT, "512", 4, 4096,
+     "Mitsuba 0.6's shadowMapResolution (with visibility=shadowmap)."},
+    {"clamping", GL_PARAM_FLOAT, "0.1", 0, 1, "Mitsuba 0.6's relative clamping."},
+    {"vpl_count", GL_PARAM_INT, "0", 0, 1e8,
+     "Light paths; 0: the scene's sample count, as Mitsuba 0.6 does."},
+    {"visibility", GL_PARAM_STRING, "ray", 0, 0, "ray or shadowmap."},
+    {"shadow_bias", GL_PARAM_FLOAT, "0.01", 0, 1,
+     "Shadow-map depth bias, relative to the distance."},
+};
+
+enum class Flavor { Ir, Clamped, Mitsuba };
+
+class InstantRadiosity final : public Integrator {
+  public:
+    InstantRadiosity(Host host, Params p, Flavor flavor) : host_(host), flavor_(flavor) {
+        max_depth_ = int(p.get_int("max_depth"));
+        trace_.max_depth = max_depth_;
+        std::string vis = p.get_string("visibility");
+        if (vis != "ray" && vis != "shadowmap")
+            throw std::runtime_error("visibility must be ray or shadowmap, got '" + vis + "'");
+        shadow_maps_ = vis == "shadowmap";
+        sm_res_ = int(p.get_int("shadow_map_resolution"));
+        sm_bias_ = float(p.get_float("shadow_bias"));
+        if (flavor == Flavor::Mitsuba) {
+            int64_t n = p.get_int("vpl_count");
+            trace_.paths = uint32_t(n > 0 ? n : host_.spp());
+            clamping_ = float(p.get_float("clamping"));
+            gather_once_ = true;
+        } else {
+            trace_.paths = uint32_t(p.get_int("vpl_count"));
+            trace_.halton = p.get_bool("quasi_random");
+            seed_ = uint32_t(p.get_int("seed"));
+            hide_emitters_ = p.get_bool("hide_emitters");
+        }
+        if (flavor == Flavor::Clamped) {
+            clamp_ = float(p.get_float("clamp"));
+            clamping_ = clamp_ > 0.f ? 0.f : float(p.get_float("clamping"));
+            compensate_ = p.get_bool("bias_compensation");
+            compensation_depth_ = int(p.get_int("compensation_depth"));
+        }
+    }
+
+    void preprocess() override {
+        trace_.seed = seed_;
+        vpls_ = trace_vpls(host_, trace_);
+        gl_vec3 lo, hi;
+        host_.api()->scene_bounds(host_.api()->ctx, &lo, &hi);
+        float radius = 0.5f * glm::length(to_vec(hi) - to_vec(lo));
+        dmin2_ = clamping_ * radius * clamping_ * radius;
+        if (shadow_maps_) maps_ = std::make_unique<ShadowMaps>(host_, vpls_, sm_res_, sm_bias_);
+        host_.report_stat("vpl_count", double(vpls_.size()));
+        host_.log(GL_LOG_INFO, std::to_string(vpls_.size()) + " VPLs from " +
+                                   std::to_string(trace_.paths) + " light paths");
+    }
+
+    void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
+        Energy energy;
+        for (uint32_t y = tile.y0; y < tile.y1; ++y)
+            for (uint32_t x = tile.x0; x < tile.x1; ++x)
+                for (uint32_t s = first; s < first + count; ++s) {
+                    if (gather_once_ && s > 0) continue;
+                    gl_sampler smp;
+                    host_.sampler_start(smp, x, y, s);
+                    Vec2 film =
+                        Vec2(float(x), float(y)) + (gather_once_ ? Vec2(0.5f) : host_.next_2d(smp));
+                    Ray ray;
+                    Color w;
+                    Color value(0.f);
+                    if (host_.camera_ray(film, host_.next_2d(smp), ray, w))
+                        value = w * radiance(ray, smp, energy);
+                    host_.film_add(tile, film, value);
+                }
+        if (flavor_ != Flavor::Ir) record(energy);
+    }
+
+  private:
+    struct Energy {
+        double total = 0,
+               removed = 0; // luminance of the VPL terms before clamping, and clamped away
+    };
+
+    Color radiance(const Ray& ray, gl_sampler& smp, Energy& energy) const {
+        gl_hit hit;
+        if (!host_.intersect(ray, hit)) {
+            int32_t env;
+            return hide_emitters_ ? Color(0.f) : host_.environment(ray.dir, &env);
+        }
+        Vec3 wo = -ray.dir;
+        Color L(0.f);
+        if (hit.emitter >= 0 && !hide_emitters_) L += host_.emitter_eval(hit, wo);
+        warn_if_not_diffuse(hit);
+        return L + reflected(hit, wo, smp, energy, 1);
+    }
+
+    // Light reflected at `hit` toward wo; `segments` counts the path from the camera to hit.
+    Color reflected(const gl_hit& hit, Vec3 wo, gl_sampler& smp, Energy& energy,
+                    int segments) const {
+        Color L(0.f);
+        if (max_depth_ >= 0 && segments + 1 > max_depth_) return L;
+        gl_point here = point_of(hit);
+        // direct light from the real emitters
+        float u_pick = host_.next_1d(smp);
+        Vec2 u = host_.next_2d(smp);
+        gl_emitter_sample ls;
+        if (host_.emitter_count() > 0 && host_.sample_emitter(here, u_pick, u, ls) &&
+            ls.pdf > 0.f) {
+            Color f = host_.bsdf_eval(hit, wo, to_vec(ls.wi));
+            if (!is_black(f) && !host_.occluded(here, ls.at)) L += f * to_color(ls.weight);
+        }
+        L += gather(hit, wo, segments, energy);
+        if (compensate_ && segments < compensation_depth_)
+            L += compensation(hit, wo, smp, energy, segments);
+        return L;
+    }
+
+    // Residual weight of the clamp for a light point at distance^2 d2 seen under q = G fr.
+    float residual(float q, float d2) const {
+        if (clamp_ > 0.f) return q > clamp_ ? 1.f - clamp_ / q : 0.f;
+        if (dmin2_ > 0.f) return d2 < dmin2_ ? 1.f - d2 / dmin2_ : 0.f;
+        return 0.f;
+    }
+
+    // Sum over VPLs at x = hit, shadow rays in batches.
+    Color gather(const gl_hit& hit, Vec3 wo, int segments, Energy& energy) const {
+        constexpr uint32_t kBatch = 128;
+        gl_point from[kBatch], to[kBatch];
+        Color term[kBatch];
+        size_t index[kBatch];
+        int32_t occ[kBatch];
+        uint32_t n = 0;
+        Color L(0.f);
+        Vec3 x = to_vec(hit.p);
+        gl_point here = point_of(hit);
+        // VPL at bounce b: light -> ... -> y (b segments) -> x -> ... -> camera (segments)
+        int max_bounce = max_depth_ < 0 ? 1 << 30 : max_depth_ - segments - 1;
+        auto flush = [&] {
+            if (n == 0) return;
+            if (shadow_maps_) {
+                for (uint32_t k = 0; k < n; ++k)
+                    occ[k] = !maps_->visible(index[k], vpls_[index[k]].p, x);
+            } else {
+                host_.api()->occluded_n(host_.api()->ctx, from, to, occ, n);
+            }
+            for (uint32_t k = 0; k < n; ++k)
+                if (!occ[k]) L += term[k];
+            n = 0;
+        };
+        for (size_t k = 0; k < vpls_.size(); ++k) {
+            const Vpl& v = vpls_[k];
+            if (v.bounce > max_bounce) continue;
+            Vec3 d = v.p - x;
+            float d2 = glm::dot(d, d);
+            if (!(d2 > 0.f)) continue;
+            Vec3 wi = d / std::sqrt(d2);
+            float cos_y = -glm::dot(v.n, wi);
+            if (cos_y <= 0.f) continue;
+            Color f = host_.bsdf_eval(hit, wo, wi); // fr(x) cos_x
+            if (is_black(f)) continue;
+            float q = max_component(f) * cos_y / d2; // G fr, for the clamp
+            Color t = v.intensity * f * (cos_y / d2);
+            if (flavor_ != Flavor::Ir) {
+                float lum = luminance(t);
+                energy.total += lum;
+                float kept = 1.f - residual(q, d2);
+                if (kept < 1.f) {
+                    energy.removed += lum * (1.f - kept);
+                    t *= kept;
+                }
+            }
+            if (!is_finite(t)) continue; // a VPL on top of x: never a NaN into the image
+            from[n] = here;
+            to[n] = {to_gl(v.p), to_gl(v.n), to_gl(v.p_error)};
+            term[n] = t;
+            index[n] = k;
+            if (++n == kBatch) flush();
+        }
+        flush();
+        return L;
+    }
+
+    // Kollig & Keller: sample a direction at x; where the clamp removed part of the light that
+    // point y sends to x, add that part, computing y's reflected light the same way.
+    Color compensation(const gl_hit& hit, Vec3 wo, gl_sampler& smp, Energy& energy,
+                       int segments) const {
+        float u_lobe = host_.next_1d(smp);
+        Vec2 u = host_.next_2d(smp);
+        gl_bsdf_sample bs;
+        if (!host_.bsdf_sample(hit, wo, u_lobe, u, bs)) return Color(0.f);
+        Vec3 wi = to_vec(bs.wi);
+        gl_hit next;
+        if (!host_.intersect(host_.spawn(hit, wi), next)) return Color(0.f);
+        Vec3 d = to_vec(next.p) - to_vec(hit.p);
+        float d2 = glm::dot(d, d);
+        float cos_y = std::abs(glm::dot(to_vec(next.ng), wi));
+        Color f = host_.bsdf_eval(hit, wo, wi);
+        float res = residual(max_component(f) * cos_y / d2, d2);
+        if (res <= 0.f) return Color(0.f);
+        Color Lr = reflected(next, -wi, smp, energy, segments + 1);
+        return to_color(bs.weight) * res * Lr;
+    }
+
+    void record(const Energy& e) const {
+        std::lock_guard<std::mutex> lock(energy_mutex_);
+        total_ += e.total;
+        removed_ += e.removed;
+        host_.report_stat("clamped_energy_fraction", total_ > 0 ? removed_ / total_ : 0.0);
+    }
+
+    void warn_if_not_diffuse(const gl_hit& hit) const {
+        if (hit.bsdf < 0 || host_.bsdf_is_diffuse(hit.bsdf)) return;
+        std::lock_guard<std::mutex> lock(energy_mutex_);
+        if (warned_.insert(hit.bsdf).second)
+            host_.log(GL_LOG_WARN, "instant radiosity models diffuse transport only: BSDF " +
+                                       std::to_string(hit.bsdf) +
+                                       " is treated as diffuse with its albedo");
+    }
+
+    Host host_;
+    Flavor flavor_;
+    TraceParams trace_;
+    int max_depth_ = 5;
+    uint32_t seed_ = 0;
+    bool hide_emitters_ = false, shadow_maps_ = false, gather_once_ = false, compensate_ = false;
+    int sm_res_ = 64, compensation_depth_ = 8;
+    float sm_bias_ = 0.01f, clamp_ = 0.f, clamping_ = 0.f, dmin2_ = 0.f;
+    std::vector<Vpl> vpls_;
+    std::unique_ptr<ShadowMaps> maps_;
+    mutable std::mutex energy_mutex_;
+    mutable double total_ = 0, removed_ = 0;
+    mutable std::set<int32_t> warned_;
+};
+
+class Ir final : public Integrator {
+  public:
+    Ir(Host h, Params p) : impl_(h, p, Flavor::Ir) {}
+    void preprocess() override { impl_.preprocess(); }
+    void render_tile(const gl_tile& t, uint32_t f, uint32_t c) override {
+        impl_.render_tile(t, f, c);
+    }
+
+  private:
+    InstantRadiosity impl_;
+};
+class ClampedIr final : public Integrator {
+  public:
+    ClampedIr(Host h, Params p) : impl_(h, p, Flavor::Clamped) {}
+    void preprocess() override { impl_.preprocess(); }
+    void render_tile(const gl_tile& t, uint32_t f, uint32_t c) override {
+        impl_.render_tile(t, f, c);
+    }
+
+  private:
+    InstantRadiosity impl_;
+};
+class MitsubaVpl final : public Integrator {
+  public:
+    MitsubaVpl(Host h, Params p) : impl_(h, p, Flavor::Mitsuba) {}
+    void preprocess() override { impl_.preprocess(); }
+    void render_tile(const gl_tile& t, uint32_t f, uint32_t c) override {
+        impl_.render_tile(t, f, c);
+    }
+
+  private:
+    InstantRadiosity impl_;
+};
+
+} // namespace
+} // namespace gilab::vpl
+
+GILAB_PLUGIN(
+    gilab::describe<gilab::vpl::Ir>(
+        "ir", "Instant radiosity: direct light plus unclamped virtual point lights (eq. 11).",
+        gilab::vpl::kIrParams),
+    gilab::describe<gilab::vpl::ClampedIr>(
+        "clamped_ir",
+        "Instant radiosity with clamped VPL contributions (eq. 12), optionally bias-compensated.",
+        gilab::vpl::kClampedParams),
+    gilab::describe<gilab::vpl::MitsubaVpl>(
+        "vpl", "Mitsuba 0.6's vpl: clamped instant radiosity taking its parameter names.",
+        gilab::vpl::kMitsubaParams))

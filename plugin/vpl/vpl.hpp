@@ -1,0 +1,131 @@
+// Virtual point lights (Keller 1997), shared by the VPL integrators: particles traced from
+// the emitters leave a VPL at every diffuse hit. A VPL at y with incident flux Phi reflects
+// toward x the radiance Phi rho(y)/pi cos(theta_y) / d^2 per unit f(x): `intensity` stores
+// Phi rho / pi, so a VPL's contribution at x is intensity * cos_y * f(x) cos_x / d^2.
+#pragma once
+
+#include <gilab/plugin.hpp>
+
+#include <vector>
+
+namespace gilab::vpl {
+
+struct Vpl {
+    Vec3 p{0.f}, n{0.f}; // position and geometric normal (facing the side it lights)
+    Vec3 p_error{0.f};
+    Color intensity{0.f}; // Phi * rho / pi
+    Color albedo{0.f};
+    int bounce = 1; // surface hits from the light: the path through it has bounce + 2 segments
+};
+
+// Radical inverse in base b, for Halton light paths.
+inline float radical_inverse(uint32_t base, uint64_t i) {
+    double inv = 1.0 / base, f = inv, r = 0.0;
+    while (i > 0) {
+        r += f * double(i % base);
+        i /= base;
+        f *= inv;
+    }
+    return float(std::min(r, 0.99999994));
+}
+
+// Dimension d of light path i: independent (host sampler) or Halton with a per-dimension
+// Cranley-Patterson rotation from the host sampler, so different seeds give different sets.
+class PathSampler {
+  public:
+    PathSampler(const Host& host, uint32_t path, uint32_t seed, bool halton)
+        : host_(host), path_(path), halton_(halton) {
+        host_.sampler_start(smp_, path, 0xffffffffu - seed, 0); // a row no pixel uses
+    }
+    float next() {
+        float r = host_.next_1d(smp_);
+        if (!halton_ || dim_ >= kPrimes) return r;
+        float h = radical_inverse(kPrime[dim_++], path_ + 1) + r;
+        return h >= 1.f ? h - 1.f : h;
+    }
+    Vec2 next_2d() {
+        float a = next();
+        return {a, next()};
+    }
+
+  private:
+    static constexpr int kPrimes = 16;
+    static constexpr uint32_t kPrime[kPrimes] = {2,  3,  5,  7,  11, 13, 17, 19,
+                                                 23, 29, 31, 37, 41, 43, 47, 53};
+    const Host& host_;
+    gl_sampler smp_;
+    uint32_t path_;
+    bool halton_;
+    int dim_ = 0;
+};
+
+struct TraceParams {
+    uint32_t paths = 1024;
+    int max_depth = 5; // full path segments (Mitsuba's meaning); VPLs at bounces <= max_depth - 2
+    bool halton = false;
+    uint32_t seed = 0;
+};
+
+// Traces `paths` light paths; deterministic for the host's seed. Runs in parallel.
+inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp) {
+    struct Ctx {
+        const Host* host;
+        const TraceParams* tp;
+        std::vector<std::vector<Vpl>> per_path;
+    } ctx{&host, &tp, std::vector<std::vector<Vpl>>(tp.paths)};
+    if (host.emitter_count() == 0 || tp.paths == 0) return {};
+    if (tp.max_depth >= 0 && tp.max_depth < 3) return {}; // direct light only: no VPL is needed
+    host.api()->parallel_for(
+        host.api()->ctx, tp.paths,
+        [](void* user, uint64_t begin, uint64_t end) {
+            Ctx& c = *static_cast<Ctx*>(user);
+            const Host& h = *c.host;
+            int mb = c.tp->max_depth < 0 ? 1 << 20 : c.tp->max_depth - 2;
+            for (uint64_t i = begin; i < end; ++i) {
+                PathSampler ps(h, uint32_t(i), c.tp->seed, c.tp->halton);
+                gl_emitter_ray er;
+                float u_pick = ps.next();
+                Vec2 u_pos = ps.next_2d(), u_dir = ps.next_2d();
+                if (!h.sample_emitter_ray(u_pick, u_pos, u_dir, er)) continue;
+                Color flux = to_color(er.weight) / float(c.tp->paths);
+                Ray ray{to_vec(er.origin.p), to_vec(er.dir), 0.f, kInfinity};
+                Vec3 n0 = to_vec(er.origin.n);
+                if ((er.flags & GL_EMITTER_SURFACE) && glm::dot(n0, n0) > 0.f)
+                    ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), n0, ray.dir);
+                for (int bounce = 1; bounce <= mb && !is_black(flux); ++bounce) {
+                    gl_hit hit;
+                    if (!h.intersect(ray, hit)) break;
+                    Vec3 wo = -ray.dir;
+                    Color albedo = h.bsdf_albedo(hit);
+                    Vec3 ng = to_vec(hit.ng);
+                    // the side the particle arrived from is the side the VPL lights
+                    if (glm::dot(ng, wo) < 0.f) ng = -ng;
+                    Vpl v;
+                    v.p = to_vec(hit.p);
+                    v.n = ng;
+                    v.p_error = to_vec(hit.p_error);
+                    v.albedo = albedo;
+                    v.intensity = flux * albedo * kInvPi;
+                    v.bounce = bounce;
+                    if (!is_black(v.intensity)) c.per_path[i].push_back(v);
+                    // Russian roulette by albedo: survivors keep their flux
+                    float q = std::min(max_component(albedo), 1.f);
+                    float u_rr = ps.next();
+                    float u_lobe = ps.next();
+                    Vec2 u = ps.next_2d();
+                    if (!(u_rr < q)) break;
+                    gl_bsdf_sample bs;
+                    if (!h.bsdf_sample(hit, wo, u_lobe, u, bs, GL_MODE_IMPORTANCE)) break;
+                    flux *= to_color(bs.weight) / q;
+                    ray = h.spawn(hit, to_vec(bs.wi));
+                }
+            }
+        },
+        &ctx);
+    std::vector<Vpl> all;
+    for (auto& v : ctx.per_path)
+        all.insert(all.end(), v.begin(), v.end());
+    return all;
+}
+
+} // namespace gilab::vpl

@@ -1,0 +1,175 @@
+// The VPL integrators: convergence to bdpt, clamping and its compensation, shadow-map
+// visibility, the corner singularity, and Mitsuba 0.6 scenes.
+#include "analytic.hpp"
+
+#include <filesystem>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+
+std::string scene_file(const std::string& name) {
+    return std::string(GILAB_SOURCE_DIR) + "/scenes/" + name;
+}
+
+RenderResult box(const std::string& integrator, int res, int spp, uint64_t seed = 0,
+                 const std::string& scene = "cornell-box.xml") {
+    LoadOptions lo;
+    lo.defines = {{"res", std::to_string(res)}, {"spp", std::to_string(spp)}};
+    lo.integrator = integrator;
+    lo.seed = seed;
+    return render_file(scene_file(scene), lo);
+}
+
+double mean(const Image& img) {
+    double s = 0;
+    for (float v : img.data)
+        s += v;
+    return s / double(img.data.size());
+}
+
+double rel_mse(const Image& a, const Image& ref) {
+    double e = 0;
+    for (size_t i = 0; i < a.data.size(); ++i) {
+        double d = a.data[i] - ref.data[i];
+        e += d * d / (double(ref.data[i]) * ref.data[i] + 1e-2);
+    }
+    return e / double(a.data.size());
+}
+
+const RenderResult& reference() { // bdpt, max_depth 5, the VPL integrators' default
+    static RenderResult r = box("bdpt:max_depth=5", 16, 4096);
+    return r;
+}
+
+} // namespace
+
+double
+mean_variance(const RenderResult& r) { // variance of the image mean from the pixels' variances
+    double v = 0;
+    for (float x : r.variance.data)
+        v += x;
+    return v / (double(r.variance.data.size()) * r.variance.data.size());
+}
+
+// Mean and variance of the mean of the image average over seeds (the VPL set is the same for
+// every pixel of one render, so only independent renders show its noise).
+struct SeedStats {
+    double mean = 0, var_of_mean = 0;
+};
+SeedStats over_seeds(const std::string& integrator, int seeds, int res, int spp) {
+    std::vector<double> m;
+    for (int s = 0; s < seeds; ++s)
+        m.push_back(
+            mean(box(integrator + ",seed=" + std::to_string(s), res, spp, uint64_t(s)).image));
+    SeedStats st;
+    for (double x : m)
+        st.mean += x / seeds;
+    for (double x : m)
+        st.var_of_mean += (x - st.mean) * (x - st.mean) / (seeds - 1) / seeds;
+    return st;
+}
+
+// Unclamped IR is a consistent estimator: its error against bdpt falls as VPLs are added
+// (averaged over seeds), and its mean brightness agrees with bdpt's within statistics.
+TEST(Ir, ConvergesToBdptAsVplsAreAdded) {
+    const RenderResult& ref = reference();
+    double prev = 1e30;
+    for (int n : {16, 64, 256, 1024}) {
+        double err = 0;
+        const int seeds = 4;
+        for (int s = 0; s < seeds; ++s) {
+            RenderResult r =
+                box("ir:max_depth=5,vpl_count=" + std::to_string(n) + ",seed=" + std::to_string(s),
+                    16, 16, s);
+            err += rel_mse(r.image, ref.image) / seeds;
+        }
+        std::printf("ir with %4d light paths: relMSE against bdpt %.4g\n", n, err);
+        EXPECT_LT(err, prev) << n;
+        prev = err;
+    }
+    SeedStats st = over_seeds("ir:max_depth=5,vpl_count=1024", 10, 16, 16);
+    double z = (st.mean - mean(ref.image)) / std::sqrt(st.var_of_mean + mean_variance(ref));
+    std::printf("ir mean over 10 seeds %.5f, bdpt %.5f: z %.2f\n", st.mean, mean(ref.image), z);
+    EXPECT_LT(std::abs(z), 3.5); // t with 9 degrees of freedom: 0.7 % two-sided
+}
+
+// Clamping removes energy in a box with tight corners; bias compensation puts it back.
+TEST(ClampedIr, RemovesEnergyAndCompensationRecoversIt) {
+    RenderResult clamped = box("clamped_ir:max_depth=5,vpl_count=512,clamping=0.2", 16, 16);
+    ASSERT_TRUE(clamped.stats.count("clamped_energy_fraction"));
+    EXPECT_GT(clamped.stats.at("clamped_energy_fraction"), 0.0);
+    std::printf("clamping 0.2 removes %.1f %% of the VPL energy\n",
+                100 * clamped.stats.at("clamped_energy_fraction"));
+    RenderResult unclamped = box("ir:max_depth=5,vpl_count=512", 16, 16);
+    EXPECT_LT(mean(clamped.image), mean(unclamped.image));
+
+    // Compensated: unbiased again, so its mean agrees with bdpt's (and the clamped one's does not).
+    const RenderResult& ref = reference();
+    SeedStats comp = over_seeds(
+        "clamped_ir:max_depth=5,vpl_count=256,clamping=0.2,bias_compensation=true", 12, 16, 16);
+    double z = (comp.mean - mean(ref.image)) / std::sqrt(comp.var_of_mean + mean_variance(ref));
+    std::printf("compensated mean %.5f vs bdpt %.5f (z %.2f); clamped %.5f\n", comp.mean,
+                mean(ref.image), z, mean(clamped.image));
+    EXPECT_LT(std::abs(z), 3.3); // t with 11 degrees of freedom: 0.7 % two-sided
+}
+
+TEST(Ir, ShadowMapVisibilityConvergesToRays) {
+    RenderResult ray = box("ir:max_depth=5,vpl_count=128", 16, 4);
+    double prev = 1e30;
+    for (int res : {8, 32, 128}) {
+        RenderResult sm =
+            box("ir:max_depth=5,vpl_count=128,visibility=shadowmap,shadow_map_resolution=" +
+                    std::to_string(res),
+                16, 4);
+        double e = rel_mse(sm.image, ray.image);
+        std::printf("shadow maps %4d^2: relMSE against ray visibility %.4g\n", res, e);
+        EXPECT_LT(e, prev) << res;
+        prev = e;
+    }
+    EXPECT_LT(prev, 0.01);
+}
+
+// A light 1e-6 from a wall makes VPLs within 1e-6 of it: G -> infinity, output finite.
+TEST(Vpl, CornerSingularityStaysFinite) {
+    std::string xml = R"(<scene version="3.0.0">
+      <integrator type="path"/>
+      <sensor type="perspective"><float name="fov" value="60"/>
+        <transform name="to_world"><lookat origin="0, 1, 3" target="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/></film></sensor>
+      <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><scale value="3"/></transform></shape>
+      <shape type="rectangle"><transform name="to_world"><translate y="1" z="-1"/><scale value="3"/></transform></shape>
+      <emitter type="point"><point name="position" value="0, 0.5, -0.999999"/><rgb name="intensity" value="5"/></emitter>
+    </scene>)";
+    for (const char* integrator : {"ir", "clamped_ir", "clamped_ir:bias_compensation=true", "vpl",
+                                   "ir:visibility=shadowmap"}) {
+        LoadOptions lo;
+        lo.integrator = std::string(integrator) +
+                        (std::string(integrator).find(':') == std::string::npos ? ":" : ",") +
+                        "vpl_count=256";
+        Scene s =
+            load_scene_string(xml, std::string(GILAB_SOURCE_DIR) + "/tests/data/inline.xml", lo);
+        RenderResult r = render(s, plugins(), {});
+        for (float v : r.image.data)
+            ASSERT_TRUE(std::isfinite(v)) << integrator;
+        EXPECT_GT(mean(r.image), 0.0) << integrator;
+        EXPECT_EQ(r.nonfinite, 0u) << integrator;
+    }
+}
+
+// Mitsuba 0.6's own many-lights scene parameters: `vpl` with maxDepth, shadowMapResolution,
+// clamping.
+TEST(Vpl, MitsubaSceneWithVplParametersRenders) {
+    std::string peer = shared_dir() + "/scenes/peer-cbox/cbox.xml";
+    if (!std::filesystem::exists(peer)) GTEST_SKIP() << "../shared/scenes is absent";
+    LoadOptions lo;
+    lo.defines = {{"integrator", "vpl"}, {"spp", "64"}, {"res", "32"}};
+    RenderResult r = render_file(peer, lo);
+    EXPECT_EQ(r.integrator, "vpl");
+    EXPECT_GT(mean(r.image), 0.0);
+    EXPECT_TRUE(r.stats.count("clamped_energy_fraction"));
+    std::printf("peer-cbox with vpl: clamped energy %.1f %%\n",
+                100 * r.stats.at("clamped_energy_fraction"));
+}
