@@ -50,7 +50,6 @@ template <class F> double rate(size_t n, int repeats, F&& body) {
     return best;
 }
 
-
 // Rays per second of bare rtcIntersect1 on a scene's Embree handle.
 inline double raw_intersect_rate(RTCScene scene, const RaySet& rs) {
     volatile int sink = 0;
@@ -61,7 +60,8 @@ inline double raw_intersect_rate(RTCScene scene, const RaySet& rs) {
         for (size_t i = b; i < e; ++i) {
             const gl_ray& r = rs.rays[i];
             RTCRayHit rh{};
-            rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin, r.dir.x, r.dir.y, r.dir.z, 0.f, r.tmax, 0xFFFFFFFFu, 0, 0};
+            rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin,      r.dir.x, r.dir.y,
+                      r.dir.z, 0.f,     r.tmax,  0xFFFFFFFFu, 0,       0};
             rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
             rtcIntersect1(scene, &c, &rh);
             hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;

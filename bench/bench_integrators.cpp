@@ -17,7 +17,9 @@ namespace {
 
 Scene box(const std::string& integrator, int res, int spp) {
     LoadOptions lo;
-    lo.defines = {{"res", std::to_string(res)}, {"spp", std::to_string(spp)}, {"max_depth", "5"},
+    lo.defines = {{"res", std::to_string(res)},
+                  {"spp", std::to_string(spp)},
+                  {"max_depth", "5"},
                   {"integrator", integrator}};
     return load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
 }
@@ -44,7 +46,8 @@ int main(int argc, char** argv) {
     double raw;
     {
         Accel accel(probe);
-        raw = raw_intersect_rate(static_cast<RTCScene>(accel.raw_scene()), make_rays(probe, 2000000));
+        raw =
+            raw_intersect_rate(static_cast<RTCScene>(accel.raw_scene()), make_rays(probe, 2000000));
     }
     std::printf("raw Embree rtcIntersect1 on the Cornell box: %.2f Mrays/s\n\n", raw * 1e-6);
     std::printf("equal spp: 256x256, 16 spp, max_depth 5\n");
@@ -54,10 +57,13 @@ int main(int argc, char** argv) {
         Scene s = box(name, 256, 16);
         RenderResult r = render(s, plugins, {});
         double samples = 256.0 * 256 * 16;
-        std::printf("  %-6s %9.2f %12.3f %14.2f %10.3f\n", name, r.seconds, samples / r.seconds * 1e-6,
-                    r.rays / r.seconds * 1e-6, r.rays / r.seconds / raw);
-        if (!std::strcmp(name, "path")) t_path = r.seconds;
-        else std::printf("  bdpt time per sample / path's: %.2f\n", r.seconds / t_path);
+        std::printf("  %-6s %9.2f %12.3f %14.2f %10.3f\n", name, r.seconds,
+                    samples / r.seconds * 1e-6, r.rays / r.seconds * 1e-6,
+                    r.rays / r.seconds / raw);
+        if (!std::strcmp(name, "path"))
+            t_path = r.seconds;
+        else
+            std::printf("  bdpt time per sample / path's: %.2f\n", r.seconds / t_path);
     }
 
     std::printf("\nequal time: 128x128, relMSE against bdpt for %.0f s (eps 1e-2)\n", ref_seconds);
@@ -67,7 +73,8 @@ int main(int argc, char** argv) {
     RenderResult ref = render(ref_scene, plugins, ro);
     std::printf("  reference: %u spp\n", ref.spp_done);
     std::printf("  %-8s", "seconds");
-    for (const char* name : {"path", "bdpt"}) std::printf(" %12s", name);
+    for (const char* name : {"path", "bdpt"})
+        std::printf(" %12s", name);
     std::printf("\n");
     for (double t : {0.5, 1.0, 2.0, 4.0, 8.0}) {
         std::printf("  %-8.1f", t);

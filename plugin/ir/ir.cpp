@@ -135,6 +135,11 @@ class InstantRadiosity final : public Integrator {
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
         Energy energy;
+        if (shadow_maps_) {
+            render_tile_vpl_major(tile, first, count, energy);
+            if (flavor_ != Flavor::Ir) record(energy);
+            return;
+        }
         for (uint32_t y = tile.y0; y < tile.y1; ++y)
             for (uint32_t x = tile.x0; x < tile.x1; ++x)
                 for (uint32_t s = first; s < first + count; ++s) {
@@ -173,8 +178,9 @@ class InstantRadiosity final : public Integrator {
     }
 
     // Light reflected at `hit` toward wo; `segments` counts the path from the camera to hit.
-    Color reflected(const gl_hit& hit, Vec3 wo, gl_sampler& smp, Energy& energy,
-                    int segments) const {
+    // with_vpls = false: the caller gathers the VPLs itself (the tile-wide shadow-map gather).
+    Color reflected(const gl_hit& hit, Vec3 wo, gl_sampler& smp, Energy& energy, int segments,
+                    bool with_vpls = true) const {
         Color L(0.f);
         if (max_depth_ >= 0 && segments + 1 > max_depth_) return L;
         gl_point here = point_of(hit);
@@ -187,7 +193,7 @@ class InstantRadiosity final : public Integrator {
             Color f = host_.bsdf_eval(hit, wo, to_vec(ls.wi));
             if (!is_black(f) && !host_.occluded(here, ls.at)) L += f * to_color(ls.weight);
         }
-        L += gather(hit, wo, segments, energy);
+        if (with_vpls) L += gather(hit, wo, segments, energy);
         if (compensate_ && segments < compensation_depth_)
             L += compensation(hit, wo, smp, energy, segments);
         return L;
@@ -200,62 +206,147 @@ class InstantRadiosity final : public Integrator {
         return 0.f;
     }
 
-    // Sum over VPLs at x = hit, shadow rays in batches.
+    // A point receiving VPL light. IR models diffuse transport: fr = albedo / pi on the side the
+    // viewer is on, evaluated here rather than through the host for each VPL; one host call
+    // tells whether this side reflects at all (a one-sided BSDF seen from behind does not).
+    struct Receiver {
+        Vec3 x, ng, ns;
+        Color fr{0.f};
+        bool reflects = false;
+        int max_bounce = 0; // VPL at bounce b: light -> y (b segments) -> x -> camera (segments)
+    };
+    Receiver receiver(const gl_hit& hit, Vec3 wo, int segments) const {
+        Receiver r;
+        r.x = to_vec(hit.p);
+        r.ng = to_vec(hit.ng);
+        r.ns = to_vec(hit.ns);
+        if (glm::dot(r.ng, wo) < 0.f) {
+            r.ng = -r.ng;
+            r.ns = -r.ns;
+        }
+        r.reflects = !is_black(host_.bsdf_eval(hit, wo, r.ns));
+        r.fr = host_.bsdf_albedo(hit) * kInvPi;
+        r.max_bounce = max_depth_ < 0 ? 1 << 30 : max_depth_ - segments - 1;
+        return r;
+    }
+
+    // VPL k's (clamped) light at r, before visibility; false when it sends none.
+    bool term(size_t k, const Receiver& r, Energy& energy, Color& t, Vec3& wi, float& dist) const {
+        const Vpl& v = vpls_[k];
+        if (v.bounce > r.max_bounce) return false;
+        Vec3 d = v.p - r.x;
+        float d2 = glm::dot(d, d);
+        if (!(d2 > 0.f)) return false;
+        dist = std::sqrt(d2);
+        wi = d / dist;
+        float cos_y = -glm::dot(v.n, wi);
+        float cos_x = glm::dot(r.ns, wi);
+        if (cos_y <= 0.f || cos_x <= 0.f || glm::dot(r.ng, wi) <= 0.f) return false;
+        Color f = r.fr * cos_x;
+        t = v.intensity * f * (cos_y / d2);
+        if (flavor_ != Flavor::Ir) {
+            float lum = luminance(t);
+            energy.total += lum;
+            float kept = 1.f - residual(max_component(f) * cos_y / d2, d2); // clamp on G fr
+            if (kept < 1.f) {
+                energy.removed += lum * (1.f - kept);
+                t *= kept;
+            }
+        }
+        return is_finite(t); // a VPL on top of x: never a NaN into the image
+    }
+
+    // Sum over VPLs at one point: shadow rays in batches, or shadow-map lookups.
     Color gather(const gl_hit& hit, Vec3 wo, int segments, Energy& energy) const {
         constexpr uint32_t kBatch = 128;
         gl_point from[kBatch], to[kBatch];
-        Color term[kBatch];
-        size_t index[kBatch];
+        Color terms[kBatch];
         int32_t occ[kBatch];
         uint32_t n = 0;
         Color L(0.f);
-        Vec3 x = to_vec(hit.p);
+        Receiver r = receiver(hit, wo, segments);
+        if (!r.reflects) return L;
         gl_point here = point_of(hit);
-        // VPL at bounce b: light -> ... -> y (b segments) -> x -> ... -> camera (segments)
-        int max_bounce = max_depth_ < 0 ? 1 << 30 : max_depth_ - segments - 1;
         auto flush = [&] {
             if (n == 0) return;
-            if (shadow_maps_) {
-                for (uint32_t k = 0; k < n; ++k)
-                    occ[k] = !maps_->visible(index[k], vpls_[index[k]].p, x);
-            } else {
-                host_.api()->occluded_n(host_.api()->ctx, from, to, occ, n);
-            }
+            host_.api()->occluded_n(host_.api()->ctx, from, to, occ, n);
             for (uint32_t k = 0; k < n; ++k)
-                if (!occ[k]) L += term[k];
+                if (!occ[k]) L += terms[k];
             n = 0;
         };
         for (size_t k = 0; k < vpls_.size(); ++k) {
-            const Vpl& v = vpls_[k];
-            if (v.bounce > max_bounce) continue;
-            Vec3 d = v.p - x;
-            float d2 = glm::dot(d, d);
-            if (!(d2 > 0.f)) continue;
-            Vec3 wi = d / std::sqrt(d2);
-            float cos_y = -glm::dot(v.n, wi);
-            if (cos_y <= 0.f) continue;
-            Color f = host_.bsdf_eval(hit, wo, wi); // fr(x) cos_x
-            if (is_black(f)) continue;
-            float q = max_component(f) * cos_y / d2; // G fr, for the clamp
-            Color t = v.intensity * f * (cos_y / d2);
-            if (flavor_ != Flavor::Ir) {
-                float lum = luminance(t);
-                energy.total += lum;
-                float kept = 1.f - residual(q, d2);
-                if (kept < 1.f) {
-                    energy.removed += lum * (1.f - kept);
-                    t *= kept;
-                }
+            Color t;
+            Vec3 wi;
+            float dist;
+            if (!term(k, r, energy, t, wi, dist)) continue;
+            if (shadow_maps_) {
+                if (maps_->visible(k, -wi, dist)) L += t;
+                continue;
             }
-            if (!is_finite(t)) continue; // a VPL on top of x: never a NaN into the image
+            const Vpl& v = vpls_[k];
             from[n] = here;
             to[n] = {to_gl(v.p), to_gl(v.n), to_gl(v.p_error)};
-            term[n] = t;
-            index[n] = k;
+            terms[n] = t;
             if (++n == kBatch) flush();
         }
         flush();
         return L;
+    }
+
+    // Shadow maps, first camera hits: VPL-major over the whole tile, so that each VPL's map is
+    // read from cache for every pixel instead of from memory for every pixel-VPL pair.
+    void render_tile_vpl_major(const gl_tile& tile, uint32_t first, uint32_t count,
+                               Energy& energy) {
+        struct Px {
+            gl_sampler smp;
+            Vec2 film;
+            Color w, L;
+            Receiver r;
+            gl_hit hit;
+            Vec3 wo;
+            bool lit = false;
+        };
+        std::vector<Px> px;
+        for (uint32_t s = first; s < first + count; ++s) {
+            if (gather_once_ && s > 0) continue;
+            px.clear();
+            for (uint32_t y = tile.y0; y < tile.y1; ++y)
+                for (uint32_t x = tile.x0; x < tile.x1; ++x) {
+                    Px p;
+                    host_.sampler_start(p.smp, x, y, s);
+                    p.film = Vec2(float(x), float(y)) +
+                             (gather_once_ ? Vec2(0.5f) : host_.next_2d(p.smp));
+                    p.L = Color(0.f);
+                    Ray ray;
+                    if (host_.camera_ray(p.film, host_.next_2d(p.smp), ray, p.w)) {
+                        if (!host_.intersect(ray, p.hit)) {
+                            int32_t env;
+                            if (!hide_emitters_) p.L = host_.environment(ray.dir, &env);
+                        } else {
+                            p.wo = -ray.dir;
+                            if (p.hit.emitter >= 0 && !hide_emitters_)
+                                p.L += host_.emitter_eval(p.hit, p.wo);
+                            warn_if_not_diffuse(p.hit);
+                            p.r = receiver(p.hit, p.wo, 1);
+                            p.lit = p.r.reflects;
+                            p.L += reflected(p.hit, p.wo, p.smp, energy, 1, false);
+                        }
+                    } else {
+                        p.w = Color(0.f);
+                    }
+                    px.push_back(p);
+                }
+            for (size_t k = 0; k < vpls_.size(); ++k)
+                for (Px& p : px) {
+                    if (!p.lit) continue;
+                    Color t;
+                    Vec3 wi;
+                    float dist;
+                    if (term(k, p.r, energy, t, wi, dist) && maps_->visible(k, -wi, dist)) p.L += t;
+                }
+            for (Px& p : px)
+                host_.film_add(tile, p.film, p.w * p.L);
+        }
     }
 
     // Kollig & Keller: sample a direction at x; where the clamp removed part of the light that

@@ -34,11 +34,10 @@ class ShadowMaps {
             &ctx);
     }
 
-    // Whether point x is visible from VPL i (x is on the VPL's lit side).
-    bool visible(size_t i, Vec3 vpl_p, Vec3 x) const {
-        Vec3 d = x - vpl_p;
-        float dist = glm::length(d);
-        Vec3 l = frames_[i].to_local(d / dist);
+    // Whether the point at distance `dist` from VPL i in unit direction `dir` (from the VPL,
+    // on its lit side) is visible from it.
+    bool visible(size_t i, Vec3 dir, float dist) const {
+        Vec3 l = frames_[i].to_local(dir);
         if (l.z <= 0.f) return false;
         float u = l.x / (1.f + l.z), v = l.y / (1.f + l.z);
         int tx = std::clamp(int((u * 0.5f + 0.5f) * res_), 0, res_ - 1);

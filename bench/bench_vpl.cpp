@@ -1,0 +1,92 @@
+// gilab_bench_vpl: VPL generation time, gather cost per VPL per megapixel with ray and with
+// shadow-map visibility, the gather's shadow-ray rate against raw rtcOccluded1 measured in the
+// same run, and shadow maps' speed-up and relMSE against exact visibility.
+// Usage: gilab_bench_vpl [--vpl-paths N] [--shadow-map-resolution R]
+#include "bench_common.hpp"
+#include "plugins/registry.hpp"
+#include "render/accel.hpp"
+#include "render/renderer.hpp"
+#include "scene/loader.hpp"
+
+#include <cstdio>
+#include <cstring>
+
+using namespace gilab;
+using namespace gilab::bench;
+
+namespace {
+
+Scene box(int res, const std::string& integrator) {
+    LoadOptions lo;
+    lo.defines = {{"res", std::to_string(res)}, {"spp", "1"}};
+    lo.integrator = integrator;
+    return load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
+}
+
+double raw_occluded_rate(RTCScene scene, const RaySet& rs) {
+    volatile int sink = 0;
+    return rate(rs.rays.size(), 3, [&](size_t b, size_t e) {
+        int occ = 0;
+        RTCIntersectContext c;
+        rtcInitIntersectContext(&c);
+        for (size_t i = b; i < e; ++i) {
+            Vec3 o = to_vec(rs.from[i].p), d = to_vec(rs.to[i].p) - o;
+            RTCRay r{o.x, o.y, o.z, 0.f, d.x, d.y, d.z, 0.f, 1.f - 1e-4f, 0xFFFFFFFFu, 0, 0};
+            rtcOccluded1(scene, &c, &r);
+            occ += r.tfar < 0.f;
+        }
+        sink = sink + occ;
+    });
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    int paths = 1024, smres = 64;
+    for (int i = 1; i + 1 < argc; ++i) {
+        if (!std::strcmp(argv[i], "--vpl-paths")) paths = std::atoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--shadow-map-resolution")) smres = std::atoi(argv[i + 1]);
+    }
+    PluginRegistry plugins;
+    plugins.load_all({GILAB_PLUGIN_DIR});
+    std::string ir = "ir:max_depth=5,vpl_count=" + std::to_string(paths);
+    std::string sm = ir + ",visibility=shadowmap,shadow_map_resolution=" + std::to_string(smres);
+
+    Scene probe = box(256, ir);
+    double raw_occ;
+    {
+        Accel accel(probe);
+        raw_occ =
+            raw_occluded_rate(static_cast<RTCScene>(accel.raw_scene()), make_rays(probe, 2000000));
+    }
+    std::printf("raw Embree rtcOccluded1 on the Cornell box: %.2f Mrays/s\n", raw_occ * 1e-6);
+
+    // A 1x1 film: the render is the preprocess (VPL tracing, shadow maps) plus one pixel.
+    RenderResult gen = render(box(1, ir), plugins, {});
+    RenderResult gen_sm = render(box(1, sm), plugins, {});
+    double vpls = gen.stats.at("vpl_count");
+    std::printf("%d light paths -> %.0f VPLs: generation %.3f s; with %d^2 shadow maps %.3f s\n",
+                paths, vpls, gen.seconds, smres, gen_sm.seconds);
+
+    RenderResult ray = render(box(256, ir), plugins, {});
+    RenderResult map = render(box(256, sm), plugins, {});
+    double mp = 256.0 * 256.0 * 1e-6;
+    double t_ray = ray.seconds - gen.seconds, t_map = map.seconds - gen_sm.seconds;
+    std::printf("gather, 256x256, 1 spp:\n");
+    std::printf("  ray visibility:        %.3f s  %.2f ms per VPL per megapixel  %.2f Mrays/s "
+                "(%.3f of raw occluded)\n",
+                t_ray, t_ray / (vpls * mp) * 1e3, ray.rays / ray.seconds * 1e-6,
+                ray.rays / ray.seconds / raw_occ);
+    std::printf("  shadow-map visibility: %.3f s  %.2f ms per VPL per megapixel\n", t_map,
+                t_map / (vpls * mp) * 1e3);
+    std::printf("  shadow maps vs rays: %.2fx faster in the gather, %.2fx including map creation\n",
+                t_ray / t_map, ray.seconds / map.seconds);
+    double e = 0;
+    for (size_t i = 0; i < ray.image.data.size(); ++i) {
+        double d = map.image.data[i] - ray.image.data[i];
+        e += d * d / (double(ray.image.data[i]) * ray.image.data[i] + 1e-2);
+    }
+    std::printf("  relMSE of shadow-map against ray visibility: %.4g\n",
+                e / double(ray.image.data.size()));
+    return 0;
+}
