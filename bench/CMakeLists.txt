@@ -6,5 +6,5 @@ foreach(t gilab_bench gilab_bench_integrators gilab_bench_vpl)
   target_link_libraries(${t} PRIVATE gilab_host)
   target_compile_definitions(${t} PRIVATE GILAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
     GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${t} gilab_path gilab_bdpt gilab_ir)
+  add_dependencies(${t} gilab_path gilab_bdpt gilab_ir gilab_rsm)
 endforeach()

@@ -88,5 +88,15 @@ int main(int argc, char** argv) {
     }
     std::printf("  relMSE of shadow-map against ray visibility: %.4g\n",
                 e / double(ray.image.data.size()));
+    // RSM frame: 512x512, 1 spp, 256 VPLs subsampled from the light's 32^2-per-face RSM.
+    for (const char* vis : {"false", "true"}) {
+        Scene s = box(
+            512,
+            std::string("rsm:gather=subsample,vpl_count=256,resolution=32,indirect_visibility=") +
+                vis);
+        RenderResult r = render(s, plugins, {});
+        std::printf("rsm, 512x512, 256 VPLs, indirect visibility %-5s: %.3f s per frame\n", vis,
+                    r.seconds);
+    }
     return 0;
 }

@@ -22,5 +22,6 @@ endfunction()
 add_subdirectory(path)
 add_subdirectory(bdpt)
 add_subdirectory(ir)
+add_subdirectory(rsm)
 
 install(DIRECTORY sdk/include/gilab DESTINATION include)

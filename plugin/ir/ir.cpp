@@ -3,6 +3,7 @@
 // real emitters (next-event estimation), and the sum over VPLs of their light, with visibility
 // by batched shadow rays or by per-VPL shadow maps. clamped_ir bounds each VPL's geometry term
 // (eq. 12) and can recover the clamped energy (Kollig & Keller 2004) without bias.
+#include "../vpl/gather.hpp"
 #include "../vpl/shadow_map.hpp"
 #include "../vpl/vpl.hpp"
 
@@ -206,48 +207,22 @@ class InstantRadiosity final : public Integrator {
         return 0.f;
     }
 
-    // A point receiving VPL light. IR models diffuse transport: fr = albedo / pi on the side the
-    // viewer is on, evaluated here rather than through the host for each VPL; one host call
-    // tells whether this side reflects at all (a one-sided BSDF seen from behind does not).
-    struct Receiver {
-        Vec3 x, ng, ns;
-        Color fr{0.f};
-        bool reflects = false;
-        int max_bounce = 0; // VPL at bounce b: light -> y (b segments) -> x -> camera (segments)
-    };
     Receiver receiver(const gl_hit& hit, Vec3 wo, int segments) const {
-        Receiver r;
-        r.x = to_vec(hit.p);
-        r.ng = to_vec(hit.ng);
-        r.ns = to_vec(hit.ns);
-        if (glm::dot(r.ng, wo) < 0.f) {
-            r.ng = -r.ng;
-            r.ns = -r.ns;
-        }
-        r.reflects = !is_black(host_.bsdf_eval(hit, wo, r.ns));
-        r.fr = host_.bsdf_albedo(hit) * kInvPi;
-        r.max_bounce = max_depth_ < 0 ? 1 << 30 : max_depth_ - segments - 1;
-        return r;
+        // VPL at bounce b: light -> y (b segments) -> x -> camera (segments)
+        return make_receiver(host_, hit, wo, max_depth_ < 0 ? 1 << 30 : max_depth_ - segments - 1);
     }
 
-    // VPL k's (clamped) light at r, before visibility; false when it sends none.
+    // VPL k's light at r, clamped, before visibility; false when it sends none.
     bool term(size_t k, const Receiver& r, Energy& energy, Color& t, Vec3& wi, float& dist) const {
-        const Vpl& v = vpls_[k];
-        if (v.bounce > r.max_bounce) return false;
-        Vec3 d = v.p - r.x;
-        float d2 = glm::dot(d, d);
-        if (!(d2 > 0.f)) return false;
-        dist = std::sqrt(d2);
-        wi = d / dist;
-        float cos_y = -glm::dot(v.n, wi);
-        float cos_x = glm::dot(r.ns, wi);
-        if (cos_y <= 0.f || cos_x <= 0.f || glm::dot(r.ng, wi) <= 0.f) return false;
-        Color f = r.fr * cos_x;
-        t = v.intensity * f * (cos_y / d2);
+        VplTerm vt;
+        if (!vpl_term(vpls_[k], r, vt)) return false;
+        t = vt.t;
+        wi = vt.wi;
+        dist = vt.dist;
         if (flavor_ != Flavor::Ir) {
             float lum = luminance(t);
             energy.total += lum;
-            float kept = 1.f - residual(max_component(f) * cos_y / d2, d2); // clamp on G fr
+            float kept = 1.f - residual(vt.g_fr, vt.d2);
             if (kept < 1.f) {
                 energy.removed += lum * (1.f - kept);
                 t *= kept;

@@ -144,11 +144,13 @@ TEST(Vpl, CornerSingularityStaysFinite) {
       <emitter type="point"><point name="position" value="0, 0.5, -0.999999"/><rgb name="intensity" value="5"/></emitter>
     </scene>)";
     for (const char* integrator : {"ir", "clamped_ir", "clamped_ir:bias_compensation=true", "vpl",
-                                   "ir:visibility=shadowmap"}) {
+                                   "ir:visibility=shadowmap", "rsm"}) {
         LoadOptions lo;
         lo.integrator = std::string(integrator) +
                         (std::string(integrator).find(':') == std::string::npos ? ":" : ",") +
                         "vpl_count=256";
+        if (std::string(integrator) == "rsm")
+            lo.integrator = "rsm:gather=full,indirect_visibility=true";
         Scene s =
             load_scene_string(xml, std::string(GILAB_SOURCE_DIR) + "/tests/data/inline.xml", lo);
         RenderResult r = render(s, plugins(), {});
@@ -172,4 +174,56 @@ TEST(Vpl, MitsubaSceneWithVplParametersRenders) {
     EXPECT_TRUE(r.stats.count("clamped_energy_fraction"));
     std::printf("peer-cbox with vpl: clamped energy %.1f %%\n",
                 100 * r.stats.at("clamped_energy_fraction"));
+}
+
+// Reflective shadow maps: with every texel and indirect visibility, RSM is one-bounce transport,
+// so it agrees with bdpt at max_depth 3 on a one-light scene, better as the maps grow.
+TEST(Rsm, FullGatherIsOneBounceTransport) {
+    static RenderResult ref = box("bdpt:max_depth=3", 16, 2048, 0, "cornell-box-point.xml");
+    double prev = 1e30;
+    for (int res : {8, 16, 64}) {
+        RenderResult r =
+            box("rsm:gather=full,indirect_visibility=true,resolution=" + std::to_string(res), 16,
+                16, 0, "cornell-box-point.xml");
+        double e = rel_mse(r.image, ref.image), ratio = mean(r.image) / mean(ref.image);
+        std::printf("rsm full gather, %2d^2 per face: relMSE against bdpt %.4g, mean ratio %.4f\n",
+                    res, e, ratio);
+        EXPECT_LT(e, prev) << res;
+        prev = e;
+        if (res == 64) { // within 3 sigma of both renders plus 1 % for the maps' discretization
+            double sigma = std::sqrt(mean_variance(ref) + mean_variance(r));
+            EXPECT_LT(std::abs(mean(r.image) - mean(ref.image)),
+                      3 * sigma + 0.01 * mean(ref.image));
+        }
+    }
+    // Without indirect visibility (the classic RSM) light leaks through the boxes: brighter.
+    RenderResult leak = box("rsm:gather=full,resolution=64", 16, 16, 0, "cornell-box-point.xml");
+    EXPECT_GT(mean(leak.image), 1.01 * mean(ref.image));
+}
+
+TEST(Rsm, SubsampleAndRelevantGathersApproachTheFullGather) {
+    RenderResult full = box("rsm:gather=full,resolution=32", 16, 16, 0, "cornell-box-point.xml");
+    double e_few = rel_mse(
+        box("rsm:gather=subsample,vpl_count=32,resolution=32", 16, 16, 0, "cornell-box-point.xml")
+            .image,
+        full.image);
+    double e_many = rel_mse(
+        box("rsm:gather=subsample,vpl_count=2048,resolution=32", 16, 16, 0, "cornell-box-point.xml")
+            .image,
+        full.image);
+    std::printf("subsample gather: relMSE against the full gather %.4g (32 VPLs), %.4g (2048)\n",
+                e_few, e_many);
+    EXPECT_LT(e_many, e_few);
+    double prev = 1e30;
+    for (const char* p :
+         {"radius=0.05,samples=16", "radius=0.2,samples=64", "radius=1,samples=512"}) {
+        RenderResult r = box(std::string("rsm:gather=relevant,resolution=32,") + p, 16, 16, 0,
+                             "cornell-box-point.xml");
+        double e = rel_mse(r.image, full.image);
+        std::printf("relevant gather %s: relMSE against the full gather %.4g\n", p, e);
+        for (float v : r.image.data)
+            ASSERT_TRUE(std::isfinite(v));
+        EXPECT_LT(e, prev) << p;
+        prev = e;
+    }
 }

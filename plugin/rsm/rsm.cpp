@@ -1,0 +1,320 @@
+// `rsm`: reflective shadow maps (Dachsbacher & Stamminger 2005). Each light's shadow map,
+// rendered by casting rays from the light through the six faces of a cube around it, stores
+// per texel the first surface point, its normal and the flux it receives: a VPL. Paths have
+// two points (light, texel): one indirect bounce. Gathers: every texel (`full`), N texels
+// chosen by flux (`subsample`), or texels around x's projection in the light's view
+// (`relevant`, the paper's pattern). Indirect visibility is optional (classic RSM: none).
+#include "../vpl/gather.hpp"
+
+#include <mutex>
+
+namespace gilab::vpl {
+namespace {
+
+const gl_param_def kParams[] = {
+    {"max_depth", GL_PARAM_INT, "3", 2, 3,
+     "2: direct light only; 3: plus the one indirect bounce RSMs model."},
+    {"resolution", GL_PARAM_INT, "32", 2, 2048,
+     "Texels per side of each cube-map face of a light's RSM."},
+    {"gather", GL_PARAM_STRING, "subsample", 0, 0,
+     "full (every texel), subsample (vpl_count texels chosen by flux) or relevant (samples around "
+     "x's projection)."},
+    {"vpl_count", GL_PARAM_INT, "256", 1, 1e8, "Texels kept by the subsample gather."},
+    {"samples", GL_PARAM_INT, "64", 1, 1e6,
+     "Texels read per shading point by the relevant gather."},
+    {"radius", GL_PARAM_FLOAT, "0.1", 1e-4, 1,
+     "Relevant gather: radius around x's projection, in face widths."},
+    {"indirect_visibility", GL_PARAM_BOOL, "false", 0, 1,
+     "Shadow rays for the indirect light (classic RSM: none)."},
+    {"seed", GL_PARAM_INT, "0", 0, 1e9, "Seed of the subsample gather's choice."},
+    {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1, "Hide emitters that the camera sees directly."},
+};
+
+// Cube-map faces: +x, -x, +y, -y, +z, -z; face coordinates (a, b) in [-1, 1].
+Vec3 cube_dir(int face, float a, float b) {
+    switch (face) {
+    case 0:
+        return glm::normalize(Vec3(1, b, -a));
+    case 1:
+        return glm::normalize(Vec3(-1, b, a));
+    case 2:
+        return glm::normalize(Vec3(a, 1, -b));
+    case 3:
+        return glm::normalize(Vec3(a, -1, b));
+    case 4:
+        return glm::normalize(Vec3(a, b, 1));
+    default:
+        return glm::normalize(Vec3(-a, b, -1));
+    }
+}
+void cube_coords(Vec3 d, int& face, float& a, float& b) {
+    Vec3 m = glm::abs(d);
+    if (m.x >= m.y && m.x >= m.z) {
+        face = d.x > 0 ? 0 : 1;
+        a = (d.x > 0 ? -d.z : d.z) / m.x;
+        b = d.y / m.x;
+    } else if (m.y >= m.z) {
+        face = d.y > 0 ? 2 : 3;
+        a = d.x / m.y;
+        b = (d.y > 0 ? -d.z : d.z) / m.y;
+    } else {
+        face = d.z > 0 ? 4 : 5;
+        a = (d.z > 0 ? d.x : -d.x) / m.z;
+        b = d.y / m.z;
+    }
+}
+
+struct LightMap {
+    Vec3 origin{0.f};
+    std::vector<int32_t> texel; // VPL index per texel (face-major), -1: nothing there
+    int first_vpl = 0;
+};
+
+class Rsm final : public Integrator {
+  public:
+    Rsm(Host host, Params p) : host_(host) {
+        max_depth_ = int(p.get_int("max_depth"));
+        res_ = int(p.get_int("resolution"));
+        gather_ = p.get_string("gather");
+        if (gather_ != "full" && gather_ != "subsample" && gather_ != "relevant")
+            throw std::runtime_error("gather must be full, subsample or relevant, got '" + gather_ +
+                                     "'");
+        subsample_ = uint32_t(p.get_int("vpl_count"));
+        samples_ = int(p.get_int("samples"));
+        radius_ = float(p.get_float("radius"));
+        visibility_ = p.get_bool("indirect_visibility");
+        seed_ = uint32_t(p.get_int("seed"));
+        hide_emitters_ = p.get_bool("hide_emitters");
+    }
+
+    void preprocess() override {
+        if (max_depth_ < 3) return;
+        std::vector<float> cdf{0.f};
+        for (uint32_t i = 0; i < host_.emitter_count(); ++i)
+            cdf.push_back(cdf.back() + host_.emitter_pmf(int32_t(i)));
+        for (uint32_t i = 0; i < host_.emitter_count(); ++i) {
+            uint32_t flags = host_.emitter_flags(int32_t(i));
+            if (flags & GL_EMITTER_INFINITE) {
+                host_.log(
+                    GL_LOG_WARN,
+                    "rsm: infinite emitters have no shadow map; their indirect light is left out");
+                continue;
+            }
+            float u_pick = 0.5f * (cdf[i] + cdf[i + 1]); // selects emitter i in the host's pick
+            if (!(cdf[i + 1] > cdf[i])) continue;
+            build(int32_t(i), flags, u_pick);
+        }
+        if (gather_ == "subsample") choose_subsample();
+        host_.report_stat("vpl_count",
+                          double(gather_ == "subsample" ? chosen_.size() : vpls_.size()));
+    }
+
+    void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
+        for (uint32_t y = tile.y0; y < tile.y1; ++y)
+            for (uint32_t x = tile.x0; x < tile.x1; ++x)
+                for (uint32_t s = first; s < first + count; ++s) {
+                    gl_sampler smp;
+                    host_.sampler_start(smp, x, y, s);
+                    Vec2 film = Vec2(float(x), float(y)) + host_.next_2d(smp);
+                    Ray ray;
+                    Color w;
+                    Color value(0.f);
+                    if (host_.camera_ray(film, host_.next_2d(smp), ray, w))
+                        value = w * radiance(ray, smp);
+                    host_.film_add(tile, film, value);
+                }
+    }
+
+  private:
+    // The RSM of emitter i: rays from its position (area lights: the centroid, lifted off the
+    // surface), one per texel, and the flux I(omega) d_omega each texel's point receives.
+    void build(int32_t emitter, uint32_t flags, float u_pick) {
+        LightMap m;
+        Vec3 n_light(0.f);
+        bool area = flags & GL_EMITTER_SURFACE;
+        const int probes = area ? 256 : 1;
+        for (int k = 0; k < probes; ++k) {
+            gl_emitter_ray er;
+            Vec2 u((k % 16 + 0.5f) / 16.f, (k / 16 + 0.5f) / 16.f);
+            if (!host_.sample_emitter_ray(u_pick, u, Vec2(0.5f), er) || er.emitter != emitter)
+                return;
+            m.origin += to_vec(er.origin.p) / float(probes);
+            n_light += to_vec(er.origin.n);
+        }
+        gl_vec3 lo, hi;
+        host_.api()->scene_bounds(host_.api()->ctx, &lo, &hi);
+        float scale = glm::length(to_vec(hi) - to_vec(lo));
+        if (area) {
+            n_light = glm::normalize(n_light);
+            m.origin += n_light * (1e-4f * scale);
+        }
+        m.first_vpl = int(vpls_.size());
+        m.texel.assign(size_t(6) * res_ * res_, -1);
+        for (int face = 0; face < 6; ++face)
+            for (int j = 0; j < res_; ++j)
+                for (int i = 0; i < res_; ++i) {
+                    float a = (i + 0.5f) / res_ * 2.f - 1.f, b = (j + 0.5f) / res_ * 2.f - 1.f;
+                    Vec3 dir = cube_dir(face, a, b);
+                    if (area && glm::dot(dir, n_light) <= 0.f) continue;
+                    gl_hit hit;
+                    if (!host_.intersect(Ray{m.origin, dir, 0.f, kInfinity}, hit)) continue;
+                    gl_point at = point_of(hit);
+                    gl_emitter_sample es;
+                    if (!host_.sample_emitter(at, u_pick, Vec2(0.5f), es) || es.emitter != emitter)
+                        continue;
+                    Color intensity;
+                    if (area) { // the light as a Lambertian point source of its area
+                        float cos_s = -glm::dot(to_vec(es.at.n), to_vec(es.wi));
+                        if (!(cos_s > 0.f) || !(es.pdf > 0.f)) continue;
+                        float A = host_.emitter_pmf(emitter) * es.dist * es.dist / (es.pdf * cos_s);
+                        intensity = to_color(es.radiance) * A * glm::dot(n_light, dir);
+                    } else {
+                        intensity = to_color(es.radiance) * (es.dist * es.dist);
+                    }
+                    float d_omega =
+                        (4.f / float(res_ * res_)) / std::pow(1.f + a * a + b * b, 1.5f);
+                    Vpl v;
+                    v.p = to_vec(hit.p);
+                    v.n = to_vec(hit.ng);
+                    if (glm::dot(v.n, dir) > 0.f) v.n = -v.n; // the side facing the light
+                    v.p_error = to_vec(hit.p_error);
+                    v.albedo = host_.bsdf_albedo(hit);
+                    v.intensity = intensity * d_omega * v.albedo * kInvPi;
+                    v.bounce = 1;
+                    if (is_black(v.intensity) || !is_finite(v.intensity)) continue;
+                    m.texel[(size_t(face) * res_ + j) * res_ + i] = int32_t(vpls_.size());
+                    vpls_.push_back(v);
+                }
+        maps_.push_back(std::move(m));
+    }
+
+    // vpl_count texels by flux, stratified, each weighted by 1 / (count * pmf).
+    void choose_subsample() {
+        std::vector<double> cdf{0.0};
+        for (const Vpl& v : vpls_)
+            cdf.push_back(cdf.back() + luminance(v.intensity));
+        if (vpls_.empty() || !(cdf.back() > 0.0)) return;
+        gl_sampler smp;
+        host_.sampler_start(smp, 0xfffffffeu, 0xfffffffeu - seed_, 0);
+        float jitter = host_.next_1d(smp);
+        for (uint32_t k = 0; k < subsample_; ++k) {
+            double u = (k + jitter) / subsample_ * cdf.back();
+            size_t i = size_t(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin()) - 1;
+            i = std::min(i, vpls_.size() - 1);
+            double pmf = (cdf[i + 1] - cdf[i]) / cdf.back();
+            Vpl v = vpls_[i];
+            v.intensity /= float(subsample_ * pmf);
+            chosen_.push_back(v);
+        }
+    }
+
+    Color radiance(const Ray& ray, gl_sampler& smp) const {
+        gl_hit hit;
+        if (!host_.intersect(ray, hit)) {
+            int32_t env;
+            return hide_emitters_ ? Color(0.f) : host_.environment(ray.dir, &env);
+        }
+        Vec3 wo = -ray.dir;
+        Color L(0.f);
+        if (hit.emitter >= 0 && !hide_emitters_) L += host_.emitter_eval(hit, wo);
+        gl_point here = point_of(hit);
+        float u_pick = host_.next_1d(smp);
+        Vec2 u = host_.next_2d(smp);
+        gl_emitter_sample ls;
+        if (host_.emitter_count() > 0 && host_.sample_emitter(here, u_pick, u, ls) &&
+            ls.pdf > 0.f) {
+            Color f = host_.bsdf_eval(hit, wo, to_vec(ls.wi));
+            if (!is_black(f) && !host_.occluded(here, ls.at)) L += f * to_color(ls.weight);
+        }
+        if (max_depth_ < 3) return L;
+        Receiver r = make_receiver(host_, hit, wo, 1);
+        if (!r.reflects) return L;
+        Batch batch(host_, here);
+        if (gather_ == "relevant") {
+            for (const LightMap& m : maps_)
+                relevant(m, r, smp, batch);
+        } else {
+            for (const Vpl& v : gather_ == "full" ? vpls_ : chosen_)
+                add(v, r, 1.f, batch);
+        }
+        return L + batch.finish();
+    }
+
+    // Visibility-tested sums: shadow rays in batches, or none for the classic RSM.
+    struct Batch {
+        static constexpr uint32_t kSize = 128;
+        const Host& host;
+        gl_point here, to[kSize], from[kSize];
+        Color term[kSize];
+        int32_t occ[kSize];
+        uint32_t n = 0;
+        Color sum{0.f};
+        Batch(const Host& h, gl_point p) : host(h), here(p) {}
+        void flush() {
+            if (n == 0) return;
+            host.api()->occluded_n(host.api()->ctx, from, to, occ, n);
+            for (uint32_t k = 0; k < n; ++k)
+                if (!occ[k]) sum += term[k];
+            n = 0;
+        }
+        Color finish() {
+            flush();
+            return sum;
+        }
+    };
+
+    void add(const Vpl& v, const Receiver& r, float weight, Batch& b) const {
+        VplTerm vt;
+        if (!vpl_term(v, r, vt) || !is_finite(vt.t)) return;
+        Color t = vt.t * weight;
+        if (!visibility_) {
+            b.sum += t;
+            return;
+        }
+        b.from[b.n] = b.here;
+        b.to[b.n] = {to_gl(v.p), to_gl(v.n), to_gl(v.p_error)};
+        b.term[b.n] = t;
+        if (++b.n == Batch::kSize) b.flush();
+    }
+
+    // Texels around x's projection, polar offsets r = radius * xi1: each stands for the
+    // texels of its ring, weight 2 pi radius^2 xi1 (res/2)^2 / samples in face coordinates.
+    void relevant(const LightMap& m, const Receiver& r, gl_sampler& smp, Batch& b) const {
+        Vec3 d = r.x - m.origin;
+        if (!(glm::dot(d, d) > 0.f)) return;
+        int face;
+        float a0, b0;
+        cube_coords(glm::normalize(d), face, a0, b0);
+        float rad = 2.f * radius_; // face coordinates span 2
+        for (int k = 0; k < samples_; ++k) {
+            Vec2 u = host_.next_2d(smp);
+            float rr = rad * u.x, phi = 2.f * kPi * u.y;
+            float a = a0 + rr * std::cos(phi), bb = b0 + rr * std::sin(phi);
+            if (a <= -1.f || a >= 1.f || bb <= -1.f || bb >= 1.f) continue;
+            int i = std::min(int((a + 1.f) * 0.5f * res_), res_ - 1),
+                j = std::min(int((bb + 1.f) * 0.5f * res_), res_ - 1);
+            int32_t idx = m.texel[(size_t(face) * res_ + j) * res_ + i];
+            if (idx < 0) continue;
+            float texels_per_area = 0.25f * float(res_) * float(res_);
+            float weight = 2.f * kPi * rad * rad * u.x * texels_per_area / float(samples_);
+            add(vpls_[size_t(idx)], r, weight, b);
+        }
+    }
+
+    Host host_;
+    int max_depth_, res_, samples_;
+    std::string gather_;
+    uint32_t subsample_, seed_;
+    float radius_;
+    bool visibility_, hide_emitters_;
+    std::vector<Vpl> vpls_, chosen_;
+    std::vector<LightMap> maps_;
+};
+
+} // namespace
+} // namespace gilab::vpl
+
+GILAB_PLUGIN(gilab::describe<gilab::vpl::Rsm>(
+    "rsm",
+    "Reflective shadow maps: direct light plus one indirect bounce from the lights' RSM texels.",
+    gilab::vpl::kParams))

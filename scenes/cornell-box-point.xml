@@ -1,0 +1,81 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!-- The default Cornell box lit by a point light below the ceiling instead of the area light (one light, delta position: the reflective-shadow-map tests' scene). Based on gilab's default scene: a Cornell box in a 2 x 2 x 2 room (x in [-1,1], y in [0,2],
+     z in [-1,1], open toward the camera), one square area light below the ceiling, two boxes.
+     Override with -D name=value: spp, res, max_depth, integrator. -->
+<scene version="3.0.0">
+    <default name="spp" value="64"/>
+    <default name="res" value="256"/>
+    <default name="max_depth" value="8"/>
+    <default name="integrator" value="path"/>
+
+    <integrator type="$integrator">
+        <integer name="max_depth" value="$max_depth"/>
+    </integrator>
+
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <string name="fov_axis" value="y"/>
+        <transform name="to_world">
+            <lookat origin="0, 1, 3.8" target="0, 1, 0" up="0, 1, 0"/>
+        </transform>
+        <sampler type="independent">
+            <integer name="sample_count" value="$spp"/>
+        </sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="$res"/>
+            <integer name="height" value="$res"/>
+            <rfilter type="box"/>
+        </film>
+    </sensor>
+
+    <bsdf type="diffuse" id="white">
+        <rgb name="reflectance" value="0.725, 0.71, 0.68"/>
+    </bsdf>
+    <bsdf type="diffuse" id="red">
+        <rgb name="reflectance" value="0.63, 0.065, 0.05"/>
+    </bsdf>
+    <bsdf type="diffuse" id="green">
+        <rgb name="reflectance" value="0.14, 0.45, 0.091"/>
+    </bsdf>
+
+    <!-- floor y=0 facing +y -->
+    <shape type="rectangle">
+        <transform name="to_world"><rotate x="1" angle="-90"/></transform>
+        <ref id="white"/>
+    </shape>
+    <!-- ceiling y=2 facing -y -->
+    <shape type="rectangle">
+        <transform name="to_world"><rotate x="1" angle="90"/><translate y="2"/></transform>
+        <ref id="white"/>
+    </shape>
+    <!-- back wall z=-1 facing +z -->
+    <shape type="rectangle">
+        <transform name="to_world"><translate y="1" z="-1"/></transform>
+        <ref id="white"/>
+    </shape>
+    <!-- left wall x=-1 facing +x -->
+    <shape type="rectangle">
+        <transform name="to_world"><rotate y="1" angle="90"/><translate x="-1" y="1"/></transform>
+        <ref id="red"/>
+    </shape>
+    <!-- right wall x=+1 facing -x -->
+    <shape type="rectangle">
+        <transform name="to_world"><rotate y="1" angle="-90"/><translate x="1" y="1"/></transform>
+        <ref id="green"/>
+    </shape>
+    <!-- tall box 0.6 x 1.2 x 0.6 -->
+    <shape type="cube">
+        <transform name="to_world">
+            <scale x="0.3" y="0.6" z="0.3"/><rotate y="1" angle="20"/><translate x="-0.35" y="0.6" z="-0.3"/>
+        </transform>
+        <ref id="white"/>
+    </shape>
+    <!-- short box 0.6 x 0.6 x 0.6 -->
+    <shape type="cube">
+        <transform name="to_world">
+            <scale value="0.3"/><rotate y="1" angle="-17"/><translate x="0.35" y="0.3" z="0.3"/>
+        </transform>
+        <ref id="white"/>
+    </shape>
+    <emitter type="point"><point name="position" value="0, 1.7, 0"/><rgb name="intensity" value="3"/></emitter>
+</scene>
