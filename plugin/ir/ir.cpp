@@ -184,16 +184,7 @@ class InstantRadiosity final : public Integrator {
                     bool with_vpls = true) const {
         Color L(0.f);
         if (max_depth_ >= 0 && segments + 1 > max_depth_) return L;
-        gl_point here = point_of(hit);
-        // direct light from the real emitters
-        float u_pick = host_.next_1d(smp);
-        Vec2 u = host_.next_2d(smp);
-        gl_emitter_sample ls;
-        if (host_.emitter_count() > 0 && host_.sample_emitter(here, u_pick, u, ls) &&
-            ls.pdf > 0.f) {
-            Color f = host_.bsdf_eval(hit, wo, to_vec(ls.wi));
-            if (!is_black(f) && !host_.occluded(here, ls.at)) L += f * to_color(ls.weight);
-        }
+        L += direct_light(host_, hit, wo, smp);
         if (with_vpls) L += gather(hit, wo, segments, energy);
         if (compensate_ && segments < compensation_depth_)
             L += compensation(hit, wo, smp, energy, segments);

@@ -22,20 +22,8 @@ class PathTracer final : public Integrator {
           rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {}
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
-        for (uint32_t y = tile.y0; y < tile.y1; ++y)
-            for (uint32_t x = tile.x0; x < tile.x1; ++x)
-                for (uint32_t s = first; s < first + count; ++s) {
-                    gl_sampler smp;
-                    host_.sampler_start(smp, x, y, s);
-                    Vec2 film = Vec2(float(x), float(y)) + host_.next_2d(smp);
-                    Vec2 lens = host_.next_2d(smp);
-                    Ray ray;
-                    Color weight;
-                    Color value(0.f);
-                    if (host_.camera_ray(film, lens, ray, weight))
-                        value = weight * radiance(ray, smp);
-                    host_.film_add(tile, film, value);
-                }
+        render_pixels(host_, tile, first, count,
+                      [&](const Ray& ray, gl_sampler& smp) { return radiance(ray, smp); });
     }
 
   private:

@@ -110,19 +110,8 @@ class Rsm final : public Integrator {
     }
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
-        for (uint32_t y = tile.y0; y < tile.y1; ++y)
-            for (uint32_t x = tile.x0; x < tile.x1; ++x)
-                for (uint32_t s = first; s < first + count; ++s) {
-                    gl_sampler smp;
-                    host_.sampler_start(smp, x, y, s);
-                    Vec2 film = Vec2(float(x), float(y)) + host_.next_2d(smp);
-                    Ray ray;
-                    Color w;
-                    Color value(0.f);
-                    if (host_.camera_ray(film, host_.next_2d(smp), ray, w))
-                        value = w * radiance(ray, smp);
-                    host_.film_add(tile, film, value);
-                }
+        render_pixels(host_, tile, first, count,
+                      [&](const Ray& ray, gl_sampler& smp) { return radiance(ray, smp); });
     }
 
   private:
@@ -218,14 +207,7 @@ class Rsm final : public Integrator {
         Color L(0.f);
         if (hit.emitter >= 0 && !hide_emitters_) L += host_.emitter_eval(hit, wo);
         gl_point here = point_of(hit);
-        float u_pick = host_.next_1d(smp);
-        Vec2 u = host_.next_2d(smp);
-        gl_emitter_sample ls;
-        if (host_.emitter_count() > 0 && host_.sample_emitter(here, u_pick, u, ls) &&
-            ls.pdf > 0.f) {
-            Color f = host_.bsdf_eval(hit, wo, to_vec(ls.wi));
-            if (!is_black(f) && !host_.occluded(here, ls.at)) L += f * to_color(ls.weight);
-        }
+        L += direct_light(host_, hit, wo, smp);
         if (max_depth_ < 3) return L;
         Receiver r = make_receiver(host_, hit, wo, 1);
         if (!r.reflects) return L;

@@ -8,6 +8,19 @@
 
 namespace gilab::vpl {
 
+// Light from the real emitters at hit toward wo: one emitter sample and its shadow ray.
+inline Color direct_light(const Host& host, const gl_hit& hit, Vec3 wo, gl_sampler& smp) {
+    float u_pick = host.next_1d(smp);
+    Vec2 u = host.next_2d(smp);
+    gl_emitter_sample ls;
+    if (host.emitter_count() == 0 || !host.sample_emitter(point_of(hit), u_pick, u, ls) ||
+        !(ls.pdf > 0.f))
+        return Color(0.f);
+    Color f = host.bsdf_eval(hit, wo, to_vec(ls.wi));
+    if (is_black(f) || host.occluded(point_of(hit), ls.at)) return Color(0.f);
+    return f * to_color(ls.weight);
+}
+
 struct Receiver {
     Vec3 x{0.f}, ng{0.f}, ns{0.f};
     Color fr{0.f};

@@ -148,6 +148,26 @@ class Integrator {
     virtual void render_tile(const gl_tile& tile, uint32_t first_sample, uint32_t count) = 0;
 };
 
+// Every sample of every pixel of a tile: starts the sampler, draws the film position and the
+// lens sample, and adds weight * radiance(ray, sampler) to the film (0 where there is no ray).
+template <class F>
+void render_pixels(const Host& host, const gl_tile& tile, uint32_t first, uint32_t count,
+                   F&& radiance) {
+    for (uint32_t y = tile.y0; y < tile.y1; ++y)
+        for (uint32_t x = tile.x0; x < tile.x1; ++x)
+            for (uint32_t s = first; s < first + count; ++s) {
+                gl_sampler smp;
+                host.sampler_start(smp, x, y, s);
+                Vec2 film = Vec2(float(x), float(y)) + host.next_2d(smp);
+                Vec2 lens = host.next_2d(smp);
+                Ray ray;
+                Color weight;
+                Color value(0.f);
+                if (host.camera_ray(film, lens, ray, weight)) value = weight * radiance(ray, smp);
+                host.film_add(tile, film, value);
+            }
+}
+
 namespace detail {
 inline int guarded(gl_error_sink* err, const auto& fn) {
     try {
