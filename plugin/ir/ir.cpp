@@ -128,7 +128,10 @@ class InstantRadiosity final : public Integrator {
         host_.api()->scene_bounds(host_.api()->ctx, &lo, &hi);
         float radius = 0.5f * glm::length(to_vec(hi) - to_vec(lo));
         dmin2_ = clamping_ * radius * clamping_ * radius;
-        if (shadow_maps_) maps_ = std::make_unique<ShadowMaps>(host_, vpls_, sm_res_, sm_bias_);
+        if (shadow_maps_) {
+            maps_ = std::make_unique<ShadowMaps>(host_, vpls_, sm_res_, sm_bias_);
+            build_light_cubes();
+        }
         host_.report_stat("vpl_count", double(vpls_.size()));
         host_.log(GL_LOG_INFO, std::to_string(vpls_.size()) + " VPLs from " +
                                    std::to_string(trace_.paths) + " light paths");
@@ -184,7 +187,7 @@ class InstantRadiosity final : public Integrator {
                     bool with_vpls = true) const {
         Color L(0.f);
         if (max_depth_ >= 0 && segments + 1 > max_depth_) return L;
-        L += direct_light(host_, hit, wo, smp);
+        L += direct_light(host_, hit, wo, smp, shadow_maps_ ? &cubes_ : nullptr);
         if (with_vpls) L += gather(hit, wo, segments, energy);
         if (compensate_ && segments < compensation_depth_)
             L += compensation(hit, wo, smp, energy, segments);
@@ -273,6 +276,9 @@ class InstantRadiosity final : public Integrator {
             bool lit = false;
         };
         std::vector<Px> px;
+        std::vector<Receiver> lit;
+        std::vector<size_t> owner;
+        std::vector<Color> sums;
         for (uint32_t s = first; s < first + count; ++s) {
             if (gather_once_ && s > 0) continue;
             px.clear();
@@ -302,14 +308,45 @@ class InstantRadiosity final : public Integrator {
                     }
                     px.push_back(p);
                 }
-            for (size_t k = 0; k < vpls_.size(); ++k)
-                for (Px& p : px) {
-                    if (!p.lit) continue;
-                    Color t;
-                    Vec3 wi;
-                    float dist;
-                    if (term(k, p.r, energy, t, wi, dist) && maps_->visible(k, -wi, dist)) p.L += t;
+            lit.clear();
+            owner.clear();
+            for (size_t i = 0; i < px.size(); ++i)
+                if (px[i].lit) {
+                    lit.push_back(px[i].r);
+                    owner.push_back(i);
                 }
+            sums.assign(lit.size(), Color(0.f));
+            for (size_t k = 0; k < vpls_.size(); ++k) {
+                const Vpl& v = vpls_[k];
+                if (flavor_ != Flavor::Ir) { // clamped: the general term, with its accounting
+                    for (Px& p : px) {
+                        Color t;
+                        Vec3 wi;
+                        float dist;
+                        if (p.lit && term(k, p.r, energy, t, wi, dist) &&
+                            maps_->visible(k, -wi, dist))
+                            p.L += t;
+                    }
+                    continue;
+                }
+                if (max_depth_ >= 0 && v.bounce > max_depth_ - 2)
+                    continue; // at first hits: 2 segments used
+                // The hot loop of shadow-map IR: compact receivers, unnormalized directions, one
+                // square root per pair.
+                for (size_t i = 0; i < lit.size(); ++i) {
+                    const Receiver& r = lit[i];
+                    Vec3 d = v.p - r.x;
+                    float ny = -glm::dot(v.n, d), nx = glm::dot(r.ns, d);
+                    if (ny <= 0.f || nx <= 0.f || glm::dot(r.ng, d) <= 0.f) continue;
+                    float d2 = glm::dot(d, d);
+                    float dist = std::sqrt(d2);
+                    if (!maps_->visible_unnormalized(k, -d, dist)) continue;
+                    Color t = v.intensity * r.fr * (nx * ny / (d2 * d2));
+                    if (is_finite(t)) sums[i] += t;
+                }
+            }
+            for (size_t i = 0; i < lit.size(); ++i)
+                px[owner[i]].L += sums[i];
             for (Px& p : px)
                 host_.film_add(tile, p.film, p.w * p.L);
         }
@@ -334,6 +371,25 @@ class InstantRadiosity final : public Integrator {
         if (res <= 0.f) return Color(0.f);
         Color Lr = reflected(next, -wi, smp, energy, segments + 1);
         return to_color(bs.weight) * res * Lr;
+    }
+
+    // visibility=shadowmap: point-like real emitters (point, spot, projector) get depth cubes.
+    void build_light_cubes() {
+        std::vector<float> cdf{0.f};
+        for (uint32_t i = 0; i < host_.emitter_count(); ++i)
+            cdf.push_back(cdf.back() + host_.emitter_pmf(int32_t(i)));
+        cubes_.resize(host_.emitter_count());
+        for (uint32_t i = 0; i < host_.emitter_count(); ++i) {
+            if (!(host_.emitter_flags(int32_t(i)) & GL_EMITTER_DELTA_POSITION) ||
+                !(cdf[i + 1] > cdf[i]))
+                continue;
+            gl_emitter_ray er; // selects emitter i: the middle of its interval in the host's pick
+            if (!host_.sample_emitter_ray(0.5f * (cdf[i] + cdf[i + 1]), Vec2(0.5f), Vec2(0.5f),
+                                          er) ||
+                er.emitter != int32_t(i))
+                continue;
+            cubes_[i] = std::make_unique<DepthCube>(host_, to_vec(er.origin.p), sm_res_, sm_bias_);
+        }
     }
 
     void record(const Energy& e) const {
@@ -362,6 +418,7 @@ class InstantRadiosity final : public Integrator {
     float sm_bias_ = 0.01f, clamp_ = 0.f, clamping_ = 0.f, dmin2_ = 0.f;
     std::vector<Vpl> vpls_;
     std::unique_ptr<ShadowMaps> maps_;
+    std::vector<std::unique_ptr<DepthCube>> cubes_;
     mutable std::mutex energy_mutex_;
     mutable double total_ = 0, removed_ = 0;
     mutable std::set<int32_t> warned_;

@@ -4,6 +4,7 @@
 // two points (light, texel): one indirect bounce. Gathers: every texel (`full`), N texels
 // chosen by flux (`subsample`), or texels around x's projection in the light's view
 // (`relevant`, the paper's pattern). Indirect visibility is optional (classic RSM: none).
+#include "../vpl/cube_map.hpp"
 #include "../vpl/gather.hpp"
 
 #include <mutex>
@@ -29,40 +30,6 @@ const gl_param_def kParams[] = {
     {"seed", GL_PARAM_INT, "0", 0, 1e9, "Seed of the subsample gather's choice."},
     {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1, "Hide emitters that the camera sees directly."},
 };
-
-// Cube-map faces: +x, -x, +y, -y, +z, -z; face coordinates (a, b) in [-1, 1].
-Vec3 cube_dir(int face, float a, float b) {
-    switch (face) {
-    case 0:
-        return glm::normalize(Vec3(1, b, -a));
-    case 1:
-        return glm::normalize(Vec3(-1, b, a));
-    case 2:
-        return glm::normalize(Vec3(a, 1, -b));
-    case 3:
-        return glm::normalize(Vec3(a, -1, b));
-    case 4:
-        return glm::normalize(Vec3(a, b, 1));
-    default:
-        return glm::normalize(Vec3(-a, b, -1));
-    }
-}
-void cube_coords(Vec3 d, int& face, float& a, float& b) {
-    Vec3 m = glm::abs(d);
-    if (m.x >= m.y && m.x >= m.z) {
-        face = d.x > 0 ? 0 : 1;
-        a = (d.x > 0 ? -d.z : d.z) / m.x;
-        b = d.y / m.x;
-    } else if (m.y >= m.z) {
-        face = d.y > 0 ? 2 : 3;
-        a = d.x / m.y;
-        b = (d.y > 0 ? -d.z : d.z) / m.y;
-    } else {
-        face = d.z > 0 ? 4 : 5;
-        a = (d.z > 0 ? d.x : -d.x) / m.z;
-        b = d.y / m.z;
-    }
-}
 
 struct LightMap {
     Vec3 origin{0.f};

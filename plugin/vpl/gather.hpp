@@ -4,12 +4,17 @@
 // BSDF seen from behind does not).
 #pragma once
 
+#include "cube_map.hpp"
 #include "vpl.hpp"
+
+#include <memory>
 
 namespace gilab::vpl {
 
-// Light from the real emitters at hit toward wo: one emitter sample and its shadow ray.
-inline Color direct_light(const Host& host, const gl_hit& hit, Vec3 wo, gl_sampler& smp) {
+// Light from the real emitters at hit toward wo: one emitter sample and its shadow ray, or,
+// where `cubes` has a depth cube for the sampled point-like emitter, a lookup in it.
+inline Color direct_light(const Host& host, const gl_hit& hit, Vec3 wo, gl_sampler& smp,
+                          const std::vector<std::unique_ptr<DepthCube>>* cubes = nullptr) {
     float u_pick = host.next_1d(smp);
     Vec2 u = host.next_2d(smp);
     gl_emitter_sample ls;
@@ -17,8 +22,11 @@ inline Color direct_light(const Host& host, const gl_hit& hit, Vec3 wo, gl_sampl
         !(ls.pdf > 0.f))
         return Color(0.f);
     Color f = host.bsdf_eval(hit, wo, to_vec(ls.wi));
-    if (is_black(f) || host.occluded(point_of(hit), ls.at)) return Color(0.f);
-    return f * to_color(ls.weight);
+    if (is_black(f)) return Color(0.f);
+    const DepthCube* cube =
+        cubes && size_t(ls.emitter) < cubes->size() ? (*cubes)[ls.emitter].get() : nullptr;
+    bool lit = cube ? cube->visible(to_vec(hit.p)) : !host.occluded(point_of(hit), ls.at);
+    return lit ? f * to_color(ls.weight) : Color(0.f);
 }
 
 struct Receiver {

@@ -46,6 +46,17 @@ class ShadowMaps {
         return dist <= stored * (1.f + bias_) + 1e-6f * dist;
     }
 
+    // The same test for an unnormalized direction d (from the VPL) of length dist.
+    bool visible_unnormalized(size_t i, Vec3 d, float dist) const {
+        Vec3 l = frames_[i].to_local(d);
+        if (l.z <= 0.f) return false;
+        float inv = 1.f / (dist + l.z);
+        int tx = std::clamp(int((l.x * inv * 0.5f + 0.5f) * res_), 0, res_ - 1);
+        int ty = std::clamp(int((l.y * inv * 0.5f + 0.5f) * res_), 0, res_ - 1);
+        float stored = depth_[(i * res_ + size_t(ty)) * res_ + tx];
+        return dist <= stored * (1.f + bias_) + 1e-6f * dist;
+    }
+
     size_t rays_cast() const { return depth_.size(); }
 
   private:

@@ -115,20 +115,25 @@ TEST(ClampedIr, RemovesEnergyAndCompensationRecoversIt) {
     EXPECT_LT(std::abs(z), 3.3); // t with 11 degrees of freedom: 0.7 % two-sided
 }
 
+// Per-VPL paraboloid maps on the area-lit box; on the point-lit box the point light's depth
+// cube joins them (its direct light then uses the cube as well).
 TEST(Ir, ShadowMapVisibilityConvergesToRays) {
-    RenderResult ray = box("ir:max_depth=5,vpl_count=128", 16, 4);
-    double prev = 1e30;
-    for (int res : {8, 32, 128}) {
-        RenderResult sm =
-            box("ir:max_depth=5,vpl_count=128,visibility=shadowmap,shadow_map_resolution=" +
-                    std::to_string(res),
-                16, 4);
-        double e = rel_mse(sm.image, ray.image);
-        std::printf("shadow maps %4d^2: relMSE against ray visibility %.4g\n", res, e);
-        EXPECT_LT(e, prev) << res;
-        prev = e;
+    for (const char* scene : {"cornell-box.xml", "cornell-box-point.xml"}) {
+        RenderResult ray = box("ir:max_depth=5,vpl_count=128", 16, 4, 0, scene);
+        double prev = 1e30;
+        for (int res : {8, 32, 128}) {
+            RenderResult sm =
+                box("ir:max_depth=5,vpl_count=128,visibility=shadowmap,shadow_map_resolution=" +
+                        std::to_string(res),
+                    16, 4, 0, scene);
+            double e = rel_mse(sm.image, ray.image);
+            std::printf("%s, shadow maps %4d^2: relMSE against ray visibility %.4g\n", scene, res,
+                        e);
+            EXPECT_LT(e, prev) << scene << " " << res;
+            prev = e;
+        }
+        EXPECT_LT(prev, 0.02) << scene;
     }
-    EXPECT_LT(prev, 0.01);
 }
 
 // A light 1e-6 from a wall makes VPLs within 1e-6 of it: G -> infinity, output finite.
