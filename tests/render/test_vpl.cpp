@@ -232,3 +232,16 @@ TEST(Rsm, SubsampleAndRelevantGathersApproachTheFullGather) {
         prev = e;
     }
 }
+
+// The many-lights research scene (Mitsuba 0.6 fork, integrator `manylights` with open $params):
+// replacing its integrator by `vpl` makes it render, the replaced element's $names unneeded.
+TEST(Vpl, ManyLightsSceneRendersWithVpl) {
+    std::string file = shared_dir() + "/scenes/mts06-manylights-cbox/scenes/cbox/cbox.xml";
+    if (!std::filesystem::exists(file)) GTEST_SKIP() << "../shared/scenes is absent";
+    LoadOptions lo;
+    lo.integrator = "vpl";
+    lo.defines = {{"spp", "8"}};
+    RenderResult r = render_file(file, lo);
+    EXPECT_GT(mean(r.image), 0.0);
+    EXPECT_EQ(r.nonfinite, 0u);
+}

@@ -250,6 +250,7 @@ Scene load_scene_string(const std::string& text, const std::string& virtual_path
                         const LoadOptions& opts) {
     XmlOptions xo;
     xo.defines = opts.defines;
+    xo.drop_integrator = opts.integrator.has_value();
     XmlScene xml = load_xml_scene_string(text, virtual_path, xo);
     Scene scene;
     scene.path = virtual_path;
@@ -260,6 +261,7 @@ Scene load_scene_string(const std::string& text, const std::string& virtual_path
 Scene load_scene(const std::string& path, const LoadOptions& opts) {
     XmlOptions xo;
     xo.defines = opts.defines;
+    xo.drop_integrator = opts.integrator.has_value();
     XmlScene xml = load_xml_scene(path, xo);
     Scene scene;
     scene.path = path;

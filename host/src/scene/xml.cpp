@@ -227,6 +227,7 @@ XmlScene finish(Reader& reader, XmlNode root, const std::string& path, const std
     std::map<std::string, std::string> values = opts.defines;
     std::vector<XmlNode> rest;
     for (XmlNode& c : root.children) {
+        if (c.tag == "integrator" && opts.drop_integrator) continue;
         if (c.tag == "default") {
             std::string name = c.attr("name"), value = c.attr("value");
             c.check_attrs_used();

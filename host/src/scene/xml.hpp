@@ -29,6 +29,7 @@ struct XmlNode {
 
 struct XmlOptions {
     std::map<std::string, std::string> defines; // -D name=value, override <default>
+    bool drop_integrator = false; // --integrator replaces the scene's: its $names need no value
 };
 
 struct XmlScene {
