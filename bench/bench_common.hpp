@@ -70,4 +70,21 @@ inline double raw_intersect_rate(RTCScene scene, const RaySet& rs) {
     });
 }
 
+// Rays per second of bare rtcOccluded1 along the ray set's segments.
+inline double raw_occluded_rate(RTCScene scene, const RaySet& rs) {
+    volatile int sink = 0;
+    return rate(rs.rays.size(), 3, [&](size_t b, size_t e) {
+        int occ = 0;
+        RTCIntersectContext c;
+        rtcInitIntersectContext(&c);
+        for (size_t i = b; i < e; ++i) {
+            Vec3 o = to_vec(rs.from[i].p), d = to_vec(rs.to[i].p) - o;
+            RTCRay r{o.x, o.y, o.z, 0.f, d.x, d.y, d.z, 0.f, 1.f - 1e-4f, 0xFFFFFFFFu, 0, 0};
+            rtcOccluded1(scene, &c, &r);
+            occ += r.tfar < 0.f;
+        }
+        sink = sink + occ;
+    });
+}
+
 } // namespace gilab::bench

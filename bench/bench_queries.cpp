@@ -107,18 +107,7 @@ QueryRates measure(const Scene& s, size_t n) {
         api.intersect_n(api.ctx, &rs.rays[b], h.data(), hit.data(), uint32_t(e - b));
         sink = sink + hit[0];
     });
-    q.raw_occ = rate(n, 3, [&](size_t b, size_t e) {
-        int occ = 0;
-        RTCIntersectContext c;
-        rtcInitIntersectContext(&c);
-        for (size_t i = b; i < e; ++i) {
-            Vec3 o = to_vec(rs.from[i].p), d = to_vec(rs.to[i].p) - o;
-            RTCRay r{o.x, o.y, o.z, 0.f, d.x, d.y, d.z, 0.f, 1.f - 1e-4f, 0xFFFFFFFFu, 0, 0};
-            rtcOccluded1(scene, &c, &r);
-            occ += r.tfar < 0.f;
-        }
-        sink = sink + occ;
-    });
+    q.raw_occ = raw_occluded_rate(scene, rs);
     q.host_occ = rate(n, 3, [&](size_t b, size_t e) {
         int occ = 0;
         for (size_t i = b; i < e; ++i)

@@ -23,22 +23,6 @@ Scene box(int res, const std::string& integrator) {
     return load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
 }
 
-double raw_occluded_rate(RTCScene scene, const RaySet& rs) {
-    volatile int sink = 0;
-    return rate(rs.rays.size(), 3, [&](size_t b, size_t e) {
-        int occ = 0;
-        RTCIntersectContext c;
-        rtcInitIntersectContext(&c);
-        for (size_t i = b; i < e; ++i) {
-            Vec3 o = to_vec(rs.from[i].p), d = to_vec(rs.to[i].p) - o;
-            RTCRay r{o.x, o.y, o.z, 0.f, d.x, d.y, d.z, 0.f, 1.f - 1e-4f, 0xFFFFFFFFu, 0, 0};
-            rtcOccluded1(scene, &c, &r);
-            occ += r.tfar < 0.f;
-        }
-        sink = sink + occ;
-    });
-}
-
 } // namespace
 
 int main(int argc, char** argv) {

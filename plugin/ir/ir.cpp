@@ -424,9 +424,10 @@ class InstantRadiosity final : public Integrator {
     mutable std::set<int32_t> warned_;
 };
 
-class Ir final : public Integrator {
+// The three integrator names are one estimator with three schemas.
+template <Flavor F> class Flavored final : public Integrator {
   public:
-    Ir(Host h, Params p) : impl_(h, p, Flavor::Ir) {}
+    Flavored(Host h, Params p) : impl_(h, p, F) {}
     void preprocess() override { impl_.preprocess(); }
     void render_tile(const gl_tile& t, uint32_t f, uint32_t c) override {
         impl_.render_tile(t, f, c);
@@ -435,28 +436,9 @@ class Ir final : public Integrator {
   private:
     InstantRadiosity impl_;
 };
-class ClampedIr final : public Integrator {
-  public:
-    ClampedIr(Host h, Params p) : impl_(h, p, Flavor::Clamped) {}
-    void preprocess() override { impl_.preprocess(); }
-    void render_tile(const gl_tile& t, uint32_t f, uint32_t c) override {
-        impl_.render_tile(t, f, c);
-    }
-
-  private:
-    InstantRadiosity impl_;
-};
-class MitsubaVpl final : public Integrator {
-  public:
-    MitsubaVpl(Host h, Params p) : impl_(h, p, Flavor::Mitsuba) {}
-    void preprocess() override { impl_.preprocess(); }
-    void render_tile(const gl_tile& t, uint32_t f, uint32_t c) override {
-        impl_.render_tile(t, f, c);
-    }
-
-  private:
-    InstantRadiosity impl_;
-};
+using Ir = Flavored<Flavor::Ir>;
+using ClampedIr = Flavored<Flavor::Clamped>;
+using MitsubaVpl = Flavored<Flavor::Mitsuba>;
 
 } // namespace
 } // namespace gilab::vpl

@@ -144,7 +144,8 @@ int cmd_render(const RenderArgs& a) {
         return 128 + (g_signal ? g_signal.load() : SIGINT);
     }
     write_outputs(out, r, scene, a);
-    for (const auto& [k, v] : r.stats) info(r.integrator + ": " + k + " = " + std::to_string(v));
+    for (const auto& [k, v] : r.stats)
+        info(r.integrator + ": " + k + " = " + std::to_string(v));
     if (!a.quiet)
         info(r.integrator + ": " + std::to_string(r.spp_done) + " spp in " +
              std::to_string(r.seconds) + " s, " +

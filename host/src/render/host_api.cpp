@@ -121,7 +121,8 @@ int sensor_direct(void* ctx, const gl_point* ref, float, float, gl_sensor_sample
     float fx, fy;
     if (!cam.project(-wi, fx, fy)) return 0;
     float cos_cam = glm::dot(-wi, cam.forward);
-    float we = 1.f / (cam.image_plane_area() * cos_cam * cos_cam * cos_cam * cos_cam); // projected above
+    float we =
+        1.f / (cam.image_plane_area() * cos_cam * cos_cam * cos_cam * cos_cam); // projected above
     out->at = {to_gl(cam.origin), {0, 0, 0}, {0, 0, 0}};
     out->wi = to_gl(wi);
     out->dist = dist;
