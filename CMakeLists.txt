@@ -29,7 +29,6 @@ find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 
 add_subdirectory(plugin)
 add_subdirectory(host)

@@ -3,7 +3,7 @@
 set -eu
 PACKAGES="g++ make cmake binutils pkg-config
   libembree-dev libopenimageio-dev libopencolorio-dev libtinyxml2-dev libglm-dev libtbb-dev
-  libcli11-dev libtinyobjloader-dev libgtest-dev libbenchmark-dev"
+  libcli11-dev libtinyobjloader-dev libgtest-dev"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
