@@ -185,3 +185,20 @@ TEST(Cli, TimeBudgetWritesImageAndVariance) {
         sum += x;
     EXPECT_GT(sum, 0.0);
 }
+
+TEST(Cli, JpegOutputAndDisplayOptions) {
+    std::string out = tmp("cli_disp.jpg");
+    std::filesystem::remove(out);
+    std::filesystem::remove(tmp("cli_disp.exr"));
+    CliRun r = run("render " + box() + " -o " + out + " -D res=16 --spp 2 --threads 1 --seed 3 " +
+                   "--view \"ACES 1.0 - SDR Video\" --exposure 1 -q");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(exists(out));
+    EXPECT_TRUE(exists(tmp("cli_disp.exr")));
+    std::string bad = tmp("cli_baddisp.exr");
+    std::filesystem::remove(bad);
+    r = run("render " + box() + " -o " + bad + " -D res=16 --spp 2 --display nope -q");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("has no display 'nope'"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(bad)) << "refused before rendering: nothing written";
+}

@@ -3,6 +3,7 @@
 #include "render_util.hpp"
 #include "scene_helpers.hpp"
 
+#include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imageio.h>
 
 using namespace gilab;
@@ -95,4 +96,23 @@ TEST(Output, SameImageForAnyThreadCount) {
     ASSERT_EQ(a.image.data.size(), b.image.data.size());
     EXPECT_EQ(0, std::memcmp(a.image.data.data(), b.image.data.data(),
                              a.image.data.size() * sizeof(float)));
+}
+
+TEST(Output, ShippedConfigHasTheRequiredSpaces) {
+    // scene-linear Rec.709 and ACEScg at least, an sRGB display and a standard view
+    OCIO_NAMESPACE::ConstConfigRcPtr cfg =
+        OCIO_NAMESPACE::Config::CreateFromFile(default_ocio_config().c_str());
+    ASSERT_TRUE(cfg);
+    EXPECT_NO_THROW(cfg->validate());
+    EXPECT_STREQ(cfg->getColorSpace(OCIO_NAMESPACE::ROLE_SCENE_LINEAR)->getName(),
+                 "Linear Rec.709 (sRGB)");
+    ASSERT_TRUE(cfg->getColorSpace("ACEScg"));
+    EXPECT_STREQ(cfg->getDefaultDisplay(), "sRGB");
+    EXPECT_STREQ(cfg->getDefaultView("sRGB"), "Standard");
+    // ACEScg -> linear Rec.709: pure AP1 red has a negative Rec.709 green (AP1 is wider)
+    auto cpu = cfg->getProcessor("ACEScg", "Linear Rec.709 (sRGB)")->getDefaultCPUProcessor();
+    float px[3] = {1.f, 0.f, 0.f};
+    cpu->applyRGB(px);
+    EXPECT_NEAR(px[0], 1.705f, 0.01f);
+    EXPECT_LT(px[1], 0.f);
 }

@@ -125,6 +125,7 @@ int cmd_render(const RenderArgs& a) {
             throw Error("cannot write into the output folder of '" + out + "'");
     }
 
+    if (!a.no_png) check_display(a.display); // a bad display must not cost the render
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     RenderOptions ro;

@@ -141,20 +141,15 @@ void write_exr(const std::string& path, const Image& img, const ExrOptions& opts
     write_atomic(path, spec, OIIO::TypeDesc::FLOAT, data.data());
 }
 
-void write_display(const std::string& path, const Image& img, const DisplayOptions& opts) {
+namespace {
+// The CPU processor for the options' display and view; errors name what is missing.
+OCIO::ConstCPUProcessorRcPtr display_processor(const DisplayOptions& opts) {
     std::string cfg_path = opts.config;
     if (cfg_path.empty()) {
         const char* env = std::getenv("OCIO");
         cfg_path = env && *env ? env : default_ocio_config();
     }
     if (cfg_path.empty()) throw Error("no OCIO config: set $OCIO or pass --ocio-config");
-    std::vector<float> px(size_t(img.width) * img.height * 3);
-    float scale = std::exp2(opts.exposure);
-    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
-        for (int c = 0; c < 3; ++c) {
-            float v = img.data[i * img.channels + c] * scale;
-            px[i * 3 + c] = std::isfinite(v) ? v : 0.f;
-        }
     try {
         OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(cfg_path.c_str());
         std::string display = opts.display.empty() ? config->getDefaultDisplay() : opts.display;
@@ -171,11 +166,29 @@ void write_display(const std::string& path, const Image& img, const DisplayOptio
         t->setSrc(OCIO::ROLE_SCENE_LINEAR);
         t->setDisplay(display.c_str());
         t->setView(view.c_str());
-        OCIO::ConstCPUProcessorRcPtr cpu = config->getProcessor(t)->getDefaultCPUProcessor();
+        return config->getProcessor(t)->getDefaultCPUProcessor();
+    } catch (const OCIO::Exception& e) {
+        throw Error("OCIO (" + cfg_path + "): " + e.what());
+    }
+}
+} // namespace
+
+void check_display(const DisplayOptions& opts) { display_processor(opts); }
+
+void write_display(const std::string& path, const Image& img, const DisplayOptions& opts) {
+    OCIO::ConstCPUProcessorRcPtr cpu = display_processor(opts);
+    std::vector<float> px(size_t(img.width) * img.height * 3);
+    float scale = std::exp2(opts.exposure);
+    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = img.data[i * img.channels + c] * scale;
+            px[i * 3 + c] = std::isfinite(v) ? v : 0.f;
+        }
+    try {
         OCIO::PackedImageDesc desc(px.data(), img.width, img.height, 3);
         cpu->apply(desc);
     } catch (const OCIO::Exception& e) {
-        throw Error("OCIO (" + cfg_path + "): " + e.what());
+        throw Error(std::string("OCIO: ") + e.what());
     }
     std::vector<unsigned char> bytes(px.size());
     for (size_t i = 0; i < px.size(); ++i) {

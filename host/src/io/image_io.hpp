@@ -28,6 +28,8 @@ struct DisplayOptions {
     std::string view;     // empty: the display's default
     float exposure = 0.f; // stops
 };
+// Throws when the config, display or view cannot be used: checked before rendering.
+void check_display(const DisplayOptions& opts);
 // PNG or JPEG (by extension), scene-linear -> display through OCIO, 8 bits.
 void write_display(const std::string& path, const Image& img, const DisplayOptions& opts);
 
