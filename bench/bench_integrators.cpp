@@ -2,6 +2,7 @@
 // rays per second against the raw Embree rate measured in the same run. Equal time: relMSE
 // against a long bdpt reference. Usage: gilab_bench_integrators [--reference-seconds S]
 #include "bench_common.hpp"
+#include "compare/metrics.hpp"
 #include "plugins/registry.hpp"
 #include "render/accel.hpp"
 #include "render/renderer.hpp"
@@ -24,14 +25,7 @@ Scene box(const std::string& integrator, int res, int spp) {
     return load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
 }
 
-double rel_mse(const Image& a, const Image& ref) {
-    double e = 0;
-    for (size_t i = 0; i < a.data.size(); ++i) {
-        double d = a.data[i] - ref.data[i];
-        e += d * d / (double(ref.data[i]) * ref.data[i] + 1e-2);
-    }
-    return e / double(a.data.size());
-}
+double rel_mse(const Image& a, const Image& ref) { return compare_images(a, ref).rel_mse; }
 
 } // namespace
 

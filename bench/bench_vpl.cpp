@@ -3,6 +3,7 @@
 // same run, and shadow maps' speed-up and relMSE against exact visibility.
 // Usage: gilab_bench_vpl [--vpl-paths N] [--shadow-map-resolution R]
 #include "bench_common.hpp"
+#include "compare/metrics.hpp"
 #include "plugins/registry.hpp"
 #include "render/accel.hpp"
 #include "render/renderer.hpp"
@@ -65,13 +66,8 @@ int main(int argc, char** argv) {
                 t_map / (vpls * mp) * 1e3);
     std::printf("  shadow maps vs rays: %.2fx faster in the gather, %.2fx including map creation\n",
                 t_ray / t_map, ray.seconds / map.seconds);
-    double e = 0;
-    for (size_t i = 0; i < ray.image.data.size(); ++i) {
-        double d = map.image.data[i] - ray.image.data[i];
-        e += d * d / (double(ray.image.data[i]) * ray.image.data[i] + 1e-2);
-    }
     std::printf("  relMSE of shadow-map against ray visibility: %.4g\n",
-                e / double(ray.image.data.size()));
+                compare_images(map.image, ray.image).rel_mse);
     // RSM frame: 512x512, 1 spp, 256 VPLs subsampled from the light's 32^2-per-face RSM.
     for (const char* vis : {"false", "true"}) {
         Scene s = box(

@@ -1,5 +1,6 @@
 // bdpt against closed-form answers, against path, and strategy by strategy.
 #include "analytic.hpp"
+#include "compare/metrics.hpp"
 
 #include <chrono>
 
@@ -97,14 +98,7 @@ TEST(Bdpt, BeatsPathAtEqualTimeWhenLightArrivesIndirectly) {
     LoadOptions lo;
     lo.defines = {{"res", "32"}, {"spp", "1024"}, {"integrator", "bdpt"}};
     RenderResult ref = render_file(scene_file("cornell-box-indirect.xml"), lo);
-    auto rel_mse = [&](const Image& img) {
-        double e = 0;
-        for (size_t i = 0; i < img.data.size(); ++i) {
-            double d = img.data[i] - ref.image.data[i];
-            e += d * d / (double(ref.image.data[i]) * ref.image.data[i] + 1e-2);
-        }
-        return e / double(img.data.size());
-    };
+    auto rel_mse = [&](const Image& img) { return compare_images(img, ref.image).rel_mse; };
     double err[2];
     const char* names[2] = {"path", "bdpt"};
     for (int k = 0; k < 2; ++k) {

@@ -1,6 +1,7 @@
 // The VPL integrators: convergence to bdpt, clamping and its compensation, shadow-map
 // visibility, the corner singularity, and Mitsuba 0.6 scenes.
 #include "analytic.hpp"
+#include "compare/metrics.hpp"
 
 #include <filesystem>
 
@@ -29,14 +30,7 @@ double mean(const Image& img) {
     return s / double(img.data.size());
 }
 
-double rel_mse(const Image& a, const Image& ref) {
-    double e = 0;
-    for (size_t i = 0; i < a.data.size(); ++i) {
-        double d = a.data[i] - ref.data[i];
-        e += d * d / (double(ref.data[i]) * ref.data[i] + 1e-2);
-    }
-    return e / double(a.data.size());
-}
+double rel_mse(const Image& a, const Image& ref) { return compare_images(a, ref).rel_mse; }
 
 const RenderResult& reference() { // bdpt, max_depth 5, the VPL integrators' default
     static RenderResult r = box("bdpt:max_depth=5", 16, 4096);
