@@ -150,6 +150,11 @@ class Reader {
         const tinyxml2::XMLElement* root = doc.RootElement();
         if (!root)
             throw SceneError({path, 1, 1}, "no root element; expected <scene version=\"...\">");
+        if (const tinyxml2::XMLElement* second = root->NextSiblingElement())
+            throw SceneError(
+                {path, second->GetLineNum(), src.column_of(second->GetLineNum(), second->Name())},
+                "malformed XML: a second root element <" + std::string(second->Name()) +
+                    "> after <" + root->Name() + ">");
         XmlNode node = convert(root, src);
         if (node.tag != "scene")
             throw SceneError(node.loc, "root element is <" + node.tag + ">, expected <scene>");

@@ -1,0 +1,2 @@
+<scene version="three">
+</scene>

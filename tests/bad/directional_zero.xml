@@ -1,0 +1,3 @@
+<scene version="3.0.0">
+<emitter type="directional"><vector name="direction" value="0, 0, 0"/></emitter>
+</scene>

@@ -1,0 +1,3 @@
+<scene version="3.0.0">
+<shape type="obj"><string name="filename" value="data/obj_empty.obj"/></shape>
+</scene>

@@ -1,0 +1,3 @@
+<scene version="3.0.0">
+<shape type="ply"><string name="filename" value="data/ply_no_end_header.ply"/></shape>
+</scene>

@@ -1,0 +1,4 @@
+<scene version="3.0.0">
+<sensor type="perspective"/>
+<sensor type="perspective"/>
+</scene>

@@ -1,0 +1,1 @@
+<mitsuba version="3.0.0"/>
