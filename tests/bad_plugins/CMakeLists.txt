@@ -1,6 +1,7 @@
 # Broken plugins for the loader's refusal tests, each in its own folder.
-foreach(bad wrong_version no_entry)
+foreach(bad wrong_version no_entry throws)
   add_library(gilab_${bad} MODULE ${bad}.cpp)
   target_link_libraries(gilab_${bad} PRIVATE gilab_sdk)
-  set_target_properties(gilab_${bad} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bad_plugins/${bad})
+  set_target_properties(gilab_${bad} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bad_plugins/${bad})
 endforeach()

@@ -202,3 +202,15 @@ TEST(Cli, JpegOutputAndDisplayOptions) {
     EXPECT_NE(r.output.find("has no display 'nope'"), std::string::npos) << r.output;
     EXPECT_FALSE(exists(bad)) << "refused before rendering: nothing written";
 }
+
+TEST(Cli, PluginThatThrowsIsReportedByName) {
+    std::string out = tmp("cli_throws.exr");
+    std::filesystem::remove(out);
+    CliRun r =
+        run("render " + box() + " -o " + out + " -D res=8 --integrator throws --plugin-path " +
+            std::string(GILAB_BAD_PLUGIN_DIR) + "/throws -q");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("integrator 'throws' failed: boom in render_tile"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(exists(out));
+}
