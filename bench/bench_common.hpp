@@ -50,6 +50,15 @@ template <class F> double rate(size_t n, int repeats, F&& body) {
     return best;
 }
 
+// An Embree ray-hit record for a gilab ray, no hit yet.
+inline RTCRayHit to_rtc(const gl_ray& r) {
+    RTCRayHit rh{};
+    rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin,      r.dir.x, r.dir.y,
+              r.dir.z, 0.f,     r.tmax,  0xFFFFFFFFu, 0,       0};
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
 // Rays per second of bare rtcIntersect1 on a scene's Embree handle.
 inline double raw_intersect_rate(RTCScene scene, const RaySet& rs) {
     volatile int sink = 0;
@@ -58,11 +67,7 @@ inline double raw_intersect_rate(RTCScene scene, const RaySet& rs) {
         RTCIntersectContext c;
         rtcInitIntersectContext(&c);
         for (size_t i = b; i < e; ++i) {
-            const gl_ray& r = rs.rays[i];
-            RTCRayHit rh{};
-            rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin,      r.dir.x, r.dir.y,
-                      r.dir.z, 0.f,     r.tmax,  0xFFFFFFFFu, 0,       0};
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            RTCRayHit rh = to_rtc(rs.rays[i]);
             rtcIntersect1(scene, &c, &rh);
             hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         }

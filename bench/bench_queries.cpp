@@ -81,14 +81,11 @@ QueryRates measure(const Scene& s, size_t n) {
         rtcInitIntersectContext(&c);
         gl_hit h;
         for (size_t i = b; i < e; ++i) {
-            const gl_ray& r = rs.rays[i];
-            RTCRayHit rh{};
-            rh.ray = {r.org.x, r.org.y, r.org.z, r.tmin,      r.dir.x, r.dir.y,
-                      r.dir.z, 0.f,     r.tmax,  0xFFFFFFFFu, 0,       0};
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            RTCRayHit rh = to_rtc(rs.rays[i]);
             rtcIntersect1(scene, &c, &rh);
             if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-                accel.fill_hit(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, r, rh.ray.tfar, h);
+                accel.fill_hit(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, rs.rays[i],
+                               rh.ray.tfar, h);
                 ++hits;
             }
         }

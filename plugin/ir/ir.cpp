@@ -170,15 +170,10 @@ class InstantRadiosity final : public Integrator {
 
     Color radiance(const Ray& ray, gl_sampler& smp, Energy& energy) const {
         gl_hit hit;
-        if (!host_.intersect(ray, hit)) {
-            int32_t env;
-            return hide_emitters_ ? Color(0.f) : host_.environment(ray.dir, &env);
-        }
-        Vec3 wo = -ray.dir;
-        Color L(0.f);
-        if (hit.emitter >= 0 && !hide_emitters_) L += host_.emitter_eval(hit, wo);
+        Color L;
+        if (!first_hit(host_, ray, hide_emitters_, hit, L)) return L;
         warn_if_not_diffuse(hit);
-        return L + reflected(hit, wo, smp, energy, 1);
+        return L + reflected(hit, -ray.dir, smp, energy, 1);
     }
 
     // Light reflected at `hit` toward wo; `segments` counts the path from the camera to hit.
@@ -291,13 +286,8 @@ class InstantRadiosity final : public Integrator {
                     p.L = Color(0.f);
                     Ray ray;
                     if (host_.camera_ray(p.film, host_.next_2d(p.smp), ray, p.w)) {
-                        if (!host_.intersect(ray, p.hit)) {
-                            int32_t env;
-                            if (!hide_emitters_) p.L = host_.environment(ray.dir, &env);
-                        } else {
+                        if (first_hit(host_, ray, hide_emitters_, p.hit, p.L)) {
                             p.wo = -ray.dir;
-                            if (p.hit.emitter >= 0 && !hide_emitters_)
-                                p.L += host_.emitter_eval(p.hit, p.wo);
                             warn_if_not_diffuse(p.hit);
                             p.r = receiver(p.hit, p.wo, 1);
                             p.lit = p.r.reflects;

@@ -166,13 +166,9 @@ class Rsm final : public Integrator {
 
     Color radiance(const Ray& ray, gl_sampler& smp) const {
         gl_hit hit;
-        if (!host_.intersect(ray, hit)) {
-            int32_t env;
-            return hide_emitters_ ? Color(0.f) : host_.environment(ray.dir, &env);
-        }
+        Color L;
+        if (!first_hit(host_, ray, hide_emitters_, hit, L)) return L;
         Vec3 wo = -ray.dir;
-        Color L(0.f);
-        if (hit.emitter >= 0 && !hide_emitters_) L += host_.emitter_eval(hit, wo);
         gl_point here = point_of(hit);
         L += direct_light(host_, hit, wo, smp);
         if (max_depth_ < 3) return L;

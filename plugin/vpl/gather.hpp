@@ -11,6 +11,20 @@
 
 namespace gilab::vpl {
 
+// The camera ray's first hit: false when the ray escapes. `seen` gets what the camera sees
+// directly there (environment or emission), unless emitters are hidden.
+inline bool first_hit(const Host& host, const Ray& ray, bool hide_emitters, gl_hit& hit,
+                      Color& seen) {
+    seen = Color(0.f);
+    if (!host.intersect(ray, hit)) {
+        int32_t env;
+        if (!hide_emitters) seen = host.environment(ray.dir, &env);
+        return false;
+    }
+    if (hit.emitter >= 0 && !hide_emitters) seen = host.emitter_eval(hit, -ray.dir);
+    return true;
+}
+
 // Light from the real emitters at hit toward wo: one emitter sample and its shadow ray, or,
 // where `cubes` has a depth cube for the sampled point-like emitter, a lookup in it.
 inline Color direct_light(const Host& host, const gl_hit& hit, Vec3 wo, gl_sampler& smp,

@@ -57,8 +57,6 @@ class ShadowMaps {
         return dist <= stored * (1.f + bias_) + 1e-6f * dist;
     }
 
-    size_t rays_cast() const { return depth_.size(); }
-
   private:
     void render(const Host& host, const Vpl& v, size_t i) {
         const Frame& f = frames_[i];

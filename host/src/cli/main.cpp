@@ -70,7 +70,6 @@ void write_outputs(const std::string& base, const RenderResult& r, const Scene& 
     for (const auto& [k, v] : r.stats)
         eo.metadata["stat:" + k] = std::to_string(v);
     fs::path p(base);
-    std::string ext = p.extension().string();
     fs::path stem = p;
     stem.replace_extension();
     std::string exr = is_display_format(base) ? stem.string() + ".exr" : base;

@@ -49,7 +49,6 @@ class Film {
     // the box filter); with splats (light tracing), from the spread of the passes' estimates,
     // which accounts for every contribution to a pixel.
     Image variance() const;
-    uint32_t passes() const { return passes_; }
 
     // Auxiliary images: splat-only accumulators developed like splats.
     int aux_image(const std::string& name);

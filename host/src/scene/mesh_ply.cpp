@@ -144,7 +144,6 @@ class PlyReader {
             }
         }
         // Refuse counts the file cannot hold before anything is allocated.
-        uint64_t min_bytes = 0;
         for (const PlyElement& e : elements_) {
             uint64_t row = 0;
             for (const PlyProp& p : e.props)
@@ -153,9 +152,7 @@ class PlyReader {
             if (row && e.count > (data_.size() - pos_) / row + 1)
                 fail("element '" + e.name + "' declares " + std::to_string(e.count) +
                      " entries but the file is too short for them");
-            min_bytes += row * e.count;
         }
-        (void)min_bytes;
     }
 
     double read_value(int size, bool is_float, bool is_signed) {
