@@ -26,3 +26,32 @@ add_test(NAME plugin_links_only_the_sdk
          COMMAND ${CMAKE_COMMAND} -DPLUGIN=$<TARGET_FILE:gilab_path>
                  -DFOREIGN=$<TARGET_FILE:gilab_foreign_host>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_boundary.cmake)
+
+# `gilab compare` end to end: one run writes a report folder (fixture), a second must take the
+# reference from the cache (its options in a TOML file); gilab_compare_tests reads both folders.
+set(GILAB_COMPARE_DIR ${CMAKE_CURRENT_BINARY_DIR}/compare)
+add_test(NAME compare_report_run
+         COMMAND ${CMAKE_COMMAND} -E env XDG_CACHE_HOME=${GILAB_COMPARE_DIR}/cache
+                 $<TARGET_FILE:gilab> compare ${PROJECT_SOURCE_DIR}/scenes/cornell-box.xml
+                 -D res=48 --spp 16 --reference-time 6 --reference-integrator bdpt:max_depth=8
+                 --integrator clamped_ir:vpl_count=8,64,512,max_depth=8
+                 --integrator bdpt:max_depth=8 --integrator ir:vpl_count=-1
+                 -o ${GILAB_COMPARE_DIR}/report -q)
+add_test(NAME compare_report_cached_run
+         COMMAND ${CMAKE_COMMAND} -E env XDG_CACHE_HOME=${GILAB_COMPARE_DIR}/cache
+                 $<TARGET_FILE:gilab> --config ${CMAKE_CURRENT_SOURCE_DIR}/compare/cached-run.toml
+                 compare ${PROJECT_SOURCE_DIR}/scenes/cornell-box.xml
+                 -o ${GILAB_COMPARE_DIR}/report-cached -q)
+add_test(NAME compare_report_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${GILAB_COMPARE_DIR})
+set_tests_properties(compare_report_clean PROPERTIES FIXTURES_SETUP compare_clean)
+set_tests_properties(compare_report_run PROPERTIES FIXTURES_SETUP compare_report
+                     FIXTURES_REQUIRED compare_clean)
+set_tests_properties(compare_report_cached_run PROPERTIES FIXTURES_SETUP compare_report
+                     FIXTURES_REQUIRED compare_clean DEPENDS compare_report_run)
+add_executable(gilab_compare_tests compare/test_report.cpp)
+target_link_libraries(gilab_compare_tests PRIVATE gilab_host GTest::gtest_main)
+target_compile_definitions(gilab_compare_tests PRIVATE
+  GILAB_COMPARE_REPORT="${GILAB_COMPARE_DIR}/report"
+  GILAB_COMPARE_REPORT_CACHED="${GILAB_COMPARE_DIR}/report-cached")
+gtest_discover_tests(gilab_compare_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES FIXTURES_REQUIRED compare_report TIMEOUT 120)

@@ -1,4 +1,5 @@
-// gilab command line: `gilab render`, `gilab plugins`.
+// gilab command line: `gilab render`, `gilab compare`, `gilab plugins`.
+#include "compare/compare.hpp"
 #include "io/image_io.hpp"
 #include "plugins/registry.hpp"
 #include "render/renderer.hpp"
@@ -218,6 +219,55 @@ int main(int argc, char** argv) {
     render_cmd->add_flag("--no-png", ra.no_png, "Write only the EXR");
     render_cmd->add_flag("-q,--quiet", ra.quiet, "No progress bar or summary");
 
+    CompareArgs ca;
+    CLI::App* compare_cmd = app.add_subcommand(
+        "compare", "Render a scene with several integrator configurations and measure each "
+                   "against a reference: a report folder with the error-versus-time trade");
+    compare_cmd->add_option("scene", ca.scene, "Scene file (Mitsuba XML)")->required();
+    compare_cmd
+        ->add_option(
+            "--integrator", ca.integrators,
+            "A configuration or sweep: TYPE[:name=v1,v2,...][@SECONDS,...]; repeat for more")
+        ->required();
+    compare_cmd->add_option("-o,--output", ca.output, "Report folder (created)")->required();
+    compare_cmd->add_option("--reference", ca.reference,
+                            "Reference EXR (default: render one, cached)");
+    compare_cmd->add_option("--reference-variance", ca.reference_variance,
+                            "Per-pixel variance of the reference's mean (EXR)");
+    compare_cmd->add_option("--reference-integrator", ca.reference_integrator,
+                            "Integrator of a rendered reference (default bdpt)");
+    compare_cmd
+        ->add_option("--reference-time", ca.reference_time,
+                     "Seconds for a rendered reference (default 60)")
+        ->check(CLI::PositiveNumber);
+    compare_cmd->add_option("--cache", ca.cache_dir,
+                            "Reference cache folder (default $XDG_CACHE_HOME/gilab)");
+    compare_cmd->add_option("--time-budgets", ca.time_budgets,
+                            "Render each configuration for each of these seconds: 1,2,4");
+    compare_cmd->add_option("--repeat", ca.repeat, "Runs per configuration for the timings")
+        ->check(CLI::Range(1, 100));
+    compare_cmd
+        ->add_option("--target-rel-mse", ca.target_rel_mse,
+                     "Error level of the equal-error summary (default: one all reach)")
+        ->check(CLI::PositiveNumber);
+    compare_cmd
+        ->add_option("--equal-time", ca.equal_time,
+                     "Seconds of the equal-time summary (default: one all have a result by)")
+        ->check(CLI::PositiveNumber);
+    compare_cmd->add_option("-D", ca.defines, "Set a scene parameter: -D name=value");
+    compare_cmd->add_option("--spp", ca.spp, "Samples per pixel when no time budget is given")
+        ->check(CLI::Range(1, 1 << 30));
+    compare_cmd->add_option("--threads", ca.threads, "Worker threads per render")
+        ->check(CLI::Range(1, 1024));
+    compare_cmd->add_option("--seed", ca.seed, "Sampler seed")->check(CLI::NonNegativeNumber);
+    compare_cmd->add_option("--plugin-path", ca.plugin_paths, "Extra folder to search for plugins");
+    compare_cmd->add_option("--ocio-config", ca.display.config, "OCIO config for the PNGs");
+    compare_cmd->add_option("--display", ca.display.display, "OCIO display");
+    compare_cmd->add_option("--view", ca.display.view, "OCIO view");
+    compare_cmd->add_option("--exposure", ca.display.exposure, "Exposure in stops for the PNGs");
+    compare_cmd->add_flag("-q,--quiet", ca.quiet, "No progress or summary");
+    app.set_config("--config", "", "Read options from a TOML file ([compare] section)");
+
     std::vector<std::string> plugin_paths;
     CLI::App* plugins_cmd =
         app.add_subcommand("plugins", "List the integrator plugins found and their parameters");
@@ -234,6 +284,15 @@ int main(int argc, char** argv) {
     try {
         if (*render_cmd) return cmd_render(ra);
         if (*plugins_cmd) return cmd_plugins(plugin_paths, markdown);
+        if (*compare_cmd) {
+            std::string command;
+            for (int i = 0; i < argc; ++i)
+                command += (i ? " " : "") + std::string(argv[i]);
+            std::signal(SIGINT, on_signal);
+            std::signal(SIGTERM, on_signal);
+            if (ca.quiet) set_log_verbosity(LogLevel::Warn);
+            return run_compare(ca, command, g_cancel);
+        }
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 1;

@@ -190,20 +190,33 @@ void write_display(const std::string& path, const Image& img, const DisplayOptio
     } catch (const OCIO::Exception& e) {
         throw Error(std::string("OCIO: ") + e.what());
     }
-    std::vector<unsigned char> bytes(px.size());
-    for (size_t i = 0; i < px.size(); ++i) {
-        float v = std::isfinite(px[i]) ? std::clamp(px[i], 0.f, 1.f) : 0.f;
-        bytes[i] = static_cast<unsigned char>(std::lround(v * 255.f));
-    }
+    Image encoded{img.width, img.height, 3, std::move(px)};
+    write_display_referred(path, encoded);
+}
+
+void write_display_referred(const std::string& path, const Image& img) {
+    std::vector<unsigned char> bytes(size_t(img.width) * img.height * 3);
+    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = img.data[i * img.channels + std::min(c, img.channels - 1)];
+            v = std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 0.f;
+            bytes[i * 3 + c] = static_cast<unsigned char>(std::lround(v * 255.f));
+        }
     OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
     write_atomic(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
 }
 
-Image read_image(const std::string& path) {
+Image read_image(const std::string& path, std::map<std::string, std::string>* metadata) {
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw Error("cannot read '" + path + "': " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
+    if (metadata)
+        for (const OIIO::ParamValue& pv : spec.extra_attribs) {
+            std::string name = pv.name().string();
+            if (name.rfind("gilab:", 0) == 0 && pv.type() == OIIO::TypeDesc::STRING)
+                (*metadata)[name.substr(6)] = pv.get_string();
+        }
     Image img;
     img.width = spec.width;
     img.height = spec.height;

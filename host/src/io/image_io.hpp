@@ -39,7 +39,11 @@ bool is_display_format(const std::string& path);
 // The OCIO config gilab installs (next to the binary or in the source tree for the build).
 std::string default_ocio_config();
 
-// Reads a linear image (tests, compare tool).
-Image read_image(const std::string& path);
+// Reads an image as stored (EXR: linear; PNG: display values in [0, 1]). `metadata`, when
+// given, receives the "gilab:<key>" attributes without their prefix.
+Image read_image(const std::string& path, std::map<std::string, std::string>* metadata = nullptr);
+
+// 8-bit PNG of values already display-referred (sRGB-encoded, in [0, 1]); no OCIO.
+void write_display_referred(const std::string& path, const Image& img);
 
 } // namespace gilab

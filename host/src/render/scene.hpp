@@ -113,7 +113,8 @@ struct IntegratorDesc {
 };
 
 struct Scene {
-    std::string path; // scene file
+    std::string path;                      // scene file
+    std::vector<std::string> source_files; // every file read: XML, includes, meshes, textures
     std::vector<Shape> shapes;
     std::vector<Bsdf> bsdfs;
     std::vector<Emitter> emitters;

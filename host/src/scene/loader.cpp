@@ -10,6 +10,7 @@ namespace gilab {
 
 Loader::Loader(const XmlScene& xml, const LoadOptions& opts, Scene& scene)
     : xml_(xml), opts_(opts), scene_(scene) {
+    scene_.source_files = xml.files;
     collect_ids(xml.root);
 }
 
@@ -29,14 +30,20 @@ void Loader::collect_ids(const XmlNode& n) {
 
 std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) const {
     fs::path p(name);
-    if (p.is_absolute()) return p.string();
+    if (p.is_absolute()) {
+        scene_.source_files.push_back(p.string());
+        return p.string();
+    }
     std::vector<fs::path> dirs = {fs::path(loc.file).parent_path()};
     for (const std::string& d : xml_.search_dirs)
         dirs.push_back(d);
     std::error_code ec;
     for (const fs::path& d : dirs) {
         fs::path c = d / p;
-        if (fs::exists(c, ec)) return c.lexically_normal().string();
+        if (fs::exists(c, ec)) {
+            scene_.source_files.push_back(c.lexically_normal().string());
+            return scene_.source_files.back();
+        }
     }
     return (dirs.front() / p).lexically_normal().string(); // the error names the first place
 }

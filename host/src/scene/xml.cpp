@@ -168,6 +168,7 @@ class Reader {
     }
 
     std::vector<std::string> search_dirs;
+    std::vector<std::string> files; // included files, in the order read
 
   private:
     void expand_includes(XmlNode& scene, const fs::path& dir) {
@@ -178,6 +179,7 @@ class Reader {
                 c.check_attrs_used();
                 fs::path p = fs::path(file).is_absolute() ? fs::path(file) : dir / file;
                 XmlNode sub = read(read_text_file(p.string(), c.loc), p.string(), c.loc, nullptr);
+                files.push_back(p.lexically_normal().string());
                 for (XmlNode& sc : sub.children)
                     out.push_back(std::move(sc));
             } else if (c.tag == "path") {
@@ -251,6 +253,9 @@ XmlScene finish(Reader& reader, XmlNode root, const std::string& path, const std
     scene.search_dirs = reader.search_dirs;
     scene.search_dirs.push_back(fs::path(path).parent_path().string());
     scene.version = version;
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec)) scene.files.push_back(path);
+    scene.files.insert(scene.files.end(), reader.files.begin(), reader.files.end());
     return scene;
 }
 

@@ -36,6 +36,7 @@ struct XmlScene {
     XmlNode root;                         // <scene> with includes merged
     std::vector<std::string> search_dirs; // from <path>, then the scene's own directory
     std::string version;                  // of the top file
+    std::vector<std::string> files;       // the scene file and its includes
 };
 
 XmlScene load_xml_scene(const std::string& path, const XmlOptions& options);
