@@ -51,6 +51,26 @@ Color Texture::eval(float u, float v) const {
            fy * ((1 - fx) * px(x0, y0 + 1) + fx * px(x0 + 1, y0 + 1));
 }
 
+// Floats are coarse far from the origin (2^-7 apart at 1e5), and ray offsets, which follow
+// the error bounds, grow with them. A scene far away relative to its size is moved so that its
+// bounds are centred on the origin: every later computation has the precision of a scene
+// built there. Images do not depend on the world frame; other scenes are left as they are.
+void Scene::recenter() {
+    Vec3 c = bounds_center();
+    if (glm::length(c) <= 4.f * std::max(bounds_radius(), 1e-30f)) return;
+    for (Shape& s : shapes) {
+        s.center -= c;
+        for (Vec3& p : s.mesh.p)
+            p -= c;
+    }
+    for (Emitter& e : emitters)
+        e.position -= c;
+    camera.origin -= c;
+    bounds_lo -= c;
+    bounds_hi -= c;
+    world_origin += c;
+}
+
 void Scene::finalize() {
     bool any = false;
     Vec3 lo(kInfinity), hi(-kInfinity);
@@ -77,6 +97,7 @@ void Scene::finalize() {
     if (!any) lo = hi = Vec3(0.f);
     bounds_lo = lo;
     bounds_hi = hi;
+    recenter();
 
     float r = std::max(bounds_radius(), 1e-3f);
     std::vector<double> power;

@@ -123,13 +123,16 @@ struct Scene {
     SamplerDesc sampler;
     IntegratorDesc integrator;
     Vec3 bounds_lo{0.f}, bounds_hi{0.f};
+    Vec3 world_origin{0.f}; // where the scene file's origin is: finalize() may recenter
     Distribution1D emitter_pick;
     std::vector<int> infinite_emitters;
 
     Vec3 bounds_center() const { return 0.5f * (bounds_lo + bounds_hi); }
     float bounds_radius() const { return 0.5f * glm::length(bounds_hi - bounds_lo); }
-    // After loading: bounds, emitter powers and the pick distribution.
+    // After loading: bounds (recentred when far from the origin), emitter powers and the pick
+    // distribution.
     void finalize();
+    void recenter();
 };
 
 } // namespace gilab

@@ -129,6 +129,33 @@ glm::mat4 lookat(Vec3 origin, Vec3 target, Vec3 up, const SourceLoc& loc) {
     return m;
 }
 
+// Rodrigues' formula in double precision. Quarter turns get exact sines and cosines, so that a
+// rectangle rotated by 90 degrees has its vertices exactly in the plane (no 4e-8 residue).
+glm::mat4 rotation(Vec3 axis_f, double degrees) {
+    glm::dvec3 a = glm::normalize(glm::dvec3(axis_f));
+    double turns = degrees / 90.0, c, s;
+    if (turns == std::floor(turns)) {
+        const double cq[4] = {1, 0, -1, 0}, sq[4] = {0, 1, 0, -1};
+        int q = int(std::fmod(std::fmod(turns, 4.0) + 4.0, 4.0));
+        c = cq[q];
+        s = sq[q];
+    } else {
+        const double to_rad = 3.14159265358979323846 / 180.0;
+        c = std::cos(degrees * to_rad);
+        s = std::sin(degrees * to_rad);
+    }
+    glm::mat4 m(1.f);
+    for (int col = 0; col < 3; ++col)
+        for (int row = 0; row < 3; ++row) {
+            double v = (1 - c) * a[row] * a[col] + (row == col ? c : 0.0);
+            // the cross-product matrix [a]x, row-major: [[0,-z,y],[z,0,-x],[-y,x,0]]
+            int k = 3 - row - col;
+            if (row != col) v += s * ((row + 1) % 3 == col ? -a[k] : a[k]);
+            m[col][row] = float(v);
+        }
+    return m;
+}
+
 glm::mat4 transform_step(const XmlNode& c) {
     if (c.tag == "translate") {
         return glm::translate(glm::mat4(1.f), parse_vec3(c, 0.f));
@@ -138,7 +165,7 @@ glm::mat4 transform_step(const XmlNode& c) {
         Vec3 axis = parse_vec3(c, 0.f);
         float angle = float(parse_float(c.attr("angle"), c.loc));
         if (glm::length(axis) == 0.f) throw SceneError(c.loc, "<rotate> needs a nonzero axis");
-        return glm::rotate(glm::mat4(1.f), glm::radians(angle), glm::normalize(axis));
+        return rotation(axis, double(angle));
     } else if (c.tag == "matrix") {
         std::vector<double> f = parse_float_list(c.attr("value"), c.loc);
         glm::mat4 m(1.f);
