@@ -13,10 +13,15 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # -Wno-restrict: GCC 12 reports false overlaps in std::string concatenation at -O3 (GCC PR 105329).
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
 
+option(GILAB_FUZZ "Build the libFuzzer targets (clang; instruments everything for coverage)" OFF)
+option(GILAB_BENCH "Build the benchmarks" ON)
 option(GILAB_SANITIZE "Build with -fsanitize=<value> (e.g. address,undefined or thread)" "")
 if(GILAB_SANITIZE)
   add_compile_options(-fsanitize=${GILAB_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${GILAB_SANITIZE})
+endif()
+if(GILAB_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -33,7 +38,9 @@ find_package(GTest REQUIRED)
 
 add_subdirectory(plugin)
 add_subdirectory(host)
-add_subdirectory(bench)
+if(GILAB_BENCH)
+  add_subdirectory(bench)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

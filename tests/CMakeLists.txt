@@ -2,6 +2,7 @@
 # implements the plugin interface without Embree, OIIO, OCIO or tinyxml2.
 add_subdirectory(foreign_host)
 add_subdirectory(bad_plugins)
+add_subdirectory(fuzz)
 
 file(GLOB GILAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
@@ -16,7 +17,7 @@ target_compile_definitions(gilab_tests PRIVATE
   GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GILAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   GILAB_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bad_plugins")
-add_dependencies(gilab_tests gilab gilab_path gilab_bdpt gilab_ir gilab_rsm gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws)
+add_dependencies(gilab_tests gilab gilab_path gilab_bdpt gilab_ir gilab_rsm gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws gilab_nan_at_pixel)
 
 include(GoogleTest)
 gtest_discover_tests(gilab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -55,3 +56,13 @@ target_compile_definitions(gilab_compare_tests PRIVATE
   GILAB_COMPARE_REPORT_CACHED="${GILAB_COMPARE_DIR}/report-cached")
 gtest_discover_tests(gilab_compare_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES FIXTURES_REQUIRED compare_report TIMEOUT 120)
+
+# The parallel film, splats and map building; built alone under ThreadSanitizer by
+# tools/check-robustness.sh, and run here too for its thread-count checks.
+add_executable(gilab_parallel_tests tsan/test_parallel.cpp)
+target_include_directories(gilab_parallel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gilab_parallel_tests PRIVATE gilab_host GTest::gtest_main)
+target_compile_definitions(gilab_parallel_tests PRIVATE GILAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
+  GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GILAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+add_dependencies(gilab_parallel_tests gilab_path gilab_bdpt gilab_ir gilab_rsm)
+gtest_discover_tests(gilab_parallel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -6,6 +6,7 @@
 
 #include <gilab/plugin.hpp>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -165,6 +166,11 @@ class Bdpt final : public Integrator {
                 float weight = 0.f;
                 Color unweighted = connect(light, cam, s, t, smp, raster, weight);
                 Color c = unweighted * weight;
+                if (!is_finite(c)) {
+                    char term[32];
+                    std::snprintf(term, sizeof term, "strategy s=%d t=%d", s, t);
+                    host_.checked(c, raster, depth, term);
+                }
                 if (t == 1) {
                     if (!is_black(c)) host_.film_splat(raster, c);
                 } else {

@@ -15,6 +15,29 @@
 namespace gilab::vpl {
 namespace {
 
+// visibility=ism: the point set and each VPL's map (Ritschel et al. 2008).
+#define GILAB_ISM_PARAMS                                                                           \
+    {"ism_points", GL_PARAM_INT, "100000",                                                         \
+     16,           1e8,          "visibility=ism: area-uniform points on the scene's surfaces."},  \
+        {"ism_points_per_vpl",                                                                     \
+         GL_PARAM_INT,                                                                             \
+         "4096",                                                                                   \
+         1,                                                                                        \
+         1e8,                                                                                      \
+         "visibility=ism: points splatted into each VPL's map (a random subset)."},                \
+        {"ism_resolution",                                                                         \
+         GL_PARAM_INT,                                                                             \
+         "32",                                                                                     \
+         2,                                                                                        \
+         1024,                                                                                     \
+         "visibility=ism: texels per side of each VPL's map; a power of two (pull-push)."},        \
+    {                                                                                              \
+        "ism_bias", GL_PARAM_FLOAT, "0.1", 0, 10,                                                  \
+            "visibility=ism: depth bias relative to the distance (a texel keeps the nearest of "   \
+            "its "                                                                                 \
+            "points, so coarse maps need more than shadow_bias)."                                  \
+    }
+
 #define GILAB_VPL_COMMON_PARAMS                                                                    \
     {                                                                                              \
         "vpl_count",                                                                               \
@@ -36,13 +59,14 @@ namespace {
          "ray",                                                                                    \
          0,                                                                                        \
          0,                                                                                        \
-         "VPL visibility: ray (exact shadow rays) or shadowmap (per-VPL paraboloid depth maps)."}, \
-        {"shadow_map_resolution",                                                                  \
-         GL_PARAM_INT,                                                                             \
-         "64",                                                                                     \
-         4,                                                                                        \
-         4096,                                                                                     \
-         "Texels per side of each VPL's shadow map."},                                             \
+         "VPL visibility: ray (exact shadow rays), shadowmap (per-VPL paraboloid depth maps) "     \
+         "or ism (imperfect shadow maps: splatted surface points, holes filled by pull-push)."},   \
+        GILAB_ISM_PARAMS, {"shadow_map_resolution",                                                \
+                           GL_PARAM_INT,                                                           \
+                           "64",                                                                   \
+                           4,                                                                      \
+                           4096,                                                                   \
+                           "Texels per side of each VPL's shadow map."},                           \
         {"shadow_bias",                                                                            \
          GL_PARAM_FLOAT,                                                                           \
          "0.01",                                                                                   \
@@ -84,7 +108,8 @@ const gl_param_def kMitsubaParams[] = {
     {"clamping", GL_PARAM_FLOAT, "0.1", 0, 1, "Mitsuba 0.6's relative clamping."},
     {"vpl_count", GL_PARAM_INT, "0", 0, 1e8,
      "Light paths; 0: the scene's sample count, as Mitsuba 0.6 does."},
-    {"visibility", GL_PARAM_STRING, "ray", 0, 0, "ray or shadowmap."},
+    {"visibility", GL_PARAM_STRING, "ray", 0, 0, "ray, shadowmap or ism."},
+    GILAB_ISM_PARAMS,
     {"shadow_bias", GL_PARAM_FLOAT, "0.01", 0, 1,
      "Shadow-map depth bias, relative to the distance."},
 };
@@ -97,9 +122,17 @@ class InstantRadiosity final : public Integrator {
         max_depth_ = int(p.get_int("max_depth"));
         trace_.max_depth = max_depth_;
         std::string vis = p.get_string("visibility");
-        if (vis != "ray" && vis != "shadowmap")
-            throw std::runtime_error("visibility must be ray or shadowmap, got '" + vis + "'");
-        shadow_maps_ = vis == "shadowmap";
+        if (vis != "ray" && vis != "shadowmap" && vis != "ism")
+            throw std::runtime_error("visibility must be ray, shadowmap or ism, got '" + vis + "'");
+        shadow_maps_ = vis != "ray";
+        ism_ = vis == "ism";
+        ism_res_ = int(p.get_int("ism_resolution"));
+        if (ism_ && (ism_res_ & (ism_res_ - 1)) != 0)
+            throw std::runtime_error("ism_resolution must be a power of two, got " +
+                                     std::to_string(ism_res_));
+        ism_settings_.points = uint32_t(p.get_int("ism_points"));
+        ism_settings_.per_vpl = uint32_t(p.get_int("ism_points_per_vpl"));
+        ism_bias_ = float(p.get_float("ism_bias"));
         sm_res_ = int(p.get_int("shadow_map_resolution"));
         sm_bias_ = float(p.get_float("shadow_bias"));
         if (flavor == Flavor::Mitsuba) {
@@ -128,7 +161,15 @@ class InstantRadiosity final : public Integrator {
         host_.api()->scene_bounds(host_.api()->ctx, &lo, &hi);
         float radius = 0.5f * glm::length(to_vec(hi) - to_vec(lo));
         dmin2_ = clamping_ * radius * clamping_ * radius;
-        if (shadow_maps_) {
+        if (ism_) {
+            ism_settings_.seed = seed_;
+            std::vector<Vec3> points = surface_points(host_, ism_settings_.points, seed_);
+            maps_ = std::make_unique<ShadowMaps>(host_, vpls_, ism_res_, ism_bias_, points,
+                                                 ism_settings_);
+            host_.report_stat("ism_points", double(points.size()));
+            host_.report_stat("ism_maps_without_points", double(maps_->undefined_maps()));
+            build_light_cubes();
+        } else if (shadow_maps_) {
             maps_ = std::make_unique<ShadowMaps>(host_, vpls_, sm_res_, sm_bias_);
             build_light_cubes();
         }
@@ -156,7 +197,7 @@ class InstantRadiosity final : public Integrator {
                     Color w;
                     Color value(0.f);
                     if (host_.camera_ray(film, host_.next_2d(smp), ray, w))
-                        value = w * radiance(ray, smp, energy);
+                        value = w * radiance(ray, smp, film, energy);
                     host_.film_add(tile, film, value);
                 }
         if (flavor_ != Flavor::Ir) record(energy);
@@ -168,12 +209,16 @@ class InstantRadiosity final : public Integrator {
                removed = 0; // luminance of the VPL terms before clamping, and clamped away
     };
 
-    Color radiance(const Ray& ray, gl_sampler& smp, Energy& energy) const {
+    Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film, Energy& energy) const {
         gl_hit hit;
         Color L;
-        if (!first_hit(host_, ray, hide_emitters_, hit, L)) return L;
+        bool surface = first_hit(host_, ray, hide_emitters_, hit, L);
+        host_.checked(L, film, 1, "emitter hit");
+        if (!surface) return L;
         warn_if_not_diffuse(hit);
-        return L + reflected(hit, -ray.dir, smp, energy, 1);
+        // depth 2 and more: direct light, VPLs (a VPL of bounce b adds b + 2 segments)
+        return L + host_.checked(reflected(hit, -ray.dir, smp, energy, 1), film, -1,
+                                 "direct light and vpl gather");
     }
 
     // Light reflected at `hit` toward wo; `segments` counts the path from the camera to hit.
@@ -336,7 +381,7 @@ class InstantRadiosity final : public Integrator {
                 }
             }
             for (size_t i = 0; i < lit.size(); ++i)
-                px[owner[i]].L += sums[i];
+                px[owner[i]].L += host_.checked(sums[i], px[owner[i]].film, -1, "vpl gather");
             for (Px& p : px)
                 host_.film_add(tile, p.film, p.w * p.L);
         }
@@ -403,6 +448,10 @@ class InstantRadiosity final : public Integrator {
     TraceParams trace_;
     int max_depth_ = 5;
     uint32_t seed_ = 0;
+    bool ism_ = false;
+    int ism_res_ = 32;
+    float ism_bias_ = 0.1f;
+    IsmSettings ism_settings_;
     bool hide_emitters_ = false, shadow_maps_ = false, gather_once_ = false, compensate_ = false;
     int sm_res_ = 64, compensation_depth_ = 8;
     float sm_bias_ = 0.01f, clamp_ = 0.f, clamping_ = 0.f, dmin2_ = 0.f;

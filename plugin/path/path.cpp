@@ -22,12 +22,13 @@ class PathTracer final : public Integrator {
           rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {}
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
-        render_pixels(host_, tile, first, count,
-                      [&](const Ray& ray, gl_sampler& smp) { return radiance(ray, smp); });
+        render_pixels(host_, tile, first, count, [&](const Ray& ray, gl_sampler& smp, Vec2 film) {
+            return radiance(ray, smp, film);
+        });
     }
 
   private:
-    Color radiance(Ray ray, gl_sampler& smp) const {
+    Color radiance(Ray ray, gl_sampler& smp, Vec2 film) const {
         Color result(0.f), throughput(1.f);
         float prev_pdf = 0.f;   // solid-angle pdf of the last BSDF sample
         bool prev_delta = true; // camera rays and delta lobes: no MIS with emitter sampling
@@ -43,7 +44,7 @@ class PathTracer final : public Integrator {
                     float w = prev_delta
                                   ? 1.f
                                   : power_heuristic(prev_pdf, host_.emitter_pdf(env, prev, far));
-                    result += throughput * le * w;
+                    result += host_.checked(throughput * le * w, film, depth, "environment");
                 }
                 break;
             }
@@ -56,7 +57,7 @@ class PathTracer final : public Integrator {
                         prev_delta
                             ? 1.f
                             : power_heuristic(prev_pdf, host_.emitter_pdf(hit.emitter, prev, here));
-                    result += throughput * le * w;
+                    result += host_.checked(throughput * le * w, film, depth, "emitter hit");
                 }
             }
             if (max_depth_ >= 0 && depth >= max_depth_) break;
@@ -73,7 +74,8 @@ class PathTracer final : public Integrator {
                     bool delta =
                         ls.flags & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION);
                     float w = delta ? 1.f : power_heuristic(ls.pdf, host_.bsdf_pdf(hit, wo, wi));
-                    result += throughput * f * to_color(ls.weight) * w;
+                    result += host_.checked(throughput * f * to_color(ls.weight) * w, film,
+                                            depth + 1, "next-event estimation");
                 }
             }
 

@@ -77,8 +77,9 @@ class Rsm final : public Integrator {
     }
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
-        render_pixels(host_, tile, first, count,
-                      [&](const Ray& ray, gl_sampler& smp) { return radiance(ray, smp); });
+        render_pixels(host_, tile, first, count, [&](const Ray& ray, gl_sampler& smp, Vec2 film) {
+            return radiance(ray, smp, film);
+        });
     }
 
   private:
@@ -164,13 +165,15 @@ class Rsm final : public Integrator {
         }
     }
 
-    Color radiance(const Ray& ray, gl_sampler& smp) const {
+    Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film) const {
         gl_hit hit;
         Color L;
-        if (!first_hit(host_, ray, hide_emitters_, hit, L)) return L;
+        bool surface = first_hit(host_, ray, hide_emitters_, hit, L);
+        host_.checked(L, film, 1, "emitter hit");
+        if (!surface) return L;
         Vec3 wo = -ray.dir;
         gl_point here = point_of(hit);
-        L += direct_light(host_, hit, wo, smp);
+        L += host_.checked(direct_light(host_, hit, wo, smp), film, 2, "direct light");
         if (max_depth_ < 3) return L;
         Receiver r = make_receiver(host_, hit, wo, 1);
         if (!r.reflects) return L;
@@ -182,7 +185,7 @@ class Rsm final : public Integrator {
             for (const Vpl& v : gather_ == "full" ? vpls_ : chosen_)
                 add(v, r, 1.f, batch);
         }
-        return L + batch.finish();
+        return L + host_.checked(batch.finish(), film, 3, "rsm gather");
     }
 
     // Visibility-tested sums: shadow rays in batches, or none for the classic RSM.

@@ -1,14 +1,42 @@
 // Shadow-map visibility for VPLs (seed section 2.4): each VPL's depth map over its hemisphere,
-// in the dual-paraboloid parametrization (one paraboloid: a VPL lights one side), made by
-// casting rays through the host. A point x is lit when its distance to the VPL is not larger
+// in the dual-paraboloid parametrization (one paraboloid: a VPL lights one side). Exact maps
+// are made by casting one ray per texel through the host; imperfect ones (seed section 3.3,
+// Ritschel et al. 2008) by splatting a random subset of points on the scene's surfaces and
+// filling the holes by pull-push. A point x is lit when its distance to the VPL is not larger
 // than the stored depth plus a bias.
 #pragma once
 
+#include "pull_push.hpp"
 #include "vpl.hpp"
 
+#include <atomic>
+#include <stdexcept>
 #include <vector>
 
 namespace gilab::vpl {
+
+// Imperfect shadow maps: the point set and how each VPL uses it.
+struct IsmSettings {
+    uint32_t points = 100000; // area-uniform points on the scene's surfaces
+    uint32_t per_vpl = 4096;  // each VPL's map splats this many of them, a random subset
+    uint32_t seed = 0;
+};
+
+// Area-uniform points on the scene's surfaces, from a sampler row no pixel uses.
+inline std::vector<Vec3> surface_points(const Host& host, uint32_t count, uint32_t seed) {
+    std::vector<Vec3> pts;
+    pts.reserve(count);
+    gl_sampler smp;
+    for (uint32_t i = 0; i < count; ++i) {
+        host.sampler_start(smp, i, 0xfffffff0u - seed, 0);
+        float u_pick = host.next_1d(smp);
+        Vec2 u = host.next_2d(smp);
+        gl_point p;
+        if (!host.surface_sample(u_pick, u, p)) break;
+        pts.push_back(to_vec(p.p));
+    }
+    return pts;
+}
 
 class ShadowMaps {
   public:
@@ -57,7 +85,76 @@ class ShadowMaps {
         return dist <= stored * (1.f + bias_) + 1e-6f * dist;
     }
 
+    // Imperfect maps: `resolution` must be a power of two (pull-push works on a 2^n pyramid).
+    ShadowMaps(const Host& host, const std::vector<Vpl>& vpls, int resolution, float bias,
+               const std::vector<Vec3>& points, const IsmSettings& ism)
+        : res_(resolution), bias_(bias),
+          depth_(vpls.size() * size_t(resolution) * resolution, 0.f) {
+        frames_.reserve(vpls.size());
+        for (const Vpl& v : vpls)
+            frames_.emplace_back(v.n);
+        if (points.empty()) throw std::runtime_error("imperfect shadow maps need surface points");
+        struct Ctx {
+            const std::vector<Vpl>* vpls;
+            const std::vector<Vec3>* points;
+            const IsmSettings* ism;
+            ShadowMaps* self;
+        } ctx{&vpls, &points, &ism, this};
+        host.api()->parallel_for(
+            host.api()->ctx, vpls.size(),
+            [](void* user, uint64_t begin, uint64_t end) {
+                Ctx& c = *static_cast<Ctx*>(user);
+                for (uint64_t i = begin; i < end; ++i)
+                    c.self->splat((*c.vpls)[i], i, *c.points, *c.ism);
+            },
+            &ctx);
+    }
+
+    int resolution() const { return res_; }
+    size_t undefined_maps() const { return undefined_maps_.load(); }
+
   private:
+    // The texel of local direction l (l.z > 0), or -1 outside the paraboloid's disk.
+    int texel(Vec3 l) const {
+        float u = l.x / (1.f + l.z), v = l.y / (1.f + l.z);
+        int tx = std::clamp(int((u * 0.5f + 0.5f) * res_), 0, res_ - 1);
+        int ty = std::clamp(int((v * 0.5f + 0.5f) * res_), 0, res_ - 1);
+        return ty * res_ + tx;
+    }
+
+    bool in_disk(int tx, int ty) const {
+        float u = ((tx + 0.5f) / res_) * 2.f - 1.f, w = ((ty + 0.5f) / res_) * 2.f - 1.f;
+        return u * u + w * w < 1.f;
+    }
+
+    void splat(const Vpl& v, size_t i, const std::vector<Vec3>& points, const IsmSettings& ism) {
+        float* map = &depth_[i * size_t(res_) * res_];
+        std::fill(map, map + size_t(res_) * res_, kUndefined);
+        // a random window of the (independent, uniform) points is a random subset of them
+        uint64_t h = (uint64_t(i) + 1) * 0x9E3779B97F4A7C15ull ^ (uint64_t(ism.seed) << 32);
+        h ^= h >> 31;
+        size_t start = size_t(h % points.size());
+        size_t n = std::min<size_t>(ism.per_vpl, points.size());
+        const Frame& f = frames_[i];
+        for (size_t k = 0; k < n; ++k) {
+            Vec3 d = points[(start + k) % points.size()] - v.p;
+            float dist = glm::length(d);
+            if (!(dist > 0.f)) continue;
+            Vec3 l = f.to_local(d / dist);
+            if (l.z <= 0.f) continue;
+            float& t = map[texel(l)];
+            if (t == kUndefined || dist < t) t = dist;
+        }
+        // outside the disk: no texel of the hemisphere, kept out of the pull
+        std::vector<float> m(map, map + size_t(res_) * res_);
+        if (!pull_push(m, res_).filled) ++undefined_maps_;
+        for (int ty = 0; ty < res_; ++ty)
+            for (int tx = 0; tx < res_; ++tx) {
+                float d = m[size_t(ty) * res_ + tx];
+                map[size_t(ty) * res_ + tx] = !in_disk(tx, ty) || d == kUndefined ? kInfinity : d;
+            }
+    }
+
     void render(const Host& host, const Vpl& v, size_t i) {
         const Frame& f = frames_[i];
         for (int ty = 0; ty < res_; ++ty)
@@ -81,6 +178,7 @@ class ShadowMaps {
     float bias_;
     std::vector<float> depth_;
     std::vector<Frame> frames_;
+    std::atomic<size_t> undefined_maps_{0}; // ISM: maps no point reached (all lit)
 };
 
 } // namespace gilab::vpl

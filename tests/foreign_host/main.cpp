@@ -342,6 +342,8 @@ void log(void*, int, const char* m) { std::fprintf(stderr, "%s\n", m); }
 void report_stat(void*, const char*, double) {}
 int32_t aux_image(void*, const char*) { return 0; }
 void aux_splat(void*, int32_t, float, float, gl_color) {} // this host writes no auxiliary images
+void report_nonfinite(void*, float, float, int32_t, const char*, gl_color) {}
+int surface_sample(void*, float, float, float, gl_point*, double*) { return 0; } // not offered
 
 } // namespace
 
@@ -439,6 +441,8 @@ int main(int argc, char** argv) {
     h.report_stat = report_stat;
     h.aux_image = aux_image;
     h.aux_splat = aux_splat;
+    h.report_nonfinite = report_nonfinite;
+    h.surface_sample = surface_sample;
 
     std::string err;
     gl_error_sink sink{&err, [](void* c, const char* m) { *static_cast<std::string*>(c) = m; }};

@@ -30,6 +30,9 @@ struct IntegratorUnderTest {
     Visibility visibility = Visibility::Exact;
 };
 
+// Test names and messages show the spec, not the struct's bytes.
+void PrintTo(const IntegratorUnderTest& it, std::ostream* os) { *os << it.spec; }
+
 // The largest leak, relative to the open room's mean, each kind of visibility may show.
 double leak_bound(Visibility v) { return v == Visibility::Exact ? 1e-6 : 1e-3; }
 
@@ -61,11 +64,11 @@ struct Room {
     double scale = 1, offset = 0;
     double radiance = 10;
     double albedo = 0.6;
-    bool closed = true;         // a wall behind the camera too
-    bool enclose_light = false; // the light inside a closed two-sided cube
-    double thin_wall = 0;       // > 0: a two-sided slab this thick at y = 1, light above it
-    bool grazing = false;       // camera 1e-3 above the floor looking along it; light tilted
-    std::string floor_mesh;     // OBJ file for the floor instead of a rectangle
+    bool closed = true;               // a wall behind the camera too
+    bool enclose_light = false;       // the light inside a closed two-sided cube
+    double thin_wall = 0;             // > 0: a two-sided slab this thick at y = 1, light above it
+    bool grazing = false;             // camera 1e-3 above the floor looking along it; light tilted
+    std::string floor_mesh;           // OBJ file for the floor instead of a rectangle
     bool point_light_at_wall = false; // a point light 1e-7 from the back wall instead
     int res = 32, spp = 16;
     uint64_t seed = 0; // one seed for all: VPL sets derive from it, and the pixel variance
@@ -130,16 +133,17 @@ std::string room_xml(const Room& r) {
       << shape(r, "rectangle", big + "<rotate y=\"1\" angle=\"-90\"/><translate x=\"1\" y=\"1\"/>",
                white);
     if (r.closed)
-        x << shape(r, "rectangle", big + "<rotate y=\"1\" angle=\"180\"/><translate y=\"1\" z=\"1\"/>",
-                   white);
+        x << shape(r, "rectangle",
+                   big + "<rotate y=\"1\" angle=\"180\"/><translate y=\"1\" z=\"1\"/>", white);
     if (r.thin_wall > 0)
         x << shape(r, "cube",
                    "<scale x=\"1.2\" y=\"" + num(r.thin_wall / 2) +
                        "\" z=\"1.2\"/><translate y=\"1\"/>",
                    two);
     else
-        x << shape(r, "cube", "<scale value=\"0.296875\"/><translate x=\"0.34375\" y=\"0.296875\" "
-                              "z=\"-0.296875\"/>",
+        x << shape(r, "cube",
+                   "<scale value=\"0.296875\"/><translate x=\"0.34375\" y=\"0.296875\" "
+                   "z=\"-0.296875\"/>",
                    white);
     if (r.point_light_at_wall) {
         x << "<emitter type=\"point\"><point name=\"position\" value=\""
@@ -172,9 +176,8 @@ class Extremes : public ::testing::TestWithParam<IntegratorUnderTest> {
         int depth = it.max_depth_cap > 0 ? std::min(max_depth, it.max_depth_cap) : max_depth;
         LoadOptions lo;
         lo.integrator = with_params(it.spec, "max_depth=" + std::to_string(depth));
-        Scene s = load_scene_string(room_xml(r), std::string(GILAB_SOURCE_DIR) +
-                                                     "/tests/data/inline.xml",
-                                    lo);
+        Scene s = load_scene_string(room_xml(r),
+                                    std::string(GILAB_SOURCE_DIR) + "/tests/data/inline.xml", lo);
         RenderResult res = render(s, plugins(), {});
         expect_finite(res);
         return res;
@@ -199,10 +202,10 @@ class Extremes : public ::testing::TestWithParam<IntegratorUnderTest> {
             va[i] = float(va[i] / (a_scale * a_scale));
         }
         ZTestResult z = z_test(ma, va, mb, vb, 0.001, 1e-4);
-        EXPECT_GE(z.pass_fraction(), 0.995) << GetParam().spec << " " << what << ": "
-                                            << z.summary();
-        EXPECT_LT(std::abs(z.aggregate_z), 4.5) << GetParam().spec << " " << what << ": "
-                                                << z.summary();
+        EXPECT_GE(z.pass_fraction(), 0.995)
+            << GetParam().spec << " " << what << ": " << z.summary();
+        EXPECT_LT(std::abs(z.aggregate_z), 4.5)
+            << GetParam().spec << " " << what << ": " << z.summary();
         EXPECT_GT(z.mean_b, 0.0) << what;
     }
 };
@@ -289,12 +292,11 @@ TEST_P(Extremes, DegenerateMeshRendersLikeTheCleanOne) {
     const char* quad = "v -1.01 0 -1.01\nv 1.01 0 -1.01\nv 1.01 0 1.01\nv -1.01 0 1.01\n";
     std::ofstream(dir / "clean.obj") << quad << "f 1 3 2\nf 1 4 3\n";
     std::ofstream(dir / "degenerate.obj")
-        << quad
-        << "v -1.01 0 -1.01\nv 0 0 0\nv 0 0 0\n" // a duplicate corner, a repeated point
-        << "f 1 3 2\nf 5 4 3\n"                  // the second face through the duplicate
-        << "f 1 3 2\nf 1 4 3\n"                  // coincident copies
-        << "f 6 7 6\nf 1 2 2\nf 6 6 6\n"         // zero-area triangles
-        << "f 1 3 6\n";                          // collinear: zero area
+        << quad << "v -1.01 0 -1.01\nv 0 0 0\nv 0 0 0\n" // a duplicate corner, a repeated point
+        << "f 1 3 2\nf 5 4 3\n"                          // the second face through the duplicate
+        << "f 1 3 2\nf 1 4 3\n"                          // coincident copies
+        << "f 6 7 6\nf 1 2 2\nf 6 6 6\n"                 // zero-area triangles
+        << "f 1 3 6\n";                                  // collinear: zero area
     Room clean, degenerate;
     clean.floor_mesh = (dir / "clean.obj").string();
     degenerate.floor_mesh = (dir / "degenerate.obj").string();

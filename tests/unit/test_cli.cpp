@@ -6,9 +6,13 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fcntl.h>
+#include <fstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -128,32 +132,73 @@ TEST(Cli, HelpEverywhere) {
     EXPECT_NE(run("render").code, 0); // the scene is required
 }
 
+// SIGINT and SIGTERM: the passes done so far go to OUT.partial.exr, written atomically; the
+// exit code is 128 + the signal; an earlier OUT.exr is left as it was.
 TEST(Cli, InterruptWritesPartialImageUnderItsOwnName) {
-    std::string out = tmp("cli_int.exr"), partial = tmp("cli_int.partial.exr");
-    std::filesystem::remove(out);
-    std::filesystem::remove(partial);
-    pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-        int devnull = open("/dev/null", O_WRONLY);
-        dup2(devnull, 2);
-        execl(GILAB_BINARY, GILAB_BINARY, "render", box().c_str(), "-o", out.c_str(), "-D",
-              "res=64", "--spp", "100000", "-q", (char*)nullptr);
-        _exit(127);
+    for (int sig : {SIGINT, SIGTERM}) {
+        std::string out = tmp("cli_int.exr"), partial = tmp("cli_int.partial.exr");
+        std::filesystem::remove(partial);
+        std::ofstream(out) << "an earlier result";
+        pid_t pid = fork();
+        ASSERT_GE(pid, 0);
+        if (pid == 0) {
+            int devnull = open("/dev/null", O_WRONLY);
+            dup2(devnull, 2);
+            execl(GILAB_BINARY, GILAB_BINARY, "render", box().c_str(), "-o", out.c_str(), "-D",
+                  "res=64", "--spp", "100000", "-q", (char*)nullptr);
+            _exit(127);
+        }
+        sleep(2);
+        kill(pid, sig);
+        int status = 0;
+        waitpid(pid, &status, 0);
+        ASSERT_TRUE(WIFEXITED(status)) << strsignal(sig);
+        EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+        std::ifstream earlier(out);
+        std::string text((std::istreambuf_iterator<char>(earlier)), {});
+        EXPECT_EQ(text, "an earlier result") << strsignal(sig);
+        ASSERT_TRUE(exists(partial)) << strsignal(sig);
+        Image img = read_image(partial);
+        double sum = 0;
+        for (float v : img.data)
+            sum += v;
+        EXPECT_GT(sum, 0.0) << "the partial image holds the passes done before the signal";
+        EXPECT_EQ(std::count_if(std::filesystem::directory_iterator(tmp("")), {},
+                                [](const auto& e) {
+                                    return e.path().string().find(".tmp") != std::string::npos &&
+                                           e.path().string().find("cli_int") != std::string::npos;
+                                }),
+                  0)
+            << "no temporary file left behind";
     }
-    sleep(2);
-    kill(pid, SIGINT);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+}
+
+// --debug-nan names the pixel, the integrator, the path depth and the term of the first
+// non-finite samples, and writes nothing; without it the sample is dropped, counted, and the
+// first report is in the warning.
+TEST(Cli, DebugNanNamesPixelIntegratorAndDepth) {
+    std::string out = tmp("cli_nan.exr");
+    std::filesystem::remove(out);
+    std::string cmd = "render " + box() + " -o " + out +
+                      " -D res=8 --spp 2 --integrator nan_at_pixel --plugin-path " +
+                      std::string(GILAB_BAD_PLUGIN_DIR) + "/nan_at_pixel -q";
+    CliRun r = run(cmd + " --debug-nan");
+    EXPECT_EQ(r.code, 3) << r.output;
+    EXPECT_NE(r.output.find("non-finite sample at pixel (3, 2): integrator 'nan_at_pixel', path "
+                            "depth 4, term 'made-up term'"),
+              std::string::npos)
+        << r.output;
     EXPECT_FALSE(exists(out));
-    ASSERT_TRUE(exists(partial));
-    Image img = read_image(partial);
-    double sum = 0;
+
+    r = run(cmd);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("the first: non-finite sample at pixel (3, 2)"), std::string::npos)
+        << r.output;
+    Image img = read_image(out);
     for (float v : img.data)
-        sum += v;
-    EXPECT_GT(sum, 0.0) << "the partial image holds the passes done before the interrupt";
+        ASSERT_TRUE(std::isfinite(v));
+    EXPECT_EQ(img.at(3, 2)[0], 0.f); // both samples dropped: nothing left in the pixel
+    EXPECT_EQ(img.at(4, 2)[0], 1.f);
 }
 
 TEST(Cli, IntegratorDocsAreGeneratedFromTheSchemas) {

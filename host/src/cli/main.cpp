@@ -43,6 +43,7 @@ struct RenderArgs {
     bool no_png = false;
     double time_budget = 0;
     bool variance = false;
+    bool debug_nan = false;
     std::vector<std::string> plugin_paths;
     DisplayOptions display;
 };
@@ -134,6 +135,7 @@ int cmd_render(const RenderArgs& a) {
     ro.progress = !a.quiet && isatty(STDERR_FILENO);
     ro.cancel = &g_cancel;
     ro.time_budget = a.time_budget;
+    ro.debug_nan = a.debug_nan;
     RenderResult r = render(scene, plugins, ro);
     if (r.cancelled) {
         fs::path p(out);
@@ -143,6 +145,13 @@ int cmd_render(const RenderArgs& a) {
         std::fprintf(stderr, "gilab: interrupted after %u of %d spp; partial image in %s\n",
                      r.spp_done, scene.sampler.sample_count, partial.c_str());
         return 128 + (g_signal ? g_signal.load() : SIGINT);
+    }
+    if (a.debug_nan && (r.nonfinite || !r.nonfinite_samples.empty())) {
+        std::fprintf(stderr,
+                     "gilab: --debug-nan: %llu non-finite samples (dropped); no output written\n",
+                     static_cast<unsigned long long>(
+                         std::max<uint64_t>(r.nonfinite, r.nonfinite_samples.size())));
+        return 3;
     }
     write_outputs(out, r, scene, a);
     for (const auto& [k, v] : r.stats)
@@ -217,6 +226,9 @@ int main(int argc, char** argv) {
     render_cmd->add_flag("--variance", ra.variance,
                          "Also write the per-pixel variance of the mean (OUT.variance.exr)");
     render_cmd->add_flag("--no-png", ra.no_png, "Write only the EXR");
+    render_cmd->add_flag("--debug-nan", ra.debug_nan,
+                         "Report the first non-finite samples (pixel, integrator, path depth, "
+                         "term) and fail, writing nothing, if there were any");
     render_cmd->add_flag("-q,--quiet", ra.quiet, "No progress bar or summary");
 
     CompareArgs ca;

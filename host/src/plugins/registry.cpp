@@ -79,7 +79,7 @@ void PluginRegistry::load_library(const std::string& path) {
                     "and gilab_plugin_register");
     }
     uint32_t v = version_fn();
-    if (v != GILAB_API_VERSION) {
+    if (v < 1 || v > GILAB_API_VERSION) { // older plugins see a prefix of today's table
         dlclose(h);
         throw Error("plugin '" + path + "' is refused: it was built for host interface version " +
                     std::to_string(v) + ", this host implements version " +

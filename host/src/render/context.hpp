@@ -30,6 +30,13 @@ struct RenderContext {
 
     std::mutex stats_mutex;
     std::map<std::string, double> stats;
+
+    // report_nonfinite: the first few, described, in the order they arrived
+    static constexpr size_t kNonfiniteKept = 10;
+    std::string integrator;
+    std::mutex nonfinite_mutex;
+    std::vector<std::string> nonfinite_samples;
+    uint64_t nonfinite_reports = 0;
 };
 
 // Rays cast by this thread so far; the scheduler folds the deltas into the render's total.

@@ -7,6 +7,9 @@
 
 #include <tbb/parallel_for.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include <xmmintrin.h>
 
 namespace gilab {
@@ -189,6 +192,29 @@ void report_stat(void* ctx, const char* name, double value) {
     c.stats[name ? name : "?"] = value;
 }
 
+void report_nonfinite(void* ctx, float fx, float fy, int32_t depth, const char* term, gl_color v) {
+    RenderContext& c = C(ctx);
+    std::lock_guard<std::mutex> lock(c.nonfinite_mutex);
+    if (c.nonfinite_reports++ >= RenderContext::kNonfiniteKept) return;
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "non-finite sample at pixel (%d, %d): integrator '%s', path depth %d, term "
+                  "'%s', value (%g, %g, %g)",
+                  int(std::floor(fx)), int(std::floor(fy)), c.integrator.c_str(), int(depth),
+                  term ? term : "?", double(v.r), double(v.g), double(v.b));
+    c.nonfinite_samples.push_back(buf);
+}
+
+int surface_sample(void* ctx, float u_pick, float u1, float u2, gl_point* out, double* total_area) {
+    const Scene& sc = C(ctx).scene;
+    if (sc.shapes.empty() || !(sc.shape_area.total > 0)) return 0;
+    float pmf, u_rest;
+    size_t i = sc.shape_area.sample(u_pick, &pmf, &u_rest);
+    *out = sample_shape_point(sc.shapes[i], Vec2(u1, u2), u_rest, nullptr);
+    if (total_area) *total_area = sc.shape_area.total;
+    return 1;
+}
+
 int32_t aux_image(void* ctx, const char* name) {
     return C(ctx).film.aux_image(name ? name : "aux");
 }
@@ -242,6 +268,8 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.report_stat = report_stat;
     h.aux_image = aux_image;
     h.aux_splat = aux_splat;
+    h.report_nonfinite = report_nonfinite;
+    h.surface_sample = surface_sample;
 }
 
 } // namespace gilab

@@ -105,6 +105,7 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
     Sampler sampler(scene.sampler);
     uint32_t spp = uint32_t(scene.sampler.sample_count);
     RenderContext ctx(scene, accel, film, sampler, spp, opts.cancel);
+    ctx.integrator = reg->desc->name;
 
     ErrorSink err;
     const gl_integrator_desc& d = *reg->desc;
@@ -166,9 +167,16 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
     res.image = film.develop(std::max<uint32_t>(done, 1));
     res.variance = film.variance();
     res.nonfinite = film.nonfinite_count();
+    res.nonfinite_samples = ctx.nonfinite_samples;
+    if (opts.debug_nan)
+        for (const std::string& s : res.nonfinite_samples)
+            warn(s);
     if (res.nonfinite) {
         res.nonfinite_report = film.nonfinite_report();
-        warn(std::string(d.name) + ": " + res.nonfinite_report);
+        warn(std::string(d.name) + ": " + res.nonfinite_report +
+             (res.nonfinite_samples.empty() || opts.debug_nan
+                  ? ""
+                  : "; the first: " + res.nonfinite_samples.front() + " (--debug-nan lists more)"));
     }
     res.stats = ctx.stats;
     res.aux = film.develop_aux(std::max<uint32_t>(done, 1));

@@ -20,6 +20,7 @@ struct RenderOptions {
     bool progress = false; // draw a progress bar on stderr
     const std::atomic<bool>* cancel = nullptr;
     double time_budget = 0; // > 0: render passes until this many seconds are spent
+    bool debug_nan = false; // print every kept report of a non-finite sample
 };
 
 struct RenderResult {
@@ -31,7 +32,8 @@ struct RenderResult {
     bool cancelled = false;
     uint64_t nonfinite = 0;
     std::string nonfinite_report;
-    std::map<std::string, double> stats;                     // reported by the integrator
+    std::vector<std::string> nonfinite_samples; // the first ones the integrator reported
+    std::map<std::string, double> stats;        // reported by the integrator
     std::vector<std::pair<std::string, std::string>> params; // effective integrator parameters
     std::string integrator;
     std::vector<std::pair<std::string, Image>> aux; // auxiliary images by name

@@ -99,6 +99,12 @@ void Scene::finalize() {
     bounds_hi = hi;
     recenter();
 
+    std::vector<double> areas;
+    for (const Shape& s : shapes)
+        areas.push_back(s.area);
+    shape_area = {};
+    if (!shapes.empty()) shape_area.build(areas);
+
     float r = std::max(bounds_radius(), 1e-3f);
     std::vector<double> power;
     infinite_emitters.clear();

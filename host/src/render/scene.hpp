@@ -125,6 +125,7 @@ struct Scene {
     Vec3 bounds_lo{0.f}, bounds_hi{0.f};
     Vec3 world_origin{0.f}; // where the scene file's origin is: finalize() may recenter
     Distribution1D emitter_pick;
+    Distribution1D shape_area; // for area-uniform points on all surfaces
     std::vector<int> infinite_emitters;
 
     Vec3 bounds_center() const { return 0.5f * (bounds_lo + bounds_hi); }

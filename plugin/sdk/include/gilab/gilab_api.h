@@ -21,6 +21,11 @@
  *   1  first version: scene queries (single and batched), emitters, BSDFs, sensor, film,
  *      sampler, tile scheduling, logging.
  *   2  auxiliary images (aux_image, aux_splat), e.g. bdpt's per-strategy images.
+ *   3  report_nonfinite: where a non-finite contribution arose (pixel, path depth, term),
+ *      for `gilab render --debug-nan`; surface_sample: area-uniform points on the scene
+ *      (imperfect shadow maps).
+ * The table only grows at its end, so a host runs plugins built for any version from 1 to its
+ * own; a plugin built for a newer host is refused.
  */
 #ifndef GILAB_API_H
 #define GILAB_API_H
@@ -32,7 +37,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 2u
+#define GILAB_API_VERSION 3u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -214,6 +219,17 @@ typedef struct gl_host_api {
      * (the same one for the same name); call it from create or preprocess. Thread-safe. */
     int32_t (*aux_image)(void* ctx, const char* name);
     void (*aux_splat)(void* ctx, int32_t image, float film_x, float film_y, gl_color value);
+
+    /* v3: a contribution that is NaN or infinite, with where it arose: the film position it
+     * goes to, the path depth (segments; -1 unknown) and the term ("nee", "emitter hit",
+     * "s2_t3", ...). The value itself still goes to the film, which drops and counts it. */
+    void (*report_nonfinite)(void* ctx, float film_x, float film_y, int32_t depth,
+                             const char* term, gl_color value);
+    /* v3: a point uniformly distributed over the area of all the scene's surfaces (density
+     * 1 / total area; total_area receives it); 0 when the scene has no surface or the host
+     * does not offer this. */
+    int (*surface_sample)(void* ctx, float u_pick, float u1, float u2, gl_point* out,
+                          double* total_area);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

@@ -112,6 +112,19 @@ class Host {
     bool cancelled() const { return api_->cancelled(ctx_) != 0; }
     void log(int level, const std::string& msg) const { api_->log(ctx_, level, msg.c_str()); }
     void report_stat(const char* name, double value) const { api_->report_stat(ctx_, name, value); }
+    // An area-uniform point on the scene's surfaces; false when there are none (or the host
+    // does not offer it).
+    bool surface_sample(float u_pick, Vec2 u, gl_point& out, double* total_area = nullptr) const {
+        return api_->surface_sample &&
+               api_->surface_sample(ctx_, u_pick, u.x, u.y, &out, total_area) != 0;
+    }
+    // A contribution on its way to the film: reported with its depth and term when it is not
+    // finite (for --debug-nan), and returned as it is.
+    Color checked(Color c, Vec2 film, int depth, const char* term) const {
+        if (!(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z)))
+            api_->report_nonfinite(ctx_, film.x, film.y, depth, term, to_gl_color(c));
+        return c;
+    }
 
   private:
     const gl_host_api* api_;
@@ -149,7 +162,8 @@ class Integrator {
 };
 
 // Every sample of every pixel of a tile: starts the sampler, draws the film position and the
-// lens sample, and adds weight * radiance(ray, sampler) to the film (0 where there is no ray).
+// lens sample, and adds weight * radiance(ray, sampler, film) to the film (0 where there is no
+// ray); `film` is for Host::checked.
 template <class F>
 void render_pixels(const Host& host, const gl_tile& tile, uint32_t first, uint32_t count,
                    F&& radiance) {
@@ -163,7 +177,8 @@ void render_pixels(const Host& host, const gl_tile& tile, uint32_t first, uint32
                 Ray ray;
                 Color weight;
                 Color value(0.f);
-                if (host.camera_ray(film, lens, ray, weight)) value = weight * radiance(ray, smp);
+                if (host.camera_ray(film, lens, ray, weight))
+                    value = weight * radiance(ray, smp, film);
                 host.film_add(tile, film, value);
             }
 }

@@ -1,0 +1,56 @@
+// The parallel parts of a render, for ThreadSanitizer (tools/check-robustness.sh builds this
+// with -fsanitize=thread): tile blocks merged into the film, splats from many threads, auxiliary
+// images, shadow maps and RSMs built in parallel. Also run by the ordinary build: the images of
+// the tile-only integrators are bit-identical for 1 and 2 threads, the splatting one agrees to
+// rounding.
+#include "render_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+
+RenderResult render_box(const std::string& integrator, int threads) {
+    LoadOptions lo;
+    lo.integrator = integrator;
+    lo.defines = {{"res", "48"}, {"spp", "8"}};
+    Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
+    RenderOptions ro;
+    ro.threads = threads;
+    return render(s, plugins(), ro);
+}
+
+} // namespace
+
+TEST(Parallel, TileIntegratorsAreBitIdenticalForAnyThreadCount) {
+    for (const char* integrator :
+         {"path", "ir:vpl_count=32,visibility=shadowmap", "clamped_ir:vpl_count=32", "rsm"}) {
+        RenderResult one = render_box(integrator, 1), two = render_box(integrator, 2);
+        ASSERT_EQ(one.image.data.size(), two.image.data.size());
+        size_t differ = 0;
+        for (size_t i = 0; i < one.image.data.size(); ++i)
+            differ += one.image.data[i] != two.image.data[i];
+        EXPECT_EQ(differ, 0u) << integrator;
+    }
+}
+
+TEST(Parallel, SplatsFromManyThreadsSumToTheSameImage) {
+    RenderResult one = render_box("bdpt:max_depth=4,strategy_images=true", 1);
+    RenderResult two = render_box("bdpt:max_depth=4,strategy_images=true", 2);
+    double s1 = 0, s2 = 0, max_rel = 0;
+    for (size_t i = 0; i < one.image.data.size(); ++i) {
+        s1 += one.image.data[i];
+        s2 += two.image.data[i];
+        double a = one.image.data[i], b = two.image.data[i];
+        max_rel = std::max(max_rel, std::abs(a - b) / std::max(std::abs(a), 1e-3));
+    }
+    // only the order of the float additions differs
+    EXPECT_LT(max_rel, 1e-3);
+    EXPECT_NEAR(s1, s2, 1e-5 * s1);
+    EXPECT_EQ(one.aux.size(), two.aux.size());
+    EXPECT_FALSE(two.aux.empty());
+}

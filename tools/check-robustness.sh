@@ -1,0 +1,51 @@
+#!/bin/sh
+# The robustness half of the test suite; README command 2 runs it after the Release tests.
+#   1. every CTest test under AddressSanitizer + UndefinedBehaviorSanitizer (clang, build-asan/)
+#   2. libFuzzer on the scene loader, the OBJ and the PLY reader, GILAB_FUZZ_SECONDS each
+#      (default 60), the three at once; a crash fails the run and leaves its input in
+#      build-asan/fuzz/findings/ (fix it, then keep it in tests/fuzz/regressions/<target>/)
+#   3. the parallel film, splat and map code under ThreadSanitizer (build-tsan/)
+set -eu
+cd "$(dirname "$0")/.."
+JOBS=${GILAB_JOBS:-2}
+FUZZ_SECONDS=${GILAB_FUZZ_SECONDS:-60}
+FLAGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DGILAB_BENCH=OFF"
+
+echo "== ASan + UBSan: the whole suite"
+CC=clang CXX=clang++ cmake -S . -B build-asan $FLAGS -DGILAB_SANITIZE=address,undefined \
+  -DGILAB_FUZZ=ON > /dev/null
+cmake --build build-asan -j"$JOBS"
+export ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 1200
+
+echo "== libFuzzer: ${FUZZ_SECONDS} s per target"
+FUZZ=build-asan/fuzz
+rm -rf "$FUZZ"
+pids=""
+for t in xml obj ply; do
+  mkdir -p "$FUZZ/corpus/$t" "$FUZZ/findings"
+  xargs -a "build-asan/tests/fuzz/seeds_$t.txt" cp -t "$FUZZ/corpus/$t" 2>/dev/null || true
+  build-asan/tests/fuzz/gilab_fuzz_$t "$FUZZ/corpus/$t" -max_total_time="$FUZZ_SECONDS" \
+    -timeout=10 -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \
+    -artifact_prefix="$FUZZ/findings/$t-" > "$FUZZ/$t.log" 2>&1 &
+  pids="$pids $!"
+done
+failed=0
+for p in $pids; do wait "$p" || failed=1; done
+for t in xml obj ply; do
+  echo "$t: $(grep -E '^stat::number_of_executed_units' "$FUZZ/$t.log" | awk '{print $2}') executions," \
+    "$(ls "$FUZZ/corpus/$t" | wc -l) corpus inputs"
+done
+if [ "$failed" -ne 0 ] || [ -n "$(ls "$FUZZ/findings")" ]; then
+  for t in xml obj ply; do tail -40 "$FUZZ/$t.log"; done
+  echo "libFuzzer found a problem; inputs in $FUZZ/findings" >&2
+  exit 1
+fi
+
+echo "== TSan: parallel film, splats, maps"
+CC=clang CXX=clang++ cmake -S . -B build-tsan $FLAGS -DGILAB_SANITIZE=thread > /dev/null
+cmake --build build-tsan -j"$JOBS" --target gilab_parallel_tests gilab_path gilab_bdpt gilab_ir \
+  gilab_rsm
+TSAN_OPTIONS="halt_on_error=1 suppressions=$(pwd)/tools/tsan.supp" build-tsan/tests/gilab_parallel_tests
+echo "robustness checks passed"
