@@ -10,7 +10,11 @@ function(gilab_add_plugin name)
   add_library(gilab_${name} MODULE ${ARGN})
   target_link_libraries(gilab_${name} PRIVATE gilab_sdk)
   target_include_directories(gilab_${name} BEFORE PRIVATE ${PROJECT_SOURCE_DIR}/plugin/sdk/poison)
-  target_link_options(gilab_${name} PRIVATE -Wl,--no-undefined)
+  # (clang links the sanitizer runtimes into executables only: a sanitized plugin leaves them
+  # undefined for the host to provide)
+  if(NOT GILAB_SANITIZE AND NOT GILAB_FUZZ)
+    target_link_options(gilab_${name} PRIVATE -Wl,--no-undefined)
+  endif()
   set_target_properties(gilab_${name} PROPERTIES
     PREFIX ""
     CXX_VISIBILITY_PRESET hidden

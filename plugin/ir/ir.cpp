@@ -32,10 +32,8 @@ namespace {
          1024,                                                                                     \
          "visibility=ism: texels per side of each VPL's map; a power of two (pull-push)."},        \
     {                                                                                              \
-        "ism_bias", GL_PARAM_FLOAT, "0.1", 0, 10,                                                  \
-            "visibility=ism: depth bias relative to the distance (a texel keeps the nearest of "   \
-            "its "                                                                                 \
-            "points, so coarse maps need more than shadow_bias)."                                  \
+        "ism_bias", GL_PARAM_FLOAT, "0.02", 0, 10,                                                 \
+            "visibility=ism: depth bias relative to the distance (a slope-scaled term is added)."  \
     }
 
 #define GILAB_VPL_COMMON_PARAMS                                                                    \
@@ -289,7 +287,7 @@ class InstantRadiosity final : public Integrator {
             float dist;
             if (!term(k, r, energy, t, wi, dist)) continue;
             if (shadow_maps_) {
-                if (maps_->visible(k, -wi, dist)) L += t;
+                if (maps_->visible(k, -wi, dist, glm::dot(r.ng, wi))) L += t;
                 continue;
             }
             const Vpl& v = vpls_[k];
@@ -359,7 +357,7 @@ class InstantRadiosity final : public Integrator {
                         Vec3 wi;
                         float dist;
                         if (p.lit && term(k, p.r, energy, t, wi, dist) &&
-                            maps_->visible(k, -wi, dist))
+                            maps_->visible(k, -wi, dist, glm::dot(p.r.ng, wi)))
                             p.L += t;
                     }
                     continue;
@@ -375,7 +373,8 @@ class InstantRadiosity final : public Integrator {
                     if (ny <= 0.f || nx <= 0.f || glm::dot(r.ng, d) <= 0.f) continue;
                     float d2 = glm::dot(d, d);
                     float dist = std::sqrt(d2);
-                    if (!maps_->visible_unnormalized(k, -d, dist)) continue;
+                    if (!maps_->visible_unnormalized(k, -d, dist, glm::dot(r.ng, d) / dist))
+                        continue;
                     Color t = v.intensity * r.fr * (nx * ny / (d2 * d2));
                     if (is_finite(t)) sums[i] += t;
                 }
@@ -450,7 +449,7 @@ class InstantRadiosity final : public Integrator {
     uint32_t seed_ = 0;
     bool ism_ = false;
     int ism_res_ = 32;
-    float ism_bias_ = 0.1f;
+    float ism_bias_ = 0.02f;
     IsmSettings ism_settings_;
     bool hide_emitters_ = false, shadow_maps_ = false, gather_once_ = false, compensate_ = false;
     int sm_res_ = 64, compensation_depth_ = 8;

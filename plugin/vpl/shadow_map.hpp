@@ -44,6 +44,7 @@ class ShadowMaps {
     ShadowMaps(const Host& host, const std::vector<Vpl>& vpls, int resolution, float bias)
         : res_(resolution), bias_(bias),
           depth_(vpls.size() * size_t(resolution) * resolution, 0.f) {
+        slope_ = 2.f / float(resolution); // half a texel: the depth is sampled at its centre
         frames_.reserve(vpls.size());
         for (const Vpl& v : vpls)
             frames_.emplace_back(v.n);
@@ -63,26 +64,25 @@ class ShadowMaps {
     }
 
     // Whether the point at distance `dist` from VPL i in unit direction `dir` (from the VPL,
-    // on its lit side) is visible from it.
-    bool visible(size_t i, Vec3 dir, float dist) const {
+    // on its lit side) is visible from it. `cos_receiver`: the cosine between the receiver's
+    // normal and the direction to the VPL, for the slope term of imperfect maps.
+    bool visible(size_t i, Vec3 dir, float dist, float cos_receiver = 1.f) const {
         Vec3 l = frames_[i].to_local(dir);
         if (l.z <= 0.f) return false;
         float u = l.x / (1.f + l.z), v = l.y / (1.f + l.z);
         int tx = std::clamp(int((u * 0.5f + 0.5f) * res_), 0, res_ - 1);
         int ty = std::clamp(int((v * 0.5f + 0.5f) * res_), 0, res_ - 1);
-        float stored = depth_[(i * res_ + size_t(ty)) * res_ + tx];
-        return dist <= stored * (1.f + bias_) + 1e-6f * dist;
+        return lit(depth_[(i * res_ + size_t(ty)) * res_ + tx], dist, cos_receiver);
     }
 
     // The same test for an unnormalized direction d (from the VPL) of length dist.
-    bool visible_unnormalized(size_t i, Vec3 d, float dist) const {
+    bool visible_unnormalized(size_t i, Vec3 d, float dist, float cos_receiver = 1.f) const {
         Vec3 l = frames_[i].to_local(d);
         if (l.z <= 0.f) return false;
         float inv = 1.f / (dist + l.z);
         int tx = std::clamp(int((l.x * inv * 0.5f + 0.5f) * res_), 0, res_ - 1);
         int ty = std::clamp(int((l.y * inv * 0.5f + 0.5f) * res_), 0, res_ - 1);
-        float stored = depth_[(i * res_ + size_t(ty)) * res_ + tx];
-        return dist <= stored * (1.f + bias_) + 1e-6f * dist;
+        return lit(depth_[(i * res_ + size_t(ty)) * res_ + tx], dist, cos_receiver);
     }
 
     // Imperfect maps: `resolution` must be a power of two (pull-push works on a 2^n pyramid).
@@ -94,6 +94,7 @@ class ShadowMaps {
         for (const Vpl& v : vpls)
             frames_.emplace_back(v.n);
         if (points.empty()) throw std::runtime_error("imperfect shadow maps need surface points");
+        slope_ = 4.f / float(resolution); // theta = 2 atan(r), r from -1 to 1 over the side
         struct Ctx {
             const std::vector<Vpl>* vpls;
             const std::vector<Vec3>* points;
@@ -114,6 +115,19 @@ class ShadowMaps {
     size_t undefined_maps() const { return undefined_maps_.load(); }
 
   private:
+    // An exact map holds the depth at the texel's centre, an imperfect one the nearest of the
+    // points that fell in the texel. On the receiver's own surface either is nearer than the
+    // receiver by up to dist * (half or whole texel angle) * tan(theta_receiver): a
+    // slope-scaled bias on top of the relative one.
+    bool lit(float stored, float dist, float cos_receiver) const {
+        float slack = stored * bias_ + 1e-6f * dist;
+        if (slope_ > 0.f) {
+            float c = std::clamp(cos_receiver, 0.1f, 1.f);
+            slack += slope_ * dist * std::sqrt(1.f - c * c) / c;
+        }
+        return dist <= stored + slack;
+    }
+
     // The texel of local direction l (l.z > 0), or -1 outside the paraboloid's disk.
     int texel(Vec3 l) const {
         float u = l.x / (1.f + l.z), v = l.y / (1.f + l.z);
@@ -179,6 +193,7 @@ class ShadowMaps {
     std::vector<float> depth_;
     std::vector<Frame> frames_;
     std::atomic<size_t> undefined_maps_{0}; // ISM: maps no point reached (all lit)
+    float slope_ = 0.f; // ISM: angular size of a texel at the map's centre (radians)
 };
 
 } // namespace gilab::vpl
