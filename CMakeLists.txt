@@ -11,7 +11,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # -O3 and never fast-math: the estimators rely on IEEE semantics (NaN checks, infinities).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # -Wno-restrict: GCC 12 reports false overlaps in std::string concatenation at -O3 (GCC PR 105329).
-add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 option(GILAB_FUZZ "Build the libFuzzer targets (clang; instruments everything for coverage)" OFF)
 option(GILAB_BENCH "Build the benchmarks" ON)

@@ -227,7 +227,7 @@ class PlyReader {
                     row[k] = read_value(p.size, p.is_float, p.is_signed);
                 }
             }
-            Vec3 p(float(row[ix]), float(row[iy]), float(row[iz]));
+            Vec3 p = Vec3(float(row[ix]), float(row[iy]), float(row[iz]));
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
                 fail("vertex " + std::to_string(i) + " is not finite");
             m.p.push_back(p);
