@@ -1,12 +1,15 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- gilab's default scene: a Cornell box in a 2 x 2 x 2 room (x in [-1,1], y in [0,2],
      z in [-1,1], open toward the camera), one square area light below the ceiling, two boxes.
-     Override with -D name=value: spp, res, max_depth, integrator. -->
+     Override with -D name=value: spp, res, max_depth, integrator, light_x and light_z (the
+     light's centre; gilab animate can sweep them, e.g. -D light_x=-0.5:0.5). -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="256"/>
     <default name="max_depth" value="8"/>
     <default name="integrator" value="path"/>
+    <default name="light_x" value="0"/>
+    <default name="light_z" value="0"/>
 
     <integrator type="$integrator">
         <integer name="max_depth" value="$max_depth"/>
@@ -79,7 +82,7 @@
     </shape>
     <!-- light: 0.5 x 0.5 square at y=1.98 facing down -->
     <shape type="rectangle">
-        <transform name="to_world"><scale value="0.25"/><rotate x="1" angle="90"/><translate y="1.98"/></transform>
+        <transform name="to_world"><scale value="0.25"/><rotate x="1" angle="90"/><translate x="$light_x" y="1.98" z="$light_z"/></transform>
         <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
         <emitter type="area">
             <rgb name="radiance" value="17, 12, 4"/>

@@ -17,7 +17,7 @@ target_compile_definitions(gilab_tests PRIVATE
   GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GILAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   GILAB_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bad_plugins")
-add_dependencies(gilab_tests gilab gilab_path gilab_bdpt gilab_ir gilab_rsm gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws gilab_nan_at_pixel)
+add_dependencies(gilab_tests gilab gilab_path gilab_bdpt gilab_ir gilab_rsm gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws gilab_nan_at_pixel gilab_frame_counter)
 
 include(GoogleTest)
 gtest_discover_tests(gilab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -167,7 +167,7 @@ class Bdpt final : public Integrator {
                 Color unweighted = connect(light, cam, s, t, smp, raster, weight);
                 Color c = unweighted * weight;
                 if (!is_finite(c)) {
-                    char term[32];
+                    char term[48];
                     std::snprintf(term, sizeof term, "strategy s=%d t=%d", s, t);
                     host_.checked(c, raster, depth, term);
                 }

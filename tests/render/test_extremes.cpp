@@ -47,7 +47,8 @@ const IntegratorUnderTest kIntegrators[] = {
     {"vpl", "vpl:vpl_count=64", -1},
     {"rsm", "rsm", 3, Visibility::None},
     // its VPLs are texels of a rasterized map: depth-map precision
-    {"rsm_full_visible", "rsm:gather=full,indirect_visibility=true", 3, Visibility::DepthMap},
+    {"rsm_full_visible", "rsm:gather=full,indirect_visibility=true,resolution=8", 3,
+     Visibility::DepthMap},
 };
 
 std::string num(double v) {

@@ -94,7 +94,7 @@ TEST(Cli, UnknownIntegratorParameterAndRange) {
     EXPECT_NE(r.output.find("has no parameter 'max_dept'"), std::string::npos) << r.output;
     r = run("render " + box() + " -o " + tmp("x.exr") + " -D max_depth=-7 -q");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("cornell-box.xml:12:9: error: integrator 'path' parameter 'max_depth': "
+    EXPECT_NE(r.output.find("cornell-box.xml:15:9: error: integrator 'path' parameter 'max_depth': "
                             "-7 is out of range"),
               std::string::npos)
         << r.output;
@@ -145,7 +145,7 @@ TEST(Cli, InterruptWritesPartialImageUnderItsOwnName) {
             int devnull = open("/dev/null", O_WRONLY);
             dup2(devnull, 2);
             execl(GILAB_BINARY, GILAB_BINARY, "render", box().c_str(), "-o", out.c_str(), "-D",
-                  "res=64", "--spp", "100000", "-q", (char*)nullptr);
+                  "res=64", "--spp", "12800", "-q", (char*)nullptr);
             _exit(127);
         }
         sleep(2);
@@ -258,4 +258,52 @@ TEST(Cli, PluginThatThrowsIsReportedByName) {
     EXPECT_NE(r.output.find("integrator 'throws' failed: boom in render_tile"), std::string::npos)
         << r.output;
     EXPECT_FALSE(exists(out));
+}
+
+// gilab animate: one instance across frames, told which emitters moved (frame_counter shows
+// its update count, the moved emitters and the frame in every pixel); a change beyond emitters
+// (here the film) makes a new instance per frame.
+TEST(Cli, AnimateKeepsTheInstanceWhileOnlyEmittersMove) {
+    std::string dir = tmp("anim_counter");
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::string common = "animate " + box() + " --frames 3 --spp 1 --integrator frame_counter " +
+                         "--plugin-path " + std::string(GILAB_BAD_PLUGIN_DIR) +
+                         "/frame_counter --no-png -q";
+    CliRun r = run(common + " -D res=8 -D light_x=-0.5:0.5 -o " + dir + "/f_####.exr");
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (int f = 0; f < 3; ++f) {
+        Image img = read_image(dir + "/f_000" + std::to_string(f) + ".exr");
+        EXPECT_EQ(img.at(4, 4)[0], float(f)) << "updates before frame " << f;
+        EXPECT_EQ(img.at(4, 4)[1], f > 0 ? 1.f : 0.f) << "one emitter moved";
+        EXPECT_EQ(img.at(4, 4)[2], float(f)) << "the frame it was told";
+    }
+    r = run(common + " -D res=8:16 -o " + dir + "/g.exr");
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (int f = 0; f < 3; ++f) {
+        Image img = read_image(dir + "/g_000" + std::to_string(f) + ".exr");
+        EXPECT_EQ(img.width, 8 + 4 * f);
+        EXPECT_EQ(img.at(2, 2)[0], 0.f) << "a new instance for frame " << f;
+    }
+}
+
+// Each frame of an animation is the render of the scene with that frame's defaults.
+TEST(Cli, AnimateFramesEqualSingleRenders) {
+    std::string dir = tmp("anim_path");
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    CliRun r = run("animate " + box() + " --frames 3 -D res=16 -D spp=4 -D light_x=-0.5:0.5 " +
+                   "-D light_z=0 --no-png -q -o " + dir + "/frame_##.exr");
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const auto& [frame, x] : {std::pair{0, "-0.5"}, {1, "0"}, {2, "0.5"}}) {
+        std::string single = dir + "/single_" + std::to_string(frame) + ".exr";
+        ASSERT_EQ(run("render " + box() + " -D res=16 -D spp=4 -D light_x=" + x +
+                      " --no-png -q -o " + single)
+                      .code,
+                  0);
+        Image a = read_image(dir + "/frame_0" + std::to_string(frame) + ".exr"),
+              b = read_image(single);
+        EXPECT_EQ(a.data, b.data) << "frame " << frame;
+    }
+    EXPECT_FALSE(exists(dir + "/frame_03.exr"));
 }

@@ -1,4 +1,5 @@
-// gilab command line: `gilab render`, `gilab compare`, `gilab plugins`.
+// gilab command line: `gilab render`, `gilab animate`, `gilab compare`, `gilab plugins`.
+#include "animate/animate.hpp"
 #include "compare/compare.hpp"
 #include "io/image_io.hpp"
 #include "plugins/registry.hpp"
@@ -163,6 +164,56 @@ int cmd_render(const RenderArgs& a) {
     return 0;
 }
 
+// Frames of a scene whose defaults change over time; one integrator instance for the run.
+int cmd_animate(const RenderArgs& a, int frames) {
+    if (a.quiet) set_log_verbosity(LogLevel::Warn);
+    FrameDefines defines(a.defines);
+    PluginRegistry plugins;
+    if (!a.no_png) check_display(a.display);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    RenderOptions ro;
+    ro.threads = a.threads;
+    ro.allow_unused = a.allow_unused;
+    ro.cancel = &g_cancel;
+    RenderSession session(plugins, ro);
+    std::optional<Scene> previous;
+    for (int f = 0; f < frames; ++f) {
+        LoadOptions lo;
+        lo.defines = defines.at(f, frames);
+        lo.allow_unused = a.allow_unused;
+        if (!a.integrator.empty()) lo.integrator = a.integrator;
+        if (a.spp > 0) lo.spp = a.spp;
+        if (a.seed >= 0) lo.seed = uint64_t(a.seed);
+        Scene scene = load_scene(a.scene, lo);
+        if (f == 0)
+            plugins.find_or_load(scene.integrator.type,
+                                 PluginRegistry::search_path(a.plugin_paths));
+        std::optional<SceneChange> change;
+        if (previous) change = emitters_only_change(*previous, scene);
+        if (change) change->frame = uint32_t(f);
+        RenderResult r = session.render_frame(scene, change ? &*change : nullptr);
+        if (r.cancelled) {
+            std::fprintf(stderr,
+                         "gilab: interrupted in frame %d of %d; frames before it are "
+                         "written\n",
+                         f, frames);
+            return 128 + (g_signal ? g_signal.load() : SIGINT);
+        }
+        std::string out = frame_path(a.output, f);
+        write_outputs(out, r, scene, a);
+        if (!a.quiet)
+            info("frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": " +
+                 std::to_string(r.seconds) + " s, " +
+                 (session.kept_instance()
+                      ? "instance updated (" + std::to_string(change->moved_emitters.size()) +
+                            " emitters moved)"
+                      : "new instance"));
+        previous = std::move(scene);
+    }
+    return 0;
+}
+
 int cmd_plugins(const std::vector<std::string>& paths, bool markdown) {
     PluginRegistry plugins;
     plugins.load_all(PluginRegistry::search_path(paths));
@@ -231,6 +282,33 @@ int main(int argc, char** argv) {
                          "term) and fail, writing nothing, if there were any");
     render_cmd->add_flag("-q,--quiet", ra.quiet, "No progress bar or summary");
 
+    RenderArgs aa;
+    int frames = 60;
+    CLI::App* animate_cmd = app.add_subcommand(
+        "animate", "Render a sequence: scene defaults interpolated over the frames "
+                   "(-D name=A:B), one integrator instance told what moved");
+    animate_cmd->add_option("scene", aa.scene, "Scene file (Mitsuba XML)")->required();
+    animate_cmd->add_option("--frames", frames, "Number of frames")->check(CLI::Range(1, 1000000));
+    animate_cmd
+        ->add_option("-o,--output", aa.output,
+                     "Frame file pattern, #### for the frame number (frames/f_####.exr)")
+        ->required();
+    animate_cmd->add_option("-D", aa.defines,
+                            "name=value for all frames, name=A:B from A (first frame) to B (last); "
+                            "A, B numbers or comma lists");
+    animate_cmd->add_option("--spp", aa.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 30));
+    animate_cmd->add_option("--threads", aa.threads, "Worker threads")->check(CLI::Range(1, 1024));
+    animate_cmd->add_option("--seed", aa.seed, "Sampler seed")->check(CLI::NonNegativeNumber);
+    animate_cmd->add_option("--integrator", aa.integrator, "Replace the scene's integrator");
+    animate_cmd->add_flag("--allow-unused", aa.allow_unused, "Unused parameters are warnings");
+    animate_cmd->add_option("--plugin-path", aa.plugin_paths, "Extra folder to search for plugins");
+    animate_cmd->add_option("--ocio-config", aa.display.config, "OCIO config for the PNGs");
+    animate_cmd->add_option("--display", aa.display.display, "OCIO display");
+    animate_cmd->add_option("--view", aa.display.view, "OCIO view");
+    animate_cmd->add_option("--exposure", aa.display.exposure, "Exposure in stops");
+    animate_cmd->add_flag("--no-png", aa.no_png, "Write only the EXRs");
+    animate_cmd->add_flag("-q,--quiet", aa.quiet, "No summary per frame");
+
     CompareArgs ca;
     CLI::App* compare_cmd = app.add_subcommand(
         "compare", "Render a scene with several integrator configurations and measure each "
@@ -296,6 +374,7 @@ int main(int argc, char** argv) {
     try {
         if (*render_cmd) return cmd_render(ra);
         if (*plugins_cmd) return cmd_plugins(plugin_paths, markdown);
+        if (*animate_cmd) return cmd_animate(aa, frames);
         if (*compare_cmd) {
             std::string command;
             for (int i = 0; i < argc; ++i)

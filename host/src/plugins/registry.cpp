@@ -61,6 +61,7 @@ struct RegisterCtx {
     std::vector<RegisteredIntegrator>* list;
     std::string library;
     std::string error;
+    uint32_t version = 0;
 };
 } // namespace
 
@@ -85,7 +86,7 @@ void PluginRegistry::load_library(const std::string& path) {
                     std::to_string(v) + ", this host implements version " +
                     std::to_string(GILAB_API_VERSION));
     }
-    RegisterCtx ctx{this, &integrators_, path, ""};
+    RegisterCtx ctx{this, &integrators_, path, "", v};
     gl_registry reg;
     reg.ctx = &ctx;
     reg.register_integrator = [](void* c, const gl_integrator_desc* d) -> int {
@@ -100,7 +101,7 @@ void PluginRegistry::load_library(const std::string& path) {
                             r.library + "'";
                 return GL_ERROR;
             }
-        rc->list->push_back({d, rc->library});
+        rc->list->push_back({d, rc->library, rc->version});
         return GL_OK;
     };
     int status = register_fn(&reg);

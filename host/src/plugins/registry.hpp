@@ -15,7 +15,10 @@ namespace gilab {
 
 struct RegisteredIntegrator {
     const gl_integrator_desc* desc;
-    std::string library; // file it came from
+    std::string library;      // file it came from
+    uint32_t api_version = 0; // the plugin's; fields of newer versions are not read
+    // the v3 entry point, or null (older plugins' descriptors end before it)
+    auto scene_changed() const { return api_version >= 3 ? desc->scene_changed : nullptr; }
 };
 
 class PluginRegistry {

@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <new>
 
 namespace gilab {
 
@@ -73,9 +74,7 @@ class Progress {
     Clock::time_point start_ = Clock::now(), last_ = Clock::now() - std::chrono::seconds(1);
 };
 
-} // namespace
-
-RenderResult render(const Scene& scene, const PluginRegistry& plugins, const RenderOptions& opts) {
+const RegisteredIntegrator& find_integrator(const Scene& scene, const PluginRegistry& plugins) {
     const RegisteredIntegrator* reg = plugins.find(scene.integrator.type);
     if (!reg) {
         std::string names;
@@ -87,7 +86,27 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
                              (names.empty() ? "none; check --plugin-path" : names) +
                              "); --integrator TYPE overrides the scene's choice");
     }
-    ParamBlock params(*reg->desc, scene.integrator, opts.allow_unused);
+    return *reg;
+}
+
+} // namespace
+
+RenderSession::RenderSession(const PluginRegistry& plugins, const RenderOptions& opts)
+    : plugins_(plugins), opts_(opts) {}
+
+RenderSession::~RenderSession() {
+    destroy_instance();
+    if (ctx_) ctx_->~RenderContext();
+}
+
+void RenderSession::destroy_instance() {
+    if (self_) reg_->desc->destroy(self_);
+    self_ = nullptr;
+}
+
+RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* change) {
+    const RegisteredIntegrator& reg = find_integrator(scene, plugins_);
+    ParamBlock params(*reg.desc, scene.integrator, opts_.allow_unused);
 
     double need = Film::bytes_needed(scene.film);
     if (need > 0.8 * available_memory_bytes())
@@ -96,32 +115,48 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
                     std::to_string(int64_t(need / (1 << 20))) + " MiB, more than this machine has");
 
     std::optional<tbb::global_control> threads;
-    if (opts.threads > 0)
-        threads.emplace(tbb::global_control::max_allowed_parallelism, size_t(opts.threads));
+    if (opts_.threads > 0)
+        threads.emplace(tbb::global_control::max_allowed_parallelism, size_t(opts_.threads));
+
+    // An instance carries over only when it can be told what changed; otherwise a new one.
+    bool keep = self_ && change && &reg == reg_ && reg.scene_changed();
+    if (!keep) destroy_instance();
+    reg_ = &reg;
+    kept_ = keep;
 
     auto t0 = Clock::now();
-    Accel accel(scene);
-    Film film(scene.film);
-    Sampler sampler(scene.sampler);
+    // The context is rebuilt in place: the instance keeps pointers to its api table.
+    if (ctx_) ctx_->~RenderContext();
+    ctx_ = nullptr;
+    accel_ = std::make_unique<Accel>(scene);
+    film_ = std::make_unique<Film>(scene.film);
+    sampler_ = std::make_unique<Sampler>(scene.sampler);
     uint32_t spp = uint32_t(scene.sampler.sample_count);
-    RenderContext ctx(scene, accel, film, sampler, spp, opts.cancel);
-    ctx.integrator = reg->desc->name;
+    static_assert(sizeof(RenderContext) <= sizeof(ctx_storage_));
+    ctx_ = new (ctx_storage_) RenderContext(scene, *accel_, *film_, *sampler_, spp, opts_.cancel);
+    RenderContext& ctx = *ctx_;
+    Film& film = *film_;
+    ctx.integrator = reg.desc->name;
 
     ErrorSink err;
-    const gl_integrator_desc& d = *reg->desc;
-    void* self = d.create(&ctx.api, params.set(), &err.sink);
-    if (!self)
-        throw Error("integrator '" + std::string(d.name) +
-                    "' could not be created: " + err.message);
-    struct Destroy {
-        const gl_integrator_desc& d;
-        void* self;
-        ~Destroy() { d.destroy(self); }
-    } destroy{d, self};
-
-    if (d.preprocess && d.preprocess(self, &err.sink) != GL_OK)
-        throw Error("integrator '" + std::string(d.name) +
-                    "' failed in preprocess: " + err.message);
+    const gl_integrator_desc& d = *reg.desc;
+    if (keep) {
+        gl_scene_change c{change->frame, uint32_t(change->moved_emitters.size()),
+                          change->moved_emitters.data()};
+        if (reg.scene_changed()(self_, &c, &err.sink) != GL_OK)
+            throw Error("integrator '" + std::string(d.name) + "' failed to update for frame " +
+                        std::to_string(change->frame) + ": " + err.message);
+    } else {
+        self_ = d.create(&ctx.api, params.set(), &err.sink);
+        if (!self_)
+            throw Error("integrator '" + std::string(d.name) +
+                        "' could not be created: " + err.message);
+        if (d.preprocess && d.preprocess(self_, &err.sink) != GL_OK)
+            throw Error("integrator '" + std::string(d.name) +
+                        "' failed in preprocess: " + err.message);
+    }
+    const RenderOptions& opts = opts_;
+    void* self = self_;
 
     RenderResult res;
     res.integrator = d.name;
@@ -181,6 +216,11 @@ RenderResult render(const Scene& scene, const PluginRegistry& plugins, const Ren
     res.stats = ctx.stats;
     res.aux = film.develop_aux(std::max<uint32_t>(done, 1));
     return res;
+}
+
+RenderResult render(const Scene& scene, const PluginRegistry& plugins, const RenderOptions& opts) {
+    RenderSession session(plugins, opts);
+    return session.render_frame(scene, nullptr);
 }
 
 } // namespace gilab

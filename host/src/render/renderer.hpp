@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gilab {
 
@@ -39,6 +40,47 @@ struct RenderResult {
     std::vector<std::pair<std::string, Image>> aux; // auxiliary images by name
 };
 
+// One frame with a new integrator instance.
 RenderResult render(const Scene& scene, const PluginRegistry& plugins, const RenderOptions& opts);
+
+// What differs from the previous frame of an animation: only these emitters (anything else
+// differing makes the host start over with a new instance).
+struct SceneChange {
+    uint32_t frame = 1;
+    std::vector<int32_t> moved_emitters;
+};
+
+struct RenderContext;
+class Accel;
+class Sampler;
+
+// An integrator instance that lives across the frames of an animation (gilab animate): each
+// frame gets a new acceleration structure, film and context, and the instance is told what
+// changed (gl_integrator_desc.scene_changed) when it can take it, else created anew.
+class RenderSession {
+  public:
+    RenderSession(const PluginRegistry& plugins, const RenderOptions& opts);
+    ~RenderSession();
+    RenderSession(const RenderSession&) = delete;
+    RenderSession& operator=(const RenderSession&) = delete;
+
+    // change: null for a first (or independent) frame.
+    RenderResult render_frame(const Scene& scene, const SceneChange* change);
+    bool kept_instance() const { return kept_; } // the last frame updated the instance
+
+  private:
+    void destroy_instance();
+
+    const PluginRegistry& plugins_;
+    RenderOptions opts_;
+    const RegisteredIntegrator* reg_ = nullptr;
+    void* self_ = nullptr;
+    bool kept_ = false;
+    std::unique_ptr<Accel> accel_;
+    std::unique_ptr<Film> film_;
+    std::unique_ptr<Sampler> sampler_;
+    RenderContext* ctx_ = nullptr; // lives in ctx_storage_, at a fixed address
+    alignas(64) unsigned char ctx_storage_[4096];
+};
 
 } // namespace gilab

@@ -1,5 +1,6 @@
 #include "scene/mesh_io.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -219,7 +220,12 @@ class PlyReader {
             for (size_t k = 0; k < e.props.size(); ++k) {
                 const PlyProp& p = e.props[k];
                 if (p.is_list) {
-                    uint64_t n = uint64_t(read_value(p.count_size, false, false));
+                    // ASCII files can hold anything where a count belongs: check before casting
+                    double count = read_value(p.count_size, false, false);
+                    if (!(count >= 0 && count <= 1e9) || count != std::floor(count))
+                        fail("face " + std::to_string(i) + " has a list length of " +
+                             std::to_string(count) + ", expected a whole number");
+                    uint64_t n = uint64_t(count);
                     for (uint64_t j = 0; j < n; ++j)
                         read_value(p.size, p.is_float, p.is_signed);
                     row[k] = 0;
@@ -251,7 +257,12 @@ class PlyReader {
                     read_value(p.size, p.is_float, p.is_signed);
                     continue;
                 }
-                uint64_t n = uint64_t(read_value(p.count_size, false, false));
+                // ASCII files can hold anything where a count belongs: check before casting
+                double count = read_value(p.count_size, false, false);
+                if (!(count >= 0 && count <= 1e9) || count != std::floor(count))
+                    fail("face " + std::to_string(i) + " has a list length of " +
+                         std::to_string(count) + ", expected a whole number");
+                uint64_t n = uint64_t(count);
                 if (int(k) != list) {
                     for (uint64_t j = 0; j < n; ++j)
                         read_value(p.size, p.is_float, p.is_signed);
@@ -262,7 +273,7 @@ class PlyReader {
                 poly.clear();
                 for (uint64_t j = 0; j < n; ++j) {
                     double idx = read_value(p.size, p.is_float, p.is_signed);
-                    if (!(idx >= 0) || idx >= double(m.p.size()))
+                    if (!(idx >= 0) || idx >= double(m.p.size()) || idx != std::floor(idx))
                         fail("face " + std::to_string(i) + " has vertex index " +
                              std::to_string(int64_t(idx)) + " out of range [0, " +
                              std::to_string(m.p.size()) + ")");

@@ -23,7 +23,7 @@
  *   2  auxiliary images (aux_image, aux_splat), e.g. bdpt's per-strategy images.
  *   3  report_nonfinite: where a non-finite contribution arose (pixel, path depth, term),
  *      for `gilab render --debug-nan`; surface_sample: area-uniform points on the scene
- *      (imperfect shadow maps).
+ *      (imperfect shadow maps); gl_integrator_desc.scene_changed, for animations.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -264,6 +264,13 @@ typedef struct gl_error_sink {
     void (*set)(void* ctx, const char* message);
 } gl_error_sink;
 
+/* Between the frames of an animation (gilab animate): what differs from the previous frame. */
+typedef struct gl_scene_change {
+    uint32_t frame;                /* the frame about to be rendered, 1 or more */
+    uint32_t moved_emitter_count;  /* emitters whose position, direction or power changed */
+    const int32_t* moved_emitters; /* their indices */
+} gl_scene_change;
+
 typedef struct gl_integrator_desc {
     const char* name;
     const char* doc;
@@ -278,6 +285,11 @@ typedef struct gl_integrator_desc {
     int (*render_tile)(void* self, const gl_tile* tile, uint32_t first_sample, uint32_t count,
                        gl_error_sink* err);
     void (*destroy)(void* self);
+    /* v3, optional (NULL): the next frame of an animation in which only emitters moved; the
+     * host's queries already answer for the new frame. The instance updates what it keeps
+     * (e.g. VPLs) instead of being created anew; without this entry point, or when more than
+     * emitters changed, the host destroys it and creates a new one, which runs preprocess. */
+    int (*scene_changed)(void* self, const gl_scene_change* change, gl_error_sink* err);
 } gl_integrator_desc;
 
 typedef struct gl_registry {

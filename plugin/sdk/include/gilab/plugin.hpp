@@ -220,6 +220,11 @@ constexpr gl_integrator_desc describe(const char* name, const char* doc,
                                [&] { static_cast<T*>(self)->render_tile(*tile, first, count); });
     };
     d.destroy = [](void* self) { delete static_cast<T*>(self); };
+    // T::scene_changed(const gl_scene_change&), when T has one, updates it between frames
+    if constexpr (requires(T & t, const gl_scene_change& c) { t.scene_changed(c); })
+        d.scene_changed = [](void* self, const gl_scene_change* c, gl_error_sink* err) {
+            return detail::guarded(err, [&] { static_cast<T*>(self)->scene_changed(*c); });
+        };
     return d;
 }
 

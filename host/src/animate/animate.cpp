@@ -1,0 +1,151 @@
+#include "animate.hpp"
+
+#include "util/error.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+namespace gilab {
+
+namespace {
+
+std::optional<std::vector<double>> numbers(const std::string& s) {
+    std::vector<double> out;
+    std::stringstream in(s);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        size_t used = 0;
+        try {
+            out.push_back(std::stod(item, &used));
+        } catch (const std::exception&) {
+            return std::nullopt;
+        }
+        while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used])))
+            ++used;
+        if (used != item.size() || !std::isfinite(out.back())) return std::nullopt;
+    }
+    if (out.empty()) return std::nullopt;
+    return out;
+}
+
+std::string format(const std::vector<double>& v) {
+    std::string s;
+    char buf[32];
+    for (double x : v) {
+        std::snprintf(buf, sizeof buf, "%.9g", x);
+        s += (s.empty() ? "" : ", ") + std::string(buf);
+    }
+    return s;
+}
+
+bool same_emitter(const Emitter& a, const Emitter& b) {
+    return a.kind == b.kind && a.radiance == b.radiance && a.intensity == b.intensity &&
+           a.irradiance == b.irradiance && a.shape == b.shape && a.position == b.position &&
+           a.direction == b.direction && a.axis_x == b.axis_x && a.axis_y == b.axis_y &&
+           a.cos_cutoff == b.cos_cutoff && a.cos_falloff_start == b.cos_falloff_start &&
+           a.scale == b.scale && a.radiance_texture == b.radiance_texture &&
+           a.texture == b.texture && a.sampling_weight == b.sampling_weight;
+}
+
+bool same_shape(const Shape& a, const Shape& b) {
+    return a.kind == b.kind && a.mesh.p == b.mesh.p && a.mesh.n == b.mesh.n &&
+           a.mesh.uv == b.mesh.uv && a.mesh.tris == b.mesh.tris && a.center == b.center &&
+           a.radius == b.radius && a.flip_normals == b.flip_normals && a.bsdf == b.bsdf &&
+           a.emitter == b.emitter;
+}
+
+bool same_camera(const Camera& a, const Camera& b) {
+    return a.origin == b.origin && a.left == b.left && a.up == b.up && a.forward == b.forward &&
+           a.tan_half_x == b.tan_half_x && a.tan_half_y == b.tan_half_y &&
+           a.near_clip == b.near_clip && a.far_clip == b.far_clip && a.width == b.width &&
+           a.height == b.height;
+}
+
+} // namespace
+
+FrameDefines::FrameDefines(const std::vector<std::string>& defines) {
+    for (const std::string& d : defines) {
+        size_t eq = d.find('=');
+        if (eq == std::string::npos || eq == 0) throw Error("-D needs name=value, got '" + d + "'");
+        std::string name = d.substr(0, eq), value = d.substr(eq + 1);
+        size_t colon = value.find(':');
+        if (colon != std::string::npos) {
+            auto a = numbers(value.substr(0, colon)), b = numbers(value.substr(colon + 1));
+            if (a && b) {
+                if (a->size() != b->size())
+                    throw Error("-D " + d + ": both ends of a range need as many numbers");
+                ranges_[name] = {*a, *b};
+                continue;
+            }
+        }
+        fixed_[name] = value; // also values with a ':' that are not two numbers
+    }
+}
+
+std::map<std::string, std::string> FrameDefines::at(int frame, int frames) const {
+    std::map<std::string, std::string> out = fixed_;
+    double t = frames > 1 ? double(frame) / double(frames - 1) : 0.0;
+    for (const auto& [name, r] : ranges_) {
+        std::vector<double> v(r.from.size());
+        for (size_t i = 0; i < v.size(); ++i)
+            v[i] = r.from[i] + t * (r.to[i] - r.from[i]);
+        out[name] = format(v);
+    }
+    return out;
+}
+
+std::optional<SceneChange> emitters_only_change(const Scene& a, const Scene& b) {
+    if (a.shapes.size() != b.shapes.size() || a.emitters.size() != b.emitters.size() ||
+        a.bsdfs.size() != b.bsdfs.size() || !same_camera(a.camera, b.camera) ||
+        a.film.width != b.film.width || a.film.height != b.film.height ||
+        a.film.filter.kind != b.film.filter.kind || a.film.filter.radius != b.film.filter.radius ||
+        a.sampler.sample_count != b.sampler.sample_count || a.sampler.seed != b.sampler.seed ||
+        a.integrator.type != b.integrator.type || a.world_origin != b.world_origin)
+        return std::nullopt;
+    if (a.integrator.params.size() != b.integrator.params.size()) return std::nullopt;
+    for (size_t i = 0; i < a.integrator.params.size(); ++i) {
+        const Property &p = a.integrator.params[i].second, &q = b.integrator.params[i].second;
+        if (a.integrator.params[i].first != b.integrator.params[i].first || p.kind != q.kind ||
+            p.b != q.b || p.i != q.i || p.f != q.f || p.s != q.s || p.v != q.v)
+            return std::nullopt;
+    }
+    for (size_t i = 0; i < a.bsdfs.size(); ++i)
+        if (a.bsdfs[i].kind != b.bsdfs[i].kind || a.bsdfs[i].child != b.bsdfs[i].child ||
+            !a.bsdfs[i].reflectance != !b.bsdfs[i].reflectance ||
+            (a.bsdfs[i].reflectance &&
+             a.bsdfs[i].reflectance->value != b.bsdfs[i].reflectance->value))
+            return std::nullopt;
+    SceneChange change;
+    std::vector<bool> moved(a.emitters.size(), false);
+    for (size_t i = 0; i < a.emitters.size(); ++i)
+        moved[i] = !same_emitter(a.emitters[i], b.emitters[i]);
+    for (size_t i = 0; i < a.shapes.size(); ++i) {
+        if (same_shape(a.shapes[i], b.shapes[i])) continue;
+        int e = a.shapes[i].emitter;
+        if (e < 0 || e != b.shapes[i].emitter) return std::nullopt; // geometry moved
+        moved[size_t(e)] = true; // an area light's shape moved with it
+    }
+    for (size_t i = 0; i < moved.size(); ++i)
+        if (moved[i]) change.moved_emitters.push_back(int32_t(i));
+    return change;
+}
+
+std::string frame_path(const std::string& pattern, int frame) {
+    size_t first = pattern.find('#');
+    char num[32];
+    if (first == std::string::npos) {
+        std::filesystem::path p(pattern);
+        std::snprintf(num, sizeof num, "_%04d", frame);
+        return (p.parent_path() / (p.stem().string() + num + p.extension().string())).string();
+    }
+    size_t last = pattern.find_first_not_of('#', first);
+    int width = int((last == std::string::npos ? pattern.size() : last) - first);
+    std::snprintf(num, sizeof num, "%0*d", width, frame);
+    return pattern.substr(0, first) + num +
+           (last == std::string::npos ? std::string() : pattern.substr(last));
+}
+
+} // namespace gilab
