@@ -27,5 +27,6 @@ add_subdirectory(path)
 add_subdirectory(bdpt)
 add_subdirectory(ir)
 add_subdirectory(rsm)
+add_subdirectory(iir)
 
 install(DIRECTORY sdk/include/gilab DESTINATION include)

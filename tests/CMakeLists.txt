@@ -17,7 +17,7 @@ target_compile_definitions(gilab_tests PRIVATE
   GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GILAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   GILAB_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bad_plugins")
-add_dependencies(gilab_tests gilab gilab_path gilab_bdpt gilab_ir gilab_rsm gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws gilab_nan_at_pixel gilab_frame_counter)
+add_dependencies(gilab_tests gilab gilab_path gilab_bdpt gilab_ir gilab_rsm gilab_iir gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws gilab_nan_at_pixel gilab_frame_counter)
 
 include(GoogleTest)
 gtest_discover_tests(gilab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -66,3 +66,9 @@ target_compile_definitions(gilab_parallel_tests PRIVATE GILAB_PLUGIN_DIR="${CMAK
   GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GILAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_dependencies(gilab_parallel_tests gilab_path gilab_bdpt gilab_ir gilab_rsm)
 gtest_discover_tests(gilab_parallel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Incremental instant radiosity's coverage steps (CGAL's Delaunay triangulation).
+add_executable(gilab_iir_tests iir/test_coverage.cpp)
+target_include_directories(gilab_iir_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
+target_link_libraries(gilab_iir_tests PRIVATE CGAL::CGAL gilab_sdk GTest::gtest_main)
+gtest_discover_tests(gilab_iir_tests DISCOVERY_TIMEOUT 60)

@@ -17,7 +17,13 @@ CC=clang CXX=clang++ cmake -S . -B build-asan $FLAGS -DGILAB_SANITIZE=address,un
 cmake --build build-asan -j"$JOBS"
 export ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 1200
+# The six heaviest statistical tests (a third of the time under ASan) are left out here: every
+# code path they run is run by other tests too; the Release suite runs them.
+HEAVY="BdptAnalytic.DeepFurnaceStaysFinite|SharedScenes.PeerBoxPathMatchesMitsubaReference"
+HEAVY="$HEAVY|Ir.ConvergesToBdptAsVplsAreAdded|Rsm.FullGatherIsOneBounceTransport"
+HEAVY="$HEAVY|Bdpt.BeatsPathAtEqualTimeWhenLightArrivesIndirectly"
+HEAVY="$HEAVY|ClampedIr.RemovesEnergyAndCompensationRecoversIt"
+ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 1200 -E "^($HEAVY)\$"
 
 echo "== libFuzzer: ${FUZZ_SECONDS} s per target"
 FUZZ=build-asan/fuzz

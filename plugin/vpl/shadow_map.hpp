@@ -111,6 +111,32 @@ class ShadowMaps {
             &ctx);
     }
 
+    // Maps for vpls[i], i in `which`, keeping the others: incremental IR, where the VPLs that
+    // survive a frame keep their maps (the scene does not move, only the lights).
+    void update(const Host& host, const std::vector<Vpl>& vpls, const std::vector<size_t>& which) {
+        depth_.resize(vpls.size() * size_t(res_) * res_, 0.f);
+        while (frames_.size() < vpls.size())
+            frames_.emplace_back(Vec3(0.f, 0.f, 1.f));
+        for (size_t i : which)
+            frames_[i] = Frame(vpls[i].n);
+        struct Ctx {
+            const Host* host;
+            const std::vector<Vpl>* vpls;
+            const std::vector<size_t>* which;
+            ShadowMaps* self;
+        } ctx{&host, &vpls, &which, this};
+        host.api()->parallel_for(
+            host.api()->ctx, which.size(),
+            [](void* user, uint64_t begin, uint64_t end) {
+                Ctx& c = *static_cast<Ctx*>(user);
+                for (uint64_t k = begin; k < end; ++k) {
+                    size_t i = (*c.which)[k];
+                    c.self->render(*c.host, (*c.vpls)[i], i);
+                }
+            },
+            &ctx);
+    }
+
     int resolution() const { return res_; }
     size_t undefined_maps() const { return undefined_maps_.load(); }
 

@@ -7,6 +7,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -306,4 +307,19 @@ TEST(Cli, AnimateFramesEqualSingleRenders) {
         EXPECT_EQ(a.data, b.data) << "frame " << frame;
     }
     EXPECT_FALSE(exists(dir + "/frame_03.exr"));
+}
+
+// A film whose buffers would not fit in memory is refused before anything is allocated (the
+// loader's own limit, 65536 per side, is checked by the bad-input corpus).
+TEST(Cli, FilmTooLargeForMemoryIsRefusedUpFront) {
+    std::string out = tmp("cli_huge.exr");
+    std::filesystem::remove(out);
+    auto t0 = std::chrono::steady_clock::now();
+    CliRun r = run("render " + box() + " -D res=65536 -o " + out + " -q");
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("the film (65536x65536) needs"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("more than this machine has"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(out));
+    EXPECT_LT(seconds, 30.0) << "refused before rendering or allocating";
 }

@@ -257,12 +257,7 @@ class PlyReader {
                     read_value(p.size, p.is_float, p.is_signed);
                     continue;
                 }
-                // ASCII files can hold anything where a count belongs: check before casting
-                double count = read_value(p.count_size, false, false);
-                if (!(count >= 0 && count <= 1e9) || count != std::floor(count))
-                    fail("face " + std::to_string(i) + " has a list length of " +
-                         std::to_string(count) + ", expected a whole number");
-                uint64_t n = uint64_t(count);
+                uint64_t n = read_list_length(p, "face " + std::to_string(i));
                 if (int(k) != list) {
                     for (uint64_t j = 0; j < n; ++j)
                         read_value(p.size, p.is_float, p.is_signed);
@@ -285,10 +280,19 @@ class PlyReader {
         }
     }
 
+    // ASCII files can hold anything where a count belongs: checked before it is cast.
+    uint64_t read_list_length(const PlyProp& p, const std::string& what) {
+        double count = read_value(p.count_size, false, false);
+        if (!(count >= 0 && count <= 1e9) || count != std::floor(count))
+            fail(what + " has a list length of " + std::to_string(count) +
+                 ", expected a whole number from 0 to 1e9");
+        return uint64_t(count);
+    }
+
     void skip_element(const PlyElement& e) {
         for (uint64_t i = 0; i < e.count; ++i)
             for (const PlyProp& p : e.props) {
-                uint64_t n = p.is_list ? uint64_t(read_value(p.count_size, false, false)) : 1;
+                uint64_t n = p.is_list ? read_list_length(p, e.name + " " + std::to_string(i)) : 1;
                 for (uint64_t j = 0; j < n; ++j)
                     read_value(p.size, p.is_float, p.is_signed);
             }
