@@ -19,6 +19,9 @@ option(GILAB_SANITIZE "Build with -fsanitize=<value> (e.g. address,undefined or 
 if(GILAB_SANITIZE)
   add_compile_options(-fsanitize=${GILAB_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${GILAB_SANITIZE})
+  if(GILAB_SANITIZE MATCHES "thread")
+    add_compile_definitions(GILAB_TSAN) # util/parallel.hpp: std::threads instead of TBB
+  endif()
 endif()
 if(GILAB_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)

@@ -26,6 +26,7 @@ struct RenderContext {
     const std::atomic<bool>* cancel_flag;
     std::atomic<bool> failed{false};
     std::atomic<uint64_t> rays{0}; // folded in by the scheduler from thread_ray_count()
+    int max_threads = 0;           // --threads (0: all cores)
     gl_host_api api{};
 
     std::mutex stats_mutex;

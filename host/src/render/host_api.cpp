@@ -5,7 +5,7 @@
 
 #include "util/log.hpp"
 
-#include <tbb/parallel_for.h>
+#include "util/parallel.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -164,13 +164,12 @@ void next_2d(void* ctx, gl_sampler* s, float* u1, float* u2) {
 
 void parallel_for(void* ctx, uint64_t count, gl_range_fn fn, void* user) {
     RenderContext& c = C(ctx);
-    tbb::parallel_for(
-        tbb::blocked_range<uint64_t>(0, count), [&](const tbb::blocked_range<uint64_t>& r) {
-            _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
-            uint64_t before = thread_ray_count();
-            fn(user, r.begin(), r.end());
-            c.rays += thread_ray_count() - before;
-        });
+    parallel_for_chunks(size_t(count), c.max_threads, [&](size_t begin, size_t end) {
+        _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
+        uint64_t before = thread_ray_count();
+        fn(user, begin, end);
+        c.rays += thread_ray_count() - before;
+    });
 }
 
 int cancelled(void* ctx) {

@@ -6,8 +6,8 @@
 #include "util/error.hpp"
 #include "util/log.hpp"
 
+#include "util/parallel.hpp"
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <unistd.h>
 #include <xmmintrin.h>
@@ -137,6 +137,7 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     RenderContext& ctx = *ctx_;
     Film& film = *film_;
     ctx.integrator = reg.desc->name;
+    ctx.max_threads = opts_.threads;
 
     ErrorSink err;
     const gl_integrator_desc& d = *reg.desc;
@@ -174,16 +175,18 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     while ((timed ? done == 0 || budget_left() : done < spp) &&
            !ctx.api.cancelled(&ctx)) { // timed: at least one pass
         uint32_t count = timed ? pass_spp : std::min(pass_spp, spp - done);
-        tbb::parallel_for(size_t(0), film.tile_count(), [&](size_t i) {
-            if (ctx.api.cancelled(&ctx)) return;
-            _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
-            const Film::Tile& t = film.tile(i);
-            gl_tile tile{uint32_t(t.x0), uint32_t(t.y0), uint32_t(t.x1),
-                         uint32_t(t.y1), uint32_t(i),    t.block};
-            uint64_t before = thread_ray_count();
-            if (d.render_tile(self, &tile, done, count, &err.sink) != GL_OK) ctx.failed = true;
-            ctx.rays += thread_ray_count() - before;
-            progress.tile_done(done, count, ctx.rays.load());
+        parallel_for_chunks(film.tile_count(), opts.threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                if (ctx.api.cancelled(&ctx)) return;
+                _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
+                const Film::Tile& t = film.tile(i);
+                gl_tile tile{uint32_t(t.x0), uint32_t(t.y0), uint32_t(t.x1),
+                             uint32_t(t.y1), uint32_t(i),    t.block};
+                uint64_t before = thread_ray_count();
+                if (d.render_tile(self, &tile, done, count, &err.sink) != GL_OK) ctx.failed = true;
+                ctx.rays += thread_ray_count() - before;
+                progress.tile_done(done, count, ctx.rays.load());
+            }
         });
         if (ctx.failed) break;
         bool interrupted = ctx.api.cancelled(&ctx);
