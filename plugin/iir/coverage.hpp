@@ -137,13 +137,14 @@ class Coverage {
         return std::sqrt(var / double(d.size() - 1)) / mean;
     }
 
-  private:
+    // Distance from p to its nearest VPL (2, the disk's diameter, when there is none).
     double nearest_distance(Point p) const {
         Dt::Vertex_handle v = dt_.nearest_vertex(Dt::Point(p.x, p.y));
         if (v == Dt::Vertex_handle()) return 2.0;
         return std::sqrt(CGAL::squared_distance(v->point(), Dt::Point(p.x, p.y)));
     }
 
+  private:
     // v's distance to its nearest Delaunay neighbour other than `except`.
     double second_nearest(Dt::Vertex_handle v, Dt::Vertex_handle except) const {
         double m = std::numeric_limits<double>::infinity();

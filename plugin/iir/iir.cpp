@@ -15,6 +15,7 @@
 #include "../vpl/shadow_map.hpp"
 
 #include <gilab/plugin.hpp>
+#include <gilab/sampling.hpp>
 
 #include <memory>
 #include <stdexcept>
@@ -38,6 +39,7 @@ const gl_param_def kParams[] = {
      "As clamped_ir: distances below clamping x the scene's bounding radius count as that "
      "distance (0: none)."},
     {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1, "Hide emitters the camera sees directly."},
+    {"seed", GL_PARAM_INT, "0", 0, 1e9, "Seed of the first frame's VPL placement."},
 };
 
 // The light as a point with a normal: its centroid and mean normal, and its power.
@@ -55,7 +57,7 @@ class IncrementalIr final : public Integrator {
           max_additions_(int(p.get_int("max_additions"))),
           sm_res_(int(p.get_int("shadow_map_resolution"))),
           sm_bias_(float(p.get_float("shadow_bias"))), clamping_(float(p.get_float("clamping"))),
-          hide_emitters_(p.get_bool("hide_emitters")) {}
+          hide_emitters_(p.get_bool("hide_emitters")), seed_(uint32_t(p.get_int("seed"))) {}
 
     void preprocess() override {
         gl_vec3 lo, hi;
@@ -66,7 +68,7 @@ class IncrementalIr final : public Integrator {
         maps_ = std::make_unique<ShadowMaps>(host_, std::vector<Vpl>{}, sm_res_, sm_bias_);
         std::vector<size_t> added;
         rebuild_coverage();
-        fill(budget_, added);
+        fill(budget_, added, true);
         finish_frame(added, 0, 0);
     }
 
@@ -190,10 +192,24 @@ class IncrementalIr final : public Integrator {
         return n;
     }
 
-    // Adds up to `n` VPLs, each at the current thinnest place.
-    void fill(int n, std::vector<size_t>& added) {
+    // Adds up to `n` VPLs, each at the current thinnest place. The first frame starts from
+    // nothing: there each VPL is the best of 8 random candidates (Mitchell's blue noise), as
+    // even as the greedy choice but without its regular rings, which line up with the scene.
+    void fill(int n, std::vector<size_t>& added, bool from_scratch = false) {
+        gl_sampler smp;
         for (int k = 0; k < n; ++k) {
-            std::optional<iir::Coverage::Hole> hole = coverage_.thinnest();
+            std::optional<iir::Coverage::Hole> hole;
+            if (from_scratch) {
+                host_.sampler_start(smp, uint32_t(k), 0xffffff00u - seed_, 0);
+                for (int c = 0; c < 8; ++c) {
+                    Vec2 d = square_to_uniform_disk_concentric(host_.next_2d(smp));
+                    iir::Coverage::Point p{d.x, d.y};
+                    double r = coverage_.nearest_distance(p);
+                    if (!hole || r > hole->radius) hole = iir::Coverage::Hole{p, r};
+                }
+            } else {
+                hole = coverage_.thinnest();
+            }
             if (!hole) break;
             size_t i = free_slot();
             Slot& s = slots_[i];
@@ -250,6 +266,7 @@ class IncrementalIr final : public Integrator {
     int budget_, max_removals_, max_additions_, sm_res_;
     float sm_bias_, clamping_, dmin2_ = 0.f;
     bool hide_emitters_;
+    uint32_t seed_;
     LightView light_;
     std::vector<Slot> slots_;
     std::vector<Vpl> vpls_; // by slot

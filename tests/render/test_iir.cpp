@@ -59,7 +59,7 @@ TEST(Iir, SixtyFrameOrbitKeepsBudgetCoverageAndAgreesWithRecomputedIr) {
         EXPECT_GE(r.stats.at("vpl_count"), 0.9 * budget) << "frame " << f;
         worst_spread = std::max(worst_spread, r.stats.at("coverage_nn_spread"));
         EXPECT_EQ(r.nonfinite, 0u);
-        if (f % 20 == 10) {
+        if (f % 10 == 0) { // every tenth frame (the first is a fresh instance)
             // clamped instant radiosity from scratch (one bounce, the same clamping and budget of
             // light paths) over 12 seeds: the spread of its block means is the statistics the
             // frame is held to
