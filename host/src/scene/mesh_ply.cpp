@@ -1,6 +1,7 @@
 #include "scene/mesh_io.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -220,12 +221,7 @@ class PlyReader {
             for (size_t k = 0; k < e.props.size(); ++k) {
                 const PlyProp& p = e.props[k];
                 if (p.is_list) {
-                    // ASCII files can hold anything where a count belongs: check before casting
-                    double count = read_value(p.count_size, false, false);
-                    if (!(count >= 0 && count <= 1e9) || count != std::floor(count))
-                        fail("face " + std::to_string(i) + " has a list length of " +
-                             std::to_string(count) + ", expected a whole number");
-                    uint64_t n = uint64_t(count);
+                    uint64_t n = read_list_length(p, "vertex " + std::to_string(i));
                     for (uint64_t j = 0; j < n; ++j)
                         read_value(p.size, p.is_float, p.is_signed);
                     row[k] = 0;
@@ -269,9 +265,8 @@ class PlyReader {
                 for (uint64_t j = 0; j < n; ++j) {
                     double idx = read_value(p.size, p.is_float, p.is_signed);
                     if (!(idx >= 0) || idx >= double(m.p.size()) || idx != std::floor(idx))
-                        fail("face " + std::to_string(i) + " has vertex index " +
-                             std::to_string(int64_t(idx)) + " out of range [0, " +
-                             std::to_string(m.p.size()) + ")");
+                        fail("face " + std::to_string(i) + " has vertex index " + number(idx) +
+                             " out of range [0, " + std::to_string(m.p.size()) + ")");
                     poly.push_back(uint32_t(idx));
                 }
                 for (size_t j = 1; j + 1 < poly.size(); ++j)
@@ -280,16 +275,24 @@ class PlyReader {
         }
     }
 
+    // A value as the file has it (any double: never cast to an integer for a message).
+    static std::string number(double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.17g", v);
+        return buf;
+    }
+
     // ASCII files can hold anything where a count belongs: checked before it is cast.
     uint64_t read_list_length(const PlyProp& p, const std::string& what) {
         double count = read_value(p.count_size, false, false);
         if (!(count >= 0 && count <= 1e9) || count != std::floor(count))
-            fail(what + " has a list length of " + std::to_string(count) +
+            fail(what + " has a list length of " + number(count) +
                  ", expected a whole number from 0 to 1e9");
         return uint64_t(count);
     }
 
     void skip_element(const PlyElement& e) {
+        if (e.props.empty()) return; // nothing stored, however many it declares
         for (uint64_t i = 0; i < e.count; ++i)
             for (const PlyProp& p : e.props) {
                 uint64_t n = p.is_list ? read_list_length(p, e.name + " " + std::to_string(i)) : 1;
