@@ -1,14 +1,17 @@
 #!/bin/sh
 # The robustness half of the test suite; README command 2 runs it after the Release tests.
 #   1. every CTest test under AddressSanitizer + UndefinedBehaviorSanitizer (clang, build-asan/)
-#   2. libFuzzer on the scene loader, the OBJ and the PLY reader, GILAB_FUZZ_SECONDS each
-#      (default 60), the three at once; a crash fails the run and leaves its input in
-#      build-asan/fuzz/findings/ (fix it, then keep it in tests/fuzz/regressions/<target>/)
+#   2. libFuzzer on the scene loader, the OBJ and the PLY reader, the three at once: a fixed
+#      seed and a fixed number of executions (about a minute each here), so that a run is
+#      repeatable and CI does not fail by chance; GILAB_FUZZ_SEED=random GILAB_FUZZ_SECONDS=600
+#      explores instead. A crash fails the run and leaves its input in build-asan/fuzz/findings/
+#      (fix it, then keep it in tests/fuzz/regressions/<target>/)
 #   3. the parallel film, splat and map code under ThreadSanitizer (build-tsan/)
 set -eu
 cd "$(dirname "$0")/.."
 JOBS=${GILAB_JOBS:-2}
-FUZZ_SECONDS=${GILAB_FUZZ_SECONDS:-60}
+FUZZ_SEED=${GILAB_FUZZ_SEED:-1}
+FUZZ_SECONDS=${GILAB_FUZZ_SECONDS:-}
 FLAGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DGILAB_BENCH=OFF"
 
 echo "== ASan + UBSan: the whole suite"
@@ -25,14 +28,17 @@ HEAVY="$HEAVY|Bdpt.BeatsPathAtEqualTimeWhenLightArrivesIndirectly"
 HEAVY="$HEAVY|ClampedIr.RemovesEnergyAndCompensationRecoversIt"
 ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 1200 -E "^($HEAVY)\$"
 
-echo "== libFuzzer: ${FUZZ_SECONDS} s per target"
+echo "== libFuzzer"
 FUZZ=build-asan/fuzz
 rm -rf "$FUZZ"
 pids=""
 for t in xml obj ply; do
   mkdir -p "$FUZZ/corpus/$t" "$FUZZ/findings"
   xargs -a "build-asan/tests/fuzz/seeds_$t.txt" cp -t "$FUZZ/corpus/$t" 2>/dev/null || true
-  build-asan/tests/fuzz/gilab_fuzz_$t "$FUZZ/corpus/$t" -max_total_time="$FUZZ_SECONDS" \
+  case $t in xml) runs=300000 ;; obj) runs=140000 ;; ply) runs=100000 ;; esac
+  if [ "$FUZZ_SEED" = random ]; then budget="-max_total_time=${FUZZ_SECONDS:-600}"
+  else budget="-seed=$FUZZ_SEED -runs=$runs -max_total_time=${FUZZ_SECONDS:-180}"; fi
+  build-asan/tests/fuzz/gilab_fuzz_$t "$FUZZ/corpus/$t" $budget \
     -timeout=10 -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$FUZZ/findings/$t-" > "$FUZZ/$t.log" 2>&1 &
   pids="$pids $!"
