@@ -147,11 +147,9 @@ class ShadowMaps {
     // slope-scaled bias on top of the relative one.
     bool lit(float stored, float dist, float cos_receiver) const {
         float slack = stored * bias_ + 1e-6f * dist;
-        if (slope_ > 0.f) {
-            float c = std::clamp(cos_receiver, 0.1f, 1.f);
-            slack += slope_ * dist * std::sqrt(1.f - c * c) / c;
-        }
-        return dist <= stored + slack;
+        if (dist <= stored + slack) return true; // most lookups: no square root needed
+        float c = std::clamp(cos_receiver, 0.1f, 1.f);
+        return dist <= stored + slack + slope_ * dist * std::sqrt(1.f - c * c) / c;
     }
 
     // The texel of local direction l (l.z > 0), or -1 outside the paraboloid's disk.

@@ -34,7 +34,7 @@ TEST(Ism, ApproachesRayVisibilityAsPointsGrow) {
             prev = e.rel_mse;
             EXPECT_EQ(ism.nonfinite, 0u);
         }
-        // measured 1.6e-4 (ir) with 4000 points per VPL; a map without its holes filled, or
+        // measured 2.4e-4 (ir) with 4000 points per VPL; a map without its holes filled, or
         // without the slope bias, is above 1e-2
         EXPECT_LT(prev, 1e-3) << flavor;
     }

@@ -323,3 +323,23 @@ TEST(Cli, FilmTooLargeForMemoryIsRefusedUpFront) {
     EXPECT_FALSE(exists(out));
     EXPECT_LT(seconds, 30.0) << "refused before rendering or allocating";
 }
+
+// Malformed compare and animate options: a clear message, exit 1, no report folder.
+TEST(Cli, CompareAndAnimateRefuseMalformedOptions) {
+    std::string dir = tmp("cli_bad_compare");
+    std::filesystem::remove_all(dir);
+    CliRun r = run("compare " + box() + " --integrator ir:64 --reference-time 1 -o " + dir);
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("integrator sweep 'ir:64': '64' has no name="), std::string::npos)
+        << r.output;
+    r = run("compare " + box() + " --integrator bdpt --time-budgets 1,x -o " + dir);
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("'x' is not a positive number"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(dir));
+
+    r = run("animate " + box() + " --frames 2 -D light_x=0,1:1 -o " + tmp("cli_bad_anim.exr"));
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("both ends of a range need as many numbers"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(exists(tmp("cli_bad_anim_0000.exr")));
+}

@@ -1,34 +1,25 @@
 #include "animate.hpp"
 
+#include "scene/loader.hpp"
+#include "scene/properties.hpp"
 #include "util/error.hpp"
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <sstream>
 
 namespace gilab {
 
 namespace {
 
+// The scene format's own number lists (commas or spaces); nullopt for anything else.
 std::optional<std::vector<double>> numbers(const std::string& s) {
-    std::vector<double> out;
-    std::stringstream in(s);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-        size_t used = 0;
-        try {
-            out.push_back(std::stod(item, &used));
-        } catch (const std::exception&) {
-            return std::nullopt;
-        }
-        while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used])))
-            ++used;
-        if (used != item.size() || !std::isfinite(out.back())) return std::nullopt;
+    try {
+        std::vector<double> out = parse_float_list(s, {});
+        if (!out.empty()) return out;
+    } catch (const SceneError&) {
     }
-    if (out.empty()) return std::nullopt;
-    return out;
+    return std::nullopt;
 }
 
 std::string format(const std::vector<double>& v) {
@@ -67,16 +58,14 @@ bool same_camera(const Camera& a, const Camera& b) {
 } // namespace
 
 FrameDefines::FrameDefines(const std::vector<std::string>& defines) {
-    for (const std::string& d : defines) {
-        size_t eq = d.find('=');
-        if (eq == std::string::npos || eq == 0) throw Error("-D needs name=value, got '" + d + "'");
-        std::string name = d.substr(0, eq), value = d.substr(eq + 1);
+    for (const auto& [name, value] : parse_defines(defines)) {
         size_t colon = value.find(':');
         if (colon != std::string::npos) {
             auto a = numbers(value.substr(0, colon)), b = numbers(value.substr(colon + 1));
             if (a && b) {
                 if (a->size() != b->size())
-                    throw Error("-D " + d + ": both ends of a range need as many numbers");
+                    throw Error("-D " + name + "=" + value +
+                                ": both ends of a range need as many numbers");
                 ranges_[name] = {*a, *b};
                 continue;
             }

@@ -100,19 +100,20 @@ void write_outputs(const std::string& base, const RenderResult& r, const Scene& 
     }
 }
 
-int cmd_render(const RenderArgs& a) {
-    if (a.quiet) set_log_verbosity(LogLevel::Warn);
+// The scene-loading options of render and animate, with the given -D values.
+LoadOptions load_options(const RenderArgs& a, std::map<std::string, std::string> defines) {
     LoadOptions lo;
-    for (const std::string& d : a.defines) {
-        size_t eq = d.find('=');
-        if (eq == std::string::npos || eq == 0) throw Error("-D needs name=value, got '" + d + "'");
-        lo.defines[d.substr(0, eq)] = d.substr(eq + 1);
-    }
+    lo.defines = std::move(defines);
     lo.allow_unused = a.allow_unused;
     if (!a.integrator.empty()) lo.integrator = a.integrator;
     if (a.spp > 0) lo.spp = a.spp;
     if (a.seed >= 0) lo.seed = uint64_t(a.seed);
-    Scene scene = load_scene(a.scene, lo);
+    return lo;
+}
+
+int cmd_render(const RenderArgs& a) {
+    if (a.quiet) set_log_verbosity(LogLevel::Warn);
+    Scene scene = load_scene(a.scene, load_options(a, parse_defines(a.defines)));
 
     PluginRegistry plugins;
     plugins.find_or_load(scene.integrator.type, PluginRegistry::search_path(a.plugin_paths));
@@ -179,13 +180,7 @@ int cmd_animate(const RenderArgs& a, int frames) {
     RenderSession session(plugins, ro);
     std::optional<Scene> previous;
     for (int f = 0; f < frames; ++f) {
-        LoadOptions lo;
-        lo.defines = defines.at(f, frames);
-        lo.allow_unused = a.allow_unused;
-        if (!a.integrator.empty()) lo.integrator = a.integrator;
-        if (a.spp > 0) lo.spp = a.spp;
-        if (a.seed >= 0) lo.seed = uint64_t(a.seed);
-        Scene scene = load_scene(a.scene, lo);
+        Scene scene = load_scene(a.scene, load_options(a, defines.at(f, frames)));
         if (f == 0)
             plugins.find_or_load(scene.integrator.type,
                                  PluginRegistry::search_path(a.plugin_paths));

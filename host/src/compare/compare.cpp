@@ -77,11 +77,6 @@ class RunProgress {
     bool quiet_, tty_;
 };
 
-struct Job {
-    CompareRow row;
-    int index = 0;
-};
-
 // The arguments every child render shares.
 std::vector<std::string> common_render_args(const CompareArgs& a) {
     std::vector<std::string> v = {"render", a.scene, "-q"};
@@ -97,16 +92,6 @@ std::vector<std::string> common_render_args(const CompareArgs& a) {
     if (a.display.exposure != 0.f)
         v.insert(v.end(), {"--exposure", std::to_string(a.display.exposure)});
     return v;
-}
-
-std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines) {
-    std::map<std::string, std::string> out;
-    for (const std::string& d : defines) {
-        size_t eq = d.find('=');
-        if (eq == std::string::npos || eq == 0) throw Error("-D needs name=value, got '" + d + "'");
-        out[d.substr(0, eq)] = d.substr(eq + 1);
-    }
-    return out;
 }
 
 // The given reference, else the cached one, else a fresh render that is then cached.
@@ -236,23 +221,21 @@ int run_compare(const CompareArgs& a, const std::string& command_line,
     report.reference = obtain_reference(a, scene, out, ref, ref_var);
     write_display((out / "reference.png").string(), ref, a.display);
 
-    std::vector<Job> jobs;
+    std::vector<CompareRow> jobs; // the rows to be, filled in as they run
     for (const auto& [c, budgets] : configs)
         for (double b : budgets) {
-            Job j;
-            j.index = int(jobs.size());
-            j.row.id = row_id(j.index, c.family);
-            j.row.family = c.family;
-            j.row.spec = c.spec;
-            j.row.label = c.label + (b > 0 ? " @ " + format_seconds(b) : "");
-            j.row.time_budget = b;
-            jobs.push_back(j);
+            CompareRow row;
+            row.id = row_id(int(jobs.size()), c.family);
+            row.family = c.family;
+            row.spec = c.spec;
+            row.label = c.label + (b > 0 ? " @ " + format_seconds(b) : "");
+            row.time_budget = b;
+            jobs.push_back(row);
         }
 
     RunProgress progress(jobs.size() * size_t(a.repeat), a.quiet);
     size_t step = 0;
-    for (Job& j : jobs) {
-        CompareRow& row = j.row;
+    for (CompareRow& row : jobs) {
         std::vector<double> render_s, wall_s, cpu_s;
         for (int rep = 0; rep < a.repeat && !cancel; ++rep, ++step) {
             progress.start(step,

@@ -214,6 +214,16 @@ void Loader::build_sensor(const XmlNode& node) {
     finish(p);
 }
 
+std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines) {
+    std::map<std::string, std::string> out;
+    for (const std::string& d : defines) {
+        size_t eq = d.find('=');
+        if (eq == std::string::npos || eq == 0) throw Error("-D needs name=value, got '" + d + "'");
+        out[d.substr(0, eq)] = d.substr(eq + 1);
+    }
+    return out;
+}
+
 IntegratorDesc parse_integrator_spec(const std::string& spec) {
     IntegratorDesc d;
     size_t colon = spec.find(':');

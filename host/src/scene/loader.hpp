@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gilab {
 
@@ -23,6 +24,10 @@ struct LoadOptions {
 Scene load_scene(const std::string& path, const LoadOptions& options);
 Scene load_scene_string(const std::string& xml, const std::string& virtual_path,
                         const LoadOptions& options);
+
+// -D name=value options as a map (the later of two equal names wins); throws Error naming a
+// malformed one.
+std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines);
 
 // Parses "type:k=v,k=v" into an integrator description (values typed by their spelling:
 // true/false, integers, floats, else strings). Sweeps (k=1,2,3) are the compare tool's business.

@@ -223,8 +223,8 @@ typedef struct gl_host_api {
     /* v3: a contribution that is NaN or infinite, with where it arose: the film position it
      * goes to, the path depth (segments; -1 unknown) and the term ("nee", "emitter hit",
      * "s2_t3", ...). The value itself still goes to the film, which drops and counts it. */
-    void (*report_nonfinite)(void* ctx, float film_x, float film_y, int32_t depth,
-                             const char* term, gl_color value);
+    void (*report_nonfinite)(void* ctx, float film_x, float film_y, int32_t depth, const char* term,
+                             gl_color value);
     /* v3: a point uniformly distributed over the area of all the scene's surfaces (density
      * 1 / total area; total_area receives it); 0 when the scene has no surface or the host
      * does not offer this. */
