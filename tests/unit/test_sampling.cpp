@@ -260,3 +260,30 @@ TEST(Sampler, DeterministicAndStratified) {
     for (int c : strata)
         EXPECT_EQ(c, 1); // one sample per stratum in each dimension
 }
+
+// The independent sampler draws a 2D sample from one hash: its two halves must be jointly
+// uniform (a 32 x 32 histogram), and independent of the next draw of the same stream.
+TEST(Sampler, IndependentPairsAreJointlyUniform) {
+    SamplerDesc d;
+    d.type = "independent";
+    d.sample_count = 1;
+    Sampler s(d);
+    constexpr int kBins = 32;
+    std::vector<double> joint(kBins * kBins, 0.0), next(kBins * kBins, 0.0);
+    int n = 0;
+    for (uint32_t y = 0; y < 250; ++y)
+        for (uint32_t x = 0; x < 400; ++x, ++n) {
+            gl_sampler st;
+            s.start(st, x, y, 0);
+            float u1, u2;
+            s.next_2d(st, u1, u2);
+            float u3 = s.next_1d(st);
+            ASSERT_TRUE(u1 >= 0.f && u1 < 1.f && u2 >= 0.f && u2 < 1.f);
+            joint[size_t(u1 * kBins) * kBins + size_t(u2 * kBins)] += 1;
+            next[size_t(u2 * kBins) * kBins + size_t(u3 * kBins)] += 1;
+        }
+    std::vector<double> expected(kBins * kBins, double(n) / (kBins * kBins));
+    Chi2Result a = chi2_test(joint, expected), b = chi2_test(next, expected);
+    EXPECT_GT(a.p_value, kAlpha) << a.summary();
+    EXPECT_GT(b.p_value, kAlpha) << b.summary();
+}

@@ -1,54 +1,55 @@
 #include "accel.hpp"
 
+#include "render/geometry.hpp"
+
 #include "util/error.hpp"
 
 #include <embree3/rtcore.h>
+#include <sys/mman.h>
 
 #include <cmath>
-#include <limits>
 #include <string>
 #include <vector>
 
 namespace gilab {
 
-namespace {
-// pbrt's gamma(n): bound on the relative error of n floating-point operations.
-constexpr float gamma_n(int n) {
-    constexpr float eps = std::numeric_limits<float>::epsilon() * 0.5f;
-    return (n * eps) / (1 - n * eps);
-}
-} // namespace
+// The triangle records of all shapes in one allocation. Large tables are mapped on 2 MiB
+// pages where the kernel allows it: a hit on a large mesh touches a random record, and with
+// 4 KiB pages most of those accesses would also miss the TLB.
+class TriangleTable {
+  public:
+    TriangleTable() = default;
+    TriangleTable(const TriangleTable&) = delete;
+    TriangleTable& operator=(const TriangleTable&) = delete;
+    ~TriangleTable() {
+        if (data_) munmap(data_, bytes_);
+    }
+    void allocate(size_t n) {
+        constexpr size_t kHuge = size_t(2) << 20;
+        if (n == 0) return;
+        bytes_ = (n * sizeof(TriangleRecord) + kHuge - 1) / kHuge * kHuge;
+        void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (p == MAP_FAILED) throw Error("out of memory for " + std::to_string(n) + " triangles");
+        madvise(p, bytes_, MADV_HUGEPAGE); // advice only: without it the table still works
+        data_ = static_cast<TriangleRecord*>(p);
+    }
+    TriangleRecord* data() const { return data_; }
+
+  private:
+    TriangleRecord* data_ = nullptr;
+    size_t bytes_ = 0;
+};
 
 struct Accel::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
     std::vector<uint32_t> geom_to_shape;
+    TriangleTable triangles;
+    std::vector<size_t> first_triangle; // per shape: its records' offset in `triangles`
+    const TriangleRecord* record(uint32_t geom, uint32_t prim) const {
+        return triangles.data() + first_triangle[geom_to_shape[geom]] + prim;
+    }
 };
-
-gl_point shape_point(const Shape& s, uint32_t prim, float b1, float b2) {
-    const glm::uvec3& t = s.mesh.tris[prim];
-    Vec3 p0 = s.mesh.p[t.x], p1 = s.mesh.p[t.y], p2 = s.mesh.p[t.z];
-    float b0 = 1.f - b1 - b2;
-    Vec3 p = b0 * p0 + b1 * p1 + b2 * p2;
-    Vec3 err = gamma_n(7) * (glm::abs(b0 * p0) + glm::abs(b1 * p1) + glm::abs(b2 * p2));
-    // Embree's own ray-triangle test rounds relative to the vertices' magnitude on every axis;
-    // without this term a point on an axis-aligned plane through 0 would get no offset at all.
-    Vec3 m = glm::max(glm::abs(p0), glm::max(glm::abs(p1), glm::abs(p2)));
-    err += Vec3(gamma_n(7) * std::max(m.x, std::max(m.y, m.z)));
-    Vec3 n = glm::cross(p1 - p0, p2 - p0);
-    float len2 = glm::dot(n, n);
-    n = len2 > 0.f ? n * (1.f / std::sqrt(len2)) : Vec3(0.f, 0.f, 1.f);
-    if (s.flip_normals) n = -n;
-    return {to_gl(p), to_gl(n), to_gl(err)};
-}
-
-gl_point sphere_point(const Shape& s, Vec3 d) {
-    Vec3 n = glm::normalize(d);
-    Vec3 p = s.center + s.radius * n;
-    Vec3 err = gamma_n(5) * (glm::abs(p) + glm::abs(s.center) + Vec3(s.radius));
-    if (s.flip_normals) n = -n;
-    return {to_gl(p), to_gl(n), to_gl(err)};
-}
 
 Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene) {
     impl_->device = rtcNewDevice(nullptr);
@@ -57,11 +58,20 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
     impl_->scene = rtcNewScene(impl_->device);
     rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
     rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+    size_t total = 0;
+    for (const Shape& s : scene.shapes) {
+        impl_->first_triangle.push_back(total);
+        if (s.kind == Shape::Kind::Triangles) total += s.mesh.tris.size();
+    }
+    impl_->triangles.allocate(total);
     for (uint32_t i = 0; i < scene.shapes.size(); ++i) {
         const Shape& s = scene.shapes[i];
         RTCGeometry g;
         if (s.kind == Shape::Kind::Triangles) {
             if (s.mesh.tris.empty()) continue;
+            TriangleRecord* recs = impl_->triangles.data() + impl_->first_triangle[i];
+            for (uint32_t t = 0; t < s.mesh.tris.size(); ++t)
+                recs[t] = triangle_record(s, t);
             g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
             // Embree reads our arrays in place: one copy of the mesh, and the vertices it just
             // tested are still in cache when the hit record is built from them.
@@ -120,21 +130,20 @@ void Accel::fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl
         hit.v = std::acos(std::clamp(d.z, -1.f, 1.f)) * kInvPi;
         return;
     }
-    gl_point pt = shape_point(s, prim, b1, b2);
+    const TriangleRecord& r = impl_->triangles.data()[impl_->first_triangle[shape] + prim];
+    gl_point pt = triangle_point(r, b1, b2);
     hit.p = pt.p;
     hit.p_error = pt.p_error;
     hit.ng = pt.n;
-    const glm::uvec3& tri = s.mesh.tris[prim];
     float b0 = 1.f - b1 - b2;
-    Vec3 ns = to_vec(pt.n);
+    hit.ns = pt.n;
     if (!s.mesh.n.empty()) {
-        Vec3 n = b0 * s.mesh.n[tri.x] + b1 * s.mesh.n[tri.y] + b2 * s.mesh.n[tri.z];
+        Vec3 n = b0 * s.mesh.n[r.v.x] + b1 * s.mesh.n[r.v.y] + b2 * s.mesh.n[r.v.z];
         float len = glm::length(n);
-        if (len > 0.f) ns = (s.flip_normals ? -n : n) / len;
+        if (len > 0.f) hit.ns = to_gl((s.flip_normals ? -n : n) / len);
     }
-    hit.ns = to_gl(ns);
     if (!s.mesh.uv.empty()) {
-        Vec2 uv = b0 * s.mesh.uv[tri.x] + b1 * s.mesh.uv[tri.y] + b2 * s.mesh.uv[tri.z];
+        Vec2 uv = b0 * s.mesh.uv[r.v.x] + b1 * s.mesh.uv[r.v.y] + b2 * s.mesh.uv[r.v.z];
         hit.u = uv.x;
         hit.v = uv.y;
     } else {
@@ -205,6 +214,10 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
         rtcInitIntersectContext(&ctx);
         ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
         rtcIntersect1M(impl_->scene, &ctx, rh, m, sizeof(RTCRayHit));
+        // Ask for every hit's record before building any: the misses overlap.
+        for (uint32_t i = 0; i < m; ++i)
+            if (rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID)
+                __builtin_prefetch(impl_->record(rh[i].hit.geomID, rh[i].hit.primID));
         for (uint32_t i = 0; i < m; ++i) {
             did_hit[base + i] = rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
             if (did_hit[base + i])

@@ -35,8 +35,4 @@ class Accel {
     const Scene& scene_;
 };
 
-// Point on a shape's surface: position, geometric normal and error bound.
-gl_point shape_point(const Shape& s, uint32_t prim, float b1, float b2);
-gl_point sphere_point(const Shape& s, Vec3 dir_from_center);
-
 } // namespace gilab

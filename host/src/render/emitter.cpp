@@ -1,7 +1,7 @@
 // Emitters: area (on meshes and spheres), point, spot, constant environment, directional.
 // Direct sampling returns solid-angle densities seen from the reference point; emitter rays
 // return area and direction densities separately, as bidirectional methods need them.
-#include "render/accel.hpp"
+#include "render/geometry.hpp"
 #include "render/shading.hpp"
 
 #include <gilab/sampling.hpp>
@@ -110,7 +110,8 @@ gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out) {
             *uv_out =
                 (1.f - b.x - b.y) * s.mesh.uv[t.x] + b.x * s.mesh.uv[t.y] + b.y * s.mesh.uv[t.z];
     }
-    return shape_point(s, uint32_t(tri), b.x, b.y);
+    return s.emitter_triangles.empty() ? shape_point(s, uint32_t(tri), b.x, b.y)
+                                       : triangle_point(s.emitter_triangles[tri], b.x, b.y);
 }
 
 bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, Vec2 u,

@@ -1,6 +1,7 @@
 #include "film.hpp"
 
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -36,8 +37,8 @@ float FilterDesc::eval(float dx, float dy) const {
 
 double Film::bytes_needed(const FilmDesc& d) {
     double pixels = double(d.width) * double(d.height);
-    // accumulation, blocks with margins, splats (this pass and total), batch sums, one pass
-    return pixels * (kStride * 8.0 + kStride * 4.0 * 1.5 + 3 * 4.0 + 3 * 8.0 + 6 * 8.0 + 4 * 8.0);
+    // accumulation, blocks with margins, splats (this pass and total), batch sums
+    return pixels * (kStride * 8.0 + kStride * 4.0 * 1.5 + 3 * 4.0 + 3 * 8.0 + 6 * 8.0);
 }
 
 Film::Film(const FilmDesc& desc)
@@ -135,31 +136,42 @@ void Film::splat(float fx, float fy, Color v) {
 }
 
 void Film::end_pass(uint32_t pass_spp) {
-    size_t n = size_t(desc_.width) * desc_.height;
-    std::vector<double> pass(n * 4, 0.0); // w, wr, wg, wb of this pass
-    for (Block* b : blocks_) {
-        for (int y = 0; y < b->h; ++y)
-            for (int x = 0; x < b->w; ++x) {
-                float* s = &b->data[(size_t(y) * b->w + x) * kStride];
-                size_t i = size_t(y + b->y0) * desc_.width + (x + b->x0);
-                double* d = &accum_[i * kStride];
-                for (int k = 0; k < kStride; ++k)
-                    d[k] += s[k];
-                for (int k = 0; k < 4; ++k)
-                    pass[i * 4 + k] += s[k];
-                std::fill(s, s + kStride, 0.f);
-            }
-    }
+    // Row by row in parallel: a film row gathers its pixels from every block that covers it,
+    // in tile order, so no two threads write one pixel and the sums do not depend on them.
     double nk = pass_spp;
-    for (size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) {
-            double sp = splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed);
-            splat_total_[i * 3 + c] += sp;
-            double p = (pass[i * 4] > 0 ? pass[i * 4 + 1 + c] / pass[i * 4] : 0.0) +
-                       (nk > 0 ? sp / nk : 0.0);
-            batch_[i * 6 + c] += nk * p;
-            batch_[i * 6 + 3 + c] += nk * p * p;
+    parallel_for_chunks(size_t(desc_.height), 0, [&](size_t y_begin, size_t y_end) {
+        std::vector<double> pass(size_t(desc_.width) * 4); // w, wr, wg, wb of this pass
+        for (int y = int(y_begin); y < int(y_end); ++y) {
+            std::fill(pass.begin(), pass.end(), 0.0);
+            for (Block* b : blocks_) {
+                if (y < b->y0 || y >= b->y0 + b->h) continue;
+                for (int x = 0; x < b->w; ++x) {
+                    float* s = &b->data[(size_t(y - b->y0) * b->w + x) * kStride];
+                    size_t i = size_t(y) * desc_.width + (x + b->x0);
+                    double* d = &accum_[i * kStride];
+                    for (int k = 0; k < kStride; ++k)
+                        d[k] += s[k];
+                    for (int k = 0; k < 4; ++k)
+                        pass[(x + b->x0) * 4 + k] += s[k];
+                    std::fill(s, s + kStride, 0.f);
+                }
+            }
+            bool splats = splats_used_.load(std::memory_order_relaxed);
+            for (int x = 0; x < desc_.width; ++x) {
+                size_t i = size_t(y) * desc_.width + x;
+                const double* pw = &pass[size_t(x) * 4];
+                for (int c = 0; c < 3; ++c) {
+                    // the exchange is a locked instruction: only for integrators that splat
+                    double sp =
+                        splats ? splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed) : 0.0;
+                    splat_total_[i * 3 + c] += sp;
+                    double p = (pw[0] > 0 ? pw[1 + c] / pw[0] : 0.0) + (nk > 0 ? sp / nk : 0.0);
+                    batch_[i * 6 + c] += nk * p;
+                    batch_[i * 6 + 3 + c] += nk * p * p;
+                }
+            }
         }
+    });
     ++passes_;
     samples_ += pass_spp;
 }

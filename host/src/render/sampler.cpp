@@ -4,15 +4,6 @@
 
 namespace gilab {
 
-uint64_t mix64(uint64_t x) { // splitmix64 finalizer
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ull;
-    x ^= x >> 27;
-    x *= 0x94d049bb133111ebull;
-    x ^= x >> 31;
-    return x;
-}
-
 uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {
     uint32_t w = l - 1;
     w |= w >> 1;
@@ -83,6 +74,14 @@ float Sampler::next_1d(gl_sampler& s) const {
 }
 
 void Sampler::next_2d(gl_sampler& s, float& u1, float& u2) const {
+    if (kind_ == Kind::Independent) { // one mix, two disjoint 24-bit fields of it
+        uint64_t dim = s.words[2];
+        s.words[2] += 2;
+        uint64_t h = mix64(s.words[0] + (dim + 1) * 0x9e3779b97f4a7c15ull);
+        u1 = to_unit(h);
+        u2 = float((h >> 16) & 0xffffffu) * 0x1p-24f;
+        return;
+    }
     u1 = next_1d(s);
     u2 = next_1d(s);
 }

@@ -1,5 +1,6 @@
 #include "scene.hpp"
 
+#include "render/geometry.hpp"
 #include "render/shading.hpp"
 
 #include <cmath>
@@ -98,6 +99,12 @@ void Scene::finalize() {
     bounds_lo = lo;
     bounds_hi = hi;
     recenter();
+    for (Shape& s : shapes) { // after recentring: records hold positions
+        s.emitter_triangles.clear();
+        if (s.emitter >= 0 && s.kind == Shape::Kind::Triangles)
+            for (uint32_t t = 0; t < s.mesh.tris.size(); ++t)
+                s.emitter_triangles.push_back(triangle_record(s, t));
+    }
 
     std::vector<double> areas;
     for (const Shape& s : shapes)

@@ -51,6 +51,17 @@ struct Mesh {
     std::vector<glm::uvec3> tris;
 };
 
+// What a hit record needs of one triangle, precomputed into one cache line: a hit then costs
+// one memory access instead of an index fetch followed by three vertex fetches, and no
+// cross product or square root.
+struct alignas(64) TriangleRecord {
+    Vec3 p0, e1, e2; // vertex 0 and the edges to vertices 1 and 2
+    Vec3 ng;         // unit geometric normal, flip_normals applied
+    float err;       // conservative absolute error bound of an interpolated position, any axis
+    glm::uvec3 v;    // vertex indices, for interpolated shading normals and uv
+};
+static_assert(sizeof(TriangleRecord) == 64, "one cache line per triangle");
+
 struct Shape {
     enum class Kind { Triangles, Sphere };
     Kind kind = Kind::Triangles;
@@ -61,8 +72,9 @@ struct Shape {
     int bsdf = -1;
     int emitter = -1;
     double area = 0;
-    Distribution1D triangle_area; // for sampling points on an emitting mesh
-    std::string name;             // for messages
+    Distribution1D triangle_area;                  // for sampling points on an emitting mesh
+    std::vector<TriangleRecord> emitter_triangles; // an emitting mesh's records, for sampling
+    std::string name;                              // for messages
 };
 
 struct Emitter {
