@@ -10,6 +10,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # -O3 and never fast-math: the estimators rely on IEEE semantics (NaN checks, infinities).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# Neither changes a result: math functions set no errno, and floating-point exception flags,
+# which gilab never reads (non-finite values are caught by value), are not side effects the
+# compiler must keep (clang's default). Branch-free loops then vectorize, sqrt inlines.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 # -Wno-restrict: GCC 12 reports false overlaps in std::string concatenation at -O3 (GCC PR 105329).
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 

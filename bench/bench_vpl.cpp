@@ -1,7 +1,7 @@
 // gilab_bench_vpl: VPL generation time, gather cost per VPL per megapixel with ray and with
 // shadow-map visibility, the gather's shadow-ray rate against raw rtcOccluded1 measured in the
 // same run, and shadow maps' speed-up and relMSE against exact visibility.
-// Usage: gilab_bench_vpl [--vpl-paths N] [--shadow-map-resolution R]
+// Usage: gilab_bench_vpl [--vpls N] [--shadow-map-resolution R]
 #include "bench_common.hpp"
 #include "compare/metrics.hpp"
 #include "plugins/registry.hpp"
@@ -9,6 +9,7 @@
 #include "render/renderer.hpp"
 #include "scene/loader.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -27,14 +28,19 @@ Scene box(int res, const std::string& integrator) {
 } // namespace
 
 int main(int argc, char** argv) {
-    int paths = 1024, smres = 64;
+    int target = 1024, smres = 64;
     for (int i = 1; i + 1 < argc; ++i) {
-        if (!std::strcmp(argv[i], "--vpl-paths")) paths = std::atoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--vpls")) target = std::atoi(argv[i + 1]);
         if (!std::strcmp(argv[i], "--shadow-map-resolution")) smres = std::atoi(argv[i + 1]);
     }
     PluginRegistry plugins;
     plugins.load_all({GILAB_PLUGIN_DIR});
-    std::string ir = "ir:max_depth=5,vpl_count=" + std::to_string(paths);
+    // Light paths leave a VPL at every bounce: the number of paths that gives about `target`
+    // VPLs, from the VPLs per path of a probe.
+    auto ir_with = [](int paths) { return "ir:max_depth=5,vpl_count=" + std::to_string(paths); };
+    double per_path = render(box(1, ir_with(target)), plugins, {}).stats.at("vpl_count") / target;
+    int paths = std::max(1, int(std::lround(target / per_path)));
+    std::string ir = ir_with(paths);
     std::string sm = ir + ",visibility=shadowmap,shadow_map_resolution=" + std::to_string(smres);
 
     Scene probe = box(256, ir);

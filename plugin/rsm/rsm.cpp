@@ -200,7 +200,7 @@ class Rsm final : public Integrator {
         Batch(const Host& h, gl_point p) : host(h), here(p) {}
         void flush() {
             if (n == 0) return;
-            host.api()->occluded_n(host.api()->ctx, from, to, occ, n);
+            host.occluded_n(from, to, occ, n);
             for (uint32_t k = 0; k < n; ++k)
                 if (!occ[k]) sum += term[k];
             n = 0;

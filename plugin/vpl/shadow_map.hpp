@@ -38,6 +38,50 @@ inline std::vector<Vec3> surface_points(const Host& host, uint32_t count, uint32
     return pts;
 }
 
+// One VPL's depth map, with everything a lookup needs.
+struct MapView {
+    const float* depth; // res * res texels
+    Vec3 s, t, n;       // the VPL's frame
+    int res;
+    float bias, slope;
+};
+
+// A lookup in two steps, so that a loop over receivers can vectorize the first and keep the
+// loads of the second scalar. Step 1: the texel that a point at offset d from the VPL
+// (unnormalized, |d| = dist) falls in, -1 behind the VPL, and the slack the depth test allows
+// besides the relative bias. `cos_receiver`: the cosine between the receiver's normal and the
+// direction to the VPL. An exact map holds the depth at the texel's centre, an imperfect one
+// the nearest point that fell in the texel: on the receiver's own surface either is nearer
+// than the receiver by up to dist * (half or whole texel angle) * tan(theta_receiver), hence
+// the slope-scaled term. No branches.
+struct MapProbe {
+    int texel;
+    float slack;
+};
+inline MapProbe map_probe(const MapView& m, Vec3 d, float dist, float cos_receiver) {
+    float lx = glm::dot(d, m.s), ly = glm::dot(d, m.t), lz = glm::dot(d, m.n);
+    // dist + lz >= 0, and 0 only straight behind the VPL, where lz <= 0 marks it unlit anyway
+    float inv = 1.f / (dist + lz + 1e-30f);
+    float top = float(m.res - 1);
+    float fx = (lx * inv * 0.5f + 0.5f) * float(m.res),
+          fy = (ly * inv * 0.5f + 0.5f) * float(m.res);
+    fx = fx < 0.f ? 0.f : (fx > top ? top : fx); // clamped as floats: no overflowing casts
+    fy = fy < 0.f ? 0.f : (fy > top ? top : fy);
+    int texel = int(fy) * m.res + int(fx);
+    float c = std::min(std::max(cos_receiver, 0.1f), 1.f);
+    return {lz > 0.f ? texel : -1, 1e-6f * dist + m.slope * dist * std::sqrt(1.f - c * c) / c};
+}
+// Step 2: the depth test against the texel's stored depth. dist <= stored first: an empty
+// texel (infinite depth) is lit even where the slack is NaN.
+inline bool map_test(const MapView& m, const MapProbe& q, float dist) {
+    if (q.texel < 0) return false;
+    float stored = m.depth[q.texel];
+    return dist <= stored || dist <= stored + (stored * m.bias + q.slack);
+}
+inline bool map_lit(const MapView& m, Vec3 d, float dist, float cos_receiver) {
+    return map_test(m, map_probe(m, d, dist, cos_receiver), dist);
+}
+
 class ShadowMaps {
   public:
     // `resolution` texels per side for each VPL; `bias` is relative to the distance.
@@ -64,25 +108,17 @@ class ShadowMaps {
     }
 
     // Whether the point at distance `dist` from VPL i in unit direction `dir` (from the VPL,
-    // on its lit side) is visible from it. `cos_receiver`: the cosine between the receiver's
-    // normal and the direction to the VPL, for the slope term of imperfect maps.
+    // on its lit side) is visible from it.
     bool visible(size_t i, Vec3 dir, float dist, float cos_receiver = 1.f) const {
-        Vec3 l = frames_[i].to_local(dir);
-        if (l.z <= 0.f) return false;
-        float u = l.x / (1.f + l.z), v = l.y / (1.f + l.z);
-        int tx = std::clamp(int((u * 0.5f + 0.5f) * res_), 0, res_ - 1);
-        int ty = std::clamp(int((v * 0.5f + 0.5f) * res_), 0, res_ - 1);
-        return lit(depth_[(i * res_ + size_t(ty)) * res_ + tx], dist, cos_receiver);
+        return map_lit(view(i), dir * dist, dist, cos_receiver);
     }
-
     // The same test for an unnormalized direction d (from the VPL) of length dist.
     bool visible_unnormalized(size_t i, Vec3 d, float dist, float cos_receiver = 1.f) const {
-        Vec3 l = frames_[i].to_local(d);
-        if (l.z <= 0.f) return false;
-        float inv = 1.f / (dist + l.z);
-        int tx = std::clamp(int((l.x * inv * 0.5f + 0.5f) * res_), 0, res_ - 1);
-        int ty = std::clamp(int((l.y * inv * 0.5f + 0.5f) * res_), 0, res_ - 1);
-        return lit(depth_[(i * res_ + size_t(ty)) * res_ + tx], dist, cos_receiver);
+        return map_lit(view(i), d, dist, cos_receiver);
+    }
+    MapView view(size_t i) const {
+        const Frame& f = frames_[i];
+        return {&depth_[i * size_t(res_) * res_], f.s, f.t, f.n, res_, bias_, slope_};
     }
 
     // Imperfect maps: `resolution` must be a power of two (pull-push works on a 2^n pyramid).
@@ -141,17 +177,6 @@ class ShadowMaps {
     size_t undefined_maps() const { return undefined_maps_.load(); }
 
   private:
-    // An exact map holds the depth at the texel's centre, an imperfect one the nearest of the
-    // points that fell in the texel. On the receiver's own surface either is nearer than the
-    // receiver by up to dist * (half or whole texel angle) * tan(theta_receiver): a
-    // slope-scaled bias on top of the relative one.
-    bool lit(float stored, float dist, float cos_receiver) const {
-        float slack = stored * bias_ + 1e-6f * dist;
-        if (dist <= stored + slack) return true; // most lookups: no square root needed
-        float c = std::clamp(cos_receiver, 0.1f, 1.f);
-        return dist <= stored + slack + slope_ * dist * std::sqrt(1.f - c * c) / c;
-    }
-
     // The texel of local direction l (l.z > 0), or -1 outside the paraboloid's disk.
     int texel(Vec3 l) const {
         float u = l.x / (1.f + l.z), v = l.y / (1.f + l.z);
@@ -193,23 +218,33 @@ class ShadowMaps {
             }
     }
 
+    // One batched closest-hit query per row of texels, traced as coherent packets: a row's
+    // rays share their origin and sweep one arc of directions.
     void render(const Host& host, const Vpl& v, size_t i) {
         const Frame& f = frames_[i];
-        for (int ty = 0; ty < res_; ++ty)
+        std::vector<gl_ray> rays(res_);
+        std::vector<gl_hit> hits(res_);
+        std::vector<int32_t> hit(res_);
+        std::vector<int> texel(res_);
+        for (int ty = 0; ty < res_; ++ty) {
+            float* row = &depth_[(i * res_ + size_t(ty)) * res_];
+            uint32_t n = 0;
             for (int tx = 0; tx < res_; ++tx) {
                 float u = ((tx + 0.5f) / res_) * 2.f - 1.f, w = ((ty + 0.5f) / res_) * 2.f - 1.f;
                 float r2 = u * u + w * w;
-                float& out = depth_[(i * res_ + size_t(ty)) * res_ + tx];
-                if (r2 >= 1.f) { // outside the paraboloid's disk: the horizon, keep it lit
-                    out = kInfinity;
-                    continue;
-                }
+                row[tx] = kInfinity; // outside the paraboloid's disk: the horizon, kept lit
+                if (r2 >= 1.f) continue;
                 Vec3 local(2.f * u, 2.f * w, 1.f - r2);
                 Vec3 dir = f.to_world(local / (1.f + r2));
-                Ray ray{offset_ray_origin(v.p, v.p_error, v.n, dir), dir, 0.f, kInfinity};
-                gl_hit hit;
-                out = host.intersect(ray, hit) ? hit.t : kInfinity;
+                rays[n] = {to_gl(offset_ray_origin(v.p, v.p_error, v.n, dir)), to_gl(dir), 0.f,
+                           kInfinity};
+                texel[n++] = tx;
             }
+            if (n == 0) continue;
+            host.intersect_coherent_n(rays.data(), hits.data(), hit.data(), n);
+            for (uint32_t k = 0; k < n; ++k)
+                if (hit[k]) row[texel[k]] = hits[k].t;
+        }
     }
 
     int res_;

@@ -203,7 +203,8 @@ bool Accel::occluded(Vec3 org, Vec3 dir, float tmax) const {
     return r.tfar < 0.f;
 }
 
-void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n) const {
+void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n,
+                        bool coherent) const {
     constexpr uint32_t kChunk = 64;
     RTCRayHit rh[kChunk];
     for (uint32_t base = 0; base < n; base += kChunk) {
@@ -212,7 +213,8 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
             to_rayhit(rays[base + i], rh[i]);
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
-        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+        ctx.flags =
+            coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
         rtcIntersect1M(impl_->scene, &ctx, rh, m, sizeof(RTCRayHit));
         // Ask for every hit's record before building any: the misses overlap.
         for (uint32_t i = 0; i < m; ++i)

@@ -19,7 +19,9 @@ class Accel {
 
     bool intersect(const gl_ray& ray, gl_hit& hit) const;
     bool occluded(Vec3 org, Vec3 dir, float tmax) const; // dir unnormalized, t in [0, tmax]
-    void intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n) const;
+    // `coherent`: Embree traces the rays as packets (fast for coherent rays only).
+    void intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n,
+                     bool coherent = false) const;
     void occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const;
     // Builds the hit record for a primitive of a shape at barycentrics (b1, b2) or, for
     // spheres, at ray parameter t.

@@ -156,16 +156,19 @@ bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, V
         float dist2 = glm::dot(d, d);
         if (!(dist2 > 0.f)) return false;
         float dist = std::sqrt(dist2);
-        Vec3 wi = d / dist;
+        Vec3 wi = d * (1.f / dist);
         float cos_l = -glm::dot(to_vec(at.n), wi);
         if (cos_l <= 0.f) return false; // one-sided emitter seen from behind
         out.at = at;
         out.wi = to_gl(wi);
         out.dist = dist;
-        out.pdf = pmf * float(dist2 / (s.area * cos_l));
+        // pmf dist^2 / (area cos): in double, since a tiny emitter's area times a grazing
+        // cosine can underflow float; the weight is its reciprocal times Le.
+        double pdf = pmf * (dist2 / (s.area * cos_l));
+        out.pdf = float(pdf);
         Color le = area_radiance(e, uv.x, uv.y);
         out.radiance = to_gl_color(le);
-        out.weight = to_gl_color(le / out.pdf);
+        out.weight = to_gl_color(le * float(1.0 / pdf));
         return std::isfinite(out.pdf) && out.pdf > 0.f;
     }
     case Emitter::Kind::Point:

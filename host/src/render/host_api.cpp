@@ -48,6 +48,12 @@ void intersect_n(void* ctx, const gl_ray* rays, gl_hit* hits, int32_t* did_hit, 
     C(ctx).accel.intersect_n(rays, hits, did_hit, n);
 }
 
+void intersect_coherent_n(void* ctx, const gl_ray* rays, gl_hit* hits, int32_t* did_hit,
+                          uint32_t n) {
+    thread_ray_count() += n;
+    C(ctx).accel.intersect_n(rays, hits, did_hit, n, true);
+}
+
 void occluded_n(void* ctx, const gl_point* a, const gl_point* b, int32_t* occ, uint32_t n) {
     thread_ray_count() += n;
     constexpr uint32_t kChunk = 256;
@@ -233,6 +239,7 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.intersect = intersect;
     h.occluded = occluded;
     h.intersect_n = intersect_n;
+    h.intersect_coherent_n = intersect_coherent_n;
     h.occluded_n = occluded_n;
     h.scene_bounds = scene_bounds;
     h.emitter_count = uint32_t(s.emitters.size());

@@ -24,6 +24,8 @@
  *   3  report_nonfinite: where a non-finite contribution arose (pixel, path depth, term),
  *      for `gilab render --debug-nan`; surface_sample: area-uniform points on the scene
  *      (imperfect shadow maps); gl_integrator_desc.scene_changed, for animations.
+ *   4  intersect_coherent_n: batched closest hits for rays known to be coherent (traced as
+ *      packets), e.g. a shadow map's texels.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -37,7 +39,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 3u
+#define GILAB_API_VERSION 4u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -230,6 +232,11 @@ typedef struct gl_host_api {
      * does not offer this. */
     int (*surface_sample)(void* ctx, float u_pick, float u1, float u2, gl_point* out,
                           double* total_area);
+    /* v4: intersect_n for coherent rays (nearby origins, similar directions, consecutive in
+     * the array): the same answers, traced as packets. Much slower than intersect_n for
+     * incoherent rays. NULL when the host does not offer it. */
+    void (*intersect_coherent_n)(void* ctx, const gl_ray* rays, gl_hit* hits, int32_t* did_hit,
+                                 uint32_t n);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

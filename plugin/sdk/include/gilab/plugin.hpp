@@ -34,6 +34,20 @@ class Host {
     bool occluded(const gl_point& a, const gl_point& b) const {
         return api_->occluded(ctx_, &a, &b) != 0;
     }
+    // Batched forms: one host call, and Embree traces the rays as a stream.
+    void intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n) const {
+        api_->intersect_n(ctx_, rays, hits, did_hit, n);
+    }
+    // For coherent rays (a shadow map's row of texels): packets where the host offers them.
+    void intersect_coherent_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit,
+                              uint32_t n) const {
+        auto fn = api_->version >= 4 && api_->intersect_coherent_n ? api_->intersect_coherent_n
+                                                                   : api_->intersect_n;
+        fn(ctx_, rays, hits, did_hit, n);
+    }
+    void occluded_n(const gl_point* a, const gl_point* b, int32_t* occluded, uint32_t n) const {
+        api_->occluded_n(ctx_, a, b, occluded, n);
+    }
     // Ray leaving a hit in direction w, its origin offset past the hit's error bound.
     Ray spawn(const gl_hit& h, Vec3 w) const {
         return {offset_ray_origin(to_vec(h.p), to_vec(h.p_error), to_vec(h.ng), w), w, 0.f,

@@ -1,0 +1,88 @@
+// The host's ray queries: single, batched and coherent-batched closest hits agree record for
+// record, and a hit's error bound covers the exact point at its barycentrics.
+#include "render/accel.hpp"
+#include "render/geometry.hpp"
+#include "scene_helpers.hpp"
+
+#include <random>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+
+Scene box() { return load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", {}); }
+
+void expect_same(const gl_hit& a, const gl_hit& b) {
+    EXPECT_EQ(a.t, b.t);
+    EXPECT_EQ(a.shape, b.shape);
+    EXPECT_EQ(a.prim, b.prim);
+    EXPECT_EQ(a.p.x, b.p.x);
+    EXPECT_EQ(a.p.y, b.p.y);
+    EXPECT_EQ(a.p.z, b.p.z);
+    EXPECT_EQ(a.ns.x, b.ns.x);
+    EXPECT_EQ(a.u, b.u);
+}
+
+} // namespace
+
+TEST(Queries, SingleBatchedAndCoherentHitsAgree) {
+    Scene s = box();
+    Accel accel(s);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    // a fan of rays from one point (coherent) followed by rays from anywhere (incoherent)
+    std::vector<gl_ray> rays;
+    for (int i = 0; i < 300; ++i) {
+        Vec3 d = glm::normalize(Vec3(u(rng), u(rng), u(rng)));
+        Vec3 o = i < 150 ? Vec3(0.1f, 1.2f, 0.4f)
+                         : Vec3(0.9f * u(rng), 1 + 0.9f * u(rng), 0.9f * u(rng));
+        rays.push_back({to_gl(o), to_gl(d), 0.f, kInfinity});
+    }
+    std::vector<gl_hit> batched(rays.size()), coherent(rays.size());
+    std::vector<int32_t> hit_b(rays.size()), hit_c(rays.size());
+    accel.intersect_n(rays.data(), batched.data(), hit_b.data(), uint32_t(rays.size()));
+    accel.intersect_n(rays.data(), coherent.data(), hit_c.data(), uint32_t(rays.size()), true);
+    int hits = 0;
+    for (size_t i = 0; i < rays.size(); ++i) {
+        gl_hit single;
+        bool h = accel.intersect(rays[i], single);
+        ASSERT_EQ(h, bool(hit_b[i])) << i;
+        ASSERT_EQ(h, bool(hit_c[i])) << i;
+        if (!h) continue;
+        ++hits;
+        expect_same(single, batched[i]);
+        expect_same(single, coherent[i]);
+    }
+    EXPECT_GT(hits, 150); // the room is closed but for its front
+}
+
+TEST(Queries, ErrorBoundCoversTheExactPoint) {
+    // a triangle far from the origin and one straddling it, at random barycentrics
+    Scene s;
+    for (Vec3 offset : {Vec3(0.f), Vec3(1234.5f, -800.25f, 77.f)}) {
+        Shape sh;
+        sh.mesh.p = {offset + Vec3(-0.3f, 0.1f, 0.7f), offset + Vec3(0.9f, -0.2f, 0.35f),
+                     offset + Vec3(0.1f, 0.8f, -0.6f)};
+        sh.mesh.tris = {{0, 1, 2}};
+        s.shapes.push_back(sh);
+    }
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    for (const Shape& sh : s.shapes) {
+        TriangleRecord r = triangle_record(sh, 0);
+        for (int i = 0; i < 10000; ++i) {
+            float b1 = u(rng), b2 = u(rng);
+            if (b1 + b2 > 1.f) b1 = 1.f - b1, b2 = 1.f - b2;
+            gl_point p = triangle_point(r, b1, b2);
+            for (int k = 0; k < 3; ++k) {
+                double b0 = 1.0 - double(b1) - double(b2);
+                double exact = b0 * sh.mesh.p[0][k] + double(b1) * sh.mesh.p[1][k] +
+                               double(b2) * sh.mesh.p[2][k];
+                double got = k == 0 ? p.p.x : k == 1 ? p.p.y : p.p.z;
+                double err = k == 0 ? p.p_error.x : k == 1 ? p.p_error.y : p.p_error.z;
+                ASSERT_LE(std::abs(got - exact), err) << "axis " << k << " at " << b1 << ", " << b2;
+            }
+        }
+    }
+}
