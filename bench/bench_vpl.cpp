@@ -74,15 +74,16 @@ int main(int argc, char** argv) {
                 t_ray / t_map, ray.seconds / map.seconds);
     std::printf("  relMSE of shadow-map against ray visibility: %.4g\n",
                 compare_images(map.image, ray.image).rel_mse);
-    // RSM frame: 512x512, 1 spp, 256 VPLs subsampled from the light's 32^2-per-face RSM.
-    for (const char* vis : {"false", "true"}) {
-        Scene s = box(
-            512,
-            std::string("rsm:gather=subsample,vpl_count=256,resolution=32,indirect_visibility=") +
-                vis);
-        RenderResult r = render(s, plugins, {});
-        std::printf("rsm, 512x512, 256 VPLs, indirect visibility %-5s: %.3f s per frame\n", vis,
-                    r.seconds);
-    }
+    // RSM frame: 512x512, 1 spp, 256 VPLs subsampled from the light's 32^2-per-face RSM; the
+    // indirect light without visibility (classic), with shadow rays, with shadow maps.
+    std::string rsm = "rsm:gather=subsample,vpl_count=256,resolution=32";
+    RenderResult classic = render(box(512, rsm), plugins, {});
+    RenderResult rsm_ray = render(box(512, rsm + ",indirect_visibility=true"), plugins, {});
+    RenderResult rsm_map =
+        render(box(512, rsm + ",indirect_visibility=true,visibility=shadowmap"), plugins, {});
+    std::printf("rsm, 512x512, 256 VPLs: %.3f s per frame without indirect visibility, %.3f s "
+                "with shadow rays, %.3f s with 64^2 shadow maps (relMSE %.3g against rays)\n",
+                classic.seconds, rsm_ray.seconds, rsm_map.seconds,
+                compare_images(rsm_map.image, rsm_ray.image).rel_mse);
     return 0;
 }

@@ -6,6 +6,8 @@
 
 #include <gilab/plugin.hpp>
 
+#include <optional>
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -323,7 +325,7 @@ class Bdpt final : public Integrator {
     Color connect(const Vertex* light, const Vertex* cam, int s, int t, gl_sampler& smp,
                   Vec2& raster, float& weight) const {
         weight = 0.f;
-        Vertex sampled;
+        std::optional<Vertex> sampled; // the vertex s = 1 and t = 1 sample; built only for them
         Color L(0.f);
         const Vertex& pt = cam[t - 1];
         if (t > 1 && s != 0 && pt.type == VertexType::Light) return L;
@@ -334,11 +336,11 @@ class Bdpt final : public Integrator {
             gl_sensor_sample ss;
             Vec2 u = host_.next_2d(smp);
             if (qs.connectible() && host_.sample_sensor(qs.point(), u, ss) && ss.pdf > 0.f) {
-                sampled = Vertex{};
-                sampled.type = VertexType::Camera;
-                sampled.p = to_vec(ss.at.p);
-                sampled.beta = to_color(ss.weight);
-                L = qs.beta * f(qs, sampled, GL_MODE_IMPORTANCE) * sampled.beta;
+                sampled.emplace();
+                sampled->type = VertexType::Camera;
+                sampled->p = to_vec(ss.at.p);
+                sampled->beta = to_color(ss.weight);
+                L = qs.beta * f(qs, *sampled, GL_MODE_IMPORTANCE) * sampled->beta;
                 if (!is_black(L) && host_.occluded(qs.point(), ss.at)) L = Color(0.f);
                 raster = Vec2(ss.film_x, ss.film_y);
             }
@@ -348,16 +350,17 @@ class Bdpt final : public Integrator {
             Vec2 u = host_.next_2d(smp);
             if (pt.connectible() && host_.sample_emitter(pt.point(), u_pick, u, es) &&
                 es.pdf > 0.f) {
-                sampled = Vertex{};
-                sampled.type = VertexType::Light;
-                sampled.p = to_vec(es.at.p);
-                sampled.ng = (es.flags & GL_EMITTER_SURFACE) ? to_vec(es.at.n) : Vec3(0.f);
-                sampled.hit.p_error = es.at.p_error;
-                sampled.emitter = es.emitter;
-                sampled.light_flags = es.flags;
-                sampled.beta = to_color(es.weight);
-                sampled.pdf_fwd = model_.pdf_light_origin(sampled, pt);
-                L = pt.beta * f(pt, sampled, GL_MODE_RADIANCE) * sampled.beta;
+                sampled.emplace();
+                Vertex& v = *sampled;
+                v.type = VertexType::Light;
+                v.p = to_vec(es.at.p);
+                v.ng = (es.flags & GL_EMITTER_SURFACE) ? to_vec(es.at.n) : Vec3(0.f);
+                v.hit.p_error = es.at.p_error;
+                v.emitter = es.emitter;
+                v.light_flags = es.flags;
+                v.beta = to_color(es.weight);
+                v.pdf_fwd = model_.pdf_light_origin(v, pt);
+                L = pt.beta * f(pt, v, GL_MODE_RADIANCE) * v.beta;
                 if (!is_black(L) && host_.occluded(pt.point(), es.at)) L = Color(0.f);
             }
         } else {
@@ -372,7 +375,8 @@ class Bdpt final : public Integrator {
             }
         }
         if (is_black(L)) return L;
-        weight = float(mis_weight(model_, light, cam, sampled, s, t));
+        static const Vertex kNone{};
+        weight = float(mis_weight(model_, light, cam, sampled ? *sampled : kNone, s, t));
         return L;
     }
 

@@ -12,6 +12,7 @@
 #include "coverage.hpp"
 
 #include "../vpl/gather.hpp"
+#include "../vpl/shadow_gather.hpp"
 #include "../vpl/shadow_map.hpp"
 
 #include <gilab/plugin.hpp>
@@ -100,26 +101,52 @@ class IncrementalIr final : public Integrator {
         finish_frame(added, invalid, removed);
     }
 
+    // VPL-major over each sample of the tile: the first hits and their direct light as a
+    // path-at-a-time loop would draw them, then every live VPL against all the receivers at
+    // once, so that a VPL's map stays in cache and the vectorized kernel does the pairs.
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
-        render_pixels(host_, tile, first, count, [&](const Ray& ray, gl_sampler& smp, Vec2 film) {
-            gl_hit hit;
-            Color L;
-            bool surface = vpl::first_hit(host_, ray, hide_emitters_, hit, L);
-            if (!surface) return L;
-            Vec3 wo = -ray.dir;
-            L += host_.checked(vpl::direct_light(host_, hit, wo, smp), film, 2, "direct light");
-            Receiver r = vpl::make_receiver(host_, hit, wo, 1);
-            if (!r.reflects) return L;
-            Color sum(0.f);
-            for (size_t i = 0; i < slots_.size(); ++i) {
-                if (!slots_[i].used || !slots_[i].hit) continue;
-                vpl::VplTerm t;
-                if (!vpl::vpl_term(vpls_[i], r, t)) continue;
-                if (!maps_->visible(i, -t.wi, t.dist, glm::dot(r.ng, t.wi))) continue;
-                sum += t.d2 < dmin2_ ? t.t * (t.d2 / dmin2_) : t.t;
-            }
-            return L + host_.checked(sum, film, 3, "vpl gather");
-        });
+        struct Px {
+            Vec2 film;
+            Color w, L;
+        };
+        std::vector<Px> px;
+        std::vector<Receiver> receivers;
+        std::vector<size_t> owner;
+        vpl::Receivers soa;
+        for (uint32_t s = first; s < first + count; ++s) {
+            px.clear();
+            receivers.clear();
+            owner.clear();
+            for (uint32_t y = tile.y0; y < tile.y1; ++y)
+                for (uint32_t x = tile.x0; x < tile.x1; ++x) {
+                    gl_sampler smp;
+                    host_.sampler_start(smp, x, y, s);
+                    Px p{Vec2(float(x), float(y)) + host_.next_2d(smp), Color(0.f), Color(0.f)};
+                    Vec2 lens = host_.next_2d(smp);
+                    Ray ray;
+                    gl_hit hit;
+                    if (host_.camera_ray(p.film, lens, ray, p.w) &&
+                        vpl::first_hit(host_, ray, hide_emitters_, hit, p.L)) {
+                        Vec3 wo = -ray.dir;
+                        p.L += host_.checked(vpl::direct_light(host_, hit, wo, smp), p.film, 2,
+                                             "direct light");
+                        Receiver r = vpl::make_receiver(host_, hit, wo, 1);
+                        if (r.reflects) {
+                            receivers.push_back(r);
+                            owner.push_back(px.size());
+                        }
+                    }
+                    px.push_back(p);
+                }
+            soa.assign(receivers);
+            for (size_t i = 0; i < slots_.size(); ++i)
+                if (slots_[i].used && slots_[i].hit && vpls_[i].bounce <= 1)
+                    vpl::gather_vpl(vpls_[i], maps_->view(i), dmin2_, soa);
+            for (size_t k = 0; k < receivers.size(); ++k)
+                px[owner[k]].L += host_.checked(soa.sum(k), px[owner[k]].film, 3, "vpl gather");
+            for (const Px& p : px)
+                host_.film_add(tile, p.film, p.w * p.L);
+        }
     }
 
   private:

@@ -89,10 +89,9 @@ class PathTracer final : public Integrator {
             prev = here;
             ray = host_.spawn(hit, to_vec(bs.wi));
 
-            float u_rr = host_.next_1d(smp);
-            if (depth >= rr_depth_) {
+            if (depth >= rr_depth_) { // the same depth in every sample: dimensions stay aligned
                 float q = std::min(max_component(throughput), 0.95f);
-                if (!(u_rr < q)) break;
+                if (!(host_.next_1d(smp) < q)) break;
                 throughput /= q;
             }
             if (is_black(throughput)) break;

@@ -3,9 +3,11 @@
 // per texel the first surface point, its normal and the flux it receives: a VPL. Paths have
 // two points (light, texel): one indirect bounce. Gathers: every texel (`full`), N texels
 // chosen by flux (`subsample`), or texels around x's projection in the light's view
-// (`relevant`, the paper's pattern). Indirect visibility is optional (classic RSM: none).
+// (`relevant`, the paper's pattern). Indirect visibility is optional (classic RSM: none), by
+// shadow rays or by a paraboloid shadow map per gathered texel, as for the other VPL methods.
 #include "../vpl/cube_map.hpp"
 #include "../vpl/gather.hpp"
+#include "../vpl/shadow_map.hpp"
 
 #include <mutex>
 
@@ -26,7 +28,11 @@ const gl_param_def kParams[] = {
     {"radius", GL_PARAM_FLOAT, "0.1", 1e-4, 1,
      "Relevant gather: radius around x's projection, in face widths."},
     {"indirect_visibility", GL_PARAM_BOOL, "false", 0, 1,
-     "Shadow rays for the indirect light (classic RSM: none)."},
+     "Test the visibility of the indirect light (classic RSM: no test)."},
+    {"visibility", GL_PARAM_STRING, "ray", 0, 0,
+     "With indirect_visibility: ray (exact shadow rays) or shadowmap (a paraboloid depth map per "
+     "gathered texel)."},
+    GILAB_SHADOW_MAP_PARAMS,
     {"seed", GL_PARAM_INT, "0", 0, 1e9, "Seed of the subsample gather's choice."},
     {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1, "Hide emitters that the camera sees directly."},
 };
@@ -50,6 +56,12 @@ class Rsm final : public Integrator {
         samples_ = int(p.get_int("samples"));
         radius_ = float(p.get_float("radius"));
         visibility_ = p.get_bool("indirect_visibility");
+        std::string vis = p.get_string("visibility");
+        if (vis != "ray" && vis != "shadowmap")
+            throw std::runtime_error("visibility must be ray or shadowmap, got '" + vis + "'");
+        shadow_maps_ = visibility_ && vis == "shadowmap";
+        sm_res_ = int(p.get_int("shadow_map_resolution"));
+        sm_bias_ = float(p.get_float("shadow_bias"));
         seed_ = uint32_t(p.get_int("seed"));
         hide_emitters_ = p.get_bool("hide_emitters");
     }
@@ -72,6 +84,9 @@ class Rsm final : public Integrator {
             build(int32_t(i), flags, u_pick);
         }
         if (gather_ == "subsample") choose_subsample();
+        if (shadow_maps_)
+            shadow_maps_of_texels_ =
+                std::make_unique<ShadowMaps>(host_, gathered(), sm_res_, sm_bias_);
         host_.report_stat("vpl_count",
                           double(gather_ == "subsample" ? chosen_.size() : vpls_.size()));
     }
@@ -182,8 +197,8 @@ class Rsm final : public Integrator {
             for (const LightMap& m : maps_)
                 relevant(m, r, smp, batch);
         } else {
-            for (const Vpl& v : gather_ == "full" ? vpls_ : chosen_)
-                add(v, r, 1.f, batch);
+            for (size_t k = 0; k < gathered().size(); ++k)
+                add(k, r, 1.f, batch);
         }
         return L + host_.checked(batch.finish(), film, 3, "rsm gather");
     }
@@ -211,14 +226,20 @@ class Rsm final : public Integrator {
         }
     };
 
-    void add(const Vpl& v, const Receiver& r, float weight, Batch& b) const {
+    // The texels a gather reads: all of them, or the subsample.
+    const std::vector<Vpl>& gathered() const { return gather_ == "subsample" ? chosen_ : vpls_; }
+
+    void add(size_t k, const Receiver& r, float weight, Batch& b) const {
+        const Vpl& v = gathered()[k];
         VplTerm vt;
         if (!vpl_term(v, r, vt) || !is_finite(vt.t)) return;
         Color t = vt.t * weight;
-        if (!visibility_) {
+        if (!visibility_ || (shadow_maps_ && shadow_maps_of_texels_->visible(
+                                                 k, -vt.wi, vt.dist, glm::dot(r.ng, vt.wi)))) {
             b.sum += t;
             return;
         }
+        if (shadow_maps_) return; // in the map's shadow
         b.from[b.n] = b.here;
         b.to[b.n] = {to_gl(v.p), to_gl(v.n), to_gl(v.p_error)};
         b.term[b.n] = t;
@@ -245,7 +266,7 @@ class Rsm final : public Integrator {
             if (idx < 0) continue;
             float texels_per_area = 0.25f * float(res_) * float(res_);
             float weight = 2.f * kPi * rad * rad * u.x * texels_per_area / float(samples_);
-            add(vpls_[size_t(idx)], r, weight, b);
+            add(size_t(idx), r, weight, b);
         }
     }
 
@@ -254,7 +275,10 @@ class Rsm final : public Integrator {
     std::string gather_;
     uint32_t subsample_, seed_;
     float radius_;
-    bool visibility_, hide_emitters_;
+    bool visibility_, shadow_maps_, hide_emitters_;
+    int sm_res_;
+    float sm_bias_;
+    std::unique_ptr<ShadowMaps> shadow_maps_of_texels_;
     std::vector<Vpl> vpls_, chosen_;
     std::vector<LightMap> maps_;
 };

@@ -13,6 +13,20 @@
 #include <stdexcept>
 #include <vector>
 
+// The parameters of exact shadow maps, in every VPL integrator's schema that offers them.
+#define GILAB_SHADOW_MAP_PARAMS                                                                    \
+    {"shadow_map_resolution",                                                                      \
+     GL_PARAM_INT,                                                                                 \
+     "64",                                                                                         \
+     4,                                                                                            \
+     4096,                                                                                         \
+     "visibility=shadowmap: texels per side of each VPL's map."},                                  \
+    {                                                                                              \
+        "shadow_bias", GL_PARAM_FLOAT, "0.01", 0, 1,                                               \
+            "visibility=shadowmap: depth bias, relative to the distance (a slope-scaled term is "  \
+            "added)."                                                                              \
+    }
+
 namespace gilab::vpl {
 
 // Imperfect shadow maps: the point set and how each VPL uses it.

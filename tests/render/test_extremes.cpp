@@ -49,6 +49,10 @@ const IntegratorUnderTest kIntegrators[] = {
     // its VPLs are texels of a rasterized map: depth-map precision
     {"rsm_full_visible", "rsm:gather=full,indirect_visibility=true,resolution=8", 3,
      Visibility::DepthMap},
+    {"rsm_shadowmap",
+     "rsm:gather=full,indirect_visibility=true,visibility=shadowmap,resolution=8,"
+     "shadow_map_resolution=64",
+     3, Visibility::DepthMap},
 };
 
 std::string num(double v) {

@@ -200,6 +200,28 @@ TEST(Rsm, FullGatherIsOneBounceTransport) {
     EXPECT_GT(mean(leak.image), 1.01 * mean(ref.image));
 }
 
+// Indirect visibility by a shadow map per gathered texel converges to shadow rays, for the
+// subsample and the full gather. (The relevant gather reads texels next to x's projection,
+// which are rarely hidden from x: it hardly depends on visibility.)
+TEST(Rsm, ShadowMapVisibilityConvergesToRays) {
+    for (const char* gather : {"subsample,vpl_count=128,resolution=16", "full,resolution=8"}) {
+        std::string base = std::string("rsm:indirect_visibility=true,gather=") + gather;
+        RenderResult ray = box(base, 16, 4, 0, "cornell-box-point.xml");
+        double prev = 1e30;
+        for (int res : {8, 32, 128}) {
+            RenderResult sm =
+                box(base + ",visibility=shadowmap,shadow_map_resolution=" + std::to_string(res), 16,
+                    4, 0, "cornell-box-point.xml");
+            double e = rel_mse(sm.image, ray.image);
+            std::printf("rsm %s, shadow maps %4d^2: relMSE against ray visibility %.4g\n", gather,
+                        res, e);
+            EXPECT_LT(e, prev) << gather << " " << res;
+            prev = e;
+        }
+        EXPECT_LT(prev, 0.02) << gather;
+    }
+}
+
 TEST(Rsm, SubsampleAndRelevantGathersApproachTheFullGather) {
     RenderResult full = box("rsm:gather=full,resolution=32", 16, 16, 0, "cornell-box-point.xml");
     double e_few = rel_mse(

@@ -162,13 +162,19 @@ bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, V
         out.at = at;
         out.wi = to_gl(wi);
         out.dist = dist;
-        // pmf dist^2 / (area cos): in double, since a tiny emitter's area times a grazing
-        // cosine can underflow float; the weight is its reciprocal times Le.
-        double pdf = pmf * (dist2 / (s.area * cos_l));
-        out.pdf = float(pdf);
+        // pdf = pmf dist^2 / (area cos), the weight Le / pdf. In float, unless a tiny
+        // emitter's area times a grazing cosine leaves float's range: then in double.
+        float den = s.area_f * cos_l, num = pmf * dist2;
+        float pdf = num / den, inv_pdf = den / num;
+        if (!(std::isfinite(pdf) && std::isfinite(inv_pdf) && pdf > 0.f && inv_pdf > 0.f)) {
+            double pd = double(pmf) * (double(dist2) / (s.area * double(cos_l)));
+            pdf = float(pd);
+            inv_pdf = float(1.0 / pd);
+        }
+        out.pdf = pdf;
         Color le = area_radiance(e, uv.x, uv.y);
         out.radiance = to_gl_color(le);
-        out.weight = to_gl_color(le * float(1.0 / pdf));
+        out.weight = to_gl_color(le * inv_pdf);
         return std::isfinite(out.pdf) && out.pdf > 0.f;
     }
     case Emitter::Kind::Point:

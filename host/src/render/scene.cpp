@@ -100,6 +100,7 @@ void Scene::finalize() {
     bounds_hi = hi;
     recenter();
     for (Shape& s : shapes) { // after recentring: records hold positions
+        s.area_f = float(s.area);
         s.emitter_triangles.clear();
         if (s.emitter >= 0 && s.kind == Shape::Kind::Triangles)
             for (uint32_t t = 0; t < s.mesh.tris.size(); ++t)

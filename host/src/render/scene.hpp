@@ -72,6 +72,7 @@ struct Shape {
     int bsdf = -1;
     int emitter = -1;
     double area = 0;
+    float area_f = 0.f;                            // the same in float, for the hot sampling path
     Distribution1D triangle_area;                  // for sampling points on an emitting mesh
     std::vector<TriangleRecord> emitter_triangles; // an emitting mesh's records, for sampling
     std::string name;                              // for messages
