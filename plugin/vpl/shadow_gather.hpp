@@ -1,4 +1,4 @@
-// The VPL-major shadow-map gather of ir, clamped_ir's first hits and iir: a tile's receivers
+// The VPL-major shadow-map gather of ir and iir: a tile's receivers
 // in structure-of-arrays form, and the vectorized kernel that adds one VPL's light to all of
 // them. (Included by one source file per plugin: the kernel is a static function with
 // per-CPU clones.)

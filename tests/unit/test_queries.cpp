@@ -13,15 +13,21 @@ namespace {
 
 Scene box() { return load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", {}); }
 
-void expect_same(const gl_hit& a, const gl_hit& b) {
+// The same hit, field for field; where two coincident surfaces tie (the boxes stand on the
+// floor: their bottom faces lie in its plane), which one a traversal order reports is not
+// specified, so a tie only has to agree in distance and count as one. Returns true for a tie.
+bool expect_same(const gl_hit& a, const gl_hit& b) {
+    if (a.shape != b.shape || a.prim != b.prim) {
+        EXPECT_NEAR(a.t, b.t, 1e-5f * a.t) << "shapes " << a.shape << " and " << b.shape;
+        return true;
+    }
     EXPECT_EQ(a.t, b.t);
-    EXPECT_EQ(a.shape, b.shape);
-    EXPECT_EQ(a.prim, b.prim);
     EXPECT_EQ(a.p.x, b.p.x);
     EXPECT_EQ(a.p.y, b.p.y);
     EXPECT_EQ(a.p.z, b.p.z);
     EXPECT_EQ(a.ns.x, b.ns.x);
     EXPECT_EQ(a.u, b.u);
+    return false;
 }
 
 } // namespace
@@ -43,7 +49,7 @@ TEST(Queries, SingleBatchedAndCoherentHitsAgree) {
     std::vector<int32_t> hit_b(rays.size()), hit_c(rays.size());
     accel.intersect_n(rays.data(), batched.data(), hit_b.data(), uint32_t(rays.size()));
     accel.intersect_n(rays.data(), coherent.data(), hit_c.data(), uint32_t(rays.size()), true);
-    int hits = 0;
+    int hits = 0, ties = 0;
     for (size_t i = 0; i < rays.size(); ++i) {
         gl_hit single;
         bool h = accel.intersect(rays[i], single);
@@ -51,10 +57,11 @@ TEST(Queries, SingleBatchedAndCoherentHitsAgree) {
         ASSERT_EQ(h, bool(hit_c[i])) << i;
         if (!h) continue;
         ++hits;
-        expect_same(single, batched[i]);
-        expect_same(single, coherent[i]);
+        ties += expect_same(single, batched[i]);
+        ties += expect_same(single, coherent[i]);
     }
     EXPECT_GT(hits, 150); // the room is closed but for its front
+    EXPECT_LE(ties, 6);   // rays that start inside a box and hit its floor
 }
 
 TEST(Queries, ErrorBoundCoversTheExactPoint) {

@@ -46,8 +46,8 @@ struct Accel::Impl {
     std::vector<uint32_t> geom_to_shape;
     TriangleTable triangles;
     std::vector<size_t> first_triangle; // per shape: its records' offset in `triangles`
-    const TriangleRecord* record(uint32_t geom, uint32_t prim) const {
-        return triangles.data() + first_triangle[geom_to_shape[geom]] + prim;
+    const TriangleRecord& record(uint32_t shape, uint32_t prim) const {
+        return triangles.data()[first_triangle[shape] + prim];
     }
 };
 
@@ -73,8 +73,8 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
             for (uint32_t t = 0; t < s.mesh.tris.size(); ++t)
                 recs[t] = triangle_record(s, t);
             g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-            // Embree reads our arrays in place: one copy of the mesh, and the vertices it just
-            // tested are still in cache when the hit record is built from them.
+            // Embree reads our arrays in place (it copies what its leaves need while it builds):
+            // no second copy of the mesh's arrays.
             if (s.mesh.p.capacity() <= s.mesh.p.size())
                 throw Error("internal: mesh '" + s.name +
                             "' lacks the vertex padding Embree reads");
@@ -130,7 +130,7 @@ void Accel::fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl
         hit.v = std::acos(std::clamp(d.z, -1.f, 1.f)) * kInvPi;
         return;
     }
-    const TriangleRecord& r = impl_->triangles.data()[impl_->first_triangle[shape] + prim];
+    const TriangleRecord& r = impl_->record(shape, prim);
     gl_point pt = triangle_point(r, b1, b2);
     hit.p = pt.p;
     hit.p_error = pt.p_error;
@@ -219,7 +219,8 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
         // Ask for every hit's record before building any: the misses overlap.
         for (uint32_t i = 0; i < m; ++i)
             if (rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID)
-                __builtin_prefetch(impl_->record(rh[i].hit.geomID, rh[i].hit.primID));
+                __builtin_prefetch(
+                    &impl_->record(impl_->geom_to_shape[rh[i].hit.geomID], rh[i].hit.primID));
         for (uint32_t i = 0; i < m; ++i) {
             did_hit[base + i] = rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
             if (did_hit[base + i])
