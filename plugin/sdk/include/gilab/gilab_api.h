@@ -3,9 +3,10 @@
  * Only C types cross this boundary. A plugin library exports two functions:
  *   uint32_t gilab_plugin_api_version(void);           -- the GILAB_API_VERSION it was built with
  *   int      gilab_plugin_register(gl_registry* reg);  -- registers its integrators
- * The host calls the first, refuses the library when the number differs from its own, and only
- * then calls the second. No exception may leave a plugin function: errors are returned as
- * status codes with a message written through gl_host_api::set_error.
+ * The host calls the first, refuses the library when it was built for a newer interface than
+ * the host's own (or for none), and only then calls the second. No exception may leave a
+ * plugin function: errors are returned as status codes with a message written through
+ * gl_host_api::set_error.
  *
  * Conventions
  *   - Colors are linear Rec.709 RGB. Directions are unit vectors in world space.
