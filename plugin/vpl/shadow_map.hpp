@@ -72,16 +72,21 @@ struct MapProbe {
     int texel;
     float slack;
 };
+// The paraboloid texel of local offset (lx, ly, lz) at distance dist: (u, v) = (lx, ly) /
+// (dist + lz), clamped into the map as floats (no overflowing casts). dist + lz >= 0, and 0
+// only straight behind the VPL, which callers reject by lz <= 0 anyway.
+inline int paraboloid_texel(float lx, float ly, float lz, float dist, int res) {
+    float inv = 1.f / (dist + lz + 1e-30f);
+    float top = float(res - 1);
+    float fx = (lx * inv * 0.5f + 0.5f) * float(res), fy = (ly * inv * 0.5f + 0.5f) * float(res);
+    fx = fx < 0.f ? 0.f : (fx > top ? top : fx);
+    fy = fy < 0.f ? 0.f : (fy > top ? top : fy);
+    return int(fy) * res + int(fx);
+}
+
 inline MapProbe map_probe(const MapView& m, Vec3 d, float dist, float cos_receiver) {
     float lx = glm::dot(d, m.s), ly = glm::dot(d, m.t), lz = glm::dot(d, m.n);
-    // dist + lz >= 0, and 0 only straight behind the VPL, where lz <= 0 marks it unlit anyway
-    float inv = 1.f / (dist + lz + 1e-30f);
-    float top = float(m.res - 1);
-    float fx = (lx * inv * 0.5f + 0.5f) * float(m.res),
-          fy = (ly * inv * 0.5f + 0.5f) * float(m.res);
-    fx = fx < 0.f ? 0.f : (fx > top ? top : fx); // clamped as floats: no overflowing casts
-    fy = fy < 0.f ? 0.f : (fy > top ? top : fy);
-    int texel = int(fy) * m.res + int(fx);
+    int texel = paraboloid_texel(lx, ly, lz, dist, m.res);
     float c = std::min(std::max(cos_receiver, 0.1f), 1.f);
     return {lz > 0.f ? texel : -1, 1e-6f * dist + m.slope * dist * std::sqrt(1.f - c * c) / c};
 }
@@ -106,29 +111,16 @@ class ShadowMaps {
         frames_.reserve(vpls.size());
         for (const Vpl& v : vpls)
             frames_.emplace_back(v.n);
-        struct Ctx {
-            const Host* host;
-            const std::vector<Vpl>* vpls;
-            ShadowMaps* self;
-        } ctx{&host, &vpls, this};
-        host.api()->parallel_for(
-            host.api()->ctx, vpls.size(),
-            [](void* user, uint64_t begin, uint64_t end) {
-                Ctx& c = *static_cast<Ctx*>(user);
-                for (uint64_t i = begin; i < end; ++i)
-                    c.self->render(*c.host, (*c.vpls)[i], i);
-            },
-            &ctx);
+        host.parallel_for(vpls.size(), [&](uint64_t begin, uint64_t end) {
+            for (uint64_t i = begin; i < end; ++i)
+                render(host, vpls[i], i);
+        });
     }
 
     // Whether the point at distance `dist` from VPL i in unit direction `dir` (from the VPL,
     // on its lit side) is visible from it.
     bool visible(size_t i, Vec3 dir, float dist, float cos_receiver = 1.f) const {
         return map_lit(view(i), dir * dist, dist, cos_receiver);
-    }
-    // The same test for an unnormalized direction d (from the VPL) of length dist.
-    bool visible_unnormalized(size_t i, Vec3 d, float dist, float cos_receiver = 1.f) const {
-        return map_lit(view(i), d, dist, cos_receiver);
     }
     MapView view(size_t i) const {
         const Frame& f = frames_[i];
@@ -145,20 +137,10 @@ class ShadowMaps {
             frames_.emplace_back(v.n);
         if (points.empty()) throw std::runtime_error("imperfect shadow maps need surface points");
         slope_ = 4.f / float(resolution); // theta = 2 atan(r), r from -1 to 1 over the side
-        struct Ctx {
-            const std::vector<Vpl>* vpls;
-            const std::vector<Vec3>* points;
-            const IsmSettings* ism;
-            ShadowMaps* self;
-        } ctx{&vpls, &points, &ism, this};
-        host.api()->parallel_for(
-            host.api()->ctx, vpls.size(),
-            [](void* user, uint64_t begin, uint64_t end) {
-                Ctx& c = *static_cast<Ctx*>(user);
-                for (uint64_t i = begin; i < end; ++i)
-                    c.self->splat((*c.vpls)[i], i, *c.points, *c.ism);
-            },
-            &ctx);
+        host.parallel_for(vpls.size(), [&](uint64_t begin, uint64_t end) {
+            for (uint64_t i = begin; i < end; ++i)
+                splat(vpls[i], i, points, ism);
+        });
     }
 
     // Maps for vpls[i], i in `which`, keeping the others: incremental IR, where the VPLs that
@@ -169,36 +151,16 @@ class ShadowMaps {
             frames_.emplace_back(Vec3(0.f, 0.f, 1.f));
         for (size_t i : which)
             frames_[i] = Frame(vpls[i].n);
-        struct Ctx {
-            const Host* host;
-            const std::vector<Vpl>* vpls;
-            const std::vector<size_t>* which;
-            ShadowMaps* self;
-        } ctx{&host, &vpls, &which, this};
-        host.api()->parallel_for(
-            host.api()->ctx, which.size(),
-            [](void* user, uint64_t begin, uint64_t end) {
-                Ctx& c = *static_cast<Ctx*>(user);
-                for (uint64_t k = begin; k < end; ++k) {
-                    size_t i = (*c.which)[k];
-                    c.self->render(*c.host, (*c.vpls)[i], i);
-                }
-            },
-            &ctx);
+        host.parallel_for(which.size(), [&](uint64_t begin, uint64_t end) {
+            for (uint64_t k = begin; k < end; ++k)
+                render(host, vpls[which[k]], which[k]);
+        });
     }
 
     int resolution() const { return res_; }
     size_t undefined_maps() const { return undefined_maps_.load(); }
 
   private:
-    // The texel of local direction l (l.z > 0), or -1 outside the paraboloid's disk.
-    int texel(Vec3 l) const {
-        float u = l.x / (1.f + l.z), v = l.y / (1.f + l.z);
-        int tx = std::clamp(int((u * 0.5f + 0.5f) * res_), 0, res_ - 1);
-        int ty = std::clamp(int((v * 0.5f + 0.5f) * res_), 0, res_ - 1);
-        return ty * res_ + tx;
-    }
-
     bool in_disk(int tx, int ty) const {
         float u = ((tx + 0.5f) / res_) * 2.f - 1.f, w = ((ty + 0.5f) / res_) * 2.f - 1.f;
         return u * u + w * w < 1.f;
@@ -217,9 +179,9 @@ class ShadowMaps {
             Vec3 d = points[(start + k) % points.size()] - v.p;
             float dist = glm::length(d);
             if (!(dist > 0.f)) continue;
-            Vec3 l = f.to_local(d / dist);
+            Vec3 l = f.to_local(d);
             if (l.z <= 0.f) continue;
-            float& t = map[texel(l)];
+            float& t = map[paraboloid_texel(l.x, l.y, l.z, dist, res_)];
             if (t == kUndefined || dist < t) t = dist;
         }
         // outside the disk: no texel of the hemisphere, kept out of the pull

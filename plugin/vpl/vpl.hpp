@@ -68,62 +68,53 @@ struct TraceParams {
 
 // Traces `paths` light paths; deterministic for the host's seed. Runs in parallel.
 inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp) {
-    struct Ctx {
-        const Host* host;
-        const TraceParams* tp;
-        std::vector<std::vector<Vpl>> per_path;
-    } ctx{&host, &tp, std::vector<std::vector<Vpl>>(tp.paths)};
     if (host.emitter_count() == 0 || tp.paths == 0) return {};
     if (tp.max_depth >= 0 && tp.max_depth < 3) return {}; // direct light only: no VPL is needed
-    host.api()->parallel_for(
-        host.api()->ctx, tp.paths,
-        [](void* user, uint64_t begin, uint64_t end) {
-            Ctx& c = *static_cast<Ctx*>(user);
-            const Host& h = *c.host;
-            int mb = c.tp->max_depth < 0 ? 1 << 20 : c.tp->max_depth - 2;
-            for (uint64_t i = begin; i < end; ++i) {
-                PathSampler ps(h, uint32_t(i), c.tp->seed, c.tp->halton);
-                gl_emitter_ray er;
-                float u_pick = ps.next();
-                Vec2 u_pos = ps.next_2d(), u_dir = ps.next_2d();
-                if (!h.sample_emitter_ray(u_pick, u_pos, u_dir, er)) continue;
-                Color flux = to_color(er.weight) / float(c.tp->paths);
-                Ray ray{to_vec(er.origin.p), to_vec(er.dir), 0.f, kInfinity};
-                Vec3 n0 = to_vec(er.origin.n);
-                if ((er.flags & GL_EMITTER_SURFACE) && glm::dot(n0, n0) > 0.f)
-                    ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), n0, ray.dir);
-                for (int bounce = 1; bounce <= mb && !is_black(flux); ++bounce) {
-                    gl_hit hit;
-                    if (!h.intersect(ray, hit)) break;
-                    Vec3 wo = -ray.dir;
-                    Color albedo = h.bsdf_albedo(hit);
-                    Vec3 ng = to_vec(hit.ng);
-                    // the side the particle arrived from is the side the VPL lights
-                    if (glm::dot(ng, wo) < 0.f) ng = -ng;
-                    Vpl v;
-                    v.p = to_vec(hit.p);
-                    v.n = ng;
-                    v.p_error = to_vec(hit.p_error);
-                    v.albedo = albedo;
-                    v.intensity = flux * albedo * kInvPi;
-                    v.bounce = bounce;
-                    if (!is_black(v.intensity)) c.per_path[i].push_back(v);
-                    // Russian roulette by albedo: survivors keep their flux
-                    float q = std::min(max_component(albedo), 1.f);
-                    float u_rr = ps.next();
-                    float u_lobe = ps.next();
-                    Vec2 u = ps.next_2d();
-                    if (!(u_rr < q)) break;
-                    gl_bsdf_sample bs;
-                    if (!h.bsdf_sample(hit, wo, u_lobe, u, bs, GL_MODE_IMPORTANCE)) break;
-                    flux *= to_color(bs.weight) / q;
-                    ray = h.spawn(hit, to_vec(bs.wi));
-                }
+    std::vector<std::vector<Vpl>> per_path(tp.paths);
+    host.parallel_for(tp.paths, [&](uint64_t begin, uint64_t end) {
+        int mb = tp.max_depth < 0 ? 1 << 20 : tp.max_depth - 2;
+        for (uint64_t i = begin; i < end; ++i) {
+            PathSampler ps(host, uint32_t(i), tp.seed, tp.halton);
+            gl_emitter_ray er;
+            float u_pick = ps.next();
+            Vec2 u_pos = ps.next_2d(), u_dir = ps.next_2d();
+            if (!host.sample_emitter_ray(u_pick, u_pos, u_dir, er)) continue;
+            Color flux = to_color(er.weight) / float(tp.paths);
+            Ray ray{to_vec(er.origin.p), to_vec(er.dir), 0.f, kInfinity};
+            Vec3 n0 = to_vec(er.origin.n);
+            if ((er.flags & GL_EMITTER_SURFACE) && glm::dot(n0, n0) > 0.f)
+                ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), n0, ray.dir);
+            for (int bounce = 1; bounce <= mb && !is_black(flux); ++bounce) {
+                gl_hit hit;
+                if (!host.intersect(ray, hit)) break;
+                Vec3 wo = -ray.dir;
+                Color albedo = host.bsdf_albedo(hit);
+                Vec3 ng = to_vec(hit.ng);
+                // the side the particle arrived from is the side the VPL lights
+                if (glm::dot(ng, wo) < 0.f) ng = -ng;
+                Vpl v;
+                v.p = to_vec(hit.p);
+                v.n = ng;
+                v.p_error = to_vec(hit.p_error);
+                v.albedo = albedo;
+                v.intensity = flux * albedo * kInvPi;
+                v.bounce = bounce;
+                if (!is_black(v.intensity)) per_path[i].push_back(v);
+                // Russian roulette by albedo: survivors keep their flux
+                float q = std::min(max_component(albedo), 1.f);
+                float u_rr = ps.next();
+                float u_lobe = ps.next();
+                Vec2 u = ps.next_2d();
+                if (!(u_rr < q)) break;
+                gl_bsdf_sample bs;
+                if (!host.bsdf_sample(hit, wo, u_lobe, u, bs, GL_MODE_IMPORTANCE)) break;
+                flux *= to_color(bs.weight) / q;
+                ray = host.spawn(hit, to_vec(bs.wi));
             }
-        },
-        &ctx);
+        }
+    });
     std::vector<Vpl> all;
-    for (auto& v : ctx.per_path)
+    for (auto& v : per_path)
         all.insert(all.end(), v.begin(), v.end());
     return all;
 }

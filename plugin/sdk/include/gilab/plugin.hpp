@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace gilab {
 
@@ -121,6 +122,18 @@ class Host {
     int32_t aux_image(const char* name) const { return api_->aux_image(ctx_, name); }
     void aux_splat(int32_t image, Vec2 film, Color v) const {
         api_->aux_splat(ctx_, image, film.x, film.y, to_gl_color(v));
+    }
+
+    // body(begin, end) over chunks of [0, count) on the host's threads. The body is called
+    // through the C boundary: it must not throw.
+    template <class F> void parallel_for(uint64_t count, F&& body) const {
+        using Body = std::remove_reference_t<F>;
+        api_->parallel_for(
+            ctx_, count,
+            [](void* user, uint64_t begin, uint64_t end) {
+                (*static_cast<Body*>(user))(begin, end);
+            },
+            &body);
     }
 
     bool cancelled() const { return api_->cancelled(ctx_) != 0; }
