@@ -44,21 +44,23 @@ int main(int argc, char** argv) {
             raw_intersect_rate(static_cast<RTCScene>(accel.raw_scene()), make_rays(probe, 2000000));
     }
     std::printf("raw Embree rtcIntersect1 on the Cornell box: %.2f Mrays/s\n\n", raw * 1e-6);
-    std::printf("equal spp: 256x256, 16 spp, max_depth 5\n");
+    // Best of three, the two integrators alternating, so that a slow moment of the machine
+    // does not land on one of them only.
+    std::printf("equal spp: 256x256, 16 spp, max_depth 5, best of 3\n");
     std::printf("  %-6s %9s %12s %14s %10s\n", "", "seconds", "Msamples/s", "Mrays/s", "vs raw");
-    double t_path = 0;
-    for (const char* name : {"path", "bdpt"}) {
-        Scene s = box(name, 256, 16);
-        RenderResult r = render(s, plugins, {});
-        double samples = 256.0 * 256 * 16;
-        std::printf("  %-6s %9.2f %12.3f %14.2f %10.3f\n", name, r.seconds,
-                    samples / r.seconds * 1e-6, r.rays / r.seconds * 1e-6,
-                    r.rays / r.seconds / raw);
-        if (!std::strcmp(name, "path"))
-            t_path = r.seconds;
-        else
-            std::printf("  bdpt time per sample / path's: %.2f\n", r.seconds / t_path);
-    }
+    const char* names[] = {"path", "bdpt"};
+    RenderResult best[2];
+    for (int rep = 0; rep < 3; ++rep)
+        for (int k = 0; k < 2; ++k) {
+            RenderResult r = render(box(names[k], 256, 16), plugins, {});
+            if (rep == 0 || r.seconds < best[k].seconds) best[k] = std::move(r);
+        }
+    double samples = 256.0 * 256 * 16;
+    for (int k = 0; k < 2; ++k)
+        std::printf("  %-6s %9.2f %12.3f %14.2f %10.3f\n", names[k], best[k].seconds,
+                    samples / best[k].seconds * 1e-6, best[k].rays / best[k].seconds * 1e-6,
+                    best[k].rays / best[k].seconds / raw);
+    std::printf("  bdpt time per sample / path's: %.2f\n", best[1].seconds / best[0].seconds);
 
     std::printf("\nequal time: 128x128, relMSE against bdpt for %.0f s (eps 1e-2)\n", ref_seconds);
     Scene ref_scene = box("bdpt", 128, 1);

@@ -29,6 +29,7 @@ const gl_param_def kParams[] = {
 };
 
 constexpr int kMaxVertices = 1024;
+constexpr int kInitialVertices = 16;
 constexpr int kStrategyImageDepth = 6;
 
 // Density queries of mis_weight.hpp, answered by the host.
@@ -132,7 +133,9 @@ class Bdpt final : public Integrator {
     }
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
-        int cap = max_depth_ < 0 ? kMaxVertices : std::min(max_depth_ + 1, kMaxVertices);
+        // Room for short paths; the walks grow these as far as max_depth lets them. (Sized for
+        // 1024 vertices up front, every tile would map and fault in fresh pages.)
+        int cap = max_depth_ < 0 ? kInitialVertices : std::min(max_depth_ + 1, kInitialVertices);
         std::vector<Vertex> cam(size_t(cap) + 1), light(size_t(cap) + 1);
         for (uint32_t y = tile.y0; y < tile.y1; ++y)
             for (uint32_t x = tile.x0; x < tile.x1; ++x)
@@ -140,7 +143,7 @@ class Bdpt final : public Integrator {
                     gl_sampler smp;
                     host_.sampler_start(smp, x, y, i);
                     Vec2 film = Vec2(float(x), float(y)) + host_.next_2d(smp);
-                    host_.film_add(tile, film, sample(film, smp, cam.data(), light.data()));
+                    host_.film_add(tile, film, sample(film, smp, cam, light));
                 }
     }
 
@@ -151,11 +154,13 @@ class Bdpt final : public Integrator {
     };
 
     // Returns the contribution of the camera-side strategies; light tracing splats its own.
-    Color sample(Vec2 film, gl_sampler& smp, Vertex* cam, Vertex* light) const {
+    Color sample(Vec2 film, gl_sampler& smp, std::vector<Vertex>& cam_path,
+                 std::vector<Vertex>& light_path) const {
         int max_cam = max_depth_ < 0 ? kMaxVertices : max_depth_ + 1; // vertices incl. the camera
         int max_light = max_depth_ < 0 ? kMaxVertices : max_depth_;
-        int n_cam = camera_subpath(film, smp, cam, max_cam);
-        int n_light = light_subpath(smp, light, max_light);
+        int n_cam = camera_subpath(film, smp, cam_path, max_cam);
+        int n_light = light_subpath(smp, light_path, max_light);
+        const Vertex *cam = cam_path.data(), *light = light_path.data();
         Color sum(0.f);
         for (int t = 1; t <= n_cam; ++t)
             for (int s = 0; s <= n_light; ++s) {
@@ -191,7 +196,8 @@ class Bdpt final : public Integrator {
             }
     }
 
-    int camera_subpath(Vec2 film, gl_sampler& smp, Vertex* path, int max_vertices) const {
+    int camera_subpath(Vec2 film, gl_sampler& smp, std::vector<Vertex>& path,
+                       int max_vertices) const {
         Vec2 lens = host_.next_2d(smp);
         Ray ray;
         Color w;
@@ -208,7 +214,7 @@ class Bdpt final : public Integrator {
                random_walk(ray, w, pdf_dir, smp, GL_MODE_RADIANCE, path, max_vertices - 1, false);
     }
 
-    int light_subpath(gl_sampler& smp, Vertex* path, int max_vertices) const {
+    int light_subpath(gl_sampler& smp, std::vector<Vertex>& path, int max_vertices) const {
         float u_pick = host_.next_1d(smp);
         Vec2 u_pos = host_.next_2d(smp), u_dir = host_.next_2d(smp);
         gl_emitter_ray er;
@@ -244,10 +250,11 @@ class Bdpt final : public Integrator {
     }
 
     // Extends path[0] by up to max_new vertices; returns how many were added.
-    int random_walk(Ray ray, Color beta, float pdf_fwd, gl_sampler& smp, int mode, Vertex* path,
-                    int max_new, bool from_infinity) const {
+    int random_walk(Ray ray, Color beta, float pdf_fwd, gl_sampler& smp, int mode,
+                    std::vector<Vertex>& path, int max_new, bool from_infinity) const {
         int n = 0;
         while (n < max_new && !is_black(beta)) {
+            if (path.size() < size_t(n) + 2) path.resize(2 * path.size());
             Vertex& prev = path[n];
             Vertex& v = path[n + 1];
             gl_hit hit;
@@ -307,10 +314,18 @@ class Bdpt final : public Integrator {
         return n;
     }
 
-    // f * |cos| at v toward next (cosine included, as the host's bsdf_eval returns it).
-    Color f(const Vertex& v, const Vertex& next, int mode) const {
+    // f * |cos| at the surface vertex v toward `next` (the cosine included, as the host's
+    // bsdf_eval returns it), with the two densities the connection gives MIS at v, both in
+    // area measure: v scattering to `next`, and v scattering back to `prev`, its predecessor
+    // on its own subpath, as if the path had arrived from `next`. One host query for all three.
+    Color scatter(const Vertex& v, const Vertex& next, const Vertex& prev, int mode, float& to_next,
+                  float& to_prev) const {
         Vec3 wi = glm::normalize(next.p - v.p);
-        return host_.bsdf_eval(v.hit, v.wo, wi, mode);
+        float pdf, pdf_rev;
+        Color f = host_.bsdf_eval_pdf(v.hit, v.wo, wi, mode, pdf, &pdf_rev);
+        to_next = model_.convert(pdf, v, next);
+        to_prev = model_.convert(pdf_rev, v, prev);
+        return f;
     }
 
     // Radiance the light vertex v emits toward `to`.
@@ -326,6 +341,7 @@ class Bdpt final : public Integrator {
                   Vec2& raster, float& weight) const {
         weight = 0.f;
         std::optional<Vertex> sampled; // the vertex s = 1 and t = 1 sample; built only for them
+        ConnectionPdfs conn;           // filled where the BSDF queries give them
         Color L(0.f);
         const Vertex& pt = cam[t - 1];
         if (t > 1 && s != 0 && pt.type == VertexType::Light) return L;
@@ -340,7 +356,10 @@ class Bdpt final : public Integrator {
                 sampled->type = VertexType::Camera;
                 sampled->p = to_vec(ss.at.p);
                 sampled->beta = to_color(ss.weight);
-                L = qs.beta * f(qs, *sampled, GL_MODE_IMPORTANCE) * sampled->beta;
+                L = qs.beta *
+                    scatter(qs, *sampled, light[s - 2], GL_MODE_IMPORTANCE, conn.pt,
+                            conn.qs_minus) *
+                    sampled->beta;
                 if (!is_black(L) && host_.occluded(qs.point(), ss.at)) L = Color(0.f);
                 raster = Vec2(ss.film_x, ss.film_y);
             }
@@ -359,14 +378,16 @@ class Bdpt final : public Integrator {
                 v.emitter = es.emitter;
                 v.light_flags = es.flags;
                 v.beta = to_color(es.weight);
-                v.pdf_fwd = model_.pdf_light_origin(v, pt);
-                L = pt.beta * f(pt, v, GL_MODE_RADIANCE) * v.beta;
+                L = pt.beta * scatter(pt, v, cam[t - 2], GL_MODE_RADIANCE, conn.qs, conn.pt_minus) *
+                    v.beta;
                 if (!is_black(L) && host_.occluded(pt.point(), es.at)) L = Color(0.f);
             }
         } else {
             const Vertex& qs = light[s - 1];
             if (qs.connectible() && pt.connectible()) {
-                L = qs.beta * f(qs, pt, GL_MODE_IMPORTANCE) * f(pt, qs, GL_MODE_RADIANCE) * pt.beta;
+                L = qs.beta *
+                    scatter(qs, pt, light[s - 2], GL_MODE_IMPORTANCE, conn.pt, conn.qs_minus) *
+                    scatter(pt, qs, cam[t - 2], GL_MODE_RADIANCE, conn.qs, conn.pt_minus) * pt.beta;
                 if (!is_black(L)) {
                     Vec3 d = qs.p - pt.p;
                     L *= 1.f / glm::dot(d, d); // the cosines are inside f
@@ -375,8 +396,17 @@ class Bdpt final : public Integrator {
             }
         }
         if (is_black(L)) return L;
+        // What the BSDF queries did not give: the endpoints' emission and sensor densities.
+        if (s == 0) {
+            conn = connection_pdfs(model_, nullptr, nullptr, &pt, &cam[t - 2]);
+        } else if (s == 1) {
+            sampled->pdf_fwd = model_.pdf_light_origin(*sampled, pt);
+            conn.pt = model_.pdf_light(*sampled, pt);
+        } else if (t == 1) {
+            conn.qs = model_.pdf(*sampled, nullptr, light[s - 1]);
+        }
         static const Vertex kNone{};
-        weight = float(mis_weight(model_, light, cam, sampled ? *sampled : kNone, s, t));
+        weight = float(mis_weight(light, cam, sampled ? *sampled : kNone, s, t, conn));
         return L;
     }
 

@@ -1,7 +1,7 @@
 // MIS weight of strategy (s, t) by the power heuristic, computed as in Veach's thesis (10.2)
 // by walking ratios of reverse to forward densities outward from the connection: no full path
 // density is ever formed, so long paths do not underflow, and the walk runs in double.
-// Model answers three density queries (all in area measure, solid angle at infinite lights):
+// A model answers three density queries (area measure, solid angle at infinite lights):
 //   pdf(cur, prev, next):      density that `cur`, reached from `prev`, scatters to `next`
 //                              (emission or camera density when `cur` is an endpoint)
 //   pdf_light(cur, next):      density that the light at `cur` emits toward `next`
@@ -17,9 +17,27 @@
 
 namespace gilab::bdpt {
 
+// The reverse densities that connecting q_{s-1} to p_{t-1} gives the four vertices nearest the
+// connection (area measure; zero where a vertex does not exist).
+struct ConnectionPdfs {
+    float pt = 0.f, pt_minus = 0.f, qs = 0.f, qs_minus = 0.f;
+};
+
 template <class Model>
-double mis_weight(const Model& m, const Vertex* light, const Vertex* cam, const Vertex& sampled,
-                  int s, int t) {
+ConnectionPdfs connection_pdfs(const Model& m, const Vertex* qs, const Vertex* qs_minus,
+                               const Vertex* pt, const Vertex* pt_minus) {
+    ConnectionPdfs c;
+    if (pt) c.pt = qs ? m.pdf(*qs, qs_minus, *pt) : m.pdf_light_origin(*pt, *pt_minus);
+    if (pt_minus) c.pt_minus = qs ? m.pdf(*pt, qs, *pt_minus) : m.pdf_light(*pt, *pt_minus);
+    if (qs) c.qs = m.pdf(*pt, pt_minus, *qs);
+    if (qs_minus) c.qs_minus = m.pdf(*qs, pt, *qs_minus);
+    return c;
+}
+
+// The weight, given the connection's reverse densities (which the caller may have obtained
+// together with the BSDF values it needed anyway).
+inline double mis_weight(const Vertex* light, const Vertex* cam, const Vertex& sampled, int s,
+                         int t, const ConnectionPdfs& conn) {
     if (s + t == 2) return 1.0;
     // Local copies of what the connection changes; the subpaths themselves stay untouched.
     constexpr int kStack = 64;
@@ -51,18 +69,17 @@ double mis_weight(const Model& m, const Vertex* light, const Vertex* cam, const 
         rev_c[i] = vc(i).pdf_rev;
         delta_c[i] = vc(i).delta;
     }
-    const Vertex* qs = s > 0 ? &vl(s - 1) : nullptr;
-    const Vertex* pt = t > 0 ? &vc(t - 1) : nullptr;
-    const Vertex* qs_minus = s > 1 ? &vl(s - 2) : nullptr;
-    const Vertex* pt_minus = t > 1 ? &vc(t - 2) : nullptr;
-
     // The connection vertices are never delta; their reverse densities are the other side's.
-    if (pt) delta_c[t - 1] = false;
-    if (qs) delta_l[s - 1] = false;
-    if (pt) rev_c[t - 1] = s > 0 ? m.pdf(*qs, qs_minus, *pt) : m.pdf_light_origin(*pt, *pt_minus);
-    if (pt_minus) rev_c[t - 2] = s > 0 ? m.pdf(*pt, qs, *pt_minus) : m.pdf_light(*pt, *pt_minus);
-    if (qs) rev_l[s - 1] = m.pdf(*pt, pt_minus, *qs);
-    if (qs_minus) rev_l[s - 2] = m.pdf(*qs, pt, *qs_minus);
+    if (t > 0) {
+        delta_c[t - 1] = false;
+        rev_c[t - 1] = conn.pt;
+    }
+    if (t > 1) rev_c[t - 2] = conn.pt_minus;
+    if (s > 0) {
+        delta_l[s - 1] = false;
+        rev_l[s - 1] = conn.qs;
+    }
+    if (s > 1) rev_l[s - 2] = conn.qs_minus;
 
     auto remap0 = [](double x) { return x != 0.0 ? x : 1.0; }; // delta densities stay out of ratios
     double sum = 0.0, r = 1.0;
@@ -79,6 +96,17 @@ double mis_weight(const Model& m, const Vertex* light, const Vertex* cam, const 
     }
     double w = 1.0 / (1.0 + sum);
     return std::isfinite(w) ? w : 0.0;
+}
+
+// The weight with every density query answered by the model.
+template <class Model>
+double mis_weight(const Model& m, const Vertex* light, const Vertex* cam, const Vertex& sampled,
+                  int s, int t) {
+    auto vl = [&](int i) -> const Vertex* { return (s == 1 && i == 0) ? &sampled : &light[i]; };
+    auto vc = [&](int i) -> const Vertex* { return (t == 1 && i == 0) ? &sampled : &cam[i]; };
+    ConnectionPdfs c = connection_pdfs(m, s > 0 ? vl(s - 1) : nullptr, s > 1 ? vl(s - 2) : nullptr,
+                                       t > 0 ? vc(t - 1) : nullptr, t > 1 ? vc(t - 2) : nullptr);
+    return mis_weight(light, cam, sampled, s, t, c);
 }
 
 } // namespace gilab::bdpt

@@ -68,12 +68,12 @@ class PathTracer final : public Integrator {
             gl_emitter_sample ls;
             if (host_.emitter_count() > 0 && host_.sample_emitter(here, u_pick, u_light, ls) &&
                 ls.pdf > 0.f) {
-                Vec3 wi = to_vec(ls.wi);
-                Color f = host_.bsdf_eval(hit, wo, wi);
+                float bsdf_pdf;
+                Color f = host_.bsdf_eval_pdf(hit, wo, to_vec(ls.wi), GL_MODE_RADIANCE, bsdf_pdf);
                 if (!is_black(f) && !host_.occluded(here, ls.at)) {
                     bool delta =
                         ls.flags & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION);
-                    float w = delta ? 1.f : power_heuristic(ls.pdf, host_.bsdf_pdf(hit, wo, wi));
+                    float w = delta ? 1.f : power_heuristic(ls.pdf, bsdf_pdf);
                     result += host_.checked(throughput * f * to_color(ls.weight) * w, film,
                                             depth + 1, "next-event estimation");
                 }

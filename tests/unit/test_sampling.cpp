@@ -143,6 +143,38 @@ TEST(Chi2, DiffuseBsdfWithBentShadingNormal) {
     EXPECT_NEAR(f_cos.x / bsdf_pdf(s, h, wo, to_vec(bs.wi)), bs.weight.r, 1e-5f);
 }
 
+// bsdf_eval_pdf (interface v5) answers what bsdf_eval, bsdf_pdf(wo, wi) and bsdf_pdf(wi, wo)
+// answer, for one- and two-sided BSDFs, bent shading normals and directions on either side.
+TEST(Bsdf, EvalPdfAgreesWithTheSeparateQueries) {
+    Scene s = load_str(scene3(
+        R"(<shape type="sphere"><bsdf type="diffuse"><rgb name="reflectance" value="0.7"/></bsdf></shape>
+           <shape type="sphere"><bsdf type="twosided"><bsdf type="diffuse"/></bsdf></shape>)"));
+    std::mt19937_64 g(5);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    auto dir = [&] { return glm::normalize(Vec3(u(g), u(g), u(g))); };
+    int nonzero = 0;
+    for (int bsdf : {0, 1})
+        for (int i = 0; i < 2000; ++i) {
+            gl_hit h{};
+            h.bsdf = s.shapes[bsdf].bsdf;
+            h.ng = {0, 0, 1};
+            h.ns = to_gl(glm::normalize(Vec3(0.5f * u(g), 0.5f * u(g), 1.f)));
+            Vec3 wo = dir(), wi = dir();
+            int mode = i % 2 ? GL_MODE_IMPORTANCE : GL_MODE_RADIANCE;
+            float pdf = -1.f, pdf_rev = -1.f, pdf_only = -1.f;
+            Color f = bsdf_eval_pdf(s, h, wo, wi, mode, pdf, &pdf_rev);
+            Color f_only = bsdf_eval_pdf(s, h, wo, wi, mode, pdf_only, nullptr);
+            Color f_sep = bsdf_eval(s, h, wo, wi, mode);
+            EXPECT_EQ(f, f_sep);
+            EXPECT_EQ(f_only, f_sep);
+            EXPECT_EQ(pdf, bsdf_pdf(s, h, wo, wi));
+            EXPECT_EQ(pdf_only, pdf);
+            EXPECT_FLOAT_EQ(pdf_rev, bsdf_pdf(s, h, wi, wo));
+            nonzero += pdf > 0.f;
+        }
+    EXPECT_GT(nonzero, 500); // the directions do reach the cases where all three are non-zero
+}
+
 // Direct sampling of area emitters: the directions from a reference point follow the
 // solid-angle pdf that emitter_pdf_direct reports for the point a ray in that direction hits.
 void emitter_solid_angle_chi2(const std::string& shapes, Vec3 ref_p, Vec3 ref_n) {

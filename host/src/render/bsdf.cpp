@@ -76,6 +76,22 @@ float bsdf_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
     return glm::dot(wi, l.ns) * kInvPi;
 }
 
+Color bsdf_eval_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
+                    float* pdf_rev) {
+    // Both directions must be above the surface for any of the three to be non-zero, so the
+    // twosided flip, decided by wo, is the one bsdf_pdf(wi, wo) would take too.
+    Local l = resolve(sc, h, wo);
+    pdf = 0.f;
+    if (pdf_rev) *pdf_rev = 0.f;
+    if (!above(wo, l) || !above(wi, l)) return Color(0.f);
+    float cos_i = glm::dot(wi, l.ns);
+    pdf = cos_i * kInvPi;
+    if (pdf_rev) *pdf_rev = glm::dot(wo, l.ns) * kInvPi;
+    Color f = l.reflectance->eval(h.u, h.v) * (kInvPi * cos_i);
+    if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, l);
+    return f;
+}
+
 Color bsdf_albedo(const Scene& sc, const gl_hit& h) {
     Local l = resolve(sc, h, to_vec(h.ng));
     return l.reflectance->eval(h.u, h.v);

@@ -109,6 +109,11 @@ int sample_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, float, float u1, float u
 float pdf_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi) {
     return bsdf_pdf(C(ctx).scene, *h, to_vec(wo), to_vec(wi));
 }
+gl_color eval_pdf_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi, int mode, float* pdf,
+                       float* pdf_rev) {
+    return to_gl_color(
+        bsdf_eval_pdf(C(ctx).scene, *h, to_vec(wo), to_vec(wi), mode, *pdf, pdf_rev));
+}
 gl_color albedo(void* ctx, const gl_hit* h) { return to_gl_color(bsdf_albedo(C(ctx).scene, *h)); }
 int is_diffuse(void* ctx, int32_t b) { return bsdf_is_diffuse(C(ctx).scene, b); }
 
@@ -254,6 +259,7 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.bsdf_eval = eval_bsdf;
     h.bsdf_sample = sample_bsdf;
     h.bsdf_pdf = pdf_bsdf;
+    h.bsdf_eval_pdf = eval_pdf_bsdf;
     h.bsdf_albedo = albedo;
     h.bsdf_is_diffuse = is_diffuse;
     h.film_width = uint32_t(f.width());

@@ -11,6 +11,9 @@ namespace gilab {
 Color bsdf_eval(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode);
 bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, Vec2 u, int mode, gl_bsdf_sample& out);
 float bsdf_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi);
+// bsdf_eval, with pdf = bsdf_pdf(wo, wi) and *pdf_rev = bsdf_pdf(wi, wo) (when not null).
+Color bsdf_eval_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
+                    float* pdf_rev);
 Color bsdf_albedo(const Scene& sc, const gl_hit& h);
 bool bsdf_is_diffuse(const Scene& sc, int32_t bsdf);
 

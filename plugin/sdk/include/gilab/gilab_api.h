@@ -27,6 +27,8 @@
  *      (imperfect shadow maps); gl_integrator_desc.scene_changed, for animations.
  *   4  intersect_coherent_n: batched closest hits for rays known to be coherent (traced as
  *      packets), e.g. a shadow map's texels.
+ *   5  bsdf_eval_pdf: bsdf_eval and the densities of both directions in one query, for
+ *      integrators that weight by MIS (path's next-event estimation, bdpt's connections).
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -40,7 +42,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 4u
+#define GILAB_API_VERSION 5u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -238,6 +240,11 @@ typedef struct gl_host_api {
      * incoherent rays. NULL when the host does not offer it. */
     void (*intersect_coherent_n)(void* ctx, const gl_ray* rays, gl_hit* hits, int32_t* did_hit,
                                  uint32_t n);
+    /* v5: what bsdf_eval returns, with *pdf = bsdf_pdf(wo, wi) and, unless pdf_rev is NULL,
+     * *pdf_rev = bsdf_pdf(wi, wo): one lookup of the BSDF where MIS needs all three. NULL when
+     * the host does not offer it. */
+    gl_color (*bsdf_eval_pdf)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 wi, int mode,
+                              float* pdf, float* pdf_rev);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

@@ -84,6 +84,17 @@ class Host {
     float bsdf_pdf(const gl_hit& h, Vec3 wo, Vec3 wi) const {
         return api_->bsdf_pdf(ctx_, &h, to_gl(wo), to_gl(wi));
     }
+    // bsdf_eval with the density of sampling wi from wo (pdf) and, when pdf_rev is given, of
+    // sampling wo from wi: one host query instead of three.
+    Color bsdf_eval_pdf(const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
+                        float* pdf_rev = nullptr) const {
+        if (api_->version >= 5 && api_->bsdf_eval_pdf)
+            return to_color(
+                api_->bsdf_eval_pdf(ctx_, &h, to_gl(wo), to_gl(wi), mode, &pdf, pdf_rev));
+        pdf = bsdf_pdf(h, wo, wi);
+        if (pdf_rev) *pdf_rev = bsdf_pdf(h, wi, wo);
+        return bsdf_eval(h, wo, wi, mode);
+    }
     Color bsdf_albedo(const gl_hit& h) const { return to_color(api_->bsdf_albedo(ctx_, &h)); }
     bool bsdf_is_diffuse(int32_t bsdf) const { return api_->bsdf_is_diffuse(ctx_, bsdf) != 0; }
 
