@@ -6,8 +6,6 @@
 
 #include <gilab/plugin.hpp>
 
-#include <optional>
-
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -136,14 +134,16 @@ class Bdpt final : public Integrator {
         // Room for short paths; the walks grow these as far as max_depth lets them. (Sized for
         // 1024 vertices up front, every tile would map and fault in fresh pages.)
         int cap = max_depth_ < 0 ? kInitialVertices : std::min(max_depth_ + 1, kInitialVertices);
-        std::vector<Vertex> cam(size_t(cap) + 1), light(size_t(cap) + 1);
+        Scratch scratch;
+        scratch.cam.resize(size_t(cap) + 1);
+        scratch.light.resize(size_t(cap) + 1);
         for (uint32_t y = tile.y0; y < tile.y1; ++y)
             for (uint32_t x = tile.x0; x < tile.x1; ++x)
                 for (uint32_t i = first; i < first + count; ++i) {
                     gl_sampler smp;
                     host_.sampler_start(smp, x, y, i);
                     Vec2 film = Vec2(float(x), float(y)) + host_.next_2d(smp);
-                    host_.film_add(tile, film, sample(film, smp, cam, light));
+                    host_.film_add(tile, film, sample(film, smp, scratch));
                 }
     }
 
@@ -153,15 +153,35 @@ class Bdpt final : public Integrator {
         int32_t weighted, unweighted;
     };
 
+    // One strategy's connection, evaluated but for the visibility of its segment.
+    struct Connection {
+        int s = 0, t = 0;
+        Color L{0.f}; // the unweighted contribution, if the segment is unoccluded
+        Vec2 raster{0.f};
+        ConnectionPdfs pdfs;
+        bool has_sampled = false; // s = 1 and t = 1 sample a vertex of their own
+        bool test = false;        // the segment from -> to must be unoccluded
+        gl_point from{}, to{};
+        Vertex sampled;
+    };
+    // Strategies are connected in batches whose shadow rays go to the host in one query.
+    static constexpr int kBatch = 32;
+    struct Scratch {
+        std::vector<Vertex> cam, light;
+        Connection batch[kBatch];
+        gl_point from[kBatch], to[kBatch];
+        int32_t occluded[kBatch];
+    };
+
     // Returns the contribution of the camera-side strategies; light tracing splats its own.
-    Color sample(Vec2 film, gl_sampler& smp, std::vector<Vertex>& cam_path,
-                 std::vector<Vertex>& light_path) const {
+    Color sample(Vec2 film, gl_sampler& smp, Scratch& sc) const {
         int max_cam = max_depth_ < 0 ? kMaxVertices : max_depth_ + 1; // vertices incl. the camera
         int max_light = max_depth_ < 0 ? kMaxVertices : max_depth_;
-        int n_cam = camera_subpath(film, smp, cam_path, max_cam);
-        int n_light = light_subpath(smp, light_path, max_light);
-        const Vertex *cam = cam_path.data(), *light = light_path.data();
+        int n_cam = camera_subpath(film, smp, sc.cam, max_cam);
+        int n_light = light_subpath(smp, sc.light, max_light);
+        const Vertex *cam = sc.cam.data(), *light = sc.light.data();
         Color sum(0.f);
+        int pending = 0;
         for (int t = 1; t <= n_cam; ++t)
             for (int s = 0; s <= n_light; ++s) {
                 int depth = s + t - 1; // segments
@@ -169,23 +189,44 @@ class Bdpt final : public Integrator {
                     (max_depth_ >= 0 && depth > max_depth_))
                     continue;
                 if (hide_emitters_ && s == 0 && t == 2) continue;
-                Vec2 raster = film;
-                float weight = 0.f;
-                Color unweighted = connect(light, cam, s, t, smp, raster, weight);
-                Color c = unweighted * weight;
-                if (!is_finite(c)) {
-                    char term[48];
-                    std::snprintf(term, sizeof term, "strategy s=%d t=%d", s, t);
-                    host_.checked(c, raster, depth, term);
+                if (!prepare(light, cam, s, t, film, smp, sc.batch[pending])) continue;
+                if (++pending == kBatch) {
+                    finish(light, cam, sc, pending, sum);
+                    pending = 0;
                 }
-                if (t == 1) {
-                    if (!is_black(c)) host_.film_splat(raster, c);
-                } else {
-                    sum += c;
-                }
-                record(s, t, raster, c, unweighted);
             }
+        finish(light, cam, sc, pending, sum);
         return sum;
+    }
+
+    // Tests the visibility of a batch of connections in one query, then weights them.
+    void finish(const Vertex* light, const Vertex* cam, Scratch& sc, int n, Color& sum) const {
+        uint32_t tests = 0;
+        for (int i = 0; i < n; ++i)
+            if (sc.batch[i].test) {
+                sc.from[tests] = sc.batch[i].from;
+                sc.to[tests++] = sc.batch[i].to;
+            }
+        if (tests > 0) host_.occluded_n(sc.from, sc.to, sc.occluded, tests);
+        uint32_t k = 0;
+        for (int i = 0; i < n; ++i) {
+            Connection& c = sc.batch[i];
+            if (c.test && sc.occluded[k++]) continue;
+            Color unweighted = c.L;
+            Color v = unweighted * weight(light, cam, c);
+            int depth = c.s + c.t - 1;
+            if (!is_finite(v)) {
+                char term[48];
+                std::snprintf(term, sizeof term, "strategy s=%d t=%d", c.s, c.t);
+                host_.checked(v, c.raster, depth, term);
+            }
+            if (c.t == 1) {
+                if (!is_black(v)) host_.film_splat(c.raster, v);
+            } else {
+                sum += v;
+            }
+            record(c.s, c.t, c.raster, v, unweighted);
+        }
     }
 
     void record(int s, int t, Vec2 raster, Color weighted, Color unweighted) const {
@@ -337,14 +378,18 @@ class Bdpt final : public Integrator {
         return host_.emitter_eval(v.hit, glm::normalize(to.p - v.p));
     }
 
-    Color connect(const Vertex* light, const Vertex* cam, int s, int t, gl_sampler& smp,
-                  Vec2& raster, float& weight) const {
-        weight = 0.f;
-        std::optional<Vertex> sampled; // the vertex s = 1 and t = 1 sample; built only for them
-        ConnectionPdfs conn;           // filled where the BSDF queries give them
-        Color L(0.f);
+    // Strategy (s, t) but for the visibility of its segment; false when it contributes nothing.
+    bool prepare(const Vertex* light, const Vertex* cam, int s, int t, Vec2 film, gl_sampler& smp,
+                 Connection& c) const {
+        c.s = s;
+        c.t = t;
+        c.L = Color(0.f);
+        c.raster = film;
+        c.pdfs = ConnectionPdfs{}; // filled where the BSDF queries give them
+        c.has_sampled = c.test = false;
+        Color& L = c.L;
         const Vertex& pt = cam[t - 1];
-        if (t > 1 && s != 0 && pt.type == VertexType::Light) return L;
+        if (t > 1 && s != 0 && pt.type == VertexType::Light) return false;
         if (s == 0) {
             if (pt.is_light()) L = pt.beta * le(pt, cam[t - 2]);
         } else if (t == 1) {
@@ -352,16 +397,18 @@ class Bdpt final : public Integrator {
             gl_sensor_sample ss;
             Vec2 u = host_.next_2d(smp);
             if (qs.connectible() && host_.sample_sensor(qs.point(), u, ss) && ss.pdf > 0.f) {
-                sampled.emplace();
-                sampled->type = VertexType::Camera;
-                sampled->p = to_vec(ss.at.p);
-                sampled->beta = to_color(ss.weight);
+                Vertex& v = c.sampled;
+                v = Vertex{};
+                v.type = VertexType::Camera;
+                v.p = to_vec(ss.at.p);
+                v.beta = to_color(ss.weight);
+                c.has_sampled = true;
                 L = qs.beta *
-                    scatter(qs, *sampled, light[s - 2], GL_MODE_IMPORTANCE, conn.pt,
-                            conn.qs_minus) *
-                    sampled->beta;
-                if (!is_black(L) && host_.occluded(qs.point(), ss.at)) L = Color(0.f);
-                raster = Vec2(ss.film_x, ss.film_y);
+                    scatter(qs, v, light[s - 2], GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
+                    v.beta;
+                c.from = qs.point();
+                c.to = ss.at;
+                c.raster = Vec2(ss.film_x, ss.film_y);
             }
         } else if (s == 1) {
             gl_emitter_sample es;
@@ -369,8 +416,8 @@ class Bdpt final : public Integrator {
             Vec2 u = host_.next_2d(smp);
             if (pt.connectible() && host_.sample_emitter(pt.point(), u_pick, u, es) &&
                 es.pdf > 0.f) {
-                sampled.emplace();
-                Vertex& v = *sampled;
+                Vertex& v = c.sampled;
+                v = Vertex{};
                 v.type = VertexType::Light;
                 v.p = to_vec(es.at.p);
                 v.ng = (es.flags & GL_EMITTER_SURFACE) ? to_vec(es.at.n) : Vec3(0.f);
@@ -378,36 +425,45 @@ class Bdpt final : public Integrator {
                 v.emitter = es.emitter;
                 v.light_flags = es.flags;
                 v.beta = to_color(es.weight);
-                L = pt.beta * scatter(pt, v, cam[t - 2], GL_MODE_RADIANCE, conn.qs, conn.pt_minus) *
+                c.has_sampled = true;
+                L = pt.beta *
+                    scatter(pt, v, cam[t - 2], GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) *
                     v.beta;
-                if (!is_black(L) && host_.occluded(pt.point(), es.at)) L = Color(0.f);
+                c.from = pt.point();
+                c.to = es.at;
             }
         } else {
             const Vertex& qs = light[s - 1];
             if (qs.connectible() && pt.connectible()) {
                 L = qs.beta *
-                    scatter(qs, pt, light[s - 2], GL_MODE_IMPORTANCE, conn.pt, conn.qs_minus) *
-                    scatter(pt, qs, cam[t - 2], GL_MODE_RADIANCE, conn.qs, conn.pt_minus) * pt.beta;
-                if (!is_black(L)) {
-                    Vec3 d = qs.p - pt.p;
-                    L *= 1.f / glm::dot(d, d); // the cosines are inside f
-                    if (host_.occluded(qs.point(), pt.point())) L = Color(0.f);
-                }
+                    scatter(qs, pt, light[s - 2], GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
+                    scatter(pt, qs, cam[t - 2], GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) *
+                    pt.beta;
+                Vec3 d = qs.p - pt.p;
+                if (!is_black(L)) L *= 1.f / glm::dot(d, d); // the cosines are inside f
+                c.from = qs.point();
+                c.to = pt.point();
             }
         }
-        if (is_black(L)) return L;
+        c.test = s > 0;
+        return !is_black(L);
+    }
+
+    // The MIS weight of a connection whose segment is unoccluded.
+    float weight(const Vertex* light, const Vertex* cam, Connection& c) const {
+        int s = c.s, t = c.t;
+        const Vertex& pt = cam[t - 1];
         // What the BSDF queries did not give: the endpoints' emission and sensor densities.
         if (s == 0) {
-            conn = connection_pdfs(model_, nullptr, nullptr, &pt, &cam[t - 2]);
+            c.pdfs = connection_pdfs(model_, nullptr, nullptr, &pt, &cam[t - 2]);
         } else if (s == 1) {
-            sampled->pdf_fwd = model_.pdf_light_origin(*sampled, pt);
-            conn.pt = model_.pdf_light(*sampled, pt);
+            c.sampled.pdf_fwd = model_.pdf_light_origin(c.sampled, pt);
+            c.pdfs.pt = model_.pdf_light(c.sampled, pt);
         } else if (t == 1) {
-            conn.qs = model_.pdf(*sampled, nullptr, light[s - 1]);
+            c.pdfs.qs = model_.pdf(c.sampled, nullptr, light[s - 1]);
         }
         static const Vertex kNone{};
-        weight = float(mis_weight(light, cam, sampled ? *sampled : kNone, s, t, conn));
-        return L;
+        return float(mis_weight(light, cam, c.has_sampled ? c.sampled : kNone, s, t, c.pdfs));
     }
 
     Host host_;
