@@ -168,9 +168,13 @@ int main(int argc, char** argv) {
     plugins.load_all({GILAB_PLUGIN_DIR});
     RenderOptions ro;
     ro.threads = threads;
-    RenderResult r = render(box, plugins, ro);
+    RenderResult r = render(box, plugins, ro); // best of 3, as the query rates
+    for (int rep = 1; rep < 3; ++rep) {
+        RenderResult again = render(box, plugins, ro);
+        if (again.seconds < r.seconds) r = std::move(again);
+    }
     double path_rate = r.rays / r.seconds;
-    std::printf("\npath integrator on the Cornell box, 256x256, 32 spp, max_depth 5\n");
+    std::printf("\npath integrator on the Cornell box, 256x256, 32 spp, max_depth 5, best of 3\n");
     std::printf("  %-34s %8.2f   %.2f s, %.1f Mrays\n", "rays per second (Mrays/s)",
                 path_rate * 1e-6, r.seconds, r.rays * 1e-6);
     std::printf("  %-34s %8.3f\n", "ratio to raw rtcIntersect1", path_rate / qb.raw_hit);
