@@ -137,14 +137,12 @@ class Bdpt final : public Integrator {
         Scratch scratch;
         scratch.cam.resize(size_t(cap) + 1);
         scratch.light.resize(size_t(cap) + 1);
-        for (uint32_t y = tile.y0; y < tile.y1; ++y)
-            for (uint32_t x = tile.x0; x < tile.x1; ++x)
-                for (uint32_t i = first; i < first + count; ++i) {
-                    gl_sampler smp;
-                    host_.sampler_start(smp, x, y, i);
-                    Vec2 film = Vec2(float(x), float(y)) + host_.next_2d(smp);
-                    host_.film_add(tile, film, sample(film, smp, scratch));
-                }
+        render_pixels_from_hits(host_, tile, first, count,
+                                [&](const Ray& ray, Color weight, const gl_hit& hit, bool found,
+                                    gl_sampler& smp, Vec2 film) {
+                                    CameraRay cr{ray, weight, hit, found};
+                                    return sample(film, smp, cr, scratch);
+                                });
     }
 
   private:
@@ -173,11 +171,19 @@ class Bdpt final : public Integrator {
         int32_t occluded[kBatch];
     };
 
+    // A camera ray with its closest hit, traced with its neighbours (render_pixels_from_hits).
+    struct CameraRay {
+        const Ray& ray;
+        Color weight;
+        const gl_hit& hit;
+        bool found;
+    };
+
     // Returns the contribution of the camera-side strategies; light tracing splats its own.
-    Color sample(Vec2 film, gl_sampler& smp, Scratch& sc) const {
+    Color sample(Vec2 film, gl_sampler& smp, const CameraRay& cr, Scratch& sc) const {
         int max_cam = max_depth_ < 0 ? kMaxVertices : max_depth_ + 1; // vertices incl. the camera
         int max_light = max_depth_ < 0 ? kMaxVertices : max_depth_;
-        int n_cam = camera_subpath(film, smp, sc.cam, max_cam);
+        int n_cam = camera_subpath(cr, smp, sc.cam, max_cam);
         int n_light = light_subpath(smp, sc.light, max_light);
         const Vertex *cam = sc.cam.data(), *light = sc.light.data();
         Color sum(0.f);
@@ -237,12 +243,11 @@ class Bdpt final : public Integrator {
             }
     }
 
-    int camera_subpath(Vec2 film, gl_sampler& smp, std::vector<Vertex>& path,
+    int camera_subpath(const CameraRay& cr, gl_sampler& smp, std::vector<Vertex>& path,
                        int max_vertices) const {
-        Vec2 lens = host_.next_2d(smp);
-        Ray ray;
-        Color w;
-        if (max_vertices < 2 || !host_.camera_ray(film, lens, ray, w)) return 0;
+        if (max_vertices < 2) return 0;
+        const Ray& ray = cr.ray;
+        Color w = cr.weight;
         Vertex& c = path[0];
         c = Vertex{};
         c.type = VertexType::Camera;
@@ -251,8 +256,8 @@ class Bdpt final : public Integrator {
         c.beta = w;
         float pp, pdf_dir;
         host_.api()->sensor_pdf(host_.api()->ctx, to_gl(ray.dir), &pp, &pdf_dir);
-        return 1 +
-               random_walk(ray, w, pdf_dir, smp, GL_MODE_RADIANCE, path, max_vertices - 1, false);
+        return 1 + random_walk(ray, w, pdf_dir, smp, GL_MODE_RADIANCE, path, max_vertices - 1,
+                               false, &cr.hit, cr.found);
     }
 
     int light_subpath(gl_sampler& smp, std::vector<Vertex>& path, int max_vertices) const {
@@ -291,15 +296,24 @@ class Bdpt final : public Integrator {
     }
 
     // Extends path[0] by up to max_new vertices; returns how many were added.
+    // The first ray's closest hit may be given (first_hit, first_found).
     int random_walk(Ray ray, Color beta, float pdf_fwd, gl_sampler& smp, int mode,
-                    std::vector<Vertex>& path, int max_new, bool from_infinity) const {
+                    std::vector<Vertex>& path, int max_new, bool from_infinity,
+                    const gl_hit* first_hit = nullptr, bool first_found = false) const {
         int n = 0;
         while (n < max_new && !is_black(beta)) {
             if (path.size() < size_t(n) + 2) path.resize(2 * path.size());
             Vertex& prev = path[n];
             Vertex& v = path[n + 1];
             gl_hit hit;
-            if (!host_.intersect(ray, hit)) {
+            bool found;
+            if (n == 0 && first_hit) {
+                hit = *first_hit;
+                found = first_found;
+            } else {
+                found = host_.intersect(ray, hit);
+            }
+            if (!found) {
                 if (mode == GL_MODE_RADIANCE) { // an escaped camera path ends on the environment
                     int32_t env = -1;
                     host_.environment(ray.dir, &env);

@@ -22,21 +22,23 @@ class PathTracer final : public Integrator {
           rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {}
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
-        render_pixels(host_, tile, first, count, [&](const Ray& ray, gl_sampler& smp, Vec2 film) {
-            return radiance(ray, smp, film);
-        });
+        render_pixels_from_hits(
+            host_, tile, first, count,
+            [&](const Ray& ray, Color weight, const gl_hit& hit, bool found, gl_sampler& smp,
+                Vec2 film) { return weight * radiance(ray, hit, found, smp, film); });
     }
 
   private:
-    Color radiance(Ray ray, gl_sampler& smp, Vec2 film) const {
+    // The radiance along the camera ray `ray`, whose closest hit is given.
+    Color radiance(Ray ray, gl_hit hit, bool found, gl_sampler& smp, Vec2 film) const {
         Color result(0.f), throughput(1.f);
         float prev_pdf = 0.f;   // solid-angle pdf of the last BSDF sample
         bool prev_delta = true; // camera rays and delta lobes: no MIS with emitter sampling
         gl_point prev{};
         for (int depth = 1;; ++depth) {
-            gl_hit hit;
             bool visible_emitter = !(depth == 1 && hide_emitters_);
-            if (!host_.intersect(ray, hit)) {
+            if (depth > 1) found = host_.intersect(ray, hit);
+            if (!found) {
                 int32_t env = -1;
                 Color le = host_.environment(ray.dir, &env);
                 if (env >= 0 && visible_emitter) {

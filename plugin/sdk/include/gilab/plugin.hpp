@@ -221,6 +221,60 @@ void render_pixels(const Host& host, const gl_tile& tile, uint32_t first, uint32
             }
 }
 
+// render_pixels for integrators whose paths start at the camera ray's closest hit: the camera
+// rays of up to 64 consecutive samples of a tile row are traced together as coherent rays
+// (packets, where the host offers them), then sample(ray, weight, hit, did_hit, sampler, film)
+// continues each path and returns what goes into the film (the camera weight applied). The
+// hits, the order of the film additions and so the image are those of render_pixels with one
+// intersect per camera ray.
+template <class F>
+void render_pixels_from_hits(const Host& host, const gl_tile& tile, uint32_t first, uint32_t count,
+                             F&& sample) {
+    constexpr uint32_t kBatch = 64;
+    struct Sample {
+        gl_sampler smp;
+        Vec2 film;
+        Color weight;
+        int32_t ray; // index into the batch's rays, -1 without a camera ray
+    };
+    Sample samples[kBatch];
+    gl_ray rays[kBatch];
+    gl_hit hits[kBatch];
+    int32_t did_hit[kBatch];
+    uint32_t n = 0, n_rays = 0;
+    auto flush = [&] {
+        host.intersect_coherent_n(rays, hits, did_hit, n_rays);
+        for (uint32_t i = 0; i < n; ++i) {
+            Sample& sm = samples[i];
+            Color value(0.f);
+            if (sm.ray >= 0) {
+                const gl_ray& r = rays[sm.ray];
+                Ray ray{to_vec(r.org), to_vec(r.dir), r.tmin, r.tmax};
+                value = sample(ray, sm.weight, hits[sm.ray], did_hit[sm.ray] != 0, sm.smp, sm.film);
+            }
+            host.film_add(tile, sm.film, value);
+        }
+        n = n_rays = 0;
+    };
+    for (uint32_t y = tile.y0; y < tile.y1; ++y) {
+        for (uint32_t x = tile.x0; x < tile.x1; ++x)
+            for (uint32_t s = first; s < first + count; ++s) {
+                Sample& sm = samples[n++];
+                host.sampler_start(sm.smp, x, y, s);
+                sm.film = Vec2(float(x), float(y)) + host.next_2d(sm.smp);
+                Vec2 lens = host.next_2d(sm.smp);
+                Ray ray;
+                sm.ray = -1;
+                if (host.camera_ray(sm.film, lens, ray, sm.weight)) {
+                    sm.ray = int32_t(n_rays);
+                    rays[n_rays++] = {to_gl(ray.org), to_gl(ray.dir), ray.tmin, ray.tmax};
+                }
+                if (n == kBatch) flush();
+            }
+        if (n > 0) flush(); // a batch stays within a row: its rays are coherent
+    }
+}
+
 namespace detail {
 inline int guarded(gl_error_sink* err, const auto& fn) {
     try {
