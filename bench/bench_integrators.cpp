@@ -36,25 +36,27 @@ int main(int argc, char** argv) {
     PluginRegistry plugins;
     plugins.load_all({GILAB_PLUGIN_DIR});
 
+    // Best of three, the two integrators alternating and the raw rate measured between them,
+    // so that a slow moment of the machine does not land on one side of a ratio only.
     Scene probe = box("path", 256, 1);
-    double raw;
-    {
-        Accel accel(probe);
-        raw =
-            raw_intersect_rate(static_cast<RTCScene>(accel.raw_scene()), make_rays(probe, 2000000));
-    }
-    std::printf("raw Embree rtcIntersect1 on the Cornell box: %.2f Mrays/s\n\n", raw * 1e-6);
-    // Best of three, the two integrators alternating, so that a slow moment of the machine
-    // does not land on one of them only.
-    std::printf("equal spp: 256x256, 16 spp, max_depth 5, best of 3\n");
-    std::printf("  %-6s %9s %12s %14s %10s\n", "", "seconds", "Msamples/s", "Mrays/s", "vs raw");
     const char* names[] = {"path", "bdpt"};
     RenderResult best[2];
-    for (int rep = 0; rep < 3; ++rep)
-        for (int k = 0; k < 2; ++k) {
-            RenderResult r = render(box(names[k], 256, 16), plugins, {});
-            if (rep == 0 || r.seconds < best[k].seconds) best[k] = std::move(r);
+    double raw = 0;
+    {
+        Accel accel(probe);
+        RaySet rs = make_rays(probe, 2000000);
+        for (int rep = 0; rep < 3; ++rep) {
+            raw = std::max(raw, raw_intersect_rate(static_cast<RTCScene>(accel.raw_scene()), rs));
+            for (int k = 0; k < 2; ++k) {
+                RenderResult r = render(box(names[k], 256, 16), plugins, {});
+                if (rep == 0 || r.seconds < best[k].seconds) best[k] = std::move(r);
+            }
         }
+    }
+    std::printf("raw Embree rtcIntersect1 on the Cornell box: %.2f Mrays/s (best of the run)\n\n",
+                raw * 1e-6);
+    std::printf("equal spp: 256x256, 16 spp, max_depth 5, best of 3\n");
+    std::printf("  %-6s %9s %12s %14s %10s\n", "", "seconds", "Msamples/s", "Mrays/s", "vs raw");
     double samples = 256.0 * 256 * 16;
     for (int k = 0; k < 2; ++k)
         std::printf("  %-6s %9.2f %12.3f %14.2f %10.3f\n", names[k], best[k].seconds,

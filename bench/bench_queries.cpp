@@ -168,17 +168,27 @@ int main(int argc, char** argv) {
     plugins.load_all({GILAB_PLUGIN_DIR});
     RenderOptions ro;
     ro.threads = threads;
-    RenderResult r = render(box, plugins, ro); // best of 3, as the query rates
-    for (int rep = 1; rep < 3; ++rep) {
+    // Best of 3 renders, each next to a new measurement of the raw rate, so that the machine's
+    // drift over the run (a few percent here) does not land on one side of the ratio only.
+    Accel accel(box);
+    RaySet rs = make_rays(box, n);
+    double raw_hit = qb.raw_hit, raw_occ = qb.raw_occ;
+    RenderResult r;
+    for (int rep = 0; rep < 3; ++rep) {
+        raw_hit =
+            std::max(raw_hit, raw_intersect_rate(static_cast<RTCScene>(accel.raw_scene()), rs));
+        raw_occ =
+            std::max(raw_occ, raw_occluded_rate(static_cast<RTCScene>(accel.raw_scene()), rs));
         RenderResult again = render(box, plugins, ro);
-        if (again.seconds < r.seconds) r = std::move(again);
+        if (rep == 0 || again.seconds < r.seconds) r = std::move(again);
     }
     double path_rate = r.rays / r.seconds;
     std::printf("\npath integrator on the Cornell box, 256x256, 32 spp, max_depth 5, best of 3\n");
     std::printf("  %-34s %8.2f   %.2f s, %.1f Mrays\n", "rays per second (Mrays/s)",
                 path_rate * 1e-6, r.seconds, r.rays * 1e-6);
-    std::printf("  %-34s %8.3f\n", "ratio to raw rtcIntersect1", path_rate / qb.raw_hit);
-    double mixed = 2.0 / (1.0 / qb.raw_hit + 1.0 / qb.raw_occ);
+    std::printf("  %-34s %8.2f   best of the run\n", "raw Embree rtcIntersect1", raw_hit * 1e-6);
+    std::printf("  %-34s %8.3f\n", "ratio to raw rtcIntersect1", path_rate / raw_hit);
+    double mixed = 2.0 / (1.0 / raw_hit + 1.0 / raw_occ);
     std::printf("  %-34s %8.3f\n", "ratio to raw 50/50 hit+occluded", path_rate / mixed);
     return 0;
 }
