@@ -64,6 +64,37 @@ TEST(Queries, SingleBatchedAndCoherentHitsAgree) {
     EXPECT_LE(ties, 6);   // rays that start inside a box and hit its floor
 }
 
+// A scene of spheres alone has no triangle records: batched queries must not look for any
+// (under UBSan, binding a record reference into the empty table fails this test). Embree's
+// sphere test rounds differently in its packet and single-ray kernels: the hits agree to a
+// few ulps, not bit for bit as on triangles.
+TEST(Queries, BatchedHitsOnSpheresAlone) {
+    Scene s = load_str(scene3(R"(<shape type="sphere"><float name="radius" value="2"/></shape>
+        <shape type="sphere"><point name="center" x="0.5" y="0" z="0"/>
+            <float name="radius" value="0.25"/></shape>)"));
+    Accel accel(s);
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    std::vector<gl_ray> rays;
+    for (int i = 0; i < 100; ++i)
+        rays.push_back(
+            {{0.f, 0.f, 0.f}, to_gl(glm::normalize(Vec3(u(rng), u(rng), u(rng)))), 0.f, kInfinity});
+    for (bool coherent : {false, true}) {
+        std::vector<gl_hit> hits(rays.size());
+        std::vector<int32_t> found(rays.size());
+        accel.intersect_n(rays.data(), hits.data(), found.data(), uint32_t(rays.size()), coherent);
+        for (size_t i = 0; i < rays.size(); ++i) {
+            gl_hit single;
+            ASSERT_TRUE(found[i]) << i; // every ray from the centre leaves through a sphere
+            ASSERT_TRUE(accel.intersect(rays[i], single));
+            EXPECT_EQ(single.shape, hits[i].shape) << i;
+            EXPECT_NEAR(single.t, hits[i].t, 1e-6f * single.t) << i;
+            EXPECT_LT(glm::length(to_vec(single.p) - to_vec(hits[i].p)), 1e-6f * single.t) << i;
+            EXPECT_GT(glm::dot(to_vec(single.ng), to_vec(hits[i].ng)), 1.f - 1e-6f) << i;
+        }
+    }
+}
+
 TEST(Queries, ErrorBoundCoversTheExactPoint) {
     // a triangle far from the origin and one straddling it, at random barycentrics
     Scene s;

@@ -216,11 +216,14 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
         ctx.flags =
             coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
         rtcIntersect1M(impl_->scene, &ctx, rh, m, sizeof(RTCRayHit));
-        // Ask for every hit's record before building any: the misses overlap.
+        // Ask for every hit's record before building any: the misses overlap. (Spheres have
+        // no record, and a scene of spheres alone no table.)
         for (uint32_t i = 0; i < m; ++i)
-            if (rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID)
-                __builtin_prefetch(
-                    &impl_->record(impl_->geom_to_shape[rh[i].hit.geomID], rh[i].hit.primID));
+            if (rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+                uint32_t shape = impl_->geom_to_shape[rh[i].hit.geomID];
+                if (scene_.shapes[shape].kind == Shape::Kind::Triangles)
+                    __builtin_prefetch(&impl_->record(shape, rh[i].hit.primID));
+            }
         for (uint32_t i = 0; i < m; ++i) {
             did_hit[base + i] = rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
             if (did_hit[base + i])

@@ -225,8 +225,8 @@ void render_pixels(const Host& host, const gl_tile& tile, uint32_t first, uint32
 // rays of up to 64 consecutive samples of a tile row are traced together as coherent rays
 // (packets, where the host offers them), then sample(ray, weight, hit, did_hit, sampler, film)
 // continues each path and returns what goes into the film (the camera weight applied). The
-// hits, the order of the film additions and so the image are those of render_pixels with one
-// intersect per camera ray.
+// order of the film additions is render_pixels', and so is the image on triangle meshes; on
+// Embree's spheres a packet's hits may differ from single rays' in the last bits.
 template <class F>
 void render_pixels_from_hits(const Host& host, const gl_tile& tile, uint32_t first, uint32_t count,
                              F&& sample) {
