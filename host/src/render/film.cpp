@@ -160,12 +160,14 @@ void Film::end_pass(uint32_t pass_spp) {
             for (int x = 0; x < desc_.width; ++x) {
                 size_t i = size_t(y) * desc_.width + x;
                 const double* pw = &pass[size_t(x) * 4];
+                double inv_w = pw[0] > 0 ? 1.0 / pw[0] : 0.0;
                 for (int c = 0; c < 3; ++c) {
-                    // the exchange is a locked instruction: only for integrators that splat
-                    double sp =
-                        splats ? splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed) : 0.0;
-                    splat_total_[i * 3 + c] += sp;
-                    double p = (pw[0] > 0 ? pw[1 + c] / pw[0] : 0.0) + (nk > 0 ? sp / nk : 0.0);
+                    double p = pw[1 + c] * inv_w;
+                    if (splats) { // the exchange is a locked instruction: only when splatted
+                        double sp = splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed);
+                        splat_total_[i * 3 + c] += sp;
+                        if (nk > 0) p += sp / nk;
+                    }
                     batch_[i * 6 + c] += nk * p;
                     batch_[i * 6 + 3 + c] += nk * p * p;
                 }
