@@ -30,7 +30,8 @@ constexpr int kMaxVertices = 1024;
 constexpr int kInitialVertices = 16;
 constexpr int kStrategyImageDepth = 6;
 
-// Density queries of mis_weight.hpp, answered by the host.
+// The densities of endpoints (emission, camera) and the conversion to area measure, answered
+// by the host; a surface's scattering densities come with its BSDF values (Bdpt::scatter).
 class HostModel {
   public:
     explicit HostModel(const Host& host) : host_(host) {
@@ -51,21 +52,14 @@ class HostModel {
         return pdf / d2;
     }
 
-    float pdf(const Vertex& cur, const Vertex* prev, const Vertex& next) const {
-        if (cur.type == VertexType::Light) return pdf_light(cur, next);
-        Vec3 wn = next.p - cur.p;
-        float d2 = glm::dot(wn, wn);
+    // Density that the camera at `cam` sends a ray toward `next`, in area measure at `next`.
+    float pdf_camera(const Vertex& cam, const Vertex& next) const {
+        Vec3 w = next.p - cam.p;
+        float d2 = glm::dot(w, w);
         if (!(d2 > 0.f)) return 0.f;
-        wn /= std::sqrt(d2);
-        float pdf_sa = 0.f;
-        if (cur.type == VertexType::Camera) {
-            float pp;
-            host_.api()->sensor_pdf(host_.api()->ctx, to_gl(wn), &pp, &pdf_sa);
-        } else {
-            Vec3 wp = glm::normalize(prev->p - cur.p);
-            pdf_sa = host_.bsdf_pdf(cur.hit, wp, wn);
-        }
-        return convert(pdf_sa, cur, next);
+        float pp, pdf_sa;
+        host_.api()->sensor_pdf(host_.api()->ctx, to_gl(w / std::sqrt(d2)), &pp, &pdf_sa);
+        return convert(pdf_sa, cam, next);
     }
 
     float pdf_light(const Vertex& cur, const Vertex& next) const {
@@ -468,13 +462,14 @@ class Bdpt final : public Integrator {
         int s = c.s, t = c.t;
         const Vertex& pt = cam[t - 1];
         // What the BSDF queries did not give: the endpoints' emission and sensor densities.
-        if (s == 0) {
-            c.pdfs = connection_pdfs(model_, nullptr, nullptr, &pt, &cam[t - 2]);
+        if (s == 0) { // pt is on a light: its densities as the start of a light path
+            c.pdfs.pt = model_.pdf_light_origin(pt, cam[t - 2]);
+            c.pdfs.pt_minus = model_.pdf_light(pt, cam[t - 2]);
         } else if (s == 1) {
             c.sampled.pdf_fwd = model_.pdf_light_origin(c.sampled, pt);
             c.pdfs.pt = model_.pdf_light(c.sampled, pt);
         } else if (t == 1) {
-            c.pdfs.qs = model_.pdf(c.sampled, nullptr, light[s - 1]);
+            c.pdfs.qs = model_.pdf_camera(c.sampled, light[s - 1]);
         }
         static const Vertex kNone{};
         return float(mis_weight(light, cam, c.has_sampled ? c.sampled : kNone, s, t, c.pdfs));
