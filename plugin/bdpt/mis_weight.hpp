@@ -1,7 +1,10 @@
 // MIS weight of strategy (s, t) by the power heuristic, computed as in Veach's thesis (10.2)
 // by walking ratios of reverse to forward densities outward from the connection: no full path
 // density is ever formed, so long paths do not underflow, and the walk runs in double.
-// A model answers three density queries (area measure, solid angle at infinite lights):
+// The walk takes the four reverse densities next to the connection (ConnectionPdfs): bdpt gets
+// them with its BSDF values; connection_pdfs asks a model for them, which is how the unit tests
+// state the densities of synthetic paths. A model answers three density queries (area
+// measure, solid angle at infinite lights):
 //   pdf(cur, prev, next):      density that `cur`, reached from `prev`, scatters to `next`
 //                              (emission or camera density when `cur` is an endpoint)
 //   pdf_light(cur, next):      density that the light at `cur` emits toward `next`
