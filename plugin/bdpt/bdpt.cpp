@@ -42,65 +42,81 @@ class HostModel {
         }
     }
 
+    // The factors that turn solid-angle densities at one end of the segment a-b into area
+    // densities at the other: |cos| at the far end over the squared distance (1 toward an
+    // infinite light, whose densities stay in solid angle). Both share one square root.
+    struct Geometry {
+        float to_b = 0.f, to_a = 0.f;
+    };
+    Geometry geometry(const Vertex& a, const Vertex& b) const {
+        Geometry g;
+        Vec3 w;
+        float d2;
+        if (!direction(a, b, w, d2)) return g;
+        float inv_d2 = 1.f / d2;
+        auto at = [&](const Vertex& v) {
+            if (v.is_infinite_light()) return 1.f;
+            return v.on_surface() ? std::abs(glm::dot(v.ng, w)) * inv_d2 : inv_d2;
+        };
+        g.to_b = at(b);
+        g.to_a = at(a);
+        return g;
+    }
+
     // Solid-angle density at `cur` toward `next`, converted to area measure at `next`.
     float convert(float pdf, const Vertex& cur, const Vertex& next) const {
-        if (next.is_infinite_light()) return pdf;
-        Vec3 w = next.p - cur.p;
-        float d2 = glm::dot(w, w);
-        if (!(d2 > 0.f)) return 0.f;
-        if (next.on_surface()) pdf *= std::abs(glm::dot(next.ng, w)) / std::sqrt(d2);
-        return pdf / d2;
+        return pdf * geometry(cur, next).to_b;
     }
 
     // Density that the camera at `cam` sends a ray toward `next`, in area measure at `next`.
     float pdf_camera(const Vertex& cam, const Vertex& next) const {
-        Vec3 w = next.p - cam.p;
-        float d2 = glm::dot(w, w);
-        if (!(d2 > 0.f)) return 0.f;
-        float pp, pdf_sa;
-        host_.api()->sensor_pdf(host_.api()->ctx, to_gl(w / std::sqrt(d2)), &pp, &pdf_sa);
+        Vec3 w;
+        float d2, pp, pdf_sa;
+        if (!direction(cam, next, w, d2)) return 0.f;
+        host_.api()->sensor_pdf(host_.api()->ctx, to_gl(w), &pp, &pdf_sa);
         return convert(pdf_sa, cam, next);
     }
 
-    float pdf_light(const Vertex& cur, const Vertex& next) const {
-        Vec3 w = next.p - cur.p;
-        float d2 = glm::dot(w, w);
-        if (!(d2 > 0.f)) return 0.f;
-        w /= std::sqrt(d2);
-        float pdf;
-        if (cur.is_infinite_light()) {
-            float pd; // rays from infinity start on a disk: its area density, no 1/d^2
-            gl_point at = cur.point();
-            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(-w), &pdf, &pd);
-        } else {
-            float pp, pd;
-            gl_point at = cur.point();
-            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
-            pdf = pd / d2;
-        }
-        if (next.on_surface()) pdf *= std::abs(glm::dot(next.ng, w));
-        return pdf;
-    }
-
-    float pdf_light_origin(const Vertex& cur, const Vertex& next) const {
-        Vec3 w = glm::normalize(next.p - cur.p);
-        if (cur.is_infinite_light()) { // solid-angle density of the direction, all environments
-            float sum = 0.f;
-            for (int32_t e : environment_) {
-                float pp, pd;
-                gl_point at = cur.point();
-                host_.api()->emitter_pdf_ray(host_.api()->ctx, e, &at, to_gl(-w), &pp, &pd);
-                sum += host_.emitter_pmf(e) * pd;
-            }
-            return sum;
-        }
-        float pp, pd;
+    // The two densities of the light vertex `cur` emitting toward `next`, from one host query
+    // where the light has a position: `origin`, of `cur` as the start of a light path (area
+    // measure; for infinite lights the solid-angle density of the direction, all environments
+    // summed), and `toward`, of the emitted ray reaching `next` (area measure at `next`).
+    struct Emission {
+        float origin = 0.f, toward = 0.f;
+    };
+    Emission emission(const Vertex& cur, const Vertex& next) const {
+        Emission e;
+        Vec3 w;
+        float d2;
+        if (!direction(cur, next, w, d2)) return e;
         gl_point at = cur.point();
-        host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
-        return host_.emitter_pmf(cur.emitter) * pp;
+        float pp, pd;
+        if (cur.is_infinite_light()) {
+            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(-w), &pp, &pd);
+            e.toward = pp; // rays from infinity start on a disk: its area density, no 1/d^2
+            for (int32_t env : environment_) {
+                host_.api()->emitter_pdf_ray(host_.api()->ctx, env, &at, to_gl(-w), &pp, &pd);
+                e.origin += host_.emitter_pmf(env) * pd;
+            }
+        } else {
+            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
+            e.origin = host_.emitter_pmf(cur.emitter) * pp;
+            e.toward = pd / d2;
+        }
+        if (next.on_surface()) e.toward *= std::abs(glm::dot(next.ng, w));
+        return e;
     }
 
   private:
+    // Unit direction from a to b and their squared distance; false where the two coincide.
+    static bool direction(const Vertex& a, const Vertex& b, Vec3& w, float& d2) {
+        w = b.p - a.p;
+        d2 = glm::dot(w, w);
+        if (!(d2 > 0.f)) return false;
+        w /= std::sqrt(d2);
+        return true;
+    }
+
     const Host& host_;
     std::vector<int32_t> environment_;
 };
@@ -179,6 +195,8 @@ class Bdpt final : public Integrator {
         int max_light = max_depth_ < 0 ? kMaxVertices : max_depth_;
         int n_cam = camera_subpath(cr, smp, sc.cam, max_cam);
         int n_light = light_subpath(smp, sc.light, max_light);
+        accumulate_mis_sums(sc.cam.data(), n_cam, false);
+        accumulate_mis_sums(sc.light.data(), n_light, true);
         const Vertex *cam = sc.cam.data(), *light = sc.light.data();
         Color sum(0.f);
         int pending = 0;
@@ -276,7 +294,7 @@ class Bdpt final : public Integrator {
         if (infinite) {
             Vertex probe = l; // direction density of every environment toward the scene
             probe.p = l.p + dir;
-            l.pdf_fwd = model_.pdf_light_origin(l, probe);
+            l.pdf_fwd = model_.emission(l, probe).origin;
             if (er.flags & GL_EMITTER_DELTA_DIRECTION) l.pdf_fwd = er.pmf;
         } else {
             l.pdf_fwd = er.pmf * er.pdf_pos;
@@ -325,17 +343,16 @@ class Bdpt final : public Integrator {
                 break;
             }
             v = Vertex{};
-            v.type = VertexType::Surface;
             v.hit = hit;
+            v.type = VertexType::Surface;
             v.p = to_vec(hit.p);
             v.ng = to_vec(hit.ng);
             v.wo = -ray.dir;
-            v.emitter = hit.emitter;
             v.beta = beta;
-            if (from_infinity && n == 0)
-                v.pdf_fwd = pdf_fwd * std::abs(glm::dot(v.ng, ray.dir));
-            else
-                v.pdf_fwd = model_.convert(pdf_fwd, prev, v);
+            v.emitter = hit.emitter;
+            HostModel::Geometry g = model_.geometry(prev, v);
+            if (from_infinity && n == 0) g.to_b = std::abs(glm::dot(v.ng, ray.dir));
+            v.pdf_fwd = pdf_fwd * g.to_b;
             ++n;
             if (n >= max_new) break;
 
@@ -352,7 +369,7 @@ class Bdpt final : public Integrator {
                 pdf_fwd = pdf_rev = 0.f;
             }
             beta *= to_color(bs.weight);
-            prev.pdf_rev = model_.convert(pdf_rev, v, prev);
+            prev.pdf_rev = pdf_rev * g.to_a;
             ray = host_.spawn(hit, wi);
             if (n >= rr_depth_) {
                 float q = std::min(max_component(beta), 0.95f);
@@ -463,11 +480,13 @@ class Bdpt final : public Integrator {
         const Vertex& pt = cam[t - 1];
         // What the BSDF queries did not give: the endpoints' emission and sensor densities.
         if (s == 0) { // pt is on a light: its densities as the start of a light path
-            c.pdfs.pt = model_.pdf_light_origin(pt, cam[t - 2]);
-            c.pdfs.pt_minus = model_.pdf_light(pt, cam[t - 2]);
+            HostModel::Emission e = model_.emission(pt, cam[t - 2]);
+            c.pdfs.pt = e.origin;
+            c.pdfs.pt_minus = e.toward;
         } else if (s == 1) {
-            c.sampled.pdf_fwd = model_.pdf_light_origin(c.sampled, pt);
-            c.pdfs.pt = model_.pdf_light(c.sampled, pt);
+            HostModel::Emission e = model_.emission(c.sampled, pt);
+            c.sampled.pdf_fwd = e.origin;
+            c.pdfs.pt = e.toward;
         } else if (t == 1) {
             c.pdfs.qs = model_.pdf_camera(c.sampled, light[s - 1]);
         }

@@ -1,6 +1,8 @@
 // MIS weight of strategy (s, t) by the power heuristic, computed as in Veach's thesis (10.2)
-// by walking ratios of reverse to forward densities outward from the connection: no full path
-// density is ever formed, so long paths do not underflow, and the walk runs in double.
+// from ratios of reverse to forward densities outward from the connection: no full path
+// density is ever formed, so long paths do not underflow, and the sums run in double. The
+// ratio sums that a connection leaves unchanged are accumulated once per subpath, as in
+// Georgiev's recursive formulation for vertex connection and merging.
 // The walk takes the four reverse densities next to the connection (ConnectionPdfs): bdpt gets
 // them with its BSDF values; connection_pdfs asks a model for them, which is how the unit tests
 // state the densities of synthetic paths. A model answers three density queries (area
@@ -16,7 +18,6 @@
 #include <gilab/mis.hpp>
 
 #include <cmath>
-#include <vector>
 
 namespace gilab::bdpt {
 
@@ -37,65 +38,58 @@ ConnectionPdfs connection_pdfs(const Model& m, const Vertex* qs, const Vertex* q
     return c;
 }
 
+// Ratio of a vertex's reverse to its forward density, to the heuristic's power; delta
+// densities (stored as 0) stay out of the ratios.
+inline double mis_ratio(double rev, double fwd) {
+    return mis_power((rev != 0.0 ? rev : 1.0) / (fwd != 0.0 ? fwd : 1.0));
+}
+
+// Once a subpath is complete, each vertex i stores the part of the ratio sum that no connection
+// at a later vertex changes: S(i) = ratio(i) * ([i may be sampled by the other side] + S(i-1)),
+// over vertices 1.. of a camera subpath (0 is the camera) and 0.. of a light subpath. A
+// connection at vertex j changes the densities of j and j-1 only, so its weight reads S(j-2)
+// and needs no walk: O(1) per strategy instead of O(s + t).
+inline void accumulate_mis_sums(Vertex* path, int n, bool light_path) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+        if (i == 0 && !light_path) {
+            path[0].mis_sum = 0.0;
+            continue;
+        }
+        bool delta_before = i > 0 ? path[i - 1].delta : path[0].is_delta_light();
+        double counted = !path[i].delta && !delta_before ? 1.0 : 0.0;
+        sum = mis_ratio(path[i].pdf_rev, path[i].pdf_fwd) * (counted + sum);
+        path[i].mis_sum = sum;
+    }
+}
+
 // The weight, given the connection's reverse densities (which the caller may have obtained
-// together with the BSDF values it needed anyway).
+// together with the BSDF values it needed anyway) and subpaths whose sums are accumulated.
+// The connection vertices are never delta; their reverse densities are the other side's.
 inline double mis_weight(const Vertex* light, const Vertex* cam, const Vertex& sampled, int s,
                          int t, const ConnectionPdfs& conn) {
     if (s + t == 2) return 1.0;
-    // Local copies of what the connection changes; the subpaths themselves stay untouched.
-    constexpr int kStack = 64;
-    double fwd_l_buf[kStack], rev_l_buf[kStack], fwd_c_buf[kStack], rev_c_buf[kStack];
-    uint8_t delta_l_buf[kStack], delta_c_buf[kStack];
-    std::vector<double> heap;
-    std::vector<uint8_t> heap_b;
-    double *fwd_l = fwd_l_buf, *rev_l = rev_l_buf, *fwd_c = fwd_c_buf, *rev_c = rev_c_buf;
-    uint8_t *delta_l = delta_l_buf, *delta_c = delta_c_buf;
-    if (s > kStack || t > kStack) {
-        heap.assign(size_t(2 * s + 2 * t), 0.0);
-        heap_b.assign(size_t(s + t), 0);
-        fwd_l = heap.data();
-        rev_l = fwd_l + s;
-        fwd_c = rev_l + s;
-        rev_c = fwd_c + t;
-        delta_l = heap_b.data();
-        delta_c = delta_l + s;
-    }
     auto vl = [&](int i) -> const Vertex& { return (s == 1 && i == 0) ? sampled : light[i]; };
     auto vc = [&](int i) -> const Vertex& { return (t == 1 && i == 0) ? sampled : cam[i]; };
-    for (int i = 0; i < s; ++i) {
-        fwd_l[i] = vl(i).pdf_fwd;
-        rev_l[i] = vl(i).pdf_rev;
-        delta_l[i] = vl(i).delta;
+    double sum = 0.0;
+    if (t > 1) { // camera vertices t-1 down to 1
+        double r = mis_ratio(conn.pt, vc(t - 1).pdf_fwd);
+        if (!vc(t - 2).delta) sum += r;
+        if (t > 2) {
+            r *= mis_ratio(conn.pt_minus, vc(t - 2).pdf_fwd);
+            if (!vc(t - 2).delta && !vc(t - 3).delta) sum += r;
+            sum += r * vc(t - 3).mis_sum;
+        }
     }
-    for (int i = 0; i < t; ++i) {
-        fwd_c[i] = vc(i).pdf_fwd;
-        rev_c[i] = vc(i).pdf_rev;
-        delta_c[i] = vc(i).delta;
-    }
-    // The connection vertices are never delta; their reverse densities are the other side's.
-    if (t > 0) {
-        delta_c[t - 1] = false;
-        rev_c[t - 1] = conn.pt;
-    }
-    if (t > 1) rev_c[t - 2] = conn.pt_minus;
-    if (s > 0) {
-        delta_l[s - 1] = false;
-        rev_l[s - 1] = conn.qs;
-    }
-    if (s > 1) rev_l[s - 2] = conn.qs_minus;
-
-    auto remap0 = [](double x) { return x != 0.0 ? x : 1.0; }; // delta densities stay out of ratios
-    double sum = 0.0, r = 1.0;
-    for (int i = t - 1; i > 0; --i) {
-        r *= mis_power(remap0(rev_c[i]) / remap0(fwd_c[i]));
-        if (!delta_c[i] && !delta_c[i - 1]) sum += r;
-    }
-    r = 1.0;
-    bool first_is_delta_light = s > 0 && vl(0).is_delta_light();
-    for (int i = s - 1; i >= 0; --i) {
-        r *= mis_power(remap0(rev_l[i]) / remap0(fwd_l[i]));
-        bool delta_before = i > 0 ? delta_l[i - 1] : first_is_delta_light;
-        if (!delta_l[i] && !delta_before) sum += r;
+    if (s > 0) { // light vertices s-1 down to 0
+        auto delta_before = [&](int i) { return i > 0 ? vl(i - 1).delta : vl(0).is_delta_light(); };
+        double r = mis_ratio(conn.qs, vl(s - 1).pdf_fwd);
+        if (!delta_before(s - 1)) sum += r;
+        if (s > 1) {
+            r *= mis_ratio(conn.qs_minus, vl(s - 2).pdf_fwd);
+            if (!vl(s - 2).delta && !delta_before(s - 2)) sum += r;
+            if (s > 2) sum += r * vl(s - 3).mis_sum;
+        }
     }
     double w = 1.0 / (1.0 + sum);
     return std::isfinite(w) ? w : 0.0;

@@ -13,12 +13,13 @@ enum class VertexType : uint8_t { Camera, Light, Surface };
 struct Vertex {
     VertexType type = VertexType::Surface;
     Vec3 p{0.f};
-    Vec3 ng{0.f};        // geometric normal; zero off surfaces (pinhole, point light, infinity)
-    Vec3 wo{0.f};        // toward the previous vertex of this subpath (surface vertices)
-    Color beta{0.f};     // path throughput up to and including this vertex
-    float pdf_fwd = 0.f; // density of this vertex, sampled from its predecessor
-    float pdf_rev = 0.f; // density of this vertex, sampled from its successor
-    bool delta = false;  // scattered by a delta lobe
+    Vec3 ng{0.f};         // geometric normal; zero off surfaces (pinhole, point light, infinity)
+    Vec3 wo{0.f};         // toward the previous vertex of this subpath (surface vertices)
+    Color beta{0.f};      // path throughput up to and including this vertex
+    float pdf_fwd = 0.f;  // density of this vertex, sampled from its predecessor
+    float pdf_rev = 0.f;  // density of this vertex, sampled from its successor
+    bool delta = false;   // scattered by a delta lobe
+    double mis_sum = 0.0; // ratio sum of this vertex and those before it (mis_weight.hpp)
     uint32_t light_flags = 0; // gl_emitter_flags of a Light vertex
     int32_t emitter = -1;     // Light vertex: its emitter; Surface: the area emitter on it
     gl_hit hit{};             // Surface vertices

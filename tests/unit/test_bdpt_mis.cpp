@@ -1,4 +1,4 @@
-// bdpt's MIS weights on synthetic paths: the ratio walk of mis_weight.hpp must reproduce the
+// bdpt's MIS weights on synthetic paths: the ratio sums of mis_weight.hpp must reproduce the
 // power heuristic computed from full path densities, and the weights of all strategies that
 // can make a path must sum to 1 (also with a delta light, and for paths of 100 vertices).
 #include "bdpt/mis_weight.hpp"
@@ -90,6 +90,8 @@ double pbrt_style_weight(const Path& p, int s) {
         cam[j].pdf_fwd = float(m.F(p.x[k - j + 2], p.x[k - j + 1], p.x[k - j]));
     for (int j = 1; j + 2 < t; ++j)
         cam[j].pdf_rev = float(m.F(p.x[k - j - 2], p.x[k - j - 1], p.x[k - j]));
+    accumulate_mis_sums(light.data(), s, true);
+    accumulate_mis_sums(cam.data(), t, false);
     Vertex sampled;
     if (s == 1) {
         sampled = light_vertex(p);

@@ -129,7 +129,9 @@ void Film::splat(float fx, float fy, Color v) {
     }
     int px = int(fx), py = int(fy);
     if (px < 0 || py < 0 || px >= desc_.width || py >= desc_.height) return;
-    splats_used_.store(true, std::memory_order_relaxed);
+    // Stored once: a store on every splat would bounce the flag's cache line between threads.
+    if (!splats_used_.load(std::memory_order_relaxed))
+        splats_used_.store(true, std::memory_order_relaxed);
     std::atomic<float>* s = &splat_[(size_t(py) * desc_.width + px) * 3];
     for (int c = 0; c < 3; ++c)
         atomic_add(s[c], v[c]);
