@@ -1,5 +1,6 @@
 // The host's ray queries: single, batched and coherent-batched closest hits agree record for
-// record, and a hit's error bound covers the exact point at its barycentrics.
+// record, batched occlusion agrees with single (in batches large and small), and a hit's error
+// bound covers the exact point at its barycentrics.
 #include "render/accel.hpp"
 #include "render/geometry.hpp"
 #include "scene_helpers.hpp"
@@ -45,23 +46,55 @@ TEST(Queries, SingleBatchedAndCoherentHitsAgree) {
                          : Vec3(0.9f * u(rng), 1 + 0.9f * u(rng), 0.9f * u(rng));
         rays.push_back({to_gl(o), to_gl(d), 0.f, kInfinity});
     }
-    std::vector<gl_hit> batched(rays.size()), coherent(rays.size());
-    std::vector<int32_t> hit_b(rays.size()), hit_c(rays.size());
-    accel.intersect_n(rays.data(), batched.data(), hit_b.data(), uint32_t(rays.size()));
-    accel.intersect_n(rays.data(), coherent.data(), hit_c.data(), uint32_t(rays.size()), true);
-    int hits = 0, ties = 0;
-    for (size_t i = 0; i < rays.size(); ++i) {
-        gl_hit single;
-        bool h = accel.intersect(rays[i], single);
-        ASSERT_EQ(h, bool(hit_b[i])) << i;
-        ASSERT_EQ(h, bool(hit_c[i])) << i;
-        if (!h) continue;
-        ++hits;
-        ties += expect_same(single, batched[i]);
-        ties += expect_same(single, coherent[i]);
+    // In one batch (Embree's stream kernels) and in batches of 7 (traced one by one).
+    for (uint32_t batch : {uint32_t(rays.size()), 7u}) {
+        std::vector<gl_hit> batched(rays.size()), coherent(rays.size());
+        std::vector<int32_t> hit_b(rays.size()), hit_c(rays.size());
+        for (uint32_t b = 0; b < rays.size(); b += batch) {
+            uint32_t n = std::min(batch, uint32_t(rays.size()) - b);
+            accel.intersect_n(&rays[b], &batched[b], &hit_b[b], n);
+            accel.intersect_n(&rays[b], &coherent[b], &hit_c[b], n, true);
+        }
+        int hits = 0, ties = 0;
+        for (size_t i = 0; i < rays.size(); ++i) {
+            gl_hit single;
+            bool h = accel.intersect(rays[i], single);
+            ASSERT_EQ(h, bool(hit_b[i])) << i;
+            ASSERT_EQ(h, bool(hit_c[i])) << i;
+            if (!h) continue;
+            ++hits;
+            ties += expect_same(single, batched[i]);
+            ties += expect_same(single, coherent[i]);
+        }
+        EXPECT_GT(hits, 150) << batch; // the room is closed but for its front
+        EXPECT_LE(ties, 6) << batch;   // rays that start inside a box and hit its floor
     }
-    EXPECT_GT(hits, 150); // the room is closed but for its front
-    EXPECT_LE(ties, 6);   // rays that start inside a box and hit its floor
+}
+
+TEST(Queries, BatchedOcclusionAgreesWithSingle) {
+    Scene s = box();
+    Accel accel(s);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-0.95f, 0.95f);
+    std::vector<gl_ray> segments; // between points anywhere in the room
+    for (int i = 0; i < 300; ++i) {
+        Vec3 a(u(rng), 1 + u(rng), u(rng)), b(u(rng), 1 + u(rng), u(rng));
+        segments.push_back({to_gl(a), to_gl(b - a), 0.f, 1.f});
+    }
+    for (uint32_t batch : {uint32_t(segments.size()), 5u}) {
+        std::vector<int32_t> occ(segments.size());
+        for (uint32_t b = 0; b < segments.size(); b += batch)
+            accel.occluded_n(&segments[b], &occ[b], std::min(batch, uint32_t(segments.size()) - b));
+        int blocked = 0;
+        for (size_t i = 0; i < segments.size(); ++i) {
+            const gl_ray& r = segments[i];
+            bool single = accel.occluded(to_vec(r.org), to_vec(r.dir), r.tmax);
+            ASSERT_EQ(single, bool(occ[i])) << i << " in batches of " << batch;
+            blocked += single;
+        }
+        EXPECT_GT(blocked, 30);  // the two boxes stand between many pairs of points
+        EXPECT_LT(blocked, 270); // and not between all
+    }
 }
 
 // A scene of spheres alone has no triangle records: batched queries must not look for any

@@ -203,6 +203,12 @@ bool Accel::occluded(Vec3 org, Vec3 dir, float tmax) const {
     return r.tfar < 0.f;
 }
 
+// Embree's stream queries pay off from a few dozen rays; below that they cost more than the same
+// rays traced one by one (incoherent occlusion rays in batches of 4: 0.6 of the one-by-one
+// rate, 0.8 in batches of 16, even at 32, 1.2 at 64), and bdpt's connections of one sample
+// come in batches of a few.
+constexpr uint32_t kMinStream = 32;
+
 void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n,
                         bool coherent) const {
     constexpr uint32_t kChunk = 64;
@@ -215,7 +221,12 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
         rtcInitIntersectContext(&ctx);
         ctx.flags =
             coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        rtcIntersect1M(impl_->scene, &ctx, rh, m, sizeof(RTCRayHit));
+        if (m < kMinStream) {
+            for (uint32_t i = 0; i < m; ++i)
+                rtcIntersect1(impl_->scene, &ctx, &rh[i]);
+        } else {
+            rtcIntersect1M(impl_->scene, &ctx, rh, m, sizeof(RTCRayHit));
+        }
         // Ask for every hit's record before building any: the misses overlap. (Spheres have
         // no record, and a scene of spheres alone no table.)
         for (uint32_t i = 0; i < m; ++i)
@@ -246,7 +257,12 @@ void Accel::occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const 
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        rtcOccluded1M(impl_->scene, &ctx, r, m, sizeof(RTCRay));
+        if (m < kMinStream) {
+            for (uint32_t i = 0; i < m; ++i)
+                rtcOccluded1(impl_->scene, &ctx, &r[i]);
+        } else {
+            rtcOccluded1M(impl_->scene, &ctx, r, m, sizeof(RTCRay));
+        }
         for (uint32_t i = 0; i < m; ++i)
             occluded[base + i] = r[i].tfar < 0.f;
     }
