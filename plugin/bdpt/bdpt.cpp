@@ -46,17 +46,17 @@ class HostModel {
     // densities at the other: |cos| at the far end over the squared distance (1 toward an
     // infinite light, whose densities stay in solid angle). Both share one square root.
     struct Geometry {
+        Vec3 w{0.f}; // unit direction from a to b
         float to_b = 0.f, to_a = 0.f;
     };
     Geometry geometry(const Vertex& a, const Vertex& b) const {
         Geometry g;
-        Vec3 w;
         float d2;
-        if (!direction(a, b, w, d2)) return g;
+        if (!direction(a, b, g.w, d2)) return g;
         float inv_d2 = 1.f / d2;
         auto at = [&](const Vertex& v) {
             if (v.is_infinite_light()) return 1.f;
-            return v.on_surface() ? std::abs(glm::dot(v.ng, w)) * inv_d2 : inv_d2;
+            return v.on_surface() ? std::abs(glm::dot(v.ng, g.w)) * inv_d2 : inv_d2;
         };
         g.to_b = at(b);
         g.to_a = at(a);
@@ -386,10 +386,10 @@ class Bdpt final : public Integrator {
     // on its own subpath, as if the path had arrived from `next`. One host query for all three.
     Color scatter(const Vertex& v, const Vertex& next, const Vertex& prev, int mode, float& to_next,
                   float& to_prev) const {
-        Vec3 wi = glm::normalize(next.p - v.p);
+        HostModel::Geometry g = model_.geometry(v, next);
         float pdf, pdf_rev;
-        Color f = host_.bsdf_eval_pdf(v.hit, v.wo, wi, mode, pdf, &pdf_rev);
-        to_next = model_.convert(pdf, v, next);
+        Color f = host_.bsdf_eval_pdf(v.hit, v.wo, g.w, mode, pdf, &pdf_rev);
+        to_next = pdf * g.to_b;
         to_prev = model_.convert(pdf_rev, v, prev);
         return f;
     }

@@ -10,6 +10,8 @@ namespace gilab {
 
 namespace {
 constexpr int kStride = 8;
+constexpr size_t kThreadSplatBudget = size_t(256) << 20; // bytes, all threads' buffers together
+std::atomic<uint64_t> g_film_ids{1};
 } // namespace
 
 struct Film::Block {
@@ -42,7 +44,7 @@ double Film::bytes_needed(const FilmDesc& d) {
 }
 
 Film::Film(const FilmDesc& desc)
-    : desc_(desc), splat_(size_t(desc.width) * desc.height * 3),
+    : desc_(desc), splat_(size_t(desc.width) * desc.height * 3), id_(g_film_ids.fetch_add(1)),
       splat_total_(size_t(desc.width) * desc.height * 3, 0.0),
       batch_(size_t(desc.width) * desc.height * 6, 0.0) {
     radius_px_ = desc.filter.kind == FilterDesc::Kind::Box ? 0 : int(std::ceil(desc.filter.radius));
@@ -132,15 +134,46 @@ void Film::splat(float fx, float fy, Color v) {
     // Stored once: a store on every splat would bounce the flag's cache line between threads.
     if (!splats_used_.load(std::memory_order_relaxed))
         splats_used_.store(true, std::memory_order_relaxed);
-    std::atomic<float>* s = &splat_[(size_t(py) * desc_.width + px) * 3];
+    size_t i = (size_t(py) * desc_.width + px) * 3;
+    if (float* mine = thread_splats()) {
+        for (int c = 0; c < 3; ++c)
+            mine[i + c] += v[c];
+        return;
+    }
     for (int c = 0; c < 3; ++c)
-        atomic_add(s[c], v[c]);
+        atomic_add(splat_[i + c], v[c]);
+}
+
+float* Film::thread_splats() {
+    struct Cached {
+        uint64_t film = 0;
+        float* buffer = nullptr;
+    };
+    thread_local Cached cached; // film ids are never reused, so a stale entry cannot match
+    if (cached.film == id_) return cached.buffer;
+    size_t n = size_t(desc_.width) * desc_.height * 3;
+    float* buffer = nullptr;
+    {
+        std::lock_guard<std::mutex> lock(thread_splats_mutex_);
+        if ((thread_splats_.size() + 1) * n * sizeof(float) <= kThreadSplatBudget) {
+            thread_splats_.push_back(std::make_unique<float[]>(n)); // zeroed
+            buffer = thread_splats_.back().get();
+        }
+    }
+    cached = {id_, buffer};
+    return buffer;
 }
 
 void Film::end_pass(uint32_t pass_spp) {
     // Row by row in parallel: a film row gathers its pixels from every block that covers it,
     // in tile order, so no two threads write one pixel and the sums do not depend on them.
     double nk = pass_spp;
+    std::vector<float*> mine; // the pass's threads have finished: no buffer is being added
+    {
+        std::lock_guard<std::mutex> lock(thread_splats_mutex_);
+        for (auto& b : thread_splats_)
+            mine.push_back(b.get());
+    }
     parallel_for_chunks(size_t(desc_.height), 0, [&](size_t y_begin, size_t y_end) {
         std::vector<double> pass(size_t(desc_.width) * 4); // w, wr, wg, wb of this pass
         for (int y = int(y_begin); y < int(y_end); ++y) {
@@ -167,6 +200,10 @@ void Film::end_pass(uint32_t pass_spp) {
                     double p = pw[1 + c] * inv_w;
                     if (splats) { // the exchange is a locked instruction: only when splatted
                         double sp = splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed);
+                        for (float* b : mine) {
+                            sp += b[i * 3 + c];
+                            b[i * 3 + c] = 0.f;
+                        }
                         splat_total_[i * 3 + c] += sp;
                         if (nk > 0) p += sp / nk;
                     }

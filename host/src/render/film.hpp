@@ -58,11 +58,13 @@ class Film {
     uint64_t nonfinite_count() const { return nonfinite_.load(); }
     std::string nonfinite_report() const;
 
-    // Bytes the film will allocate; used to refuse films larger than memory up front.
+    // Bytes the film will allocate (besides at most 256 MiB of per-thread splat buffers); used
+    // to refuse films larger than memory up front.
     static double bytes_needed(const FilmDesc& desc);
 
   private:
     void record_nonfinite(float fx, float fy, Color v);
+    float* thread_splats();
 
     FilmDesc desc_;
     int radius_px_;
@@ -70,7 +72,13 @@ class Film {
     std::vector<Block*> blocks_;
     std::vector<double> accum_;             // per pixel: w, wr, wg, wb, wr2, wg2, wb2, w2
     std::vector<std::atomic<float>> splat_; // this pass
-    std::vector<double> splat_total_;       // earlier passes
+    // This pass's splats of each thread that has splatted, while they fit a memory budget: a
+    // thread's own buffer takes its splats without a locked instruction each (bdpt 5 % faster).
+    // Threads past the budget splat into splat_ atomically.
+    uint64_t id_; // which film a thread's cached buffer belongs to
+    std::mutex thread_splats_mutex_;
+    std::vector<std::unique_ptr<float[]>> thread_splats_;
+    std::vector<double> splat_total_; // earlier passes
     std::atomic<bool> splats_used_{false};
     std::vector<double> batch_; // per pixel and channel: sum n_k P_k, sum n_k P_k^2
     uint32_t passes_ = 0;
