@@ -1,13 +1,17 @@
 // The parallel parts of a render, for ThreadSanitizer (tools/check-robustness.sh builds this
 // with -fsanitize=thread): tile blocks merged into the film, splats from many threads, auxiliary
-// images, shadow maps and RSMs built in parallel. Also run by the ordinary build: the images of
+// images, shadow maps and RSMs built in parallel; splats through per-thread buffers and through
+// the shared atomic one. Also run by the ordinary build: the images of
 // the tile-only integrators are bit-identical for 1 and 2 threads, the splatting one agrees to
 // rounding.
 #include "render_util.hpp"
 
 #include <gtest/gtest.h>
 
+#include "render/film.hpp"
+
 #include <cmath>
+#include <thread>
 
 using namespace gilab;
 using namespace gilab::test;
@@ -53,4 +57,39 @@ TEST(Parallel, SplatsFromManyThreadsSumToTheSameImage) {
     EXPECT_NEAR(s1, s2, 1e-5 * s1);
     EXPECT_EQ(one.aux.size(), two.aux.size());
     EXPECT_FALSE(two.aux.empty());
+}
+
+// The same splats from four threads, through per-thread buffers (the default) and through the
+// shared atomic buffer (no budget for thread buffers), over two passes: the same image.
+TEST(Parallel, ThreadSplatBuffersAndTheSharedOneAgree) {
+    FilmDesc d;
+    d.width = 37;
+    d.height = 23;
+    auto splat_all = [&](Film& film) {
+        for (int pass = 0; pass < 2; ++pass) {
+            std::vector<std::thread> threads;
+            for (int t = 0; t < 4; ++t)
+                threads.emplace_back([&film, t, pass] {
+                    for (uint32_t i = 0; i < 20000; ++i) {
+                        uint32_t h =
+                            (i + 7919u * uint32_t(t) + 104729u * uint32_t(pass)) * 2654435761u;
+                        float fx = float(h % 3700u) * 0.01f, fy = float((h >> 12) % 2300u) * 0.01f;
+                        film.splat(fx, fy, Color(1.f, 0.5f, float(t + 1)));
+                    }
+                });
+            for (std::thread& th : threads)
+                th.join();
+            film.end_pass(1);
+        }
+        return film.develop(2.0);
+    };
+    Film per_thread(d), shared(d, 0);
+    Image a = splat_all(per_thread), b = splat_all(shared);
+    double sum = 0;
+    for (size_t i = 0; i < a.data.size(); ++i) {
+        EXPECT_NEAR(a.data[i], b.data[i], 1e-5 * std::max(1.f, std::abs(b.data[i]))) << i;
+        sum += a.data[i];
+    }
+    // every splat landed: 2 passes x 4 threads x 20000 x (1 + 0.5 + mean of 1..4) / 2 spp
+    EXPECT_NEAR(sum, 2 * 4 * 20000 * (1.0 + 0.5 + 2.5) / 2.0, 1e-3 * sum);
 }

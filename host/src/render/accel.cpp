@@ -205,7 +205,7 @@ bool Accel::occluded(Vec3 org, Vec3 dir, float tmax) const {
 
 // Embree's stream queries pay off from a few dozen rays; below that they cost more than the same
 // rays traced one by one (incoherent occlusion rays in batches of 4: 0.6 of the one-by-one
-// rate, 0.8 in batches of 16, even at 32, 1.2 at 64), and bdpt's connections of one sample
+// rate, 0.9 in batches of 16, even at 32, 1.2 at 64), and bdpt's connections of one sample
 // come in batches of a few.
 constexpr uint32_t kMinStream = 32;
 

@@ -10,7 +10,6 @@ namespace gilab {
 
 namespace {
 constexpr int kStride = 8;
-constexpr size_t kThreadSplatBudget = size_t(256) << 20; // bytes, all threads' buffers together
 std::atomic<uint64_t> g_film_ids{1};
 } // namespace
 
@@ -43,8 +42,9 @@ double Film::bytes_needed(const FilmDesc& d) {
     return pixels * (kStride * 8.0 + kStride * 4.0 * 1.5 + 3 * 4.0 + 3 * 8.0 + 6 * 8.0);
 }
 
-Film::Film(const FilmDesc& desc)
+Film::Film(const FilmDesc& desc, size_t thread_splat_budget)
     : desc_(desc), splat_(size_t(desc.width) * desc.height * 3), id_(g_film_ids.fetch_add(1)),
+      thread_splat_budget_(thread_splat_budget),
       splat_total_(size_t(desc.width) * desc.height * 3, 0.0),
       batch_(size_t(desc.width) * desc.height * 6, 0.0) {
     radius_px_ = desc.filter.kind == FilterDesc::Kind::Box ? 0 : int(std::ceil(desc.filter.radius));
@@ -155,7 +155,7 @@ float* Film::thread_splats() {
     float* buffer = nullptr;
     {
         std::lock_guard<std::mutex> lock(thread_splats_mutex_);
-        if ((thread_splats_.size() + 1) * n * sizeof(float) <= kThreadSplatBudget) {
+        if ((thread_splats_.size() + 1) * n * sizeof(float) <= thread_splat_budget_) {
             thread_splats_.push_back(std::make_unique<float[]>(n)); // zeroed
             buffer = thread_splats_.back().get();
         }
@@ -168,11 +168,11 @@ void Film::end_pass(uint32_t pass_spp) {
     // Row by row in parallel: a film row gathers its pixels from every block that covers it,
     // in tile order, so no two threads write one pixel and the sums do not depend on them.
     double nk = pass_spp;
-    std::vector<float*> mine; // the pass's threads have finished: no buffer is being added
+    std::vector<float*> per_thread; // the pass's threads have finished: none is being added
     {
         std::lock_guard<std::mutex> lock(thread_splats_mutex_);
         for (auto& b : thread_splats_)
-            mine.push_back(b.get());
+            per_thread.push_back(b.get());
     }
     parallel_for_chunks(size_t(desc_.height), 0, [&](size_t y_begin, size_t y_end) {
         std::vector<double> pass(size_t(desc_.width) * 4); // w, wr, wg, wb of this pass
@@ -200,7 +200,7 @@ void Film::end_pass(uint32_t pass_spp) {
                     double p = pw[1 + c] * inv_w;
                     if (splats) { // the exchange is a locked instruction: only when splatted
                         double sp = splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed);
-                        for (float* b : mine) {
+                        for (float* b : per_thread) {
                             sp += b[i * 3 + c];
                             b[i * 3 + c] = 0.f;
                         }

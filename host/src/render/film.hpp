@@ -23,7 +23,9 @@ class Film {
   public:
     static constexpr int kTileSize = 32;
 
-    explicit Film(const FilmDesc& desc);
+    // Per-thread splat buffers are used while all of them together fit `thread_splat_budget`.
+    static constexpr size_t kThreadSplatBudget = size_t(256) << 20;
+    explicit Film(const FilmDesc& desc, size_t thread_splat_budget = kThreadSplatBudget);
 
     int width() const { return desc_.width; }
     int height() const { return desc_.height; }
@@ -58,7 +60,7 @@ class Film {
     uint64_t nonfinite_count() const { return nonfinite_.load(); }
     std::string nonfinite_report() const;
 
-    // Bytes the film will allocate (besides at most 256 MiB of per-thread splat buffers); used
+    // Bytes the film will allocate (besides at most kThreadSplatBudget in per-thread buffers); used
     // to refuse films larger than memory up front.
     static double bytes_needed(const FilmDesc& desc);
 
@@ -76,6 +78,7 @@ class Film {
     // thread's own buffer takes its splats without a locked instruction each (bdpt 5 % faster).
     // Threads past the budget splat into splat_ atomically.
     uint64_t id_; // which film a thread's cached buffer belongs to
+    size_t thread_splat_budget_;
     std::mutex thread_splats_mutex_;
     std::vector<std::unique_ptr<float[]>> thread_splats_;
     std::vector<double> splat_total_; // earlier passes
