@@ -70,11 +70,11 @@ class HostModel {
 
     // Density that the camera at `cam` sends a ray toward `next`, in area measure at `next`.
     float pdf_camera(const Vertex& cam, const Vertex& next) const {
-        Vec3 w;
-        float d2, pp, pdf_sa;
-        if (!direction(cam, next, w, d2)) return 0.f;
-        host_.api()->sensor_pdf(host_.api()->ctx, to_gl(w), &pp, &pdf_sa);
-        return convert(pdf_sa, cam, next);
+        Geometry g = geometry(cam, next);
+        if (g.to_b == 0.f) return 0.f;
+        float pp, pdf_sa;
+        host_.api()->sensor_pdf(host_.api()->ctx, to_gl(g.w), &pp, &pdf_sa);
+        return pdf_sa * g.to_b;
     }
 
     // The two densities of the light vertex `cur` emitting toward `next`, from one host query
@@ -343,13 +343,13 @@ class Bdpt final : public Integrator {
                 break;
             }
             v = Vertex{};
-            v.hit = hit;
             v.type = VertexType::Surface;
+            v.hit = hit;
             v.p = to_vec(hit.p);
             v.ng = to_vec(hit.ng);
             v.wo = -ray.dir;
-            v.beta = beta;
             v.emitter = hit.emitter;
+            v.beta = beta;
             HostModel::Geometry g = model_.geometry(prev, v);
             if (from_infinity && n == 0) g.to_b = std::abs(glm::dot(v.ng, ray.dir));
             v.pdf_fwd = pdf_fwd * g.to_b;

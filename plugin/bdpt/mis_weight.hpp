@@ -51,11 +51,8 @@ inline double mis_ratio(double rev, double fwd) {
 // and needs no walk: O(1) per strategy instead of O(s + t).
 inline void accumulate_mis_sums(Vertex* path, int n, bool light_path) {
     double sum = 0.0;
-    for (int i = 0; i < n; ++i) {
-        if (i == 0 && !light_path) {
-            path[0].mis_sum = 0.0;
-            continue;
-        }
+    if (!light_path && n > 0) path[0].mis_sum = 0.0; // the camera: never sampled from the light
+    for (int i = light_path ? 0 : 1; i < n; ++i) {
         bool delta_before = i > 0 ? path[i - 1].delta : path[0].is_delta_light();
         double counted = !path[i].delta && !delta_before ? 1.0 : 0.0;
         sum = mis_ratio(path[i].pdf_rev, path[i].pdf_fwd) * (counted + sum);
@@ -78,7 +75,7 @@ inline double mis_weight(const Vertex* light, const Vertex* cam, const Vertex& s
         if (t > 2) {
             r *= mis_ratio(conn.pt_minus, vc(t - 2).pdf_fwd);
             if (!vc(t - 2).delta && !vc(t - 3).delta) sum += r;
-            sum += r * vc(t - 3).mis_sum;
+            if (t > 3) sum += r * vc(t - 3).mis_sum;
         }
     }
     if (s > 0) { // light vertices s-1 down to 0

@@ -75,7 +75,7 @@ class Film {
     std::vector<double> accum_;             // per pixel: w, wr, wg, wb, wr2, wg2, wb2, w2
     std::vector<std::atomic<float>> splat_; // this pass
     // This pass's splats of each thread that has splatted, while they fit a memory budget: a
-    // thread's own buffer takes its splats without a locked instruction each (bdpt 5 % faster).
+    // thread's own buffer takes its splats without a locked instruction each (bdpt 3-4 % faster).
     // Threads past the budget splat into splat_ atomically.
     uint64_t id_; // which film a thread's cached buffer belongs to
     size_t thread_splat_budget_;
