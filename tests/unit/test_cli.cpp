@@ -14,6 +14,8 @@
 #include <cstring>
 #include <fcntl.h>
 #include <fstream>
+#include <sstream>
+#include <string>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,6 +23,28 @@ using namespace gilab;
 using namespace gilab::test;
 
 namespace {
+
+// Waits until process `pid` has used `cpu` seconds of CPU time (all threads), at most `wall`.
+void wait_for_cpu_seconds(pid_t pid, double cpu, double wall) {
+    auto start = std::chrono::steady_clock::now();
+    double tick = double(sysconf(_SC_CLK_TCK));
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < wall) {
+        std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+        std::string text((std::istreambuf_iterator<char>(stat)), {});
+        size_t close = text.rfind(')'); // fields after the command name: state is field 3
+        if (close != std::string::npos) {
+            std::istringstream rest(text.substr(close + 2));
+            std::string field;
+            double utime = 0, stime = 0;
+            for (int f = 3; f <= 15 && rest >> field; ++f) {
+                if (f == 14) utime = std::stod(field);
+                if (f == 15) stime = std::stod(field);
+            }
+            if ((utime + stime) / tick >= cpu) return;
+        }
+        usleep(50000);
+    }
+}
 
 struct CliRun {
     int code;
@@ -149,7 +173,9 @@ TEST(Cli, InterruptWritesPartialImageUnderItsOwnName) {
                   "res=64", "--spp", "12800", "-q", (char*)nullptr);
             _exit(127);
         }
-        sleep(2);
+        // Not a fixed sleep: on a loaded machine start-up alone can take that long. Wait until
+        // the child has spent 3 s of CPU time, by then well inside its passes.
+        wait_for_cpu_seconds(pid, 3.0, 60.0);
         kill(pid, sig);
         int status = 0;
         waitpid(pid, &status, 0);
