@@ -51,9 +51,8 @@ class HostModel {
     };
     Geometry geometry(const Vertex& a, const Vertex& b) const {
         Geometry g;
-        float d2;
-        if (!direction(a, b, g.w, d2)) return g;
-        float inv_d2 = 1.f / d2;
+        float inv_d2;
+        if (!direction(a, b, g.w, inv_d2)) return g;
         auto at = [&](const Vertex& v) {
             if (v.is_infinite_light()) return 1.f;
             return v.on_surface() ? std::abs(glm::dot(v.ng, g.w)) * inv_d2 : inv_d2;
@@ -61,11 +60,6 @@ class HostModel {
         g.to_b = at(b);
         g.to_a = at(a);
         return g;
-    }
-
-    // Solid-angle density at `cur` toward `next`, converted to area measure at `next`.
-    float convert(float pdf, const Vertex& cur, const Vertex& next) const {
-        return pdf * geometry(cur, next).to_b;
     }
 
     // Density that the camera at `cam` sends a ray toward `next`, in area measure at `next`.
@@ -87,8 +81,8 @@ class HostModel {
     Emission emission(const Vertex& cur, const Vertex& next) const {
         Emission e;
         Vec3 w;
-        float d2;
-        if (!direction(cur, next, w, d2)) return e;
+        float inv_d2;
+        if (!direction(cur, next, w, inv_d2)) return e;
         gl_point at = cur.point();
         float pp, pd;
         if (cur.is_infinite_light()) {
@@ -101,19 +95,22 @@ class HostModel {
         } else {
             host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
             e.origin = host_.emitter_pmf(cur.emitter) * pp;
-            e.toward = pd / d2;
+            e.toward = pd * inv_d2;
         }
         if (next.on_surface()) e.toward *= std::abs(glm::dot(next.ng, w));
         return e;
     }
 
   private:
-    // Unit direction from a to b and their squared distance; false where the two coincide.
-    static bool direction(const Vertex& a, const Vertex& b, Vec3& w, float& d2) {
+    // Unit direction from a to b and their inverse squared distance, from one division;
+    // false where the two coincide.
+    static bool direction(const Vertex& a, const Vertex& b, Vec3& w, float& inv_d2) {
         w = b.p - a.p;
-        d2 = glm::dot(w, w);
+        float d2 = glm::dot(w, w);
         if (!(d2 > 0.f)) return false;
-        w /= std::sqrt(d2);
+        float inv_len = 1.f / std::sqrt(d2);
+        w *= inv_len;
+        inv_d2 = inv_len * inv_len;
         return true;
     }
 
@@ -261,7 +258,7 @@ class Bdpt final : public Integrator {
         const Ray& ray = cr.ray;
         Color w = cr.weight;
         Vertex& c = path[0];
-        c = Vertex{};
+        reset(c);
         c.type = VertexType::Camera;
         gl_point sp = host_.api()->sensor_position(host_.api()->ctx);
         c.p = to_vec(sp.p);
@@ -281,7 +278,7 @@ class Bdpt final : public Integrator {
             er.pdf_dir <= 0.f || er.pmf <= 0.f)
             return 0;
         Vertex& l = path[0];
-        l = Vertex{};
+        reset(l);
         l.type = VertexType::Light;
         l.p = to_vec(er.origin.p);
         l.light_flags = er.flags;
@@ -330,7 +327,7 @@ class Bdpt final : public Integrator {
                     int32_t env = -1;
                     host_.environment(ray.dir, &env);
                     if (env >= 0) {
-                        v = Vertex{};
+                        reset(v);
                         v.type = VertexType::Light;
                         v.light_flags = host_.emitter_flags(env);
                         v.emitter = env;
@@ -342,7 +339,7 @@ class Bdpt final : public Integrator {
                 }
                 break;
             }
-            v = Vertex{};
+            reset(v);
             v.type = VertexType::Surface;
             v.hit = hit;
             v.p = to_vec(hit.p);
@@ -353,6 +350,7 @@ class Bdpt final : public Integrator {
             HostModel::Geometry g = model_.geometry(prev, v);
             if (from_infinity && n == 0) g.to_b = std::abs(glm::dot(v.ng, ray.dir));
             v.pdf_fwd = pdf_fwd * g.to_b;
+            v.to_prev = g.to_a;
             ++n;
             if (n >= max_new) break;
 
@@ -369,7 +367,7 @@ class Bdpt final : public Integrator {
                 pdf_fwd = pdf_rev = 0.f;
             }
             beta *= to_color(bs.weight);
-            prev.pdf_rev = pdf_rev * g.to_a;
+            prev.pdf_rev = pdf_rev * v.to_prev;
             ray = host_.spawn(hit, wi);
             if (n >= rr_depth_) {
                 float q = std::min(max_component(beta), 0.95f);
@@ -382,15 +380,16 @@ class Bdpt final : public Integrator {
 
     // f * |cos| at the surface vertex v toward `next` (the cosine included, as the host's
     // bsdf_eval returns it), with the two densities the connection gives MIS at v, both in
-    // area measure: v scattering to `next`, and v scattering back to `prev`, its predecessor
-    // on its own subpath, as if the path had arrived from `next`. One host query for all three.
-    Color scatter(const Vertex& v, const Vertex& next, const Vertex& prev, int mode, float& to_next,
+    // area measure: v scattering to `next`, and v scattering back to its predecessor on its
+    // own subpath, as if the path had arrived from `next`. One host query for all three; the
+    // walk that made v measured the segment to its predecessor (Vertex::to_prev).
+    Color scatter(const Vertex& v, const Vertex& next, int mode, float& to_next,
                   float& to_prev) const {
         HostModel::Geometry g = model_.geometry(v, next);
         float pdf, pdf_rev;
         Color f = host_.bsdf_eval_pdf(v.hit, v.wo, g.w, mode, pdf, &pdf_rev);
         to_next = pdf * g.to_b;
-        to_prev = model_.convert(pdf_rev, v, prev);
+        to_prev = pdf_rev * v.to_prev;
         return f;
     }
 
@@ -423,13 +422,12 @@ class Bdpt final : public Integrator {
             Vec2 u = host_.next_2d(smp);
             if (qs.connectible() && host_.sample_sensor(qs.point(), u, ss) && ss.pdf > 0.f) {
                 Vertex& v = c.sampled;
-                v = Vertex{};
+                reset(v);
                 v.type = VertexType::Camera;
                 v.p = to_vec(ss.at.p);
                 v.beta = to_color(ss.weight);
                 c.has_sampled = true;
-                L = qs.beta *
-                    scatter(qs, v, light[s - 2], GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
+                L = qs.beta * scatter(qs, v, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
                     v.beta;
                 c.from = qs.point();
                 c.to = ss.at;
@@ -442,7 +440,7 @@ class Bdpt final : public Integrator {
             if (pt.connectible() && host_.sample_emitter(pt.point(), u_pick, u, es) &&
                 es.pdf > 0.f) {
                 Vertex& v = c.sampled;
-                v = Vertex{};
+                reset(v);
                 v.type = VertexType::Light;
                 v.p = to_vec(es.at.p);
                 v.ng = (es.flags & GL_EMITTER_SURFACE) ? to_vec(es.at.n) : Vec3(0.f);
@@ -451,19 +449,15 @@ class Bdpt final : public Integrator {
                 v.light_flags = es.flags;
                 v.beta = to_color(es.weight);
                 c.has_sampled = true;
-                L = pt.beta *
-                    scatter(pt, v, cam[t - 2], GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) *
-                    v.beta;
+                L = pt.beta * scatter(pt, v, GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) * v.beta;
                 c.from = pt.point();
                 c.to = es.at;
             }
         } else {
             const Vertex& qs = light[s - 1];
             if (qs.connectible() && pt.connectible()) {
-                L = qs.beta *
-                    scatter(qs, pt, light[s - 2], GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
-                    scatter(pt, qs, cam[t - 2], GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) *
-                    pt.beta;
+                L = qs.beta * scatter(qs, pt, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
+                    scatter(pt, qs, GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) * pt.beta;
                 Vec3 d = qs.p - pt.p;
                 if (!is_black(L)) L *= 1.f / glm::dot(d, d); // the cosines are inside f
                 c.from = qs.point();

@@ -6,6 +6,8 @@
 #include <gilab/gilab_api.h>
 #include <gilab/math.hpp>
 
+#include <new>
+
 namespace gilab::bdpt {
 
 enum class VertexType : uint8_t { Camera, Light, Surface };
@@ -18,6 +20,8 @@ struct Vertex {
     Color beta{0.f};      // path throughput up to and including this vertex
     float pdf_fwd = 0.f;  // density of this vertex, sampled from its predecessor
     float pdf_rev = 0.f;  // density of this vertex, sampled from its successor
+    float to_prev = 0.f;  // |cos| at the predecessor over the squared distance to it: turns
+                          // a solid-angle density here toward it into area measure there
     bool delta = false;   // scattered by a delta lobe
     double mis_sum = 0.0; // ratio sum of this vertex and those before it (mis_weight.hpp)
     uint32_t light_flags = 0; // gl_emitter_flags of a Light vertex
@@ -44,5 +48,9 @@ struct Vertex {
     }
     gl_point point() const { return {to_gl(p), to_gl(ng), hit.p_error}; }
 };
+
+// Makes v a fresh Vertex in place. (`v = Vertex{}` builds the fresh one on the stack and copies
+// it over: the copy's wide loads wait on the zeroing's narrow stores, a stall at every vertex.)
+inline Vertex& reset(Vertex& v) { return *::new (&v) Vertex{}; }
 
 } // namespace gilab::bdpt

@@ -135,29 +135,32 @@ void Film::splat(float fx, float fy, Color v) {
     if (!splats_used_.load(std::memory_order_relaxed))
         splats_used_.store(true, std::memory_order_relaxed);
     size_t i = (size_t(py) * desc_.width + px) * 3;
-    if (float* mine = thread_splats()) {
-        for (int c = 0; c < 3; ++c)
-            mine[i + c] += v[c];
+    if (ThreadSplats* mine = thread_splats()) {
+        __builtin_prefetch(&mine->data[i], 1);
+        mine->add_pending();
+        mine->pending = i;
+        mine->pending_value = v;
         return;
     }
     for (int c = 0; c < 3; ++c)
         atomic_add(splat_[i + c], v[c]);
 }
 
-float* Film::thread_splats() {
+Film::ThreadSplats* Film::thread_splats() {
     struct Cached {
         uint64_t film = 0;
-        float* buffer = nullptr;
+        ThreadSplats* buffer = nullptr;
     };
     thread_local Cached cached; // film ids are never reused, so a stale entry cannot match
     if (cached.film == id_) return cached.buffer;
     size_t n = size_t(desc_.width) * desc_.height * 3;
-    float* buffer = nullptr;
+    ThreadSplats* buffer = nullptr;
     {
         std::lock_guard<std::mutex> lock(thread_splats_mutex_);
         if ((thread_splats_.size() + 1) * n * sizeof(float) <= thread_splat_budget_) {
-            thread_splats_.push_back(std::make_unique<float[]>(n)); // zeroed
+            thread_splats_.push_back(std::make_unique<ThreadSplats>());
             buffer = thread_splats_.back().get();
+            buffer->data = std::make_unique<float[]>(n); // zeroed
         }
     }
     cached = {id_, buffer};
@@ -171,8 +174,10 @@ void Film::end_pass(uint32_t pass_spp) {
     std::vector<float*> per_thread; // the pass's threads have finished: none is being added
     {
         std::lock_guard<std::mutex> lock(thread_splats_mutex_);
-        for (auto& b : thread_splats_)
-            per_thread.push_back(b.get());
+        for (auto& b : thread_splats_) {
+            b->add_pending();
+            per_thread.push_back(b->data.get());
+        }
     }
     parallel_for_chunks(size_t(desc_.height), 0, [&](size_t y_begin, size_t y_end) {
         std::vector<double> pass(size_t(desc_.width) * 4); // w, wr, wg, wb of this pass

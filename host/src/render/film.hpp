@@ -66,7 +66,22 @@ class Film {
 
   private:
     void record_nonfinite(float fx, float fy, Color v);
-    float* thread_splats();
+    // A thread's own splat buffer. Each splat is added one splat late: the call that brings it
+    // asks for its cache line and adds the previous one, whose line has arrived meanwhile (the
+    // buffer is larger than the caches, and light tracing splats at random pixels).
+    struct ThreadSplats {
+        std::unique_ptr<float[]> data;
+        size_t pending = kNone; // index of the splat not yet added
+        Color pending_value{0.f};
+        static constexpr size_t kNone = ~size_t(0);
+        void add_pending() {
+            if (pending == kNone) return;
+            for (int c = 0; c < 3; ++c)
+                data[pending + c] += pending_value[c];
+            pending = kNone;
+        }
+    };
+    ThreadSplats* thread_splats();
 
     FilmDesc desc_;
     int radius_px_;
@@ -80,7 +95,7 @@ class Film {
     uint64_t id_; // which film a thread's cached buffer belongs to
     size_t thread_splat_budget_;
     std::mutex thread_splats_mutex_;
-    std::vector<std::unique_ptr<float[]>> thread_splats_;
+    std::vector<std::unique_ptr<ThreadSplats>> thread_splats_;
     std::vector<double> splat_total_; // earlier passes
     std::atomic<bool> splats_used_{false};
     std::vector<double> batch_; // per pixel and channel: sum n_k P_k, sum n_k P_k^2
