@@ -142,6 +142,8 @@ void Film::splat(float fx, float fy, Color v) {
         mine->pending_value = v;
         return;
     }
+    if (!shared_splats_used_.load(std::memory_order_relaxed))
+        shared_splats_used_.store(true, std::memory_order_relaxed);
     for (int c = 0; c < 3; ++c)
         atomic_add(splat_[i + c], v[c]);
 }
@@ -197,14 +199,17 @@ void Film::end_pass(uint32_t pass_spp) {
                 }
             }
             bool splats = splats_used_.load(std::memory_order_relaxed);
+            bool shared = shared_splats_used_.load(std::memory_order_relaxed);
             for (int x = 0; x < desc_.width; ++x) {
                 size_t i = size_t(y) * desc_.width + x;
                 const double* pw = &pass[size_t(x) * 4];
                 double inv_w = pw[0] > 0 ? 1.0 / pw[0] : 0.0;
                 for (int c = 0; c < 3; ++c) {
                     double p = pw[1 + c] * inv_w;
-                    if (splats) { // the exchange is a locked instruction: only when splatted
-                        double sp = splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed);
+                    if (splats) { // the exchange is a locked instruction: only where needed
+                        double sp = shared
+                                        ? splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed)
+                                        : 0.0;
                         for (float* b : per_thread) {
                             sp += b[i * 3 + c];
                             b[i * 3 + c] = 0.f;

@@ -98,6 +98,7 @@ class Film {
     std::vector<std::unique_ptr<ThreadSplats>> thread_splats_;
     std::vector<double> splat_total_; // earlier passes
     std::atomic<bool> splats_used_{false};
+    std::atomic<bool> shared_splats_used_{false}; // a thread splatted into splat_
     std::vector<double> batch_; // per pixel and channel: sum n_k P_k, sum n_k P_k^2
     uint32_t passes_ = 0;
     uint64_t samples_ = 0;
