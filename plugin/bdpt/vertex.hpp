@@ -20,8 +20,9 @@ struct Vertex {
     Color beta{0.f};      // path throughput up to and including this vertex
     float pdf_fwd = 0.f;  // density of this vertex, sampled from its predecessor
     float pdf_rev = 0.f;  // density of this vertex, sampled from its successor
-    float to_prev = 0.f;  // |cos| at the predecessor over the squared distance to it: turns
-                          // a solid-angle density here toward it into area measure there
+    float to_prev = 0.f;  // turns a solid-angle density here toward the predecessor into area
+                          // measure there: |cos| there (1 off surfaces) over the squared
+                          // distance, 1 for an infinite light (HostModel::geometry's to_a)
     bool delta = false;   // scattered by a delta lobe
     double mis_sum = 0.0; // ratio sum of this vertex and those before it (mis_weight.hpp)
     uint32_t light_flags = 0; // gl_emitter_flags of a Light vertex
