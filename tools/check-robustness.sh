@@ -26,6 +26,9 @@ HEAVY="BdptAnalytic.DeepFurnaceStaysFinite|SharedScenes.PeerBoxPathMatchesMitsub
 HEAVY="$HEAVY|Ir.ConvergesToBdptAsVplsAreAdded|Rsm.FullGatherIsOneBounceTransport"
 HEAVY="$HEAVY|Bdpt.BeatsPathAtEqualTimeWhenLightArrivesIndirectly"
 HEAVY="$HEAVY|ClampedIr.RemovesEnergyAndCompensationRecoversIt"
+# Mitsuba's BSDF scenes: 26 renders at 868 spp (the Release suite runs them; the BSDF code
+# they reach is run by BsdfSampling and BsdfProperties here too)
+HEAVY="$HEAVY|Scenes/MitsubaBsdfSpheres\..*"
 ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 1200 -E "^($HEAVY)\$"
 
 echo "== libFuzzer"

@@ -86,10 +86,11 @@ class HostModel {
         gl_point at = cur.point();
         float pp, pd;
         if (cur.is_infinite_light()) {
-            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(-w), &pp, &pd);
+            // w is the direction light travels in, away from the environment
+            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
             e.toward = pp; // rays from infinity start on a disk: its area density, no 1/d^2
             for (int32_t env : environment_) {
-                host_.api()->emitter_pdf_ray(host_.api()->ctx, env, &at, to_gl(-w), &pp, &pd);
+                host_.api()->emitter_pdf_ray(host_.api()->ctx, env, &at, to_gl(w), &pp, &pd);
                 e.origin += host_.emitter_pmf(env) * pd;
             }
         } else {
@@ -351,6 +352,7 @@ class Bdpt final : public Integrator {
             if (from_infinity && n == 0) g.to_b = std::abs(glm::dot(v.ng, ray.dir));
             v.pdf_fwd = pdf_fwd * g.to_b;
             v.to_prev = g.to_a;
+            v.smooth = (host_.bsdf_flags(hit) & GL_BSDF_SMOOTH) != 0;
             ++n;
             if (n >= max_new) break;
 

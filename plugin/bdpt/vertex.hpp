@@ -24,6 +24,7 @@ struct Vertex {
                           // measure there: |cos| there (1 off surfaces) over the squared
                           // distance, 1 for an infinite light (HostModel::geometry's to_a)
     bool delta = false;   // scattered by a delta lobe
+    bool smooth = true;   // the BSDF has a non-delta lobe: connections can end here
     double mis_sum = 0.0; // ratio sum of this vertex and those before it (mis_weight.hpp)
     uint32_t light_flags = 0; // gl_emitter_flags of a Light vertex
     int32_t emitter = -1;     // Light vertex: its emitter; Surface: the area emitter on it
@@ -45,7 +46,7 @@ struct Vertex {
     }
     bool connectible() const {
         if (type == VertexType::Light) return (light_flags & GL_EMITTER_DELTA_DIRECTION) == 0;
-        return !delta; // gilab's BSDFs are diffuse: only a delta-scattering vertex refuses
+        return smooth; // whichever lobe the walk went on with: the strategy must not depend on it
     }
     gl_point point() const { return {to_gl(p), to_gl(ng), hit.p_error}; }
 };

@@ -1,3 +1,3 @@
 <scene version="3.0.0">
-<sensor type="perspective"><string name="fov_axis" value="z"/></sensor>
+<sensor type="perspective"><float name="fov" value="40"/><string name="fov_axis" value="z"/></sensor>
 </scene>

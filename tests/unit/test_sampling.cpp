@@ -129,7 +129,7 @@ TEST(Chi2, DiffuseBsdfWithBentShadingNormal) {
         auto r = direction_chi2(
             [&](std::mt19937_64& g, Vec3& d) {
                 gl_bsdf_sample bs;
-                if (!bsdf_sample(s, h, wo, uni2(g), mode, bs)) return false;
+                if (!bsdf_sample(s, h, wo, uni(g), uni2(g), mode, bs)) return false;
                 d = to_vec(bs.wi);
                 return true;
             },
@@ -138,7 +138,7 @@ TEST(Chi2, DiffuseBsdfWithBentShadingNormal) {
     }
     // eval / pdf equals the sample weight (the estimator is consistent with its density).
     gl_bsdf_sample bs;
-    ASSERT_TRUE(bsdf_sample(s, h, wo, {0.3f, 0.6f}, GL_MODE_RADIANCE, bs));
+    ASSERT_TRUE(bsdf_sample(s, h, wo, 0.5f, {0.3f, 0.6f}, GL_MODE_RADIANCE, bs));
     Color f_cos = bsdf_eval(s, h, wo, to_vec(bs.wi), GL_MODE_RADIANCE);
     EXPECT_NEAR(f_cos.x / bsdf_pdf(s, h, wo, to_vec(bs.wi)), bs.weight.r, 1e-5f);
 }

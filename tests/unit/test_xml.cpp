@@ -76,7 +76,7 @@ TEST(Xml, IncludeIsRelativeToIncludingFileAndMerged) {
         <shape type="sphere"><float name="radius" value="$r"/><ref id="grey"/></shape>)"));
     Scene s = load_scene(main, {});
     ASSERT_EQ(s.bsdfs.size(), 1u);
-    EXPECT_FLOAT_EQ(s.bsdfs[0].reflectance->value.x, 0.25f);
+    EXPECT_FLOAT_EQ(s.bsdfs[0]->diffuse_reflectance()->value.x, 0.25f);
     EXPECT_FLOAT_EQ(only_shape(s).radius, 0.5f);
 }
 
@@ -111,7 +111,7 @@ TEST(Xml, ForwardReferencesAndNamedRefs) {
     ASSERT_GE(sh.bsdf, 0);
     ASSERT_GE(sh.emitter, 0);
     EXPECT_EQ(s.emitters[sh.emitter].radiance, Color(2, 3, 4));
-    EXPECT_FALSE(s.bsdfs[sh.bsdf].reflectance->is_constant());
+    EXPECT_FALSE(s.bsdfs[sh.bsdf]->diffuse_reflectance()->is_constant());
 }
 
 TEST(Xml, RefToMissingIdAndWrongKind) {
@@ -149,7 +149,7 @@ TEST(Xml, SpectrumListsBecomeRgbLikeMitsuba) {
     Scene s = load_str(scene3(std::string(kSensor) + R"(
         <shape type="sphere"><bsdf type="diffuse">
           <spectrum name="reflectance" value="400:0.78, 500:0.78, 600:0.78, 700:0.78"/></bsdf></shape>)"));
-    Color c = s.bsdfs[0].reflectance->value;
+    Color c = s.bsdfs[0]->diffuse_reflectance()->value;
     EXPECT_NEAR(c.x, 0.936461f, 0.004f);
     EXPECT_NEAR(c.y, 0.740433f, 0.004f);
     EXPECT_NEAR(c.z, 0.705267f, 0.004f);
@@ -216,15 +216,42 @@ TEST(Xml, UnknownTagsAndPlugins) {
                        "BSDF type \"velvetine\" is unknown", 2);
 }
 
-TEST(Xml, KnownNonDiffuseBsdfFallsBackWithOneWarning) {
+// A BSDF gilab does not model is an error at its element; --approximate-unsupported renders it
+// as diffuse with its diffuse reflectance, one warning per type.
+TEST(Xml, UnmodelledBsdfIsAnErrorUnlessApproximated) {
+    std::string shapes = std::string(kSensor) + R"(
+        <shape type="sphere"><bsdf type="principled"><rgb name="base_color" value="0.3"/>
+          <float name="roughness" value="0.1"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="principled"/></shape>)";
+    try {
+        load_str(scene3(shapes));
+        ADD_FAILURE() << "principled loaded without --approximate-unsupported";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("is not modelled"), std::string::npos) << e.what();
+        EXPECT_GT(e.loc().line, 0);
+    }
     WarningCapture w;
+    LoadOptions lo;
+    lo.approximate_unsupported = true;
+    Scene s = load_str(scene3(shapes), lo);
+    EXPECT_EQ(w.count("principled"), 1u);
+    EXPECT_FLOAT_EQ(s.bsdfs[0]->diffuse_reflectance()->value.x, 0.3f);
+    EXPECT_FLOAT_EQ(s.bsdfs[1]->diffuse_reflectance()->value.x, 0.5f);
+}
+
+// Mitsuba's names and defaults: roughplastic and conductors are modelled, not stand-ins.
+TEST(Xml, MitsubaMaterialsLoadWithTheirDefaults) {
     Scene s = load_str(scene3(std::string(kSensor) + R"(
-        <shape type="sphere"><bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.3"/>
-          <float name="alpha" value="0.1"/></bsdf></shape>
-        <shape type="sphere"><bsdf type="roughplastic"/></shape>)"));
-    EXPECT_EQ(w.count("roughplastic"), 1u);
-    EXPECT_FLOAT_EQ(s.bsdfs[0].reflectance->value.x, 0.3f);
-    EXPECT_FLOAT_EQ(s.bsdfs[1].reflectance->value.x, 0.5f);
+        <shape type="sphere"><bsdf type="roughplastic"/></shape>
+        <shape type="sphere"><bsdf type="conductor"><string name="material" value="Au"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="dielectric"><string name="int_ior" value="diamond"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="mask"><bsdf type="diffuse"/></bsdf></shape>)"));
+    ASSERT_EQ(s.bsdfs.size(), 5u); // the mask's nested diffuse is one of them
+    EXPECT_EQ(s.bsdfs[0]->flags(), uint32_t(GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY));
+    EXPECT_EQ(s.bsdfs[1]->flags(), uint32_t(GL_BSDF_DELTA));
+    EXPECT_EQ(s.bsdfs[2]->flags(), uint32_t(GL_BSDF_DELTA));
+    EXPECT_EQ(s.bsdfs[4]->flags(), uint32_t(GL_BSDF_DIFFUSE | GL_BSDF_DELTA));
+    EXPECT_EQ(s.bsdfs[1]->diffuse_reflectance(), nullptr);
 }
 
 TEST(Xml, MomentIntegratorIsUnwrapped) {
@@ -268,7 +295,7 @@ TEST(Xml, Version05UpgradeCamelCaseAndTags) {
     EXPECT_FLOAT_EQ(s.camera.near_clip, 0.5f);
     EXPECT_NEAR(s.camera.tan_half_y, std::tan(glm::radians(15.f)), 1e-6f);
     EXPECT_NEAR(s.camera.origin.z, 5.f, 1e-6f);
-    EXPECT_NEAR(s.bsdfs[0].reflectance->value.x, 0.214041f, 1e-5f); // sRGB 0.5 decoded
+    EXPECT_NEAR(s.bsdfs[0]->diffuse_reflectance()->value.x, 0.214041f, 1e-5f); // sRGB 0.5 decoded
     EXPECT_EQ(camel_to_snake("shadowMapResolution"), "shadow_map_resolution");
 }
 

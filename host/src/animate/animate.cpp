@@ -102,11 +102,7 @@ std::optional<SceneChange> emitters_only_change(const Scene& a, const Scene& b) 
             return std::nullopt;
     }
     for (size_t i = 0; i < a.bsdfs.size(); ++i)
-        if (a.bsdfs[i].kind != b.bsdfs[i].kind || a.bsdfs[i].child != b.bsdfs[i].child ||
-            !a.bsdfs[i].reflectance != !b.bsdfs[i].reflectance ||
-            (a.bsdfs[i].reflectance &&
-             a.bsdfs[i].reflectance->value != b.bsdfs[i].reflectance->value))
-            return std::nullopt;
+        if (a.bsdfs[i]->signature != b.bsdfs[i]->signature) return std::nullopt;
     SceneChange change;
     std::vector<bool> moved(a.emitters.size(), false);
     for (size_t i = 0; i < a.emitters.size(); ++i)

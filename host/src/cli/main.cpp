@@ -40,6 +40,7 @@ struct RenderArgs {
     int64_t seed = -1;
     std::string integrator;
     bool allow_unused = false;
+    bool approximate_unsupported = false;
     bool quiet = false;
     bool no_png = false;
     double time_budget = 0;
@@ -105,6 +106,7 @@ LoadOptions load_options(const RenderArgs& a, std::map<std::string, std::string>
     LoadOptions lo;
     lo.defines = std::move(defines);
     lo.allow_unused = a.allow_unused;
+    lo.approximate_unsupported = a.approximate_unsupported;
     if (!a.integrator.empty()) lo.integrator = a.integrator;
     if (a.spp > 0) lo.spp = a.spp;
     if (a.seed >= 0) lo.seed = uint64_t(a.seed);
@@ -255,6 +257,9 @@ int main(int argc, char** argv) {
                            "Replace the scene's integrator: TYPE[:k=v,...]");
     render_cmd->add_flag("--allow-unused", ra.allow_unused,
                          "Unused scene parameters are warnings, not errors");
+    render_cmd->add_flag("--approximate-unsupported", ra.approximate_unsupported,
+                         "Render BSDFs gilab does not model as diffuse (one warning per type) "
+                         "instead of failing");
     render_cmd->add_option("--plugin-path", ra.plugin_paths, "Extra folder to search for plugins");
     render_cmd->add_option("--ocio-config", ra.display.config,
                            "OCIO config for the display image (default: $OCIO, else gilab's)");
@@ -296,6 +301,8 @@ int main(int argc, char** argv) {
     animate_cmd->add_option("--seed", aa.seed, "Sampler seed")->check(CLI::NonNegativeNumber);
     animate_cmd->add_option("--integrator", aa.integrator, "Replace the scene's integrator");
     animate_cmd->add_flag("--allow-unused", aa.allow_unused, "Unused parameters are warnings");
+    animate_cmd->add_flag("--approximate-unsupported", aa.approximate_unsupported,
+                          "Render unmodelled BSDFs as diffuse instead of failing");
     animate_cmd->add_option("--plugin-path", aa.plugin_paths, "Extra folder to search for plugins");
     animate_cmd->add_option("--ocio-config", aa.display.config, "OCIO config for the PNGs");
     animate_cmd->add_option("--display", aa.display.display, "OCIO display");

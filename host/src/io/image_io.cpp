@@ -98,6 +98,7 @@ Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& l
         throw SceneError(loc, "cannot read texture '" + path + "': " + in->geterror());
     in->close();
     Texture t;
+    t.kind = Texture::Kind::Bitmap;
     t.width = spec.width;
     t.height = spec.height;
     t.pixels.resize(size_t(t.width) * t.height);

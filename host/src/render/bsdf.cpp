@@ -1,102 +1,148 @@
-// Diffuse (one-sided, as Mitsuba's) and twosided BSDFs. A direction counts as above the surface
-// only when it is above both the geometric and the shading normal: no light leaks through
-// surfaces whose shading normals bend across the geometric one.
+// The host's BSDF queries (gl_host_api's bsdf_*): the shading point of a hit, and the rules
+// every BSDF shares. A direction counts as being on a side of the surface only when the
+// geometric and the shading normal agree on it: no light leaks through surfaces whose shading
+// normals bend across the geometric one. Importance transport includes the adjoint
+// shading-normal correction (Veach 1997, eq. 5.19).
 #include "render/shading.hpp"
 
-#include <gilab/sampling.hpp>
+#include "render/bsdf/bsdfs.hpp"
 
 namespace gilab {
 
 namespace {
 
-const Texture& default_reflectance() {
-    static const Texture t{Color(0.5f), 0, 0, {}};
-    return t;
+const BsdfNode& default_bsdf() {
+    static const std::unique_ptr<BsdfNode> d = make_diffuse(Texture::constant(Color(0.5f)));
+    return *d;
 }
 
-struct Local {
-    const Texture* reflectance;
-    Vec3 ng, ns;
-};
-
-// Resolves twosided wrappers: the child BSDF, with normals turned toward wo.
-Local resolve(const Scene& sc, const gl_hit& h, Vec3 wo) {
-    Local l{&default_reflectance(), to_vec(h.ng), to_vec(h.ns)};
-    int b = h.bsdf;
-    bool flip = false;
-    while (b >= 0 && sc.bsdfs[b].kind == Bsdf::Kind::TwoSided) {
-        if (glm::dot(wo, l.ng) < 0.f) flip = true;
-        b = sc.bsdfs[b].child;
-    }
-    if (flip) {
-        l.ng = -l.ng;
-        l.ns = -l.ns;
-    }
-    if (b >= 0 && sc.bsdfs[b].reflectance) l.reflectance = sc.bsdfs[b].reflectance.get();
-    return l;
+const BsdfNode& node_of(const Scene& sc, const gl_hit& h) {
+    return h.bsdf >= 0 ? *sc.bsdfs[h.bsdf] : default_bsdf();
 }
 
-bool above(Vec3 w, const Local& l) { return glm::dot(w, l.ng) > 0.f && glm::dot(w, l.ns) > 0.f; }
+// dp/du and dp/dv of the hit's triangle against Mitsuba's uv (v pointing down the image).
+bool triangle_tangents(const Shape& s, uint32_t prim, Vec3& dpdu, Vec3& dpdv) {
+    if (s.mesh.uv.empty() || prim >= s.mesh.tris.size()) return false;
+    glm::uvec3 t = s.mesh.tris[prim];
+    Vec3 e1 = s.mesh.p[t.y] - s.mesh.p[t.x], e2 = s.mesh.p[t.z] - s.mesh.p[t.x];
+    Vec2 d1 = s.mesh.uv[t.y] - s.mesh.uv[t.x], d2 = s.mesh.uv[t.z] - s.mesh.uv[t.x];
+    d1.y = -d1.y;
+    d2.y = -d2.y;
+    float det = d1.x * d2.y - d1.y * d2.x;
+    if (!(std::abs(det) > 1e-20f)) return false;
+    float inv = 1.f / det;
+    dpdu = (d2.y * e1 - d1.y * e2) * inv;
+    dpdv = (d1.x * e2 - d2.x * e1) * inv;
+    return true;
+}
 
-// Adjoint BSDF correction for shading normals (Veach 1997, eq. 5.19), importance transport.
-float adjoint_factor(Vec3 wo, Vec3 wi, const Local& l) {
-    float num = std::abs(glm::dot(wo, l.ns)) * std::abs(glm::dot(wi, l.ng));
-    float den = std::abs(glm::dot(wo, l.ng)) * std::abs(glm::dot(wi, l.ns));
+ShadingPoint shading_point(const Scene& sc, const gl_hit& h, const BsdfNode& b, int mode) {
+    ShadingPoint sp;
+    sp.uv = Vec2(h.u, 1.f - h.v);
+    sp.mode = mode;
+    Vec3 n = to_vec(h.ns);
+    sp.frame = Frame(n);
+    if (!b.needs_tangents()) return sp;
+    const Shape& s = sc.shapes[h.shape];
+    Vec3 dpdu, dpdv;
+    if (s.kind == Shape::Kind::Sphere) {
+        Vec3 d = to_vec(h.p) - s.center;
+        dpdu = 2.f * kPi * Vec3(-d.y, d.x, 0.f);
+        dpdv = glm::cross(n, dpdu);
+    } else if (!triangle_tangents(s, h.prim, dpdu, dpdv)) {
+        return sp; // no texture coordinates: any frame around the normal
+    }
+    sp.dpdu = dpdu;
+    sp.dpdv = dpdv;
+    Vec3 tangent = dpdu - n * glm::dot(n, dpdu);
+    float len = glm::length(tangent);
+    if (len > 0.f) {
+        tangent /= len;
+        sp.frame = Frame(tangent, glm::cross(n, tangent), n);
+    }
+    return sp;
+}
+
+// w's side of the surface by its shading-frame z, when the geometric normal agrees.
+bool consistent(Vec3 w, float local_z, Vec3 ng) {
+    float g = glm::dot(w, ng);
+    return (g > 0.f && local_z > 0.f) || (g < 0.f && local_z < 0.f);
+}
+
+float adjoint_factor(Vec3 wo, Vec3 wi, Vec3 ns, Vec3 ng) {
+    float num = std::abs(glm::dot(wo, ns)) * std::abs(glm::dot(wi, ng));
+    float den = std::abs(glm::dot(wo, ng)) * std::abs(glm::dot(wi, ns));
     return den > 0.f ? num / den : 0.f;
 }
+
+// Everything a query needs: the BSDF, its shading point, and wo in its frame.
+struct Query {
+    const BsdfNode& b;
+    ShadingPoint sp;
+    Vec3 ng, wo_local;
+    bool valid;
+    Query(const Scene& sc, const gl_hit& h, Vec3 wo, int mode)
+        : b(node_of(sc, h)), sp(shading_point(sc, h, b, mode)), ng(to_vec(h.ng)),
+          wo_local(sp.frame.to_local(wo)), valid(consistent(wo, wo_local.z, ng)) {}
+};
 
 } // namespace
 
 Color bsdf_eval(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode) {
-    Local l = resolve(sc, h, wo);
-    if (!above(wo, l) || !above(wi, l)) return Color(0.f);
-    Color f = l.reflectance->eval(h.u, h.v) * (kInvPi * glm::dot(wi, l.ns));
-    if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, l);
+    Query q(sc, h, wo, mode);
+    Vec3 li = q.sp.frame.to_local(wi);
+    if (!q.valid || !consistent(wi, li.z, q.ng)) return Color(0.f);
+    Color f = q.b.eval(q.sp, q.wo_local, li);
+    if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, q.sp.frame.n, q.ng);
     return f;
 }
 
-bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, Vec2 u, int mode, gl_bsdf_sample& out) {
-    Local l = resolve(sc, h, wo);
-    if (!above(wo, l)) return false;
-    Vec3 local = square_to_cosine_hemisphere(u);
-    Vec3 wi = Frame(l.ns).to_world(local);
-    if (!above(wi, l) || local.z <= 0.f) return false;
+bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u, int mode,
+                 gl_bsdf_sample& out) {
+    Query q(sc, h, wo, mode);
+    if (!q.valid) return false;
+    BsdfSample s;
+    if (!q.b.sample(q.sp, q.wo_local, u_lobe, u, s)) return false;
+    Vec3 wi = glm::normalize(q.sp.frame.to_world(s.wi));
+    if (!consistent(wi, s.wi.z, q.ng) || !(s.pdf > 0.f)) return false;
+    if (mode == GL_MODE_IMPORTANCE) s.weight *= adjoint_factor(wo, wi, q.sp.frame.n, q.ng);
     out.wi = to_gl(wi);
-    out.pdf = local.z * kInvPi;
-    Color w = l.reflectance->eval(h.u, h.v);
-    if (mode == GL_MODE_IMPORTANCE) w *= adjoint_factor(wo, wi, l);
-    out.weight = to_gl_color(w);
-    out.flags = GL_BSDF_DIFFUSE;
+    out.pdf = s.pdf;
+    out.weight = to_gl_color(s.weight);
+    out.flags = s.flags;
     return true;
 }
 
 float bsdf_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
-    Local l = resolve(sc, h, wo);
-    if (!above(wo, l) || !above(wi, l)) return 0.f;
-    return glm::dot(wi, l.ns) * kInvPi;
+    Query q(sc, h, wo, GL_MODE_RADIANCE);
+    Vec3 li = q.sp.frame.to_local(wi);
+    if (!q.valid || !consistent(wi, li.z, q.ng)) return 0.f;
+    return q.b.pdf(q.sp, q.wo_local, li);
 }
 
 Color bsdf_eval_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
                     float* pdf_rev) {
-    // Both directions must be above the surface for any of the three to be non-zero, so the
-    // twosided flip, decided by wo, is the one bsdf_pdf(wi, wo) would take too.
-    Local l = resolve(sc, h, wo);
+    Query q(sc, h, wo, mode);
+    Vec3 li = q.sp.frame.to_local(wi);
     pdf = 0.f;
     if (pdf_rev) *pdf_rev = 0.f;
-    if (!above(wo, l) || !above(wi, l)) return Color(0.f);
-    float cos_i = glm::dot(wi, l.ns);
-    pdf = cos_i * kInvPi;
-    if (pdf_rev) *pdf_rev = glm::dot(wo, l.ns) * kInvPi;
-    Color f = l.reflectance->eval(h.u, h.v) * (kInvPi * cos_i);
-    if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, l);
+    if (!q.valid || !consistent(wi, li.z, q.ng)) return Color(0.f);
+    pdf = q.b.pdf(q.sp, q.wo_local, li);
+    if (pdf_rev) *pdf_rev = q.b.pdf(q.sp, li, q.wo_local); // wrappers re-derive wi's frame
+    Color f = q.b.eval(q.sp, q.wo_local, li);
+    if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, q.sp.frame.n, q.ng);
     return f;
 }
 
 Color bsdf_albedo(const Scene& sc, const gl_hit& h) {
-    Local l = resolve(sc, h, to_vec(h.ng));
-    return l.reflectance->eval(h.u, h.v);
+    Query q(sc, h, to_vec(h.ng), GL_MODE_RADIANCE);
+    return q.b.albedo(q.sp);
 }
 
-bool bsdf_is_diffuse(const Scene&, int32_t) { return true; } // diffuse is all the host models
+uint32_t bsdf_flags(const Scene& sc, const gl_hit& h) { return node_of(sc, h).flags(); }
+
+bool bsdf_is_diffuse(const Scene& sc, int32_t bsdf) {
+    return bsdf < 0 || sc.bsdfs[bsdf]->flags() == GL_BSDF_DIFFUSE;
+}
 
 } // namespace gilab

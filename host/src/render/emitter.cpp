@@ -47,6 +47,7 @@ uint32_t emitter_flags(const Emitter& e) {
     case Emitter::Kind::Projector:
         return GL_EMITTER_DELTA_POSITION;
     case Emitter::Kind::Constant:
+    case Emitter::Kind::Envmap:
         return GL_EMITTER_INFINITE;
     case Emitter::Kind::Directional:
         return GL_EMITTER_INFINITE | GL_EMITTER_DELTA_DIRECTION;
@@ -205,6 +206,20 @@ bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, V
         out.weight = to_gl_color(e.radiance / out.pdf);
         return true;
     }
+    case Emitter::Kind::Envmap: {
+        Vec3 wi;
+        float pdf;
+        if (!e.envmap->sample(u, wi, pdf)) return false;
+        float far = far_distance(sc);
+        Color le = e.envmap->eval(wi);
+        out.at = {to_gl(p_ref + wi * far), {0, 0, 0}, {0, 0, 0}};
+        out.wi = to_gl(wi);
+        out.dist = far;
+        out.pdf = pmf * pdf;
+        out.radiance = to_gl_color(le);
+        out.weight = to_gl_color(le / out.pdf);
+        return true;
+    }
     case Emitter::Kind::Directional: {
         Vec3 wi = -e.direction;
         float far = far_distance(sc);
@@ -225,6 +240,8 @@ float emitter_pdf_direct(const Scene& sc, int32_t idx, const gl_point& ref, cons
     const Emitter& e = sc.emitters[idx];
     float pmf = sc.emitter_pick.pmf(size_t(idx));
     if (e.kind == Emitter::Kind::Constant) return pmf * uniform_sphere_pdf();
+    if (e.kind == Emitter::Kind::Envmap)
+        return pmf * e.envmap->pdf(glm::normalize(to_vec(at.p) - to_vec(ref.p)));
     if (e.kind != Emitter::Kind::Area) return 0.f; // deltas cannot be hit
     float cos_max, omc, dc;
     Vec3 axis;
@@ -246,13 +263,17 @@ Color emitter_eval(const Scene& sc, int32_t idx, const gl_hit& at, Vec3 w) {
     return area_radiance(e, at.u, at.v);
 }
 
-Color environment_eval(const Scene& sc, Vec3, int32_t* emitter) {
+Color environment_eval(const Scene& sc, Vec3 dir, int32_t* emitter) {
     Color sum(0.f);
     if (emitter) *emitter = -1;
     for (int i : sc.infinite_emitters) {
         const Emitter& e = sc.emitters[i];
-        if (e.kind != Emitter::Kind::Constant) continue;
-        sum += e.radiance;
+        if (e.kind == Emitter::Kind::Constant)
+            sum += e.radiance;
+        else if (e.kind == Emitter::Kind::Envmap)
+            sum += e.envmap->eval(dir);
+        else
+            continue;
         if (emitter) *emitter = i;
     }
     return sum;
@@ -307,10 +328,22 @@ bool emitter_sample_ray(const Scene& sc, float u_pick, Vec2 u_pos, Vec2 u_dir,
         return true;
     }
     case Emitter::Kind::Constant:
+    case Emitter::Kind::Envmap:
     case Emitter::Kind::Directional: {
         // Rays enter through a disk of the bounding sphere's radius, facing the scene.
-        Vec3 dir =
-            e.kind == Emitter::Kind::Constant ? -square_to_uniform_sphere(u_dir) : e.direction;
+        Vec3 dir = e.direction;
+        Color le = e.irradiance;
+        out.pdf_dir = 1.f;
+        if (e.kind == Emitter::Kind::Constant) {
+            dir = -square_to_uniform_sphere(u_dir);
+            out.pdf_dir = uniform_sphere_pdf();
+            le = e.radiance;
+        } else if (e.kind == Emitter::Kind::Envmap) {
+            Vec3 toward;
+            if (!e.envmap->sample(u_dir, toward, out.pdf_dir)) return false;
+            dir = -toward;
+            le = e.envmap->eval(toward);
+        }
         float r = std::max(sc.bounds_radius(), 1e-3f);
         Vec2 d = square_to_uniform_disk_concentric(u_pos) * r;
         Frame f(dir);
@@ -318,8 +351,6 @@ bool emitter_sample_ray(const Scene& sc, float u_pick, Vec2 u_pos, Vec2 u_dir,
         out.origin = {to_gl(o), to_gl(dir), {0, 0, 0}};
         out.dir = to_gl(dir);
         out.pdf_pos = 1.f / (kPi * r * r);
-        out.pdf_dir = e.kind == Emitter::Kind::Constant ? uniform_sphere_pdf() : 1.f;
-        Color le = e.kind == Emitter::Kind::Constant ? e.radiance : e.irradiance;
         out.le = to_gl_color(le);
         out.weight = to_gl_color(le / (pmf * out.pdf_pos * out.pdf_dir));
         return true;
@@ -360,6 +391,10 @@ void emitter_pdf_ray(const Scene& sc, int32_t idx, const gl_point& at, Vec3 dir,
     case Emitter::Kind::Constant:
         pdf_pos = 1.f / (kPi * r * r);
         pdf_dir = uniform_sphere_pdf();
+        return;
+    case Emitter::Kind::Envmap: // dir travels into the scene, away from the map
+        pdf_pos = 1.f / (kPi * r * r);
+        pdf_dir = e.envmap->pdf(-dir);
         return;
     case Emitter::Kind::Directional:
         pdf_pos = 1.f / (kPi * r * r);

@@ -102,9 +102,9 @@ uint32_t flags(void* ctx, int32_t e) {
 gl_color eval_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi, int mode) {
     return to_gl_color(bsdf_eval(C(ctx).scene, *h, to_vec(wo), to_vec(wi), mode));
 }
-int sample_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, float, float u1, float u2, int mode,
+int sample_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, float u_lobe, float u1, float u2, int mode,
                 gl_bsdf_sample* out) {
-    return bsdf_sample(C(ctx).scene, *h, to_vec(wo), {u1, u2}, mode, *out);
+    return bsdf_sample(C(ctx).scene, *h, to_vec(wo), u_lobe, {u1, u2}, mode, *out);
 }
 float pdf_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi) {
     return bsdf_pdf(C(ctx).scene, *h, to_vec(wo), to_vec(wi));
@@ -116,6 +116,7 @@ gl_color eval_pdf_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi, int m
 }
 gl_color albedo(void* ctx, const gl_hit* h) { return to_gl_color(bsdf_albedo(C(ctx).scene, *h)); }
 int is_diffuse(void* ctx, int32_t b) { return bsdf_is_diffuse(C(ctx).scene, b); }
+uint32_t flags_bsdf(void* ctx, const gl_hit* h) { return bsdf_flags(C(ctx).scene, *h); }
 
 int camera_ray(void* ctx, float fx, float fy, float, float, gl_ray* ray, gl_color* weight) {
     const Camera& cam = C(ctx).scene.camera;
@@ -262,6 +263,7 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.bsdf_eval_pdf = eval_pdf_bsdf;
     h.bsdf_albedo = albedo;
     h.bsdf_is_diffuse = is_diffuse;
+    h.bsdf_flags = flags_bsdf;
     h.film_width = uint32_t(f.width());
     h.film_height = uint32_t(f.height());
     h.samples_per_pixel = spp;

@@ -37,20 +37,6 @@ size_t Distribution1D::sample(float u, float* pmf, float* u_remapped) const {
     return lo;
 }
 
-Color Texture::eval(float u, float v) const {
-    if (width == 0) return value;
-    float x = (u - std::floor(u)) * width - 0.5f;
-    float y = (1.f - (v - std::floor(v))) * height - 0.5f; // v = 0 is the bottom row
-    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-    float fx = x - x0, fy = y - y0;
-    auto px = [&](int xi, int yi) {
-        xi = ((xi % width) + width) % width;
-        yi = ((yi % height) + height) % height;
-        return pixels[size_t(yi) * width + xi];
-    };
-    return (1 - fy) * ((1 - fx) * px(x0, y0) + fx * px(x0 + 1, y0)) +
-           fy * ((1 - fx) * px(x0, y0 + 1) + fx * px(x0 + 1, y0 + 1));
-}
 
 // Floats are coarse far from the origin (2^-7 apart at 1e5), and ray offsets, which follow
 // the error bounds, grow with them. A scene far away relative to its size is moved so that its
@@ -136,6 +122,10 @@ void Scene::finalize() {
             break;
         case Emitter::Kind::Constant:
             e.power = 4.0 * kPi * kPi * r * r * luminance(e.radiance);
+            infinite_emitters.push_back(int(i));
+            break;
+        case Emitter::Kind::Envmap:
+            e.power = 4.0 * kPi * kPi * r * r * luminance(e.envmap->mean());
             infinite_emitters.push_back(int(i));
             break;
         case Emitter::Kind::Directional:

@@ -2,7 +2,10 @@
 // it; the Embree acceleration structure lives in Accel, the C interface in host_api.cpp.
 #pragma once
 
+#include "render/bsdf/bsdf_node.hpp"
 #include "render/camera.hpp"
+#include "render/envmap.hpp"
+#include "render/texture.hpp"
 #include "scene/properties.hpp"
 
 #include <gilab/math.hpp>
@@ -24,24 +27,6 @@ struct Distribution1D {
     // Index for u in [0,1); `u_remapped` gets u rescaled into [0,1) inside the chosen bin.
     size_t sample(float u, float* pmf, float* u_remapped = nullptr) const;
     float pmf(size_t i) const { return cdf[i + 1] - cdf[i]; }
-};
-
-struct Texture {
-    Color value{0.f};                   // constant value, or the mean of the bitmap
-    int width = 0, height = 0;          // 0: constant
-    std::vector<Color> pixels;          // row-major, top row first
-    Color eval(float u, float v) const; // bilinear, wrapping; v = 0 is the bottom row
-    // Mitsuba's convention for emitter-space coordinates: v = 0 is the top row.
-    Color eval_top_down(float u, float v) const { return eval(u, 1.f - v); }
-    bool is_constant() const { return width == 0; }
-};
-
-struct Bsdf {
-    enum class Kind { Diffuse, TwoSided };
-    Kind kind = Kind::Diffuse;
-    std::shared_ptr<const Texture> reflectance;
-    int child = -1;   // for TwoSided
-    std::string name; // id or type, for messages
 };
 
 struct Mesh {
@@ -79,7 +64,7 @@ struct Shape {
 };
 
 struct Emitter {
-    enum class Kind { Area, Point, Spot, Projector, Constant, Directional };
+    enum class Kind { Area, Point, Spot, Projector, Constant, Directional, Envmap };
     Kind kind = Kind::Area;
     Color radiance{0.f};                             // area, constant
     std::shared_ptr<const Texture> radiance_texture; // area (optional)
@@ -93,6 +78,7 @@ struct Emitter {
     std::shared_ptr<const Texture> texture; // spot: modulates intensity; projector: irradiance
     float scale = 1.f;                      // projector
     float tan_x = 1.f, tan_y = 1.f;         // projector image plane half-extent at z = 1
+    std::shared_ptr<const EnvMap> envmap;  // envmap
     double power = 0;                       // estimate used to pick emitters
     float sampling_weight = 1.f;            // user's multiplier on the pick probability
     std::string name;
@@ -129,7 +115,7 @@ struct Scene {
     std::string path;                      // scene file
     std::vector<std::string> source_files; // every file read: XML, includes, meshes, textures
     std::vector<Shape> shapes;
-    std::vector<Bsdf> bsdfs;
+    std::vector<std::unique_ptr<BsdfNode>> bsdfs;
     std::vector<Emitter> emitters;
     Camera camera;
     FilmDesc film;

@@ -9,13 +9,16 @@ namespace gilab {
 
 // BSDF of a hit (the default diffuse when the shape has none).
 Color bsdf_eval(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode);
-bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, Vec2 u, int mode, gl_bsdf_sample& out);
+bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u, int mode,
+                 gl_bsdf_sample& out);
 float bsdf_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi);
 // bsdf_eval, with pdf = bsdf_pdf(wo, wi) and *pdf_rev = bsdf_pdf(wi, wo) (when not null).
 Color bsdf_eval_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
                     float* pdf_rev);
 Color bsdf_albedo(const Scene& sc, const gl_hit& h);
 bool bsdf_is_diffuse(const Scene& sc, int32_t bsdf);
+// gl_bsdf_flags of every lobe of the hit's BSDF.
+uint32_t bsdf_flags(const Scene& sc, const gl_hit& h);
 
 bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, Vec2 u,
                            gl_emitter_sample& out);

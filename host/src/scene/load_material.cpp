@@ -1,4 +1,4 @@
-// BSDFs, textures and emitters.
+// Textures and emitters.
 #include "io/image_io.hpp"
 #include "render/camera.hpp"
 #include "scene/loader_internal.hpp"
@@ -9,16 +9,6 @@
 
 namespace gilab {
 
-namespace {
-// Mitsuba BSDFs gilab does not model; they render as diffuse with one warning per type.
-const std::set<std::string> kFallbackBsdfs = {
-    "conductor",    "roughconductor", "dielectric", "thindielectric", "roughdielectric",
-    "plastic",      "roughplastic",   "principled", "principledthin", "blendbsdf",
-    "mask",         "bumpmap",        "normalmap",  "coating",        "roughcoating",
-    "phong",        "ward",           "hk",         "difftrans",      "null",
-    "polarizer",    "measured",       "pplastic",   "retarder",       "circular",
-    "roughdiffuse", "irawan",         "dipole",     "sssbrdf",        "mixturebsdf"};
-} // namespace
 
 std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
     auto it = texture_memo_.find(obj.node);
@@ -26,16 +16,48 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
     if (obj.node->tag != "texture")
         throw SceneError(obj.loc, "expected a <texture>, but this names a <" + obj.node->tag + ">");
     Properties p = props(*obj.node);
-    if (p.type() != "bitmap")
+    auto tex = std::make_shared<Texture>();
+    if (p.type() == "bitmap") {
+        if (!p.has("filename"))
+            throw SceneError(obj.node->loc, "<texture type=\"bitmap\"> needs a filename");
+        std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
+        *tex = load_texture_image(file, p.get_bool("raw", false), p.loc_of("filename"));
+        std::string filter = p.get_string("filter_type", "bilinear");
+        if (filter != "bilinear" && filter != "nearest")
+            throw SceneError(p.loc_of("filter_type"), "filter_type must be bilinear or nearest");
+        tex->nearest = filter == "nearest";
+        std::string wrap = p.get_string("wrap_mode", "repeat");
+        if (wrap == "repeat")
+            tex->wrap = Texture::Wrap::Repeat;
+        else if (wrap == "mirror")
+            tex->wrap = Texture::Wrap::Mirror;
+        else if (wrap == "clamp")
+            tex->wrap = Texture::Wrap::Clamp;
+        else
+            throw SceneError(p.loc_of("wrap_mode"), "wrap_mode must be repeat, mirror or clamp");
+        p.get_string("format", "variant"); // storage precision: gilab keeps 32-bit floats
+    } else if (p.type() == "checkerboard") {
+        tex->kind = Texture::Kind::Checkerboard;
+        tex->color0 = color_or_texture(p, "color0", Color(0.4f));
+        tex->color1 = color_or_texture(p, "color1", Color(0.2f));
+        tex->value = 0.5f * (tex->color0->value + tex->color1->value);
+    } else if (p.type() == "rawconstant") { // Mitsuba's constant without colour conversion
+        tex->value = p.has("value") && p.find("value")->kind == Property::Kind::Vector
+                         ? p.get_vector("value", Vec3(0.f))
+                         : p.get_color("value", Color(1.f));
+    } else {
         throw SceneError(obj.node->loc, "texture type \"" + p.type() +
-                                            "\" is not supported; gilab has \"bitmap\"");
-    if (!p.has("filename"))
-        throw SceneError(obj.node->loc, "<texture type=\"bitmap\"> needs a filename");
-    std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
-    bool raw = p.get_bool("raw", false);
-    p.get_string("filter_type", "bilinear");
-    p.get_string("wrap_mode", "repeat");
-    auto tex = std::make_shared<Texture>(load_texture_image(file, raw, p.loc_of("filename")));
+                                            "\" is not supported; gilab has bitmap, "
+                                            "checkerboard and rawconstant");
+    }
+    if (p.has("to_uv")) {
+        if (tex->is_constant())
+            throw SceneError(p.loc_of("to_uv"), "a constant texture has no to_uv");
+        glm::mat4 m = p.get_transform("to_uv", glm::mat4(1.f));
+        tex->to_uv = glm::mat3(glm::vec3(m[0][0], m[0][1], 0.f), glm::vec3(m[1][0], m[1][1], 0.f),
+                               glm::vec3(m[3][0], m[3][1], 1.f));
+        tex->transformed = true;
+    }
     finish(p);
     texture_memo_[obj.node] = tex;
     return tex;
@@ -47,49 +69,6 @@ std::shared_ptr<const Texture> Loader::color_or_texture(const Properties& p,
     auto t = std::make_shared<Texture>();
     t->value = p.get_color(name, def);
     return t;
-}
-
-int Loader::build_bsdf(const ChildObject& obj) {
-    auto it = bsdf_memo_.find(obj.node);
-    if (it != bsdf_memo_.end()) return it->second;
-    if (obj.node->tag != "bsdf")
-        throw SceneError(obj.loc, "expected a <bsdf>, but this names a <" + obj.node->tag + ">");
-    Properties p = props(*obj.node);
-    Bsdf b;
-    b.name = p.id().empty() ? p.type() : p.id();
-    if (p.type() == "diffuse") {
-        b.reflectance = color_or_texture(p, "reflectance", Color(0.5f));
-        finish(p);
-    } else if (p.type() == "twosided") {
-        std::vector<ChildObject> kids = p.children("bsdf");
-        if (kids.size() != 1)
-            throw SceneError(obj.node->loc, "twosided needs exactly one nested <bsdf>");
-        b.kind = Bsdf::Kind::TwoSided;
-        b.child = build_bsdf(kids[0]);
-        finish(p);
-    } else if (kFallbackBsdfs.count(p.type())) {
-        if (fallback_warned_.insert(p.type()).second)
-            warn(obj.node->loc.str() + ": BSDF \"" + p.type() +
-                 "\" is not modelled; rendering it as diffuse with its diffuse reflectance (0.5 if "
-                 "none)");
-        std::string name = p.has("diffuse_reflectance") ? "diffuse_reflectance" : "reflectance";
-        if (p.child_named(name) || p.has(name))
-            b.reflectance = color_or_texture(p, name, Color(0.5f));
-        else
-            b.reflectance = color_or_texture(p, "base_color", Color(0.5f));
-        for (const ChildObject& c : p.children("bsdf"))
-            build_bsdf(c); // validate nested ones
-        p.mark_all_used();
-    } else {
-        throw SceneError(obj.node->loc,
-                         "BSDF type \"" + p.type() +
-                             "\" is unknown; gilab models diffuse "
-                             "and twosided (other Mitsuba BSDFs fall back to diffuse)");
-    }
-    int index = int(scene_.bsdfs.size());
-    scene_.bsdfs.push_back(std::move(b));
-    bsdf_memo_[obj.node] = index;
-    return index;
 }
 
 int Loader::build_emitter(const XmlNode& node, int shape) {
@@ -145,17 +124,8 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
         e.axis_y = glm::normalize(Vec3(to_world[1]));
         Camera frustum; // the projector shares the perspective camera's fov conventions
         float fov;
-        std::string axis = p.get_string("fov_axis", "x");
-        if (p.has("fov")) {
-            fov = p.get_float("fov", 0.f);
-        } else { // Mitsuba: a 35 mm focal length, measured along the film's diagonal
-            std::string fl = p.get_string("focal_length", "50mm");
-            float mm = float(parse_float(fl.substr(0, fl.find("mm")), p.loc_of("focal_length")));
-            fov = glm::degrees(2.f * std::atan(std::sqrt(36.f * 36.f + 24.f * 24.f) / (2.f * mm)));
-            axis = "diagonal";
-        }
-        if (!(fov > 0.f && fov < 180.f))
-            throw SceneError(p.loc_of("fov"), "projector fov must be in (0, 180) degrees");
+        std::string axis;
+        field_of_view(p, fov, axis);
         int w = e.texture->is_constant() ? 1 : e.texture->width,
             h = e.texture->is_constant() ? 1 : e.texture->height;
         try {
@@ -168,6 +138,15 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
     } else if (type == "constant") {
         e.kind = Emitter::Kind::Constant;
         e.radiance = check_color("radiance", p.get_color("radiance", Color(1.f)));
+    } else if (type == "envmap") {
+        e.kind = Emitter::Kind::Envmap;
+        if (!p.has("filename")) throw SceneError(node.loc, "envmap needs a filename");
+        std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
+        Texture image = load_texture_image(file, false, p.loc_of("filename"));
+        float scale = p.get_float("scale", 1.f);
+        if (!(scale >= 0.f)) throw SceneError(p.loc_of("scale"), "envmap scale must be >= 0");
+        p.get_bool("mis_compensation", false);
+        e.envmap = std::make_shared<EnvMap>(std::move(image), scale, glm::mat3(to_world));
     } else if (type == "directional") {
         e.kind = Emitter::Kind::Directional;
         e.irradiance = check_color("irradiance", p.get_color("irradiance", Color(1.f)));
@@ -178,7 +157,7 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
     } else {
         throw SceneError(node.loc, "emitter type \"" + type +
                                        "\" is not supported; expected area, point, "
-                                       "spot, projector, constant or directional");
+                                       "spot, projector, constant, envmap or directional");
     }
     finish(p);
     scene_.emitters.push_back(std::move(e));

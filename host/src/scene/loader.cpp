@@ -117,6 +117,36 @@ void Loader::build_integrator(const XmlNode& node) {
     // Integrator parameters are checked against the plugin's schema when it is instantiated.
 }
 
+// Mitsuba's field of view: `fov` along `fov_axis`, or else `focal_length` (default 50mm) on
+// 35 mm film (36 x 24 mm), which gives the angle along the film's diagonal.
+void Loader::field_of_view(const Properties& p, float& fov, std::string& axis) const {
+    if (p.has("fov")) {
+        if (p.has("focal_length"))
+            throw SceneError(p.loc_of("focal_length"), "give either fov or focal_length");
+        fov = p.get_float("fov", 0.f);
+        axis = p.get_string("fov_axis", "x");
+    } else {
+        float mm = 50.f;
+        if (p.has("focal_length")) {
+            const Property* f = p.find("focal_length");
+            if (f->kind == Property::Kind::String) {
+                std::string v = f->s;
+                if (v.size() > 2 && v.compare(v.size() - 2, 2, "mm") == 0) v.resize(v.size() - 2);
+                mm = float(parse_float(v, f->loc));
+            } else {
+                mm = p.get_float("focal_length", 50.f);
+            }
+            if (!(mm > 0.f))
+                throw SceneError(p.loc_of("focal_length"), "focal_length must be positive, e.g. \"35mm\"");
+        }
+        fov = glm::degrees(2.f * std::atan(std::sqrt(36.f * 36.f + 24.f * 24.f) / (2.f * mm)));
+        axis = "diagonal";
+        if (p.has("fov_axis")) p.get_string("fov_axis", "x"); // it names the axis of `fov` only
+    }
+    if (!(fov > 0.f && fov < 180.f))
+        throw SceneError(p.loc_of("fov"), "fov must be in (0, 180) degrees");
+}
+
 void Loader::build_sensor(const XmlNode& node) {
     Properties p = props(node);
     std::string type = p.type();
@@ -124,10 +154,9 @@ void Loader::build_sensor(const XmlNode& node) {
         throw SceneError(node.loc, "sensor type \"" + type +
                                        "\" is not supported; gilab has \"perspective\"");
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
-    float fov = p.get_float("fov", 45.f);
-    if (!(fov > 0.f && fov < 180.f))
-        throw SceneError(p.loc_of("fov"), "fov must be in (0, 180) degrees");
-    std::string axis = p.get_string("fov_axis", "x");
+    float fov;
+    std::string axis;
+    field_of_view(p, fov, axis);
     float near_clip = p.get_float("near_clip", 1e-2f), far_clip = p.get_float("far_clip", 1e4f);
     if (!(near_clip > 0.f) || !(far_clip > near_clip))
         throw SceneError(node.loc, "need 0 < near_clip < far_clip");

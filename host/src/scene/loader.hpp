@@ -19,6 +19,7 @@ struct LoadOptions {
     std::optional<std::string> integrator;      // --integrator TYPE[:k=v,...] replaces the scene's
     std::optional<int> spp;                     // --spp
     std::optional<uint64_t> seed;               // --seed
+    bool approximate_unsupported = false;       // unmodelled BSDFs render as diffuse, warned
 };
 
 Scene load_scene(const std::string& path, const LoadOptions& options);

@@ -3,6 +3,7 @@
 
 #include "scene/loader.hpp"
 #include "scene/properties.hpp"
+#include "render/bsdf/bsdfs.hpp"
 
 #include <set>
 
@@ -15,12 +16,17 @@ class Loader {
 
     // object builders; each returns an index into the scene's tables
     int build_bsdf(const ChildObject& obj);
+    // BSDF parameters: a number that must not be a texture, an IOR (number or name), roughness.
+    float number(const Properties& p, const std::string& name, float def);
+    float ior(const Properties& p, const std::string& name, const std::string& def);
+    Roughness roughness(const Properties& p, bool allow_anisotropic, bool allow_texture);
     std::shared_ptr<const Texture> build_texture(const ChildObject& obj);
     std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name,
                                                     Color def);
     void build_shape(const XmlNode& node);
     int build_emitter(const XmlNode& node, int shape);
     void build_sensor(const XmlNode& node);
+    void field_of_view(const Properties& p, float& fov, std::string& axis) const;
     void build_integrator(const XmlNode& node);
 
     std::string resolve_file(const std::string& name, const SourceLoc& loc) const;

@@ -29,6 +29,10 @@
  *      packets), e.g. a shadow map's texels.
  *   5  bsdf_eval_pdf: bsdf_eval and the densities of both directions in one query, for
  *      integrators that weight by MIS (path's next-event estimation, bdpt's connections).
+ *   6  bsdf_flags: the lobes a hit's BSDF has (diffuse, glossy, delta), so that an integrator
+ *      knows whether a vertex can be connected to (any non-delta lobe) before it samples.
+ *      BSDFs are no longer all diffuse: conductors, dielectrics, plastics, masks... whose
+ *      delta lobes bsdf_sample reports in gl_bsdf_sample.flags (pdf: the lobe's probability).
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -42,7 +46,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 5u
+#define GILAB_API_VERSION 6u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -113,11 +117,12 @@ typedef struct gl_emitter_ray {
 enum gl_transport_mode { GL_MODE_RADIANCE = 0, GL_MODE_IMPORTANCE = 1 };
 
 enum gl_bsdf_flags { GL_BSDF_DIFFUSE = 1u, GL_BSDF_GLOSSY = 2u, GL_BSDF_DELTA = 4u };
+#define GL_BSDF_SMOOTH (GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY) /* lobes eval and pdf see */
 
 typedef struct gl_bsdf_sample {
     gl_vec3 wi;
     gl_color weight; /* f * |cos| / pdf */
-    float pdf;       /* solid-angle pdf of wi */
+    float pdf;       /* solid-angle pdf of wi; for a delta lobe the probability of choosing it */
     uint32_t flags;  /* lobe that was sampled */
 } gl_bsdf_sample;
 
@@ -245,6 +250,10 @@ typedef struct gl_host_api {
      * the host does not offer it. */
     gl_color (*bsdf_eval_pdf)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 wi, int mode,
                               float* pdf, float* pdf_rev);
+    /* v6: gl_bsdf_flags of every lobe of the hit's BSDF (GL_BSDF_DIFFUSE for a hit without
+     * one). bsdf_eval and bsdf_pdf cover the non-delta lobes; a delta lobe is only sampled.
+     * NULL when the host does not offer it (then every BSDF is diffuse). */
+    uint32_t (*bsdf_flags)(void* ctx, const gl_hit* hit);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

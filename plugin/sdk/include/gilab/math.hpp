@@ -47,6 +47,7 @@ struct Frame {
         s = Vec3(1.f + sign * n.x * n.x * a, sign * b, -sign * n.x);
         t = Vec3(b, sign + n.y * n.y * a, -n.y);
     }
+    Frame(Vec3 s_axis, Vec3 t_axis, Vec3 normal) : s(s_axis), t(t_axis), n(normal) {}
     Vec3 to_local(Vec3 v) const { return {glm::dot(v, s), glm::dot(v, t), glm::dot(v, n)}; }
     Vec3 to_world(Vec3 v) const { return s * v.x + t * v.y + n * v.z; }
 };

@@ -97,6 +97,11 @@ class Host {
     }
     Color bsdf_albedo(const gl_hit& h) const { return to_color(api_->bsdf_albedo(ctx_, &h)); }
     bool bsdf_is_diffuse(int32_t bsdf) const { return api_->bsdf_is_diffuse(ctx_, bsdf) != 0; }
+    // The lobes of the hit's BSDF (gl_bsdf_flags); hosts before v6 model diffuse BSDFs only.
+    uint32_t bsdf_flags(const gl_hit& h) const {
+        if (api_->version >= 6 && api_->bsdf_flags) return api_->bsdf_flags(ctx_, &h);
+        return GL_BSDF_DIFFUSE;
+    }
 
     uint32_t width() const { return api_->film_width; }
     uint32_t height() const { return api_->film_height; }

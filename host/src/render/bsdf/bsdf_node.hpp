@@ -1,0 +1,59 @@
+// The host's BSDF model. A BSDF works in the local shading frame (z along the shading normal),
+// with gilab's direction names: wo toward where light goes (the viewer, or the next vertex of
+// a light path), wi toward where it comes from; both point away from the surface. eval returns
+// f * |cos(wi)|. Wrappers (twosided, mask, blend, normal and bump maps) hold their nested
+// BSDFs; the host-facing functions in render/bsdf.cpp build the frame from the hit and keep
+// the rules every BSDF shares (no leaks through bent shading normals, the adjoint factor).
+#pragma once
+
+#include "render/texture.hpp"
+
+#include <gilab/gilab_api.h>
+#include <gilab/math.hpp>
+
+#include <memory>
+#include <string>
+
+namespace gilab {
+
+// What a BSDF sees of the point it scatters at.
+struct ShadingPoint {
+    Vec2 uv{0.f};                     // Mitsuba's texture coordinates
+    Frame frame{Vec3(0.f, 0.f, 1.f)}; // world shading frame; s along dp/du where it matters
+    Vec3 dpdu{0.f}, dpdv{0.f};        // world, against Mitsuba's uv (bump maps)
+    int mode = GL_MODE_RADIANCE;
+};
+
+struct BsdfSample {
+    Vec3 wi{0.f};       // local
+    Color weight{0.f};  // f * |cos| / pdf (lobe choice included)
+    float pdf = 0.f;    // solid-angle density; for a delta lobe the probability of choosing it
+    uint32_t flags = 0; // gl_bsdf_flags of the lobe
+};
+
+class BsdfNode {
+  public:
+    virtual ~BsdfNode() = default;
+    // gl_bsdf_flags of every lobe the BSDF may have.
+    virtual uint32_t flags() const = 0;
+    virtual Color eval(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const = 0;
+    // Solid-angle density of sample() choosing wi (non-delta lobes only).
+    virtual float pdf(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const = 0;
+    virtual bool sample(const ShadingPoint& sp, Vec3 wo, float u_lobe, Vec2 u,
+                        BsdfSample& out) const = 0;
+    // A diffuse-equivalent reflectance, for integrators that need one (rsm's senders).
+    virtual Color albedo(const ShadingPoint& sp) const = 0;
+    // The reflectance texture of a diffuse BSDF (null for others): what a scene asked for.
+    virtual const Texture* diffuse_reflectance() const { return nullptr; }
+    // True when the BSDF reads the tangent frame (anisotropy, normal and bump maps).
+    virtual bool needs_tangents() const { return false; }
+
+    std::string name;      // id or type, for messages
+    std::string signature; // the parameters as written, to tell two scenes' BSDFs apart
+};
+
+inline float cos_theta(Vec3 w) { return w.z; }
+inline bool same_hemisphere(Vec3 a, Vec3 b) { return a.z * b.z > 0.f; }
+inline Vec3 reflect_z(Vec3 w) { return {-w.x, -w.y, w.z}; }
+
+} // namespace gilab

@@ -1,0 +1,40 @@
+// Constructors of the host's BSDFs, with the parameters the scene loader resolved (Mitsuba 3's
+// names and defaults; see scene/load_bsdf.cpp). Nested BSDFs are owned by the scene.
+#pragma once
+
+#include "render/bsdf/bsdf_node.hpp"
+#include "render/bsdf/microfacet.hpp"
+
+namespace gilab {
+
+using TexturePtr = std::shared_ptr<const Texture>;
+
+struct Roughness {
+    bool rough = false;
+    Microfacet::Type type = Microfacet::Type::Beckmann;
+    TexturePtr alpha_u, alpha_v; // equal for isotropic surfaces
+    bool anisotropic() const { return alpha_u != alpha_v; }
+    Microfacet at(const ShadingPoint& sp) const {
+        return {type, std::max(1e-4f, alpha_u->eval_1(sp.uv)),
+                std::max(1e-4f, alpha_v->eval_1(sp.uv))};
+    }
+};
+
+std::unique_ptr<BsdfNode> make_diffuse(TexturePtr reflectance);
+std::unique_ptr<BsdfNode> make_conductor(TexturePtr eta, TexturePtr k, TexturePtr specular,
+                                         Roughness r);
+// eta: interior over exterior IOR. thin: a thin sheet (no refraction), never rough.
+std::unique_ptr<BsdfNode> make_dielectric(float eta, TexturePtr specular_reflectance,
+                                          TexturePtr specular_transmittance, Roughness r,
+                                          bool thin);
+std::unique_ptr<BsdfNode> make_plastic(float eta, TexturePtr diffuse, TexturePtr specular,
+                                       bool nonlinear, Roughness r);
+std::unique_ptr<BsdfNode> make_twosided(const BsdfNode* front, const BsdfNode* back);
+std::unique_ptr<BsdfNode> make_mask(TexturePtr opacity, const BsdfNode* nested);
+std::unique_ptr<BsdfNode> make_blend(TexturePtr weight, const BsdfNode* first,
+                                     const BsdfNode* second);
+std::unique_ptr<BsdfNode> make_null();
+std::unique_ptr<BsdfNode> make_normalmap(TexturePtr normals, const BsdfNode* nested);
+std::unique_ptr<BsdfNode> make_bumpmap(TexturePtr height, float scale, const BsdfNode* nested);
+
+} // namespace gilab

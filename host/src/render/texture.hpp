@@ -1,0 +1,47 @@
+// Textures: constants, bitmaps and checkerboards, evaluated in Mitsuba 3's texture coordinates
+// ((0, 0) is a bitmap's top-left corner), after the texture's own `to_uv` transform.
+#pragma once
+
+#include <gilab/math.hpp>
+#include <glm/mat3x3.hpp>
+
+#include <memory>
+#include <vector>
+
+namespace gilab {
+
+struct Texture {
+    enum class Kind { Constant, Bitmap, Checkerboard };
+    enum class Wrap { Repeat, Mirror, Clamp };
+    Kind kind = Kind::Constant;
+    Color value{0.f};          // the constant, or the texture's mean
+    int width = 0, height = 0; // bitmaps
+    std::vector<Color> pixels; // row-major, top row first
+    bool nearest = false;      // filter_type="nearest" instead of bilinear
+    Wrap wrap = Wrap::Repeat;
+    std::shared_ptr<const Texture> color0, color1; // checkerboard
+    glm::mat3 to_uv{1.f};
+    bool transformed = false;
+
+    // Mitsuba's coordinates: v = 0 is the top row.
+    Color eval_uv(Vec2 uv) const;
+    // gilab's hit coordinates (bottom-up v, as OBJ and PLY store them).
+    Color eval(float u, float v) const { return eval_uv({u, 1.f - v}); }
+    Color eval_top_down(float u, float v) const { return eval_uv({u, v}); }
+    // The texture read as a number (roughness, opacity, weights, heights): the luminance.
+    float eval_1(Vec2 uv) const;
+    // Gradient of eval_1 with respect to Mitsuba's uv (bump mapping); zero for constants.
+    Vec2 grad_1(Vec2 uv) const;
+    bool is_constant() const { return kind == Kind::Constant; }
+    static std::shared_ptr<const Texture> constant(Color c) {
+        auto t = std::make_shared<Texture>();
+        t->value = c;
+        return t;
+    }
+
+  private:
+    Vec2 transform(Vec2 uv) const;
+    Color texel(int x, int y) const;
+};
+
+} // namespace gilab

@@ -1,0 +1,224 @@
+// BSDFs, with Mitsuba 3's names, parameters and defaults (0.x files arrive upgraded: camelCase
+// names are snake_case by now). What gilab does not model is an error naming the element;
+// --approximate-unsupported renders it as diffuse instead, with one warning per type.
+#include "render/bsdf/bsdfs.hpp"
+#include "scene/loader_internal.hpp"
+#include "scene/optical_constants.hpp"
+
+#include "util/log.hpp"
+
+namespace gilab {
+
+namespace {
+
+// Mitsuba BSDFs gilab does not model.
+const std::set<std::string> kUnmodelled = {
+    "principled", "principledthin",    "coating",   "roughcoating", "phong",    "ward",
+    "hk",         "difftrans",         "polarizer", "measured",     "pplastic", "retarder",
+    "circular",   "roughdiffuse",      "irawan",    "dipole",       "sssbrdf",  "mixturebsdf",
+    "hair",       "measured_polarized"};
+
+const char* kModelled = "diffuse, twosided, conductor, roughconductor, dielectric, "
+                        "thindielectric, roughdielectric, plastic, roughplastic, mask, "
+                        "blendbsdf, null, normalmap, bumpmap";
+
+// The element's parameters as written, so that two loads of a scene can be compared.
+void write_signature(const XmlNode& n, std::string& out) {
+    out += "<" + n.tag;
+    for (const auto& [k, v] : n.attrs)
+        out += " " + k + "=" + v;
+    out += ">";
+    for (const XmlNode& c : n.children)
+        write_signature(c, out);
+    out += "</>";
+}
+
+} // namespace
+
+float Loader::number(const Properties& p, const std::string& name, float def) {
+    if (auto child = p.child_named(name))
+        throw SceneError(child->loc,
+                         "'" + name + "' must be a number here, not a <" + child->node->tag + ">");
+    return p.get_float(name, def);
+}
+
+// An IOR given as a number or as a name from Mitsuba's table.
+float Loader::ior(const Properties& p, const std::string& name, const std::string& def) {
+    if (auto child = p.child_named(name)) // an IOR is one number; no texture varies it
+        throw SceneError(child->loc,
+                         "'" + name + "' must be a number here, not a <" + child->node->tag + ">");
+    float v;
+    const Property* prop = p.has(name) ? p.find(name) : nullptr;
+    if (prop && prop->kind == Property::Kind::String) {
+        auto named = named_ior(prop->s);
+        if (!named)
+            throw SceneError(prop->loc, "unknown IOR name \"" + prop->s +
+                                            "\"; expected a number or one of " + ior_names());
+        v = *named;
+    } else if (prop) {
+        v = number(p, name, 1.f);
+    } else {
+        v = *named_ior(def);
+    }
+    if (!(v > 0.f)) throw SceneError(p.loc_of(name), name + " must be a positive number");
+    return v;
+}
+
+Roughness Loader::roughness(const Properties& p, bool allow_anisotropic, bool allow_texture) {
+    Roughness r;
+    r.rough = true;
+    std::string dist = p.get_string("distribution", "beckmann");
+    if (dist == "beckmann")
+        r.type = Microfacet::Type::Beckmann;
+    else if (dist == "ggx")
+        r.type = Microfacet::Type::GGX;
+    else
+        throw SceneError(p.loc_of("distribution"),
+                         "microfacet distribution \"" + dist +
+                             "\" is not supported; expected beckmann or ggx");
+    p.get_bool("sample_visible", true); // gilab always samples visible normals
+    auto scalar = [&](const std::string& name) {
+        std::shared_ptr<const Texture> t;
+        if (allow_texture)
+            t = color_or_texture(p, name, Color(0.1f));
+        else
+            t = Texture::constant(Color(number(p, name, 0.1f)));
+        if (t->is_constant() && !(t->value.x >= 0.f))
+            throw SceneError(p.loc_of(name), name + " must be >= 0");
+        return t;
+    };
+    if (p.has("alpha_u") || p.has("alpha_v") || p.child_named("alpha_u") ||
+        p.child_named("alpha_v")) {
+        if (!allow_anisotropic)
+            throw SceneError(p.loc_of("alpha_u"),
+                             "'" + p.type() + "' is isotropic: give alpha, not alpha_u/alpha_v");
+        if (p.has("alpha") || p.child_named("alpha"))
+            throw SceneError(p.loc_of("alpha"), "give either alpha or alpha_u and alpha_v");
+        r.alpha_u = scalar("alpha_u");
+        r.alpha_v = scalar("alpha_v");
+    } else {
+        r.alpha_u = r.alpha_v = scalar("alpha");
+    }
+    return r;
+}
+
+int Loader::build_bsdf(const ChildObject& obj) {
+    auto it = bsdf_memo_.find(obj.node);
+    if (it != bsdf_memo_.end()) return it->second;
+    if (obj.node->tag != "bsdf")
+        throw SceneError(obj.loc, "expected a <bsdf>, but this names a <" + obj.node->tag + ">");
+    Properties p = props(*obj.node);
+    const std::string& type = p.type();
+    auto nested = [&](size_t min, size_t max) {
+        std::vector<ChildObject> kids = p.children("bsdf");
+        if (kids.size() < min || kids.size() > max)
+            throw SceneError(obj.node->loc,
+                             "'" + type + "' needs " +
+                                 (min == max ? std::to_string(min)
+                                             : std::to_string(min) + " or " + std::to_string(max)) +
+                                 " nested <bsdf>");
+        std::vector<const BsdfNode*> out;
+        for (const ChildObject& k : kids)
+            out.push_back(scene_.bsdfs[build_bsdf(k)].get());
+        return out;
+    };
+    auto texture = [&](const std::string& name, float def) {
+        return color_or_texture(p, name, Color(def));
+    };
+    auto optional_texture = [&](const std::string& name) -> TexturePtr {
+        return p.has(name) || p.child_named(name) ? texture(name, 1.f) : nullptr;
+    };
+    std::unique_ptr<BsdfNode> b;
+    if (type == "diffuse") {
+        b = make_diffuse(texture("reflectance", 0.5f));
+    } else if (type == "twosided") {
+        auto k = nested(1, 2);
+        b = make_twosided(k[0], k.size() > 1 ? k[1] : k[0]);
+    } else if (type == "conductor" || type == "roughconductor") {
+        TexturePtr eta, k;
+        std::string material = p.get_string("material", "none");
+        if (p.has("eta") || p.child_named("eta") || p.has("k") || p.child_named("k")) {
+            if (p.has("material"))
+                throw SceneError(p.loc_of("material"), "give either material or eta and k");
+            eta = texture("eta", 0.f);
+            k = texture("k", 1.f);
+        } else {
+            auto preset = conductor_preset(material);
+            if (!preset)
+                throw SceneError(p.loc_of("material"), "unknown conductor material \"" + material +
+                                                           "\"; expected one of " +
+                                                           conductor_names());
+            eta = Texture::constant(preset->eta);
+            k = Texture::constant(preset->k);
+        }
+        Roughness r = type == "roughconductor" ? roughness(p, true, true) : Roughness{};
+        b = make_conductor(eta, k, texture("specular_reflectance", 1.f), r);
+    } else if (type == "dielectric" || type == "thindielectric" || type == "roughdielectric") {
+        float eta = ior(p, "int_ior", "bk7") / ior(p, "ext_ior", "air");
+        Roughness r = type == "roughdielectric" ? roughness(p, true, true) : Roughness{};
+        if (eta == 1.f && r.rough)
+            throw SceneError(obj.node->loc, "roughdielectric needs int_ior different from ext_ior");
+        b = make_dielectric(eta, texture("specular_reflectance", 1.f),
+                            texture("specular_transmittance", 1.f), r, type == "thindielectric");
+    } else if (type == "plastic" || type == "roughplastic") {
+        float eta = ior(p, "int_ior", "polypropylene") / ior(p, "ext_ior", "air");
+        if (eta == 1.f)
+            throw SceneError(obj.node->loc, type + " needs int_ior different from ext_ior");
+        Roughness r = type == "roughplastic" ? roughness(p, false, false) : Roughness{};
+        b = make_plastic(eta, texture("diffuse_reflectance", 0.5f),
+                         optional_texture("specular_reflectance"), p.get_bool("nonlinear", false),
+                         r);
+    } else if (type == "mask") {
+        b = make_mask(texture("opacity", 0.5f), nested(1, 1)[0]);
+    } else if (type == "blendbsdf") {
+        auto k = nested(2, 2);
+        b = make_blend(texture("weight", 0.5f), k[0], k[1]);
+    } else if (type == "null") {
+        b = make_null();
+    } else if (type == "normalmap") {
+        auto child = p.child_named("normalmap");
+        if (!child)
+            throw SceneError(obj.node->loc, "normalmap needs a <texture name=\"normalmap\">");
+        b = make_normalmap(build_texture(*child), nested(1, 1)[0]);
+        p.get_bool("flip_invalid_normals", true);
+        p.get_bool("use_shadowing_function", true);
+    } else if (type == "bumpmap") {
+        std::vector<ChildObject> textures = p.children("texture");
+        if (textures.size() != 1)
+            throw SceneError(obj.node->loc,
+                             "bumpmap needs exactly one nested <texture> (the height)");
+        b = make_bumpmap(build_texture(textures[0]), number(p, "scale", 1.f), nested(1, 1)[0]);
+        p.get_bool("flip_invalid_normals", true);
+        p.get_bool("use_shadowing_function", true);
+    } else if (kUnmodelled.count(type) && opts_.approximate_unsupported) {
+        if (fallback_warned_.insert(type).second)
+            warn(obj.node->loc.str() + ": BSDF \"" + type +
+                 "\" is not modelled; --approximate-unsupported renders it as diffuse with its "
+                 "diffuse reflectance (0.5 if none)");
+        std::string name =
+            p.has("diffuse_reflectance") || p.child_named("diffuse_reflectance")
+                ? "diffuse_reflectance"
+                : (p.has("reflectance") || p.child_named("reflectance") ? "reflectance"
+                                                                        : "base_color");
+        b = make_diffuse(texture(name, 0.5f));
+        for (const ChildObject& c : p.children("bsdf"))
+            build_bsdf(c); // validate nested ones
+        p.mark_all_used();
+    } else if (kUnmodelled.count(type)) {
+        throw SceneError(obj.node->loc, "BSDF \"" + type + "\" is not modelled by gilab (it has " +
+                                            kModelled +
+                                            "); --approximate-unsupported renders it as diffuse");
+    } else {
+        throw SceneError(obj.node->loc,
+                         "BSDF type \"" + type + "\" is unknown; gilab models " + kModelled);
+    }
+    finish(p);
+    b->name = p.id().empty() ? type : p.id();
+    write_signature(*obj.node, b->signature);
+    int index = int(scene_.bsdfs.size());
+    scene_.bsdfs.push_back(std::move(b));
+    bsdf_memo_[obj.node] = index;
+    return index;
+}
+
+} // namespace gilab
