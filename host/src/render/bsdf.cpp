@@ -7,6 +7,8 @@
 
 #include "render/bsdf/bsdfs.hpp"
 
+#include <gilab/sampling.hpp>
+
 namespace gilab {
 
 namespace {
@@ -69,11 +71,19 @@ bool consistent(Vec3 w, float local_z, Vec3 ng) {
     return (g > 0.f && local_z > 0.f) || (g < 0.f && local_z < 0.f);
 }
 
-float adjoint_factor(Vec3 wo, Vec3 wi, Vec3 ns, Vec3 ng) {
+[[gnu::always_inline]] inline float adjoint_factor(Vec3 wo, Vec3 wi, Vec3 ns, Vec3 ng) {
     float num = std::abs(glm::dot(wo, ns)) * std::abs(glm::dot(wi, ng));
     float den = std::abs(glm::dot(wo, ng)) * std::abs(glm::dot(wi, ns));
     return den > 0.f ? num / den : 0.f;
 }
+
+// The plain diffuse BSDF in world space (BsdfNode::lambert): both directions above both normals.
+struct Lambert {
+    const Texture& r;
+    Vec3 ng, ns;
+    Lambert(const Texture& t, const gl_hit& h) : r(t), ng(to_vec(h.ng)), ns(to_vec(h.ns)) {}
+    bool above(Vec3 w) const { return glm::dot(w, ng) > 0.f && glm::dot(w, ns) > 0.f; }
+};
 
 // Everything a query needs: the BSDF, its shading point, and wo in its frame.
 struct Query {
@@ -86,9 +96,8 @@ struct Query {
           wo_local(sp.frame.to_local(wo)), valid(consistent(wo, wo_local.z, ng)) {}
 };
 
-} // namespace
-
-Color bsdf_eval(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode) {
+// BSDFs other than the plain diffuse one: the shading frame and the node's virtual calls.
+[[gnu::noinline]] Color eval_general(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode) {
     Query q(sc, h, wo, mode);
     Vec3 li = q.sp.frame.to_local(wi);
     if (!q.valid || !consistent(wi, li.z, q.ng)) return Color(0.f);
@@ -97,8 +106,8 @@ Color bsdf_eval(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode) {
     return f;
 }
 
-bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u, int mode,
-                 gl_bsdf_sample& out) {
+[[gnu::noinline]] bool sample_general(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u, int mode,
+                    gl_bsdf_sample& out) {
     Query q(sc, h, wo, mode);
     if (!q.valid) return false;
     BsdfSample s;
@@ -113,25 +122,80 @@ bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u
     return true;
 }
 
-float bsdf_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
+[[gnu::noinline]] float pdf_general(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
     Query q(sc, h, wo, GL_MODE_RADIANCE);
     Vec3 li = q.sp.frame.to_local(wi);
     if (!q.valid || !consistent(wi, li.z, q.ng)) return 0.f;
     return q.b.pdf(q.sp, q.wo_local, li);
 }
 
-Color bsdf_eval_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
-                    float* pdf_rev) {
+[[gnu::noinline]] Color eval_pdf_general(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
+                       float* pdf_rev) {
     Query q(sc, h, wo, mode);
     Vec3 li = q.sp.frame.to_local(wi);
-    pdf = 0.f;
-    if (pdf_rev) *pdf_rev = 0.f;
     if (!q.valid || !consistent(wi, li.z, q.ng)) return Color(0.f);
     pdf = q.b.pdf(q.sp, q.wo_local, li);
     if (pdf_rev) *pdf_rev = q.b.pdf(q.sp, li, q.wo_local); // wrappers re-derive wi's frame
     Color f = q.b.eval(q.sp, q.wo_local, li);
     if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, q.sp.frame.n, q.ng);
     return f;
+}
+
+} // namespace
+
+Color bsdf_eval(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode) {
+    if (const Texture* t = node_of(sc, h).lambert) {
+        Lambert l(*t, h);
+        if (!l.above(wo) || !l.above(wi)) return Color(0.f);
+        Color f = t->eval(h.u, h.v) * (kInvPi * glm::dot(wi, l.ns));
+        if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, l.ns, l.ng);
+        return f;
+    }
+    return eval_general(sc, h, wo, wi, mode);
+}
+
+bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u, int mode,
+                 gl_bsdf_sample& out) {
+    if (const Texture* t = node_of(sc, h).lambert) {
+        Lambert l(*t, h);
+        if (!l.above(wo)) return false;
+        Vec3 local = square_to_cosine_hemisphere(u);
+        Vec3 wi = Frame(l.ns).to_world(local);
+        if (!l.above(wi) || local.z <= 0.f) return false;
+        Color w = t->eval(h.u, h.v);
+        if (mode == GL_MODE_IMPORTANCE) w *= adjoint_factor(wo, wi, l.ns, l.ng);
+        out.wi = to_gl(wi);
+        out.pdf = local.z * kInvPi;
+        out.weight = to_gl_color(w);
+        out.flags = GL_BSDF_DIFFUSE;
+        return true;
+    }
+    return sample_general(sc, h, wo, u_lobe, u, mode, out);
+}
+
+float bsdf_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
+    if (const Texture* t = node_of(sc, h).lambert) {
+        Lambert l(*t, h);
+        return l.above(wo) && l.above(wi) ? glm::dot(wi, l.ns) * kInvPi : 0.f;
+    }
+    return pdf_general(sc, h, wo, wi);
+}
+
+Color bsdf_eval_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
+                    float* pdf_rev) {
+    pdf = 0.f;
+    if (pdf_rev) *pdf_rev = 0.f;
+    if (const Texture* t = node_of(sc, h).lambert) {
+        Lambert l(*t, h);
+        if (!l.above(wo) || !l.above(wi)) return Color(0.f);
+        float cos_i = glm::dot(wi, l.ns);
+        pdf = cos_i * kInvPi;
+        if (pdf_rev) *pdf_rev = glm::dot(wo, l.ns) * kInvPi;
+        Color f = t->eval(h.u, h.v) * (kInvPi * cos_i);
+        if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, l.ns, l.ng);
+        return f;
+    }
+    return eval_pdf_general(sc, h, wo, wi, mode, pdf, pdf_rev);
 }
 
 Color bsdf_albedo(const Scene& sc, const gl_hit& h) {

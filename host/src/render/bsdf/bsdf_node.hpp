@@ -48,6 +48,9 @@ class BsdfNode {
     // True when the BSDF reads the tangent frame (anisotropy, normal and bump maps).
     virtual bool needs_tangents() const { return false; }
 
+    // Set for the plain one-sided diffuse BSDF, by far the most common: render/bsdf.cpp answers
+    // it in world space without building a shading frame or calling through the vtable.
+    const Texture* lambert = nullptr;
     std::string name;      // id or type, for messages
     std::string signature; // the parameters as written, to tell two scenes' BSDFs apart
 };

@@ -9,7 +9,7 @@ namespace {
 
 class Diffuse final : public BsdfNode {
   public:
-    explicit Diffuse(TexturePtr r) : r_(std::move(r)) {}
+    explicit Diffuse(TexturePtr r) : r_(std::move(r)) { lambert = r_.get(); }
     uint32_t flags() const override { return GL_BSDF_DIFFUSE; }
     Color eval(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {
         if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
