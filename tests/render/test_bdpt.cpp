@@ -35,6 +35,23 @@ TEST(Bdpt, AgreesWithPathOnCornellBoxWithVertexNormals) {
     EXPECT_EQ(b.nonfinite, 0u);
 }
 
+// Materials that are not diffuse: smooth glass (delta lobes, refraction scaled by the IOR in
+// radiance mode only), a rough gold sphere and a glossy back wall, with the caustic under the
+// glass that light tracing sees through delta vertices. path and bdpt agree per pixel.
+TEST(Bdpt, AgreesWithPathThroughGlassAndRoughMetal) {
+    LoadOptions lo;
+    lo.defines = {{"res", "24"}, {"spp", "4096"}, {"max_depth", "6"}};
+    RenderResult p = render_file(scene_file("cornell-box-glass.xml"), lo);
+    lo.defines["integrator"] = "bdpt";
+    lo.defines["spp"] = "1024";
+    RenderResult b = render_file(scene_file("cornell-box-glass.xml"), lo);
+    ZTestResult z = z_test(b.image.data, b.variance.data, p.image.data, p.variance.data);
+    std::printf("bdpt against path through glass: %s\n", z.summary().c_str());
+    EXPECT_GE(z.pass_fraction(), 0.9975) << z.summary();
+    EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
+    EXPECT_EQ(b.nonfinite + p.nonfinite, 0u);
+}
+
 // Each strategy alone is an unbiased estimator of its path length's contribution: for lengths
 // 2, 3 and 4 the unweighted strategy images agree with each other, and their MIS-weighted sum
 // agrees with each of them. Means over the image, variances from 32 independent seeds (z below 4: t
