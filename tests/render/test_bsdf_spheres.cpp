@@ -54,7 +54,9 @@ const std::vector<std::string> kScenes = {"arealight",
                                           "bumpmap",
                                           "normalmap",
                                           "normalmap_roughconductor",
-                                          "normalmap_identity_roughconductor"};
+                                          "normalmap_identity_roughconductor",
+                                          "texturedprincipled1",
+                                          "texturedprincipled2"};
 
 } // namespace
 
@@ -70,10 +72,10 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(std::string("path"), std::string("bdpt"))),
     [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
 
-// The principled BSDFs are not modelled yet: their scenes are refused with the element's place.
-TEST(MitsubaBsdfSpheresRefused, PrincipledScenesNameTheElement) {
+// principledthin is not modelled yet: its scene is refused with the element's place.
+TEST(MitsubaBsdfSpheresRefused, PrincipledThinSceneNamesTheElement) {
     if (!std::filesystem::exists(dir())) GTEST_SKIP() << "../shared/scenes is absent";
-    for (std::string n : {"texturedprincipled1", "texturedprincipled2", "texturedprincipledthin"}) {
+    for (std::string n : {"texturedprincipledthin"}) {
         try {
             load_scene(dir() + "test_" + n + "_path.xml", {});
             ADD_FAILURE() << n << " loaded";

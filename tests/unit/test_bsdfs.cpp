@@ -83,6 +83,20 @@ std::vector<Case> cases() {
     add("normalmap over rough conductor",
         make_normalmap(Texture::constant(Color(0.6f, 0.45f, 0.9f)),
                        kept(make_conductor(eta, k, value(1.f), rough(T::GGX, 0.3f)))));
+    PrincipledParams pp;
+    pp.base_color = rgb(0.3f, 0.6f, 0.8f);
+    pp.roughness = value(0.4f);
+    pp.metallic = value(0.3f);
+    pp.sheen = value(0.5f);
+    pp.clearcoat = value(0.7f);
+    pp.clearcoat_gloss = value(0.2f);
+    pp.spec_tint = value(0.4f);
+    add("principled opaque", make_principled(pp));
+    pp.spec_trans = value(0.6f);
+    pp.anisotropic = value(0.5f);
+    pp.flatness = value(0.3f);
+    pp.sheen_tint = value(0.5f);
+    add("principled with transmission, anisotropic", make_principled(pp));
     return c;
 }
 

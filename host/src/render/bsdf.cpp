@@ -106,8 +106,8 @@ struct Query {
     return f;
 }
 
-[[gnu::noinline]] bool sample_general(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u, int mode,
-                    gl_bsdf_sample& out) {
+[[gnu::noinline]] bool sample_general(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe,
+                                      Vec2 u, int mode, gl_bsdf_sample& out) {
     Query q(sc, h, wo, mode);
     if (!q.valid) return false;
     BsdfSample s;
@@ -129,8 +129,8 @@ struct Query {
     return q.b.pdf(q.sp, q.wo_local, li);
 }
 
-[[gnu::noinline]] Color eval_pdf_general(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode, float& pdf,
-                       float* pdf_rev) {
+[[gnu::noinline]] Color eval_pdf_general(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi,
+                                         int mode, float& pdf, float* pdf_rev) {
     Query q(sc, h, wo, mode);
     Vec3 li = q.sp.frame.to_local(wi);
     if (!q.valid || !consistent(wi, li.z, q.ng)) return Color(0.f);

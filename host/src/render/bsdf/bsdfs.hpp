@@ -29,6 +29,15 @@ std::unique_ptr<BsdfNode> make_dielectric(float eta, TexturePtr specular_reflect
                                           bool thin);
 std::unique_ptr<BsdfNode> make_plastic(float eta, TexturePtr diffuse, TexturePtr specular,
                                        bool nonlinear, Roughness r);
+// Mitsuba's principled: textures that a scene leaves out are null (their lobes are absent).
+struct PrincipledParams {
+    TexturePtr base_color, roughness; // always given (defaults 0.5)
+    TexturePtr anisotropic, spec_trans, sheen, sheen_tint, flatness, spec_tint, metallic, clearcoat,
+        clearcoat_gloss;
+    float eta = 1.5f;
+    float spec_rate = 1.f, clearcoat_rate = 1.f, diffuse_rate = 1.f; // lobe sampling weights
+};
+std::unique_ptr<BsdfNode> make_principled(const PrincipledParams& p);
 std::unique_ptr<BsdfNode> make_twosided(const BsdfNode* front, const BsdfNode* back);
 std::unique_ptr<BsdfNode> make_mask(TexturePtr opacity, const BsdfNode* nested);
 std::unique_ptr<BsdfNode> make_blend(TexturePtr weight, const BsdfNode* first,
