@@ -56,7 +56,8 @@ const std::vector<std::string> kScenes = {"arealight",
                                           "normalmap_roughconductor",
                                           "normalmap_identity_roughconductor",
                                           "texturedprincipled1",
-                                          "texturedprincipled2"};
+                                          "texturedprincipled2",
+                                          "texturedprincipledthin"};
 
 } // namespace
 
@@ -71,18 +72,3 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::ValuesIn(kScenes),
                        ::testing::Values(std::string("path"), std::string("bdpt"))),
     [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
-
-// principledthin is not modelled yet: its scene is refused with the element's place.
-TEST(MitsubaBsdfSpheresRefused, PrincipledThinSceneNamesTheElement) {
-    if (!std::filesystem::exists(dir())) GTEST_SKIP() << "../shared/scenes is absent";
-    for (std::string n : {"texturedprincipledthin"}) {
-        try {
-            load_scene(dir() + "test_" + n + "_path.xml", {});
-            ADD_FAILURE() << n << " loaded";
-        } catch (const SceneError& e) {
-            std::string msg = e.what();
-            EXPECT_NE(msg.find("is not modelled"), std::string::npos) << msg;
-            EXPECT_NE(msg.find("test_" + n + "_path.xml:"), std::string::npos) << msg;
-        }
-    }
-}

@@ -97,6 +97,9 @@ std::vector<Case> cases() {
     pp.flatness = value(0.3f);
     pp.sheen_tint = value(0.5f);
     add("principled with transmission, anisotropic", make_principled(pp));
+    pp.diff_trans = value(0.8f);
+    pp.eta_texture = value(1.33f);
+    add("principledthin", make_principled_thin(pp));
     return c;
 }
 
@@ -224,6 +227,11 @@ TEST(BsdfProperties, ReciprocityAndTheAdjointOfRefraction) {
     std::mt19937_64 rng(5);
     for (const Case& c : cases()) {
         if (c.name.find("normalmap") != std::string::npos) continue; // its frame follows wo
+        // Mitsuba's thin principled model, whose terms gilab follows, is not reciprocal: its
+        // specular transmission asks wo and wi different questions about their side of the
+        // mirrored half vector, so near grazing one order has the lobe and the other not
+        // (measured: 0.01528 against 0.01583). Sampling and eval/pdf are checked above.
+        if (c.name == "principledthin") continue;
         for (int i = 0; i < 500; ++i) {
             Vec3 a = direction(uni(rng) * 2.f - 1.f, uni(rng) * 2 * kPi);
             Vec3 b = direction(uni(rng) * 2.f - 1.f, uni(rng) * 2 * kPi);

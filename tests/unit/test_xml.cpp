@@ -220,12 +220,12 @@ TEST(Xml, UnknownTagsAndPlugins) {
 // as diffuse with its diffuse reflectance, one warning per type.
 TEST(Xml, UnmodelledBsdfIsAnErrorUnlessApproximated) {
     std::string shapes = std::string(kSensor) + R"(
-        <shape type="sphere"><bsdf type="principledthin"><rgb name="base_color" value="0.3"/>
-          <float name="roughness" value="0.1"/></bsdf></shape>
-        <shape type="sphere"><bsdf type="principledthin"/></shape>)";
+        <shape type="sphere"><bsdf type="phong"><rgb name="diffuse_reflectance" value="0.3"/>
+          <float name="exponent" value="30"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="phong"/></shape>)";
     try {
         load_str(scene3(shapes));
-        ADD_FAILURE() << "principledthin loaded without --approximate-unsupported";
+        ADD_FAILURE() << "phong loaded without --approximate-unsupported";
     } catch (const SceneError& e) {
         EXPECT_NE(std::string(e.what()).find("is not modelled"), std::string::npos) << e.what();
         EXPECT_GT(e.loc().line, 0);
@@ -234,7 +234,7 @@ TEST(Xml, UnmodelledBsdfIsAnErrorUnlessApproximated) {
     LoadOptions lo;
     lo.approximate_unsupported = true;
     Scene s = load_str(scene3(shapes), lo);
-    EXPECT_EQ(w.count("principledthin"), 1u);
+    EXPECT_EQ(w.count("phong"), 1u);
     EXPECT_FLOAT_EQ(s.bsdfs[0]->diffuse_reflectance()->value.x, 0.3f);
     EXPECT_FLOAT_EQ(s.bsdfs[1]->diffuse_reflectance()->value.x, 0.5f);
 }

@@ -20,7 +20,7 @@ const std::set<std::string> kUnmodelled = {
 
 const char* kModelled = "diffuse, twosided, conductor, roughconductor, dielectric, "
                         "thindielectric, roughdielectric, plastic, roughplastic, principled, "
-                        "mask, blendbsdf, null, normalmap, bumpmap";
+                        "principledthin, mask, blendbsdf, null, normalmap, bumpmap";
 
 // The element's parameters as written, so that two loads of a scene can be compared.
 void write_signature(const XmlNode& n, std::string& out) {
@@ -102,6 +102,67 @@ Roughness Loader::roughness(const Properties& p, bool allow_anisotropic, bool al
     return r;
 }
 
+// Mitsuba's principled and principledthin. A lobe exists when its parameter is given, unless
+// as the number 0 (Mitsuba's rule); eta comes from `specular` where it is not given.
+std::unique_ptr<BsdfNode> Loader::build_principled(const Properties& p, bool thin) {
+    PrincipledParams pp;
+    auto texture = [&](const std::string& name, float def) {
+        return color_or_texture(p, name, Color(def));
+    };
+    auto lobe = [&](const std::string& name) -> TexturePtr {
+        if (p.child_named(name)) return texture(name, 0.f);
+        if (!p.has(name)) return nullptr;
+        const Property* prop = p.find(name);
+        if (prop->kind == Property::Kind::Float && prop->f == 0.0) return nullptr;
+        return texture(name, 0.f);
+    };
+    pp.base_color = texture("base_color", 0.5f);
+    pp.roughness = texture("roughness", 0.5f);
+    pp.anisotropic = lobe("anisotropic");
+    pp.spec_trans = lobe("spec_trans");
+    pp.sheen = lobe("sheen");
+    pp.sheen_tint = lobe("sheen_tint");
+    pp.flatness = lobe("flatness");
+    pp.spec_tint = lobe("spec_tint");
+    auto rate = [&](const std::string& name) {
+        float r = number(p, name, 1.f);
+        if (!(r >= 0.f)) throw SceneError(p.loc_of(name), name + " must be >= 0");
+        return r;
+    };
+    if (thin) {
+        pp.diff_trans = lobe("diff_trans");
+        pp.eta_texture = texture("eta", 1.5f);
+        if (pp.eta_texture->is_constant() && !(pp.eta_texture->value.x > 0.f))
+            throw SceneError(p.loc_of("eta"), "eta must be positive");
+        // gilab picks the thin model's lobes by the macro normal's Fresnel term
+        for (const char* n :
+             {"specular_reflectance_sampling_rate", "specular_transmittance_sampling_rate",
+              "diffuse_transmittance_sampling_rate", "diffuse_reflectance_sampling_rate"})
+            rate(n);
+        return make_principled_thin(pp);
+    }
+    pp.metallic = lobe("metallic");
+    pp.clearcoat = lobe("clearcoat");
+    pp.clearcoat_gloss = lobe("clearcoat_gloss");
+    if (p.has("eta") && p.has("specular"))
+        throw SceneError(p.loc_of("specular"), "give either eta or specular, not both");
+    if (p.has("eta")) {
+        pp.eta = number(p, "eta", 1.5f);
+        if (!(pp.eta > 0.f)) throw SceneError(p.loc_of("eta"), "eta must be positive");
+        if (pp.spec_trans && pp.eta == 1.f) pp.eta = 1.001f;
+    } else {
+        float specular = number(p, "specular", 0.5f);
+        if (!(specular >= 0.f && specular < 12.5f))
+            throw SceneError(p.loc_of("specular"), "specular must be in [0, 12.5)");
+        if (pp.spec_trans && specular == 0.f) specular = 1e-3f;
+        pp.eta = 2.f / (1.f - std::sqrt(0.08f * specular)) - 1.f;
+    }
+    pp.spec_rate = rate("main_specular_sampling_rate");
+    pp.clearcoat_rate = rate("clearcoat_sampling_rate");
+    pp.diffuse_rate = rate("diffuse_reflectance_sampling_rate");
+    return make_principled(pp);
+}
+
 int Loader::build_bsdf(const ChildObject& obj) {
     auto it = bsdf_memo_.find(obj.node);
     if (it != bsdf_memo_.end()) return it->second;
@@ -168,46 +229,8 @@ int Loader::build_bsdf(const ChildObject& obj) {
         b = make_plastic(eta, texture("diffuse_reflectance", 0.5f),
                          optional_texture("specular_reflectance"), p.get_bool("nonlinear", false),
                          r);
-    } else if (type == "principled") {
-        PrincipledParams pp;
-        pp.base_color = texture("base_color", 0.5f);
-        pp.roughness = texture("roughness", 0.5f);
-        // Mitsuba's rule: a lobe exists when its parameter is given, unless as the number 0
-        auto lobe = [&](const std::string& name) -> TexturePtr {
-            if (p.child_named(name)) return texture(name, 0.f);
-            if (!p.has(name)) return nullptr;
-            const Property* prop = p.find(name);
-            if (prop->kind == Property::Kind::Float && prop->f == 0.0) return nullptr;
-            return texture(name, 0.f);
-        };
-        pp.anisotropic = lobe("anisotropic");
-        pp.spec_trans = lobe("spec_trans");
-        pp.sheen = lobe("sheen");
-        pp.sheen_tint = lobe("sheen_tint");
-        pp.flatness = lobe("flatness");
-        pp.spec_tint = lobe("spec_tint");
-        pp.metallic = lobe("metallic");
-        pp.clearcoat = lobe("clearcoat");
-        pp.clearcoat_gloss = lobe("clearcoat_gloss");
-        if (p.has("eta") && p.has("specular"))
-            throw SceneError(p.loc_of("specular"), "give either eta or specular, not both");
-        if (p.has("eta")) {
-            pp.eta = number(p, "eta", 1.5f);
-            if (!(pp.eta > 0.f)) throw SceneError(p.loc_of("eta"), "eta must be positive");
-            if (pp.spec_trans && pp.eta == 1.f) pp.eta = 1.001f;
-        } else {
-            float specular = number(p, "specular", 0.5f);
-            if (!(specular >= 0.f && specular < 12.5f))
-                throw SceneError(p.loc_of("specular"), "specular must be in [0, 12.5)");
-            if (pp.spec_trans && specular == 0.f) specular = 1e-3f;
-            pp.eta = 2.f / (1.f - std::sqrt(0.08f * specular)) - 1.f;
-        }
-        pp.spec_rate = number(p, "main_specular_sampling_rate", 1.f);
-        pp.clearcoat_rate = number(p, "clearcoat_sampling_rate", 1.f);
-        pp.diffuse_rate = number(p, "diffuse_reflectance_sampling_rate", 1.f);
-        if (!(pp.spec_rate >= 0.f && pp.clearcoat_rate >= 0.f && pp.diffuse_rate >= 0.f))
-            throw SceneError(obj.node->loc, "principled sampling rates must be >= 0");
-        b = make_principled(pp);
+    } else if (type == "principled" || type == "principledthin") {
+        b = build_principled(p, type == "principledthin");
     } else if (type == "mask") {
         b = make_mask(texture("opacity", 0.5f), nested(1, 1)[0]);
     } else if (type == "blendbsdf") {

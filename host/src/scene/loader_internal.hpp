@@ -20,6 +20,7 @@ class Loader {
     float number(const Properties& p, const std::string& name, float def);
     float ior(const Properties& p, const std::string& name, const std::string& def);
     Roughness roughness(const Properties& p, bool allow_anisotropic, bool allow_texture);
+    std::unique_ptr<BsdfNode> build_principled(const Properties& p, bool thin);
     std::shared_ptr<const Texture> build_texture(const ChildObject& obj);
     std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name,
                                                     Color def);

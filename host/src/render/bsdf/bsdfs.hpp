@@ -34,10 +34,12 @@ struct PrincipledParams {
     TexturePtr base_color, roughness; // always given (defaults 0.5)
     TexturePtr anisotropic, spec_trans, sheen, sheen_tint, flatness, spec_tint, metallic, clearcoat,
         clearcoat_gloss;
+    TexturePtr diff_trans, eta_texture; // principledthin only
     float eta = 1.5f;
     float spec_rate = 1.f, clearcoat_rate = 1.f, diffuse_rate = 1.f; // lobe sampling weights
 };
 std::unique_ptr<BsdfNode> make_principled(const PrincipledParams& p);
+std::unique_ptr<BsdfNode> make_principled_thin(const PrincipledParams& p);
 std::unique_ptr<BsdfNode> make_twosided(const BsdfNode* front, const BsdfNode* back);
 std::unique_ptr<BsdfNode> make_mask(TexturePtr opacity, const BsdfNode* nested);
 std::unique_ptr<BsdfNode> make_blend(TexturePtr weight, const BsdfNode* first,

@@ -7,6 +7,7 @@
 // so that pdf() is the exact density of sample() (Mitsuba's choice depends on the sampled
 // micro-normal, which its pdf does not reproduce).
 #include "render/bsdf/bsdfs.hpp"
+#include "render/bsdf/principled_common.hpp"
 
 #include <gilab/sampling.hpp>
 
@@ -14,22 +15,7 @@ namespace gilab {
 
 namespace {
 
-float schlick_weight(float c) {
-    float m = std::clamp(1.f - c, 0.f, 1.f);
-    return m * m * m * m * m;
-}
-
-// Schlick's approximation with Mitsuba's handling of the inside: the transmitted cosine
-// decides where the interior is the denser medium seen from.
-template <class T> T schlick(T r0, float cos_i, float eta) {
-    bool outside = cos_i >= 0.f;
-    float eta_it = outside ? eta : 1.f / eta, eta_ti = 1.f / eta_it;
-    float cos_t = std::sqrt(std::max(0.f, 1.f - (1.f - cos_i * cos_i) * eta_ti * eta_ti));
-    float w = eta_it > 1.f ? schlick_weight(std::abs(cos_i)) : schlick_weight(cos_t);
-    return r0 + (T(1.f) - r0) * w;
-}
-
-float r0_of(float eta) { return (eta - 1.f) * (eta - 1.f) / ((eta + 1.f) * (eta + 1.f)); }
+using namespace principled;
 
 // Burley's GTR1 (gamma = 1) for the clearcoat, isotropic: D(m) integrates with cos to 1.
 struct Gtr1 {
@@ -55,11 +41,6 @@ float smith_ggx1(Vec3 v, Vec3 m, float alpha) {
     if (c2 >= 1.f) return 1.f;
     float t2 = (1.f - c2) / c2;
     return 2.f / (1.f + std::sqrt(1.f + alpha * alpha * t2));
-}
-
-bool compatible(Vec3 m, Vec3 wo, Vec3 wi, float cos_o, bool reflection) {
-    Vec3 ms = cos_o >= 0.f ? m : -m;
-    return glm::dot(wo, ms) > 0.f && (reflection ? glm::dot(wi, ms) > 0.f : glm::dot(wi, ms) < 0.f);
 }
 
 class Principled final : public BsdfNode {
@@ -103,31 +84,15 @@ class Principled final : public BsdfNode {
             value += Color(v.clearcoat * 0.25f * Fcc * cc.D(wh) * Gcc * std::abs(cos_i));
         }
         if (v.brdf > 0.f) {
-            float Fo = schlick_weight(std::abs(cos_i)), Fi = schlick_weight(std::abs(cos_o));
-            float f_diff = (1.f - 0.5f * Fi) * (1.f - 0.5f * Fo);
             float cos_d = glm::dot(wh, wi);
-            float Rr = 2.f * v.roughness * cos_d * cos_d;
-            float f_retro = Rr * (Fo + Fi + Fo * Fi * (Rr - 1.f));
-            float f = f_diff + f_retro;
-            if (p_.flatness) { // Hanrahan-Krueger-like fake subsurface
-                float Fss90 = Rr / 2.f;
-                float Fss = (1.f + (Fss90 - 1.f) * Fo) * (1.f + (Fss90 - 1.f) * Fi);
-                float f_ss =
-                    1.25f * (Fss * (1.f / (std::abs(cos_i) + std::abs(cos_o)) - 0.5f) + 0.5f);
-                float flat = p_.flatness->eval_1(sp.uv);
-                f = f + (f_ss - f) * flat;
-            }
+            float f = diffuse_term(v.roughness, cos_i, cos_o, cos_d,
+                                   p_.flatness ? p_.flatness->eval_1(sp.uv) : 0.f,
+                                   p_.flatness != nullptr);
             value += base * (v.brdf * std::abs(cos_i) * kInvPi * f);
-            if (p_.sheen && v.sheen > 0.f && 1.f - v.metallic > 0.f) {
-                float Fd = schlick_weight(std::abs(cos_d));
-                Color c_sheen(1.f);
-                if (p_.sheen_tint) {
-                    float tint = p_.sheen_tint->eval_1(sp.uv), lum = luminance(base);
-                    Color c_tint = lum > 0.f ? base / lum : Color(1.f);
-                    c_sheen = Color(1.f) + (c_tint - Color(1.f)) * tint;
-                }
-                value += c_sheen * (v.sheen * (1.f - v.metallic) * Fd * std::abs(cos_i));
-            }
+            if (p_.sheen && v.sheen > 0.f && 1.f - v.metallic > 0.f)
+                value += sheen_color(base, p_.sheen_tint, sp.uv) *
+                         (v.sheen * (1.f - v.metallic) * schlick_weight(std::abs(cos_d)) *
+                          std::abs(cos_i));
         }
         return value;
     }
@@ -218,13 +183,7 @@ class Principled final : public BsdfNode {
         v.spec_tint = get(p_.spec_tint);
         v.brdf = (1.f - v.metallic) * (1.f - v.spec_trans);
         v.bsdf = (1.f - v.metallic) * v.spec_trans;
-        float r2 = v.roughness * v.roughness, ax = std::max(0.001f, r2), ay = ax;
-        if (p_.anisotropic) {
-            float aspect = std::sqrt(1.f - 0.9f * get(p_.anisotropic));
-            ax = std::max(0.001f, r2 / aspect);
-            ay = std::max(0.001f, r2 * aspect);
-        }
-        v.spec = Microfacet{Microfacet::Type::GGX, ax, ay};
+        v.spec = ggx(v.roughness, p_.anisotropic, sp.uv);
         return v;
     }
     // Lobe probabilities from the macro normal: diffuse, clearcoat, and the specular pair
