@@ -1,5 +1,6 @@
 // Chi-square tests of every sampling routine against the density it claims: warps, the diffuse
 // BSDF, area sampling of shapes and solid-angle sampling of emitters. Each test is at level 1%.
+#include "io/image_io.hpp"
 #include "render/accel.hpp"
 #include "render/sampler.hpp"
 #include "render/shading.hpp"
@@ -230,6 +231,52 @@ TEST(Chi2, AreaEmitterDiskSolidAngle) {
         R"(<shape type="disk"><transform name="to_world"><rotate x="1" angle="90"/><translate y="1.2"/></transform>
         <emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>)",
         Vec3(0.f, 0.f, 0.f), Vec3(0, 0, 1));
+}
+
+// The envmap's importance sampling: directions from emitter_sample_direct follow the solid-angle
+// density emitter_pdf_direct reports (the pdf path's MIS and bdpt use), on a map with a bright
+// spot, a dark band and black texels, rotated by its to_world.
+TEST(Chi2, EnvmapDirections) {
+    Image img;
+    img.width = 32;
+    img.height = 16;
+    img.data.assign(size_t(img.width) * img.height * 3, 0.f);
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            float v = 0.2f + 0.1f * float(x % 5);
+            if (x >= 5 && x < 8 && y >= 3 && y < 6) v = 40.f; // the sun
+            if (y == 11) v = 0.f;                             // a black row
+            float* p = img.at(x, y);
+            p[0] = v;
+            p[1] = 0.5f * v;
+            p[2] = 0.25f * v;
+        }
+    std::string file = ::testing::TempDir() + "/gilab_envmap_chi2.exr";
+    ExrOptions eo;
+    eo.half = false;
+    write_exr(file, img, eo);
+    Scene s = load_str(
+        scene3(R"(<emitter type="envmap"><string name="filename" value=")" + file +
+               R"("/><transform name="to_world"><rotate x="1" angle="30"/></transform></emitter>
+        <shape type="sphere"><float name="radius" value="0.01"/></shape>)"));
+    gl_point ref{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    Frame f(Vec3(0, 0, 1));
+    auto r = direction_chi2(
+        [&](std::mt19937_64& g, Vec3& d) {
+            gl_emitter_sample es;
+            if (!emitter_sample_direct(s, ref, uni(g), uni2(g), es)) return false;
+            d = to_vec(es.wi);
+            // the same density from the query (float rounding of the direction near the poles)
+            EXPECT_NEAR(es.pdf, emitter_pdf_direct(s, es.emitter, ref, es.at), 5e-3f * es.pdf);
+            return true;
+        },
+        [&](Vec3 d) {
+            gl_point at{to_gl(d * 100.f), {0, 0, 0}, {0, 0, 0}};
+            return double(emitter_pdf_direct(s, 0, ref, at));
+        },
+        f, 32, 64);
+    EXPECT_GT(r.p_value, kAlpha) << r.summary();
+    std::remove(file.c_str());
 }
 
 TEST(Chi2, UniformAreaSamplingOfAMesh) {

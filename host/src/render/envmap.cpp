@@ -87,9 +87,10 @@ Color EnvMap::lookup(Vec2 uv) const {
 }
 
 Color EnvMap::eval(Vec3 d_world) const {
-    Vec3 d = glm::normalize(to_local_ * d_world);
-    Vec2 uv(std::atan2(d.x, -d.z) * (0.5f * kInvPi),
-            std::acos(std::clamp(d.y, -1.f, 1.f)) * kInvPi);
+    Vec3 d = to_local_ * d_world;
+    // atan2 rather than acos: accurate near the poles, where acos loses the angle
+    float theta = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
+    Vec2 uv(std::atan2(d.x, -d.z) * (0.5f * kInvPi), theta * kInvPi);
     return scale_ * lookup(uv);
 }
 
@@ -112,11 +113,11 @@ bool EnvMap::sample(Vec2 u, Vec3& d, float& pdf_out) const {
 }
 
 float EnvMap::pdf(Vec3 d_world) const {
-    Vec3 d = glm::normalize(to_local_ * d_world);
+    Vec3 d = to_local_ * d_world;
     float u = std::atan2(d.x, -d.z) * (0.5f * kInvPi);
     u -= std::floor(u);
-    float theta = std::acos(std::clamp(d.y, -1.f, 1.f));
-    float sin_t = std::sin(theta);
+    float rxz = std::sqrt(d.x * d.x + d.z * d.z);
+    float theta = std::atan2(rxz, d.y), sin_t = rxz / glm::length(d);
     if (!(sin_t > 0.f)) return 0.f;
     int c = std::min(int(u * cols_), cols_ - 1),
         r = std::min(int(theta * kInvPi * rows_), rows_ - 1);
