@@ -1,5 +1,6 @@
 // Virtual point lights (Keller 1997), shared by the VPL integrators: particles traced from
-// the emitters leave a VPL at every diffuse hit. A VPL at y with incident flux Phi reflects
+// the emitters leave a VPL at every hit whose BSDF has a non-delta lobe (a mirror or glass
+// surface sends light on in one direction only: the particle goes on through it instead). A VPL at y with incident flux Phi reflects
 // toward x the radiance Phi rho(y)/pi cos(theta_y) / d^2 per unit f(x): `intensity` stores
 // Phi rho / pi, so a VPL's contribution at x is intensity * cos_y * f(x) cos_x / d^2.
 #pragma once
@@ -92,6 +93,7 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp) {
                 Vec3 ng = to_vec(hit.ng);
                 // the side the particle arrived from is the side the VPL lights
                 if (glm::dot(ng, wo) < 0.f) ng = -ng;
+                bool smooth = (host.bsdf_flags(hit) & GL_BSDF_SMOOTH) != 0;
                 Vpl v;
                 v.p = to_vec(hit.p);
                 v.n = ng;
@@ -99,7 +101,7 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp) {
                 v.albedo = albedo;
                 v.intensity = flux * albedo * kInvPi;
                 v.bounce = bounce;
-                if (!is_black(v.intensity)) per_path[i].push_back(v);
+                if (smooth && !is_black(v.intensity)) per_path[i].push_back(v);
                 // Russian roulette by albedo: survivors keep their flux
                 float q = std::min(max_component(albedo), 1.f);
                 float u_rr = ps.next();

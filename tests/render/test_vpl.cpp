@@ -261,3 +261,26 @@ TEST(Vpl, ManyLightsSceneRendersWithVpl) {
     EXPECT_GT(mean(r.image), 0.0);
     EXPECT_EQ(r.nonfinite, 0u);
 }
+
+// A mirror sends light on in one direction only: light paths go on through delta surfaces and
+// leave no VPL there. A point light inside a two-sided mirror sphere: every path bounces on
+// the mirror until max_depth, and no VPL is made; with a diffuse sphere, VPLs are.
+TEST(Vpl, NoVplOnADeltaSurface) {
+    auto vpls = [](const std::string& bsdf) {
+        std::string xml = R"(<scene version="3.0.0">
+            <integrator type="ir"><integer name="max_depth" value="6"/>
+                <integer name="vpl_count" value="256"/></integrator>
+            <sensor type="perspective"><float name="fov" value="60"/>
+                <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+                <sampler type="independent"><integer name="sample_count" value="1"/></sampler></sensor>
+            <emitter type="point"><point name="position" x="0.3" y="0.1" z="0.2"/></emitter>
+            <shape type="sphere"><float name="radius" value="5"/>
+                <bsdf type="twosided">)" +
+                          bsdf + R"(</bsdf></shape></scene>)";
+        RenderResult r = render_xml(xml);
+        EXPECT_TRUE(r.stats.count("vpl_count"));
+        return r.stats.count("vpl_count") ? r.stats.at("vpl_count") : -1.0;
+    };
+    EXPECT_EQ(vpls(R"(<bsdf type="conductor"/>)"), 0.0);
+    EXPECT_GT(vpls(R"(<bsdf type="diffuse"/>)"), 100.0);
+}
