@@ -5,6 +5,9 @@
 
 #include <gilab/sampling.hpp>
 
+#include <map>
+#include <mutex>
+#include <tuple>
 #include <vector>
 
 namespace gilab {
@@ -38,6 +41,34 @@ float rough_interface(const Microfacet& mf, float cos_theta, float eta, bool tra
     return float(sum / (kGrid * kGrid));
 }
 
+// Mitsuba's table for a rough coat: its transmittance at kTable cosines, and its internal
+// reflectance averaged over the cosine-weighted hemisphere. Computed once per distribution,
+// roughness and IOR in a process (a scene's plastics share them; so do repeated loads).
+constexpr int kTable = 64;
+struct CoatTable {
+    std::vector<float> transmittance;
+    float internal = 0.f;
+};
+const CoatTable& coat_table(Microfacet::Type type, float alpha, float eta) {
+    static std::mutex mutex;
+    static std::map<std::tuple<int, float, float>, CoatTable> tables;
+    std::lock_guard<std::mutex> lock(mutex);
+    auto key = std::make_tuple(int(type), alpha, eta);
+    auto it = tables.find(key);
+    if (it != tables.end()) return it->second;
+    Microfacet mf{type, alpha, alpha};
+    CoatTable t;
+    t.transmittance.resize(kTable);
+    double internal = 0.0;
+    for (int i = 0; i < kTable; ++i) {
+        float mu = std::max(1e-6f, float(i) / (kTable - 1));
+        t.transmittance[i] = rough_interface(mf, mu, eta, true);
+        internal += rough_interface(mf, mu, 1.f / eta, false) * mu;
+    }
+    t.internal = float(2.0 * internal / kTable);
+    return tables.emplace(key, std::move(t)).first->second; // map nodes do not move
+}
+
 float mean(const Texture& t) { return (t.value.x + t.value.y + t.value.z) / 3.f; }
 
 class Plastic final : public BsdfNode {
@@ -51,17 +82,9 @@ class Plastic final : public BsdfNode {
             internal_ = fresnel_diffuse_reflectance(1.f / eta_);
             return;
         }
-        // Mitsuba's table: the coat's transmittance at 64 cosines, and its internal
-        // reflectance averaged over the cosine-weighted hemisphere.
-        Microfacet mf{r_.type, r_.alpha_u->value.x, r_.alpha_u->value.x};
-        transmittance_.resize(kTable);
-        double internal = 0.0;
-        for (int i = 0; i < kTable; ++i) {
-            float mu = std::max(1e-6f, float(i) / (kTable - 1));
-            transmittance_[i] = rough_interface(mf, mu, eta_, true);
-            internal += rough_interface(mf, mu, 1.f / eta_, false) * mu;
-        }
-        internal_ = float(2.0 * internal / kTable);
+        const CoatTable& t = coat_table(r_.type, r_.alpha_u->value.x, eta_);
+        transmittance_ = t.transmittance;
+        internal_ = t.internal;
     }
     uint32_t flags() const override {
         return GL_BSDF_DIFFUSE | (r_.rough ? GL_BSDF_GLOSSY : GL_BSDF_DELTA);
@@ -122,8 +145,6 @@ class Plastic final : public BsdfNode {
     Color albedo(const ShadingPoint& sp) const override { return diffuse_->eval_uv(sp.uv); }
 
   private:
-    static constexpr int kTable = 64;
-
     // Light through the coat at cos_theta: 1 - F for the smooth coat, the table for a rough one.
     float coat_in(float cos_theta) const {
         if (!r_.rough) return 1.f - fresnel_dielectric(cos_theta, eta_);
