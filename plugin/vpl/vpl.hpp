@@ -1,8 +1,9 @@
 // Virtual point lights (Keller 1997), shared by the VPL integrators: particles traced from
 // the emitters leave a VPL at every hit whose BSDF has a non-delta lobe (a mirror or glass
-// surface sends light on in one direction only: the particle goes on through it instead). A VPL at y with incident flux Phi reflects
-// toward x the radiance Phi rho(y)/pi cos(theta_y) / d^2 per unit f(x): `intensity` stores
-// Phi rho / pi, so a VPL's contribution at x is intensity * cos_y * f(x) cos_x / d^2.
+// surface sends light on in one direction only: the particle goes on through it instead). A VPL at
+// y with incident flux Phi reflects toward x the radiance Phi rho(y)/pi cos(theta_y) / d^2 per unit
+// f(x): `intensity` stores Phi rho / pi, so a VPL's contribution at x is intensity * cos_y * f(x)
+// cos_x / d^2.
 #pragma once
 
 #include <gilab/plugin.hpp>

@@ -20,36 +20,33 @@ TEST(BdptAnalytic, PointLitPlane) { check_point_lit_plane("bdpt", 256); }
 // max_depth 100 at albedo 0.99: long subpaths, MIS ratios over 100 vertices; the finite series.
 TEST(BdptAnalytic, DeepFurnaceStaysFinite) { check_furnace("bdpt", 0.99f, 0.02f, 100, 512, 8); }
 
-// Same scene, same answer: per-pixel z-test on the Cornell box with a smooth-shaded mesh, whose
-// shading normals make the adjoint correction matter.
-TEST(Bdpt, AgreesWithPathOnCornellBoxWithVertexNormals) {
+// Same scene, same answer: bdpt against path, per pixel, with each render's own variance.
+static void expect_bdpt_agrees_with_path(const std::string& scene, int max_depth, int path_spp,
+                                         int bdpt_spp) {
     LoadOptions lo;
-    lo.defines = {{"res", "24"}, {"spp", "1024"}, {"max_depth", "5"}};
-    RenderResult p = render_file(scene_file("cornell-box-smooth.xml"), lo);
+    lo.defines = {
+        {"res", "24"}, {"spp", std::to_string(path_spp)}, {"max_depth", std::to_string(max_depth)}};
+    RenderResult p = render_file(scene_file(scene), lo);
     lo.defines["integrator"] = "bdpt";
-    lo.defines["spp"] = "512";
-    RenderResult b = render_file(scene_file("cornell-box-smooth.xml"), lo);
+    lo.defines["spp"] = std::to_string(bdpt_spp);
+    RenderResult b = render_file(scene_file(scene), lo);
     ZTestResult z = z_test(b.image.data, b.variance.data, p.image.data, p.variance.data);
-    EXPECT_GE(z.pass_fraction(), 0.9975) << z.summary();
-    EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
-    EXPECT_EQ(b.nonfinite, 0u);
-}
-
-// Materials that are not diffuse: smooth glass (delta lobes, refraction scaled by the IOR in
-// radiance mode only), a rough gold sphere and a glossy back wall, with the caustic under the
-// glass that light tracing sees through delta vertices. path and bdpt agree per pixel.
-TEST(Bdpt, AgreesWithPathThroughGlassAndRoughMetal) {
-    LoadOptions lo;
-    lo.defines = {{"res", "24"}, {"spp", "4096"}, {"max_depth", "6"}};
-    RenderResult p = render_file(scene_file("cornell-box-glass.xml"), lo);
-    lo.defines["integrator"] = "bdpt";
-    lo.defines["spp"] = "1024";
-    RenderResult b = render_file(scene_file("cornell-box-glass.xml"), lo);
-    ZTestResult z = z_test(b.image.data, b.variance.data, p.image.data, p.variance.data);
-    std::printf("bdpt against path through glass: %s\n", z.summary().c_str());
+    std::printf("bdpt against path on %s: %s\n", scene.c_str(), z.summary().c_str());
     EXPECT_GE(z.pass_fraction(), 0.9975) << z.summary();
     EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
     EXPECT_EQ(b.nonfinite + p.nonfinite, 0u);
+}
+
+// A smooth-shaded mesh, whose shading normals make the adjoint correction matter.
+TEST(Bdpt, AgreesWithPathOnCornellBoxWithVertexNormals) {
+    expect_bdpt_agrees_with_path("cornell-box-smooth.xml", 5, 1024, 512);
+}
+
+// Materials that are not diffuse: smooth glass (delta lobes, refraction scaled by the IOR in
+// radiance mode only), a rough gold sphere, rough and smooth plastic walls, with the caustic
+// under the glass that light tracing sees through delta vertices.
+TEST(Bdpt, AgreesWithPathThroughGlassAndRoughMetal) {
+    expect_bdpt_agrees_with_path("cornell-box-glass.xml", 6, 4096, 1024);
 }
 
 // Each strategy alone is an unbiased estimator of its path length's contribution: for lengths

@@ -37,7 +37,6 @@ size_t Distribution1D::sample(float u, float* pmf, float* u_remapped) const {
     return lo;
 }
 
-
 // Floats are coarse far from the origin (2^-7 apart at 1e5), and ray offsets, which follow
 // the error bounds, grow with them. A scene far away relative to its size is moved so that its
 // bounds are centred on the origin: every later computation has the precision of a scene

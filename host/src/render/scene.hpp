@@ -78,7 +78,7 @@ struct Emitter {
     std::shared_ptr<const Texture> texture; // spot: modulates intensity; projector: irradiance
     float scale = 1.f;                      // projector
     float tan_x = 1.f, tan_y = 1.f;         // projector image plane half-extent at z = 1
-    std::shared_ptr<const EnvMap> envmap;  // envmap
+    std::shared_ptr<const EnvMap> envmap;   // envmap
     double power = 0;                       // estimate used to pick emitters
     float sampling_weight = 1.f;            // user's multiplier on the pick probability
     std::string name;

@@ -9,7 +9,6 @@
 
 namespace gilab {
 
-
 std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
     auto it = texture_memo_.find(obj.node);
     if (it != texture_memo_.end()) return it->second;

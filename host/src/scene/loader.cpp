@@ -137,7 +137,8 @@ void Loader::field_of_view(const Properties& p, float& fov, std::string& axis) c
                 mm = p.get_float("focal_length", 50.f);
             }
             if (!(mm > 0.f))
-                throw SceneError(p.loc_of("focal_length"), "focal_length must be positive, e.g. \"35mm\"");
+                throw SceneError(p.loc_of("focal_length"),
+                                 "focal_length must be positive, e.g. \"35mm\"");
         }
         fov = glm::degrees(2.f * std::atan(std::sqrt(36.f * 36.f + 24.f * 24.f) / (2.f * mm)));
         axis = "diagonal";

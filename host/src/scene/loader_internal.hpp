@@ -1,9 +1,9 @@
 // Shared between the loader's translation units; not part of the loader's interface.
 #pragma once
 
+#include "render/bsdf/bsdfs.hpp"
 #include "scene/loader.hpp"
 #include "scene/properties.hpp"
-#include "render/bsdf/bsdfs.hpp"
 
 #include <set>
 
