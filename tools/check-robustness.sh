@@ -29,6 +29,10 @@ HEAVY="$HEAVY|ClampedIr.RemovesEnergyAndCompensationRecoversIt"
 # Mitsuba's BSDF scenes: 26 renders at 868 spp (the Release suite runs them; the BSDF code
 # they reach is run by BsdfSampling and BsdfProperties here too)
 HEAVY="$HEAVY|Scenes/MitsubaBsdfSpheres\..*"
+# the VPL family's block z-tests on materials (their code paths: VplMaterials.* here)
+HEAVY="$HEAVY|IrMaterials.ConvergesToBdptOnTheGlossyBox|IrMaterials.AgreesWithBdptThroughGlass"
+HEAVY="$HEAVY|ClampedIrMaterials.CompensationIsUnbiasedOnTheGlossyBox"
+HEAVY="$HEAVY|RsmMaterials.GlossySendersAreOneBounceTransport"
 ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 1200 -E "^($HEAVY)\$"
 
 echo "== libFuzzer"

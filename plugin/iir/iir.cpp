@@ -11,6 +11,7 @@
 // the emission of a Lambertian light: equal shares are then the right weights.
 #include "coverage.hpp"
 
+#include "../vpl/camera_path.hpp"
 #include "../vpl/gather.hpp"
 #include "../vpl/shadow_gather.hpp"
 #include "../vpl/shadow_map.hpp"
@@ -110,12 +111,14 @@ class IncrementalIr final : public Integrator {
             Color w, L;
         };
         std::vector<Px> px;
-        std::vector<Receiver> receivers;
-        std::vector<size_t> owner;
+        std::vector<Receiver> receivers, fast;
+        std::vector<Color> throughput;
+        std::vector<size_t> owner, fast_index, general;
         vpl::Receivers soa;
         for (uint32_t s = first; s < first + count; ++s) {
             px.clear();
             receivers.clear();
+            throughput.clear();
             owner.clear();
             for (uint32_t y = tile.y0; y < tile.y1; ++y)
                 for (uint32_t x = tile.x0; x < tile.x1; ++x) {
@@ -124,36 +127,78 @@ class IncrementalIr final : public Integrator {
                     Px p{Vec2(float(x), float(y)) + host_.next_2d(smp), Color(0.f), Color(0.f)};
                     Vec2 lens = host_.next_2d(smp);
                     Ray ray;
-                    gl_hit hit;
-                    if (host_.camera_ray(p.film, lens, ray, p.w) &&
-                        vpl::first_hit(host_, ray, hide_emitters_, hit, p.L)) {
-                        Vec3 wo = -ray.dir;
-                        p.L += host_.checked(vpl::direct_light(host_, hit, wo, smp), p.film, 2,
-                                             "direct light");
-                        Receiver r = vpl::make_receiver(host_, hit, wo, 1);
-                        if (r.reflects) {
-                            receivers.push_back(r);
-                            owner.push_back(px.size());
+                    // direct light at every smooth vertex of the camera path; the VPLs (one
+                    // bounce: paths of 3 segments) at its first, deferred to the loop below
+                    auto smooth = [&](const gl_hit& hit, Vec3 wo, int segments, Color w,
+                                      gl_sampler& sm) {
+                        if (segments + 1 > kMaxDepth) return Color(0.f);
+                        if (segments == 1) {
+                            Receiver r = vpl::make_receiver(host_, hit, wo, 1);
+                            if (r.reflects) {
+                                receivers.push_back(r);
+                                throughput.push_back(w);
+                                owner.push_back(px.size());
+                            }
                         }
-                    }
+                        return vpl::direct_light(host_, hit, wo, sm);
+                    };
+                    vpl::CameraPath<decltype(smooth)> path(host_, kMaxDepth, hide_emitters_,
+                                                           smooth);
+                    if (host_.camera_ray(p.film, lens, ray, p.w))
+                        p.L = host_.checked(path.incident(ray, 1, Color(1.f), smp), p.film, -1,
+                                            "camera path");
                     px.push_back(p);
                 }
-            soa.assign(receivers);
-            for (size_t i = 0; i < slots_.size(); ++i)
-                if (slots_[i].used && slots_[i].hit && vpls_[i].bounce <= 1)
-                    vpl::gather_vpl(vpls_[i], maps_->view(i), dmin2_, soa);
+            // Lambertian pairs by the vectorized kernel, any other by the general term
+            fast.clear();
+            fast_index.clear();
+            general.clear();
+            for (size_t k = 0; k < receivers.size(); ++k) {
+                if (receivers[k].lambert) {
+                    fast.push_back(receivers[k]);
+                    fast_index.push_back(k);
+                } else {
+                    general.push_back(k);
+                }
+            }
+            soa.assign(fast);
+            std::vector<Color> sums(receivers.size(), Color(0.f));
+            for (size_t i = 0; i < slots_.size(); ++i) {
+                if (!slots_[i].used || !slots_[i].hit) continue;
+                const Vpl& v = vpls_[i];
+                if (v.lambert) vpl::gather_vpl(v, maps_->view(i), dmin2_, soa);
+                for (size_t k = 0; k < receivers.size(); ++k)
+                    if (!v.lambert || !receivers[k].lambert)
+                        sums[k] += general_term(i, receivers[k]);
+            }
+            for (size_t j = 0; j < fast.size(); ++j)
+                sums[fast_index[j]] += soa.sum(j);
             for (size_t k = 0; k < receivers.size(); ++k)
-                px[owner[k]].L += host_.checked(soa.sum(k), px[owner[k]].film, 3, "vpl gather");
+                px[owner[k]].L +=
+                    host_.checked(throughput[k] * sums[k], px[owner[k]].film, 3, "vpl gather");
             for (const Px& p : px)
                 host_.film_add(tile, p.film, p.w * p.L);
         }
     }
 
   private:
+    static constexpr int kMaxDepth = 3; // direct light and one bounce
+
+    // VPL i's light at r through its shadow map, distance-clamped as the kernel does.
+    Color general_term(size_t i, const Receiver& r) const {
+        vpl::VplTerm vt;
+        if (!vpl::vpl_term(host_, vpls_[i], r, vt)) return Color(0.f);
+        Color t = vt.t * (vt.d2 / std::max(vt.d2, dmin2_));
+        if (!is_finite(t) || !maps_->visible(i, -vt.wi, vt.dist, std::abs(glm::dot(r.ng, vt.wi))))
+            return Color(0.f);
+        return t;
+    }
+
     struct Slot {
         bool used = false;
-        bool hit = false;       // false: the direction leaves the scene; kept for coverage
-        Vec3 local_dir{0.f};    // for a VPL that hit nothing: its direction about the light
+        bool hit = false;    // false: the direction leaves the scene or meets a delta surface; kept
+                             // for coverage
+        Vec3 local_dir{0.f}; // for a VPL that hit nothing: its direction about the light
         iir::Coverage::Point q; // its place in the light's projection
     };
 
@@ -251,15 +296,18 @@ class IncrementalIr final : public Integrator {
             s.q = hole->centre;
             s.local_dir = local;
             if (host_.intersect(ray, hit) && glm::dot(to_vec(hit.ng), dir) != 0.f) {
-                Vpl& v = vpls_[i];
-                v = Vpl{};
-                v.p = to_vec(hit.p);
-                v.p_error = to_vec(hit.p_error);
-                v.n = to_vec(hit.ng) * (glm::dot(to_vec(hit.ng), dir) < 0.f ? 1.f : -1.f);
-                v.albedo = host_.bsdf_albedo(hit);
-                v.bounce = 1;
-                s.hit = true;
-                added.push_back(i);
+                uint32_t flags = host_.bsdf_flags(hit);
+                Vpl v = vpl::vpl_at(host_, hit, -dir, 1);
+                if (!v.lambert && (flags & GL_BSDF_TRANSMISSION))
+                    throw std::runtime_error(
+                        "iir: a VPL would land on a BSDF that transmits (rough glass); iir keeps "
+                        "one VPL per slot, lighting the side the light is on: use ir");
+                // a delta surface holds no VPL; the slot keeps its place in the coverage
+                s.hit = (flags & GL_BSDF_SMOOTH) != 0;
+                if (s.hit) {
+                    vpls_[i] = v;
+                    added.push_back(i);
+                }
             }
             if (!coverage_.insert(int(i), s.q)) s.used = false;
         }
@@ -279,8 +327,11 @@ class IncrementalIr final : public Integrator {
         int n = count();
         std::map<int, double> share = coverage_.shares();
         for (size_t i = 0; i < slots_.size(); ++i)
-            if (slots_[i].used && slots_[i].hit)
-                vpls_[i].intensity = light_.power * float(share[int(i)]) * vpls_[i].albedo * kInvPi;
+            if (slots_[i].used && slots_[i].hit) {
+                Vpl& v = vpls_[i];
+                v.wl = glm::normalize(light_.c - v.p); // the light has moved
+                vpl::set_flux(v, light_.power * float(share[int(i)]));
+            }
         maps_->update(host_, vpls_, added);
         host_.report_stat("vpl_count", double(n));
         host_.report_stat("vpls_invalid", double(invalid));

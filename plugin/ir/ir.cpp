@@ -3,15 +3,16 @@
 // real emitters (next-event estimation), and the sum over VPLs of their light, with visibility
 // by batched shadow rays or by per-VPL shadow maps. clamped_ir bounds each VPL's geometry term
 // (eq. 12) and can recover the clamped energy (Kollig & Keller 2004) without bias.
+#include "../vpl/camera_path.hpp"
 #include "../vpl/gather.hpp"
 #include "../vpl/shadow_gather.hpp"
 #include "../vpl/shadow_map.hpp"
 #include "../vpl/vpl.hpp"
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
-#include <set>
 
 namespace gilab::vpl {
 namespace {
@@ -38,13 +39,12 @@ namespace {
     }
 
 #define GILAB_VPL_COMMON_PARAMS                                                                    \
-    {                                                                                              \
-        "vpl_count",                                                                               \
-        GL_PARAM_INT,                                                                              \
-        "1024",                                                                                    \
-        0,                                                                                         \
-        1e8,                                                                                       \
-        "Light paths traced from the emitters; each leaves a VPL at every diffuse hit."},          \
+    {"vpl_count",                                                                                  \
+     GL_PARAM_INT,                                                                                 \
+     "1024",                                                                                       \
+     0,                                                                                            \
+     1e8,                                                                                          \
+     "Light paths traced from the emitters; each leaves a VPL at every hit with a smooth lobe."},  \
         {"seed", GL_PARAM_INT, "0",                                                                \
          0,      1e9,          "Seed of the light paths (with the scene's sampler seed)."},        \
         {"quasi_random",                                                                           \
@@ -184,7 +184,7 @@ class InstantRadiosity final : public Integrator {
                     Color w;
                     Color value(0.f);
                     if (host_.camera_ray(film, host_.next_2d(smp), ray, w))
-                        value = w * radiance(ray, smp, film, energy);
+                        value = w * radiance(ray, smp, film, energy, nullptr);
                     host_.film_add(tile, film, value);
                 }
         if (flavor_ != Flavor::Ir) record(energy);
@@ -196,29 +196,76 @@ class InstantRadiosity final : public Integrator {
                removed = 0; // luminance of the VPL terms before clamping, and clamped away
     };
 
-    Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film, Energy& energy) const {
-        gl_hit hit;
-        Color L;
-        bool surface = first_hit(host_, ray, hide_emitters_, hit, L);
-        host_.checked(L, film, 1, "emitter hit");
-        if (!surface) return L;
-        warn_if_not_diffuse(hit);
-        // depth 2 and more: direct light, VPLs (a VPL of bounce b adds b + 2 segments)
-        return L + host_.checked(reflected(hit, -ray.dir, smp, energy, 1), film, -1,
-                                 "direct light and vpl gather");
+    // Receivers whose VPL sums the tile-wide shadow-map gather adds later, with the path
+    // throughput that reached them and the pixel they belong to.
+    struct Deferred {
+        std::vector<Receiver> receivers;
+        std::vector<Color> throughput;
+        std::vector<size_t> pixel;
+        size_t current = 0;
+        void push(const Receiver& r, Color w) {
+            receivers.push_back(r);
+            throughput.push_back(w);
+            pixel.push_back(current);
+        }
+    };
+
+    // Bias compensation estimates, for a receiver x, the part of the light leaving y toward x
+    // that clamping removed: each light arriving at y (from direction wl) is weighted by the
+    // residual of the clamp for x, y and wl (toward x along wx, at distance^2 d2, where x's
+    // BSDF toward y is fx = max(f cos_x)).
+    struct Toward {
+        Vec3 wx{0.f};
+        float d2 = 0.f, fx = 0.f;
+        Vpl sender; // y as a VPL lighting x: what clamping measures of it
+    };
+
+    using Path = CameraPath<std::function<Color(const gl_hit&, Vec3, int, Color, gl_sampler&)>>;
+
+    Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film, Energy& energy,
+                   Deferred* deferred) const {
+        const Path* self = nullptr;
+        std::function<Color(const gl_hit&, Vec3, int, Color, gl_sampler&)> smooth =
+            [&](const gl_hit& hit, Vec3 wo, int segments, Color w, gl_sampler& s) {
+                return reflected(*self, hit, wo, s, energy, segments, nullptr, w, deferred);
+            };
+        Path path(host_, max_depth_, hide_emitters_, smooth);
+        self = &path;
+        return host_.checked(path.incident(ray, 1, Color(1.f), smp), film, -1, "camera path");
     }
 
-    // Light reflected at `hit` toward wo; `segments` counts the path from the camera to hit.
-    // with_vpls = false: the caller gathers the VPLs itself (the tile-wide shadow-map gather).
-    Color reflected(const gl_hit& hit, Vec3 wo, gl_sampler& smp, Energy& energy, int segments,
-                    bool with_vpls = true) const {
+    // Light leaving `hit` toward wo through its smooth lobes: direct light, VPLs and bias
+    // compensation; `segments` counts the path from the camera to hit. toward: weighted for a
+    // compensation (above). deferred: the VPL sum is left to the tile-wide gather.
+    Color reflected(const Path& path, const gl_hit& hit, Vec3 wo, gl_sampler& smp, Energy& energy,
+                    int segments, const Toward* toward, Color throughput,
+                    Deferred* deferred) const {
         Color L(0.f);
         if (max_depth_ >= 0 && segments + 1 > max_depth_) return L;
-        L += direct_light(host_, hit, wo, smp, shadow_maps_ ? &cubes_ : nullptr);
-        if (with_vpls) L += gather(hit, wo, segments, energy);
-        if (compensate_ && segments < compensation_depth_)
-            L += compensation(hit, wo, smp, energy, segments);
+        Vec3 wl;
+        Color d = direct_light(host_, hit, wo, smp, shadow_maps_ ? &cubes_ : nullptr, &wl);
+        if (!is_black(d)) L += d * weight(toward, wl);
+        if (deferred && !toward) {
+            Receiver r = receiver(hit, wo, segments);
+            if (r.reflects) deferred->push(r, throughput);
+        } else {
+            L += gather(hit, wo, segments, energy, toward);
+        }
+        if (compensate_ && segments < compensation_depth_) {
+            Vec3 wc;
+            Color c = compensation(path, hit, wo, smp, energy, segments, throughput, wc);
+            if (!is_black(c)) L += c * weight(toward, wc);
+        }
         return L;
+    }
+
+    // The residual weight of light arriving from wl at a compensation's y (1 outside one).
+    float weight(const Toward* t, Vec3 wl) const {
+        if (!t) return 1.f;
+        Vpl v = t->sender;
+        v.wl = wl;
+        float s = sender_factor(host_, v, t->wx);
+        return residual(t->fx * s / t->d2, t->d2);
     }
 
     // Residual weight of the clamp for a light point at distance^2 d2 seen under q = G fr.
@@ -236,7 +283,7 @@ class InstantRadiosity final : public Integrator {
     // VPL k's light at r, clamped, before visibility; false when it sends none.
     bool term(size_t k, const Receiver& r, Energy& energy, Color& t, Vec3& wi, float& dist) const {
         VplTerm vt;
-        if (!vpl_term(vpls_[k], r, vt)) return false;
+        if (!vpl_term(host_, vpls_[k], r, vt)) return false;
         t = vt.t;
         wi = vt.wi;
         dist = vt.dist;
@@ -252,8 +299,10 @@ class InstantRadiosity final : public Integrator {
         return is_finite(t); // a VPL on top of x: never a NaN into the image
     }
 
-    // Sum over VPLs at one point: shadow rays in batches, or shadow-map lookups.
-    Color gather(const gl_hit& hit, Vec3 wo, int segments, Energy& energy) const {
+    // Sum over VPLs at one point: shadow rays in batches, or shadow-map lookups; each term
+    // weighted for a compensation's receiver when `toward` is given.
+    Color gather(const gl_hit& hit, Vec3 wo, int segments, Energy& energy,
+                 const Toward* toward) const {
         constexpr uint32_t kBatch = 128;
         gl_point from[kBatch], to[kBatch];
         Color terms[kBatch];
@@ -275,8 +324,12 @@ class InstantRadiosity final : public Integrator {
             Vec3 wi;
             float dist;
             if (!term(k, r, energy, t, wi, dist)) continue;
+            if (toward) {
+                t *= weight(toward, wi);
+                if (is_black(t)) continue;
+            }
             if (shadow_maps_) {
-                if (maps_->visible(k, -wi, dist, glm::dot(r.ng, wi))) L += t;
+                if (maps_->visible(k, -wi, dist, std::abs(glm::dot(r.ng, wi)))) L += t;
                 continue;
             }
             const Vpl& v = vpls_[k];
@@ -289,98 +342,126 @@ class InstantRadiosity final : public Integrator {
         return L;
     }
 
-    // Shadow maps, first camera hits: VPL-major over the whole tile, so that each VPL's map is
-    // read from cache for every pixel instead of from memory for every pixel-VPL pair.
+    // Shadow maps: VPL-major over the whole tile, so that each VPL's map is read from cache for
+    // every receiver instead of from memory for every receiver-VPL pair. The camera paths run
+    // first, deferring their VPL sums; Lambertian pairs at first hits go through the vectorized
+    // kernel (unclamped ir), all others through the general term.
     void render_tile_vpl_major(const gl_tile& tile, uint32_t first, uint32_t count,
                                Energy& energy) {
         struct Px {
-            gl_sampler smp;
             Vec2 film;
             Color w, L;
-            Receiver r;
-            gl_hit hit;
-            Vec3 wo;
-            bool lit = false;
         };
         std::vector<Px> px;
-        std::vector<Receiver> lit;
-        std::vector<size_t> owner;
+        std::vector<Receiver> fast;
+        std::vector<size_t> fast_owner, general;
         Receivers soa;
+        Deferred deferred;
         for (uint32_t s = first; s < first + count; ++s) {
             if (gather_once_ && s > 0) continue;
             px.clear();
+            deferred = Deferred{};
             for (uint32_t y = tile.y0; y < tile.y1; ++y)
                 for (uint32_t x = tile.x0; x < tile.x1; ++x) {
+                    gl_sampler smp;
+                    host_.sampler_start(smp, x, y, s);
                     Px p;
-                    host_.sampler_start(p.smp, x, y, s);
-                    p.film = Vec2(float(x), float(y)) +
-                             (gather_once_ ? Vec2(0.5f) : host_.next_2d(p.smp));
+                    p.film =
+                        Vec2(float(x), float(y)) + (gather_once_ ? Vec2(0.5f) : host_.next_2d(smp));
                     p.L = Color(0.f);
                     Ray ray;
-                    if (host_.camera_ray(p.film, host_.next_2d(p.smp), ray, p.w)) {
-                        if (first_hit(host_, ray, hide_emitters_, p.hit, p.L)) {
-                            p.wo = -ray.dir;
-                            warn_if_not_diffuse(p.hit);
-                            p.r = receiver(p.hit, p.wo, 1);
-                            p.lit = p.r.reflects;
-                            p.L += reflected(p.hit, p.wo, p.smp, energy, 1, false);
-                        }
-                    } else {
+                    deferred.current = px.size();
+                    if (host_.camera_ray(p.film, host_.next_2d(smp), ray, p.w))
+                        p.L = radiance(ray, smp, p.film, energy, &deferred);
+                    else
                         p.w = Color(0.f);
-                    }
                     px.push_back(p);
                 }
-            lit.clear();
-            owner.clear();
-            for (size_t i = 0; i < px.size(); ++i)
-                if (px[i].lit) {
-                    lit.push_back(px[i].r);
-                    owner.push_back(i);
+            fast.clear();
+            fast_owner.clear();
+            general.clear();
+            const bool kernel = flavor_ == Flavor::Ir;
+            const int first_hit_bounce = max_depth_ < 0 ? 1 << 30 : max_depth_ - 2;
+            for (size_t i = 0; i < deferred.receivers.size(); ++i) {
+                const Receiver& r = deferred.receivers[i];
+                if (kernel && r.lambert && r.max_bounce == first_hit_bounce) {
+                    fast.push_back(r);
+                    fast_owner.push_back(i);
+                } else {
+                    general.push_back(i);
                 }
-            soa.assign(lit);
+            }
+            soa.assign(fast);
+            std::vector<Color> sums(deferred.receivers.size(), Color(0.f));
             for (size_t k = 0; k < vpls_.size(); ++k) {
                 const Vpl& v = vpls_[k];
-                if (flavor_ != Flavor::Ir) { // clamped: the general term, with its accounting
-                    for (Px& p : px) {
-                        Color t;
-                        Vec3 wi;
-                        float dist;
-                        if (p.lit && term(k, p.r, energy, t, wi, dist) &&
-                            maps_->visible(k, -wi, dist, glm::dot(p.r.ng, wi)))
-                            p.L += t;
-                    }
-                    continue;
+                bool by_kernel = v.lambert && v.bounce <= first_hit_bounce && !fast.empty();
+                if (by_kernel) gather_vpl(v, maps_->view(k), 0.f, soa);
+                for (size_t i : by_kernel ? general : all(deferred.receivers.size())) {
+                    Color t;
+                    Vec3 wi;
+                    float dist;
+                    const Receiver& r = deferred.receivers[i];
+                    if (term(k, r, energy, t, wi, dist) &&
+                        maps_->visible(k, -wi, dist, std::abs(glm::dot(r.ng, wi))))
+                        sums[i] += t;
                 }
-                if (max_depth_ >= 0 && v.bounce > max_depth_ - 2)
-                    continue; // at first hits: 2 segments used
-                gather_vpl(v, maps_->view(k), 0.f, soa);
             }
-            for (size_t i = 0; i < lit.size(); ++i)
-                px[owner[i]].L += host_.checked(soa.sum(i), px[owner[i]].film, -1, "vpl gather");
+            for (size_t j = 0; j < fast.size(); ++j)
+                sums[fast_owner[j]] += soa.sum(j);
+            for (size_t i = 0; i < sums.size(); ++i) {
+                Px& p = px[deferred.pixel[i]];
+                p.L += host_.checked(deferred.throughput[i] * sums[i], p.film, -1, "vpl gather");
+            }
             for (Px& p : px)
                 host_.film_add(tile, p.film, p.w * p.L);
         }
     }
 
-    // Kollig & Keller: sample a direction at x; where the clamp removed part of the light that
-    // point y sends to x, add that part, computing y's reflected light the same way.
-    Color compensation(const gl_hit& hit, Vec3 wo, gl_sampler& smp, Energy& energy,
-                       int segments) const {
+    // 0 .. n-1, for the loop above when every receiver takes the general term.
+    const std::vector<size_t>& all(size_t n) const {
+        thread_local std::vector<size_t> v;
+        if (v.size() != n) {
+            v.resize(n);
+            for (size_t i = 0; i < n; ++i)
+                v[i] = i;
+        }
+        return v;
+    }
+
+    // Kollig & Keller: sample a direction wc at x; where the clamp removed part of the light
+    // that point y sends to x, add that part, computing y's reflected light the same way, with
+    // the light y gets through delta lobes further on.
+    Color compensation(const Path& path, const gl_hit& hit, Vec3 wo, gl_sampler& smp,
+                       Energy& energy, int segments, Color throughput, Vec3& wc) const {
         float u_lobe = host_.next_1d(smp);
         Vec2 u = host_.next_2d(smp);
+        wc = Vec3(0.f);
         gl_bsdf_sample bs;
-        if (!host_.bsdf_sample(hit, wo, u_lobe, u, bs)) return Color(0.f);
+        if (!host_.bsdf_sample(hit, wo, u_lobe, u, bs) || (bs.flags & GL_BSDF_DELTA))
+            return Color(0.f);
         Vec3 wi = to_vec(bs.wi);
         gl_hit next;
-        if (!host_.intersect(host_.spawn(hit, wi), next)) return Color(0.f);
+        if (!host_.intersect(host_.spawn(hit, wi), next) ||
+            !(host_.bsdf_flags(next) & GL_BSDF_SMOOTH))
+            return Color(0.f);
+        Toward t;
+        t.wx = -wi;
         Vec3 d = to_vec(next.p) - to_vec(hit.p);
-        float d2 = glm::dot(d, d);
-        float cos_y = std::abs(glm::dot(to_vec(next.ng), wi));
-        Color f = host_.bsdf_eval(hit, wo, wi);
-        float res = residual(max_component(f) * cos_y / d2, d2);
-        if (res <= 0.f) return Color(0.f);
-        Color Lr = reflected(next, -wi, smp, energy, segments + 1);
-        return to_color(bs.weight) * res * Lr;
+        t.d2 = glm::dot(d, d);
+        if (clamp_ <= 0.f && !(t.d2 < dmin2_)) return Color(0.f); // distance clamping only
+        t.fx = max_component(host_.bsdf_eval(hit, wo, wi));
+        t.sender = vpl_at(host_, next, t.wx, 1); // next as a VPL lighting x
+        // a Lambertian y: the weight is one number, and often zero
+        if (t.sender.lambert && !(weight(&t, Vec3(0.f)) > 0.f)) return Color(0.f);
+        wc = wi;
+        Color w = to_color(bs.weight);
+        Color Lr =
+            reflected(path, next, t.wx, smp, energy, segments + 1, &t, throughput * w, nullptr);
+        Vec3 w_caustic;
+        Color c = path.caustic(next, t.wx, segments + 1, throughput * w, smp, &w_caustic);
+        if (!is_black(c)) Lr += c * weight(&t, w_caustic);
+        return w * Lr;
     }
 
     // visibility=shadowmap: point-like real emitters (point, spot, projector) get depth cubes.
@@ -409,15 +490,6 @@ class InstantRadiosity final : public Integrator {
         host_.report_stat("clamped_energy_fraction", total_ > 0 ? removed_ / total_ : 0.0);
     }
 
-    void warn_if_not_diffuse(const gl_hit& hit) const {
-        if (hit.bsdf < 0 || host_.bsdf_is_diffuse(hit.bsdf)) return;
-        std::lock_guard<std::mutex> lock(energy_mutex_);
-        if (warned_.insert(hit.bsdf).second)
-            host_.log(GL_LOG_WARN, "instant radiosity models diffuse transport only: BSDF " +
-                                       std::to_string(hit.bsdf) +
-                                       " is treated as diffuse with its albedo");
-    }
-
     Host host_;
     Flavor flavor_;
     TraceParams trace_;
@@ -435,7 +507,6 @@ class InstantRadiosity final : public Integrator {
     std::vector<std::unique_ptr<DepthCube>> cubes_;
     mutable std::mutex energy_mutex_;
     mutable double total_ = 0, removed_ = 0;
-    mutable std::set<int32_t> warned_;
 };
 
 // The three integrator names are one estimator with three schemas.

@@ -5,6 +5,7 @@
 // chosen by flux (`subsample`), or texels around x's projection in the light's view
 // (`relevant`, the paper's pattern). Indirect visibility is optional (classic RSM: none), by
 // shadow rays or by a paraboloid shadow map per gathered texel, as for the other VPL methods.
+#include "../vpl/camera_path.hpp"
 #include "../vpl/cube_map.hpp"
 #include "../vpl/gather.hpp"
 #include "../vpl/shadow_map.hpp"
@@ -145,17 +146,17 @@ class Rsm final : public Integrator {
                     }
                     float d_omega =
                         (4.f / float(res_ * res_)) / std::pow(1.f + a * a + b * b, 1.5f);
-                    Vpl v;
-                    v.p = to_vec(hit.p);
-                    v.n = to_vec(hit.ng);
-                    if (glm::dot(v.n, dir) > 0.f) v.n = -v.n; // the side facing the light
-                    v.p_error = to_vec(hit.p_error);
-                    v.albedo = host_.bsdf_albedo(hit);
-                    v.intensity = intensity * d_omega * v.albedo * kInvPi;
-                    v.bounce = 1;
-                    if (is_black(v.intensity) || !is_finite(v.intensity)) continue;
-                    m.texel[(size_t(face) * res_ + j) * res_ + i] = int32_t(vpls_.size());
-                    vpls_.push_back(v);
+                    // the texel's VPLs (none on a delta surface; two on rough glass, lighting
+                    // both sides: the second follows the first)
+                    size_t before = vpls_.size();
+                    add_vpls(host_, hit, -dir, intensity * d_omega, 1, vpls_);
+                    if (vpls_.size() == before || !is_finite(vpls_[before].intensity)) {
+                        vpls_.resize(before);
+                        continue;
+                    }
+                    m.texel[(size_t(face) * res_ + j) * res_ + i] = int32_t(before);
+                    twin_.resize(vpls_.size(), false);
+                    if (vpls_.size() == before + 2) twin_[before] = true;
                 }
         maps_.push_back(std::move(m));
     }
@@ -180,27 +181,27 @@ class Rsm final : public Integrator {
         }
     }
 
+    // The camera path goes on through delta lobes (camera_path.hpp); at a smooth vertex: direct
+    // light, and at the first one, where a path has room for it, the one indirect bounce.
     Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film) const {
-        gl_hit hit;
-        Color L;
-        bool surface = first_hit(host_, ray, hide_emitters_, hit, L);
-        host_.checked(L, film, 1, "emitter hit");
-        if (!surface) return L;
-        Vec3 wo = -ray.dir;
-        gl_point here = point_of(hit);
-        L += host_.checked(direct_light(host_, hit, wo, smp), film, 2, "direct light");
-        if (max_depth_ < 3) return L;
-        Receiver r = make_receiver(host_, hit, wo, 1);
-        if (!r.reflects) return L;
-        Batch batch(host_, here);
-        if (gather_ == "relevant") {
-            for (const LightMap& m : maps_)
-                relevant(m, r, smp, batch);
-        } else {
-            for (size_t k = 0; k < gathered().size(); ++k)
-                add(k, r, 1.f, batch);
-        }
-        return L + host_.checked(batch.finish(), film, 3, "rsm gather");
+        auto smooth = [&](const gl_hit& hit, Vec3 wo, int segments, Color, gl_sampler& s) {
+            if (segments + 1 > max_depth_) return Color(0.f);
+            Color L = direct_light(host_, hit, wo, s);
+            if (segments > 1 || max_depth_ < 3) return L;
+            Receiver r = make_receiver(host_, hit, wo, 1);
+            if (!r.reflects) return L;
+            Batch batch(host_, point_of(hit));
+            if (gather_ == "relevant") {
+                for (const LightMap& m : maps_)
+                    relevant(m, r, s, batch);
+            } else {
+                for (size_t k = 0; k < gathered().size(); ++k)
+                    add(k, r, 1.f, batch);
+            }
+            return L + batch.finish();
+        };
+        CameraPath<decltype(smooth)> path(host_, max_depth_, hide_emitters_, smooth);
+        return host_.checked(path.incident(ray, 1, Color(1.f), smp), film, -1, "camera path");
     }
 
     // Visibility-tested sums: shadow rays in batches, or none for the classic RSM.
@@ -232,7 +233,7 @@ class Rsm final : public Integrator {
     void add(size_t k, const Receiver& r, float weight, Batch& b) const {
         const Vpl& v = gathered()[k];
         VplTerm vt;
-        if (!vpl_term(v, r, vt) || !is_finite(vt.t)) return;
+        if (!vpl_term(host_, v, r, vt) || !is_finite(vt.t)) return;
         Color t = vt.t * weight;
         if (!visibility_ || (shadow_maps_ && shadow_maps_of_texels_->visible(
                                                  k, -vt.wi, vt.dist, glm::dot(r.ng, vt.wi)))) {
@@ -267,6 +268,7 @@ class Rsm final : public Integrator {
             float texels_per_area = 0.25f * float(res_) * float(res_);
             float weight = 2.f * kPi * rad * rad * u.x * texels_per_area / float(samples_);
             add(size_t(idx), r, weight, b);
+            if (twin_[size_t(idx)]) add(size_t(idx) + 1, r, weight, b);
         }
     }
 
@@ -280,6 +282,7 @@ class Rsm final : public Integrator {
     float sm_bias_;
     std::unique_ptr<ShadowMaps> shadow_maps_of_texels_;
     std::vector<Vpl> vpls_, chosen_;
+    std::vector<bool> twin_; // the texel's VPL lights one side, the next one the other
     std::vector<LightMap> maps_;
 };
 

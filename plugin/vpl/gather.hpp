@@ -1,7 +1,7 @@
-// The light a VPL sends to a receiving point, shared by the VPL integrators. They model diffuse
-// transport: fr = albedo / pi on the side the viewer is on, evaluated here rather than through
-// the host for each VPL; one host call tells whether that side reflects at all (a one-sided
-// BSDF seen from behind does not).
+// The light a VPL sends to a receiving point, shared by the VPL integrators. Between
+// Lambertian senders and receivers it needs no host query per pair (fr = albedo / pi on the
+// side the viewer is on; one query tells whether that side reflects at all); any other BSDF,
+// sending or receiving, is evaluated by the host.
 #pragma once
 
 #include "cube_map.hpp"
@@ -11,24 +11,12 @@
 
 namespace gilab::vpl {
 
-// The camera ray's first hit: false when the ray escapes. `seen` gets what the camera sees
-// directly there (environment or emission), unless emitters are hidden.
-inline bool first_hit(const Host& host, const Ray& ray, bool hide_emitters, gl_hit& hit,
-                      Color& seen) {
-    seen = Color(0.f);
-    if (!host.intersect(ray, hit)) {
-        int32_t env;
-        if (!hide_emitters) seen = host.environment(ray.dir, &env);
-        return false;
-    }
-    if (hit.emitter >= 0 && !hide_emitters) seen = host.emitter_eval(hit, -ray.dir);
-    return true;
-}
-
 // Light from the real emitters at hit toward wo: one emitter sample and its shadow ray, or,
-// where `cubes` has a depth cube for the sampled point-like emitter, a lookup in it.
+// where `cubes` has a depth cube for the sampled point-like emitter, a lookup in it. `wl`
+// receives the direction the light comes from.
 inline Color direct_light(const Host& host, const gl_hit& hit, Vec3 wo, gl_sampler& smp,
-                          const std::vector<std::unique_ptr<DepthCube>>* cubes = nullptr) {
+                          const std::vector<std::unique_ptr<DepthCube>>* cubes = nullptr,
+                          Vec3* wl = nullptr) {
     float u_pick = host.next_1d(smp);
     Vec2 u = host.next_2d(smp);
     gl_emitter_sample ls;
@@ -37,17 +25,23 @@ inline Color direct_light(const Host& host, const gl_hit& hit, Vec3 wo, gl_sampl
         return Color(0.f);
     Color f = host.bsdf_eval(hit, wo, to_vec(ls.wi));
     if (is_black(f)) return Color(0.f);
+    if (wl) *wl = to_vec(ls.wi);
     const DepthCube* cube =
         cubes && size_t(ls.emitter) < cubes->size() ? (*cubes)[ls.emitter].get() : nullptr;
     bool lit = cube ? cube->visible(to_vec(hit.p)) : !host.occluded(point_of(hit), ls.at);
     return lit ? f * to_color(ls.weight) : Color(0.f);
 }
 
+// A point that gathers VPL light: on a Lambertian surface fr = albedo / pi, evaluated here for
+// each VPL; on any other one the host's BSDF toward the viewer wo.
 struct Receiver {
     Vec3 x{0.f}, ng{0.f}, ns{0.f};
     Color fr{0.f};
     bool reflects = false;
+    bool lambert = true;
     int max_bounce = 0; // VPLs at bounces above this would make paths longer than max_depth
+    Vec3 wo{0.f};
+    gl_hit hit{};
 };
 
 inline Receiver make_receiver(const Host& host, const gl_hit& hit, Vec3 wo, int max_bounce) {
@@ -55,36 +49,68 @@ inline Receiver make_receiver(const Host& host, const gl_hit& hit, Vec3 wo, int 
     r.x = to_vec(hit.p);
     r.ng = to_vec(hit.ng);
     r.ns = to_vec(hit.ns);
+    r.wo = wo;
+    r.hit = hit;
+    r.max_bounce = max_bounce;
+    r.lambert = host.bsdf_is_diffuse(hit.bsdf);
+    if (!r.lambert) { // the BSDF decides which sides it reflects and transmits on
+        r.reflects = (host.bsdf_flags(hit) & GL_BSDF_SMOOTH) != 0;
+        return r;
+    }
     if (glm::dot(r.ng, wo) < 0.f) {
         r.ng = -r.ng;
         r.ns = -r.ns;
     }
     r.reflects = !is_black(host.bsdf_eval(hit, wo, r.ns));
     r.fr = host.bsdf_albedo(hit) * kInvPi;
-    r.max_bounce = max_bounce;
     return r;
 }
 
-// Unclamped light of v at r before visibility: t = I_v cos_y fr cos_x / d^2. Also returns the
-// direction toward v, the distance, and G fr (what clamping bounds). False: v sends nothing.
+// What clamping measures of a sender y lighting direction wx (unit, from y) with light that
+// came from wl: cos_y for a Lambertian sender; for any other one, the largest channel of
+// f(y; wl -> wx) |cos_y| against a Lambertian sender of the same albedo (max(rho) / pi). So
+// G fr keeps its meaning on diffuse scenes, and a glossy lobe's peak counts as the spike it
+// makes. `e` receives f |cos_y| in importance mode (Lambertian: not computed).
+inline float sender_factor(const Host& host, const Vpl& v, Vec3 wx, Color* e = nullptr) {
+    float cos_y = glm::dot(v.n, wx);
+    if (cos_y <= 0.f) return 0.f; // the other side has its own VPL, if it is lit at all
+    if (v.lambert) return cos_y;
+    Color f = host.bsdf_eval(v.hit, v.wl, wx, GL_MODE_IMPORTANCE);
+    if (e) *e = f;
+    return max_component(f) / v.lobe_norm;
+}
+
+// Unclamped light of v at r before visibility: t = (VPL's intensity toward x) fr cos_x / d^2.
+// Also returns the direction toward v, the distance, and G fr (what clamping bounds). False: v
+// sends nothing.
 struct VplTerm {
     Color t{0.f};
     Vec3 wi{0.f};
     float dist = 0.f, d2 = 0.f, g_fr = 0.f;
 };
-inline bool vpl_term(const Vpl& v, const Receiver& r, VplTerm& out) {
+inline bool vpl_term(const Host& host, const Vpl& v, const Receiver& r, VplTerm& out) {
     if (v.bounce > r.max_bounce) return false;
     Vec3 d = v.p - r.x;
     out.d2 = glm::dot(d, d);
     if (!(out.d2 > 0.f)) return false;
     out.dist = std::sqrt(out.d2);
     out.wi = d / out.dist;
-    float cos_y = -glm::dot(v.n, out.wi);
-    float cos_x = glm::dot(r.ns, out.wi);
-    if (cos_y <= 0.f || cos_x <= 0.f || glm::dot(r.ng, out.wi) <= 0.f) return false;
-    Color f = r.fr * cos_x;
-    out.g_fr = max_component(f) * cos_y / out.d2;
-    out.t = v.intensity * f * (cos_y / out.d2);
+    Color fx;
+    if (r.lambert) {
+        float cos_x = glm::dot(r.ns, out.wi);
+        if (cos_x <= 0.f || glm::dot(r.ng, out.wi) <= 0.f) return false;
+        fx = r.fr * cos_x;
+    } else {
+        if (glm::dot(v.n, out.wi) >= 0.f) return false; // before the BSDF query
+        fx = host.bsdf_eval(r.hit, r.wo, out.wi);
+        if (is_black(fx)) return false;
+    }
+    Color e;
+    float s = sender_factor(host, v, -out.wi, &e);
+    if (!(s > 0.f)) return false;
+    out.g_fr = max_component(fx) * s / out.d2;
+    out.t = v.intensity * fx * ((v.lambert ? s : 1.f) / out.d2);
+    if (!v.lambert) out.t *= e;
     return true;
 }
 

@@ -32,9 +32,9 @@ struct Receivers {
     Color sum(size_t i) const { return {sr[i], sg[i], sb[i]}; }
 };
 
-// One VPL's light at every receiver, one square root per pair; with dmin2 > 0 the geometry
-// term is clamped as for a distance of sqrt(dmin2) below it. The geometry of a block of
-// receivers is computed without branches (what a receiver does not get is masked), so the
+// One Lambertian VPL's light at every (Lambertian) receiver, one square root per pair; with dmin2 >
+// 0 the geometry term is clamped as for a distance of sqrt(dmin2) below it. The geometry of a block
+// of receivers is computed without branches (what a receiver does not get is masked), so the
 // compiler vectorizes it; the depth-map loads and sums follow in a scalar loop. Compiled for AVX2
 // as well as for the baseline, picked when the plugin loads; lanes are receivers, so each sum gets
 // the same additions either way.

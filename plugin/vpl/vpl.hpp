@@ -1,9 +1,11 @@
 // Virtual point lights (Keller 1997), shared by the VPL integrators: particles traced from
-// the emitters leave a VPL at every hit whose BSDF has a non-delta lobe (a mirror or glass
-// surface sends light on in one direction only: the particle goes on through it instead). A VPL at
-// y with incident flux Phi reflects toward x the radiance Phi rho(y)/pi cos(theta_y) / d^2 per unit
-// f(x): `intensity` stores Phi rho / pi, so a VPL's contribution at x is intensity * cos_y * f(x)
-// cos_x / d^2.
+// the emitters leave a VPL at every hit whose BSDF has a smooth (non-delta) lobe; through a
+// delta lobe (mirror, glass) the particle only goes on. A VPL at y with arriving flux Phi sends
+// toward x the intensity Phi f(y; wl -> x) |cos_y| (wl: toward where the light came from). On a
+// Lambertian surface that is Phi rho / pi cos_y, so `intensity` stores Phi rho / pi and the
+// contribution at x is intensity * cos_y * f(x) cos_x / d^2, with no BSDF query; on any other
+// surface the VPL keeps the hit and wl, `intensity` stores Phi, and the host evaluates its BSDF
+// in importance mode (gather.hpp).
 #pragma once
 
 #include <gilab/plugin.hpp>
@@ -15,10 +17,56 @@ namespace gilab::vpl {
 struct Vpl {
     Vec3 p{0.f}, n{0.f}; // position and geometric normal (facing the side it lights)
     Vec3 p_error{0.f};
-    Color intensity{0.f}; // Phi * rho / pi
+    Color intensity{0.f}; // Lambertian: Phi * rho / pi; otherwise Phi
     Color albedo{0.f};
     int bounce = 1; // surface hits from the light: the path through it has bounce + 2 segments
+    bool lambert = true;
+    // Not Lambertian: the hit, toward where the light came from, and max(rho) / pi, which
+    // clamping measures the lobe against (gather.hpp, sender_factor).
+    Vec3 wl{0.f};
+    float lobe_norm = kInvPi;
+    gl_hit hit{};
 };
+
+inline void set_flux(Vpl& v, Color flux) {
+    v.intensity = v.lambert ? flux * v.albedo * kInvPi : flux;
+}
+
+// A VPL at hit lit from direction wl (its flux not yet set).
+inline Vpl vpl_at(const Host& host, const gl_hit& hit, Vec3 wl, int bounce) {
+    Vpl v;
+    v.p = to_vec(hit.p);
+    v.n = to_vec(hit.ng);
+    if (glm::dot(v.n, wl) < 0.f) v.n = -v.n;
+    v.p_error = to_vec(hit.p_error);
+    v.albedo = host.bsdf_albedo(hit);
+    v.bounce = bounce;
+    v.lambert = host.bsdf_is_diffuse(hit.bsdf);
+    if (!v.lambert) {
+        v.wl = wl;
+        v.hit = hit;
+        float m = max_component(v.albedo);
+        v.lobe_norm = m > 0.f ? m * kInvPi : kInvPi;
+    }
+    return v;
+}
+
+// The VPLs that flux `flux` arriving at `hit` from direction wl leaves: none without a smooth
+// lobe; one lighting the side wl is on; and, for a BSDF that transmits, one more for the other
+// side (each side has its own shadow map).
+inline void add_vpls(const Host& host, const gl_hit& hit, Vec3 wl, Color flux, int bounce,
+                     std::vector<Vpl>& out) {
+    uint32_t flags = host.bsdf_flags(hit);
+    if (!(flags & GL_BSDF_SMOOTH) || is_black(flux)) return;
+    Vpl v = vpl_at(host, hit, wl, bounce);
+    set_flux(v, flux);
+    if (is_black(v.intensity)) return;
+    out.push_back(v);
+    if (!v.lambert && (flags & GL_BSDF_TRANSMISSION)) {
+        v.n = -v.n;
+        out.push_back(v);
+    }
+}
 
 // Radical inverse in base b, for Halton light paths.
 inline float radical_inverse(uint32_t base, uint64_t i) {
@@ -90,28 +138,18 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp) {
                 gl_hit hit;
                 if (!host.intersect(ray, hit)) break;
                 Vec3 wo = -ray.dir;
-                Color albedo = host.bsdf_albedo(hit);
-                Vec3 ng = to_vec(hit.ng);
-                // the side the particle arrived from is the side the VPL lights
-                if (glm::dot(ng, wo) < 0.f) ng = -ng;
-                bool smooth = (host.bsdf_flags(hit) & GL_BSDF_SMOOTH) != 0;
-                Vpl v;
-                v.p = to_vec(hit.p);
-                v.n = ng;
-                v.p_error = to_vec(hit.p_error);
-                v.albedo = albedo;
-                v.intensity = flux * albedo * kInvPi;
-                v.bounce = bounce;
-                if (smooth && !is_black(v.intensity)) per_path[i].push_back(v);
-                // Russian roulette by albedo: survivors keep their flux
-                float q = std::min(max_component(albedo), 1.f);
+                add_vpls(host, hit, wo, flux, bounce, per_path[i]);
+                // Russian roulette on the scattering weight (a Lambertian surface's albedo):
+                // survivors keep their flux; a null or glass surface passes every particle on
                 float u_rr = ps.next();
                 float u_lobe = ps.next();
                 Vec2 u = ps.next_2d();
-                if (!(u_rr < q)) break;
                 gl_bsdf_sample bs;
                 if (!host.bsdf_sample(hit, wo, u_lobe, u, bs, GL_MODE_IMPORTANCE)) break;
-                flux *= to_color(bs.weight) / q;
+                Color w = to_color(bs.weight);
+                float q = std::min(max_component(w), 1.f);
+                if (!(u_rr < q)) break;
+                flux *= w / q;
                 ray = host.spawn(hit, to_vec(bs.wi));
             }
         }

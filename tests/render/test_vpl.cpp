@@ -1,7 +1,6 @@
 // The VPL integrators: convergence to bdpt, clamping and its compensation, shadow-map
 // visibility, the corner singularity, and Mitsuba 0.6 scenes.
-#include "analytic.hpp"
-#include "compare/metrics.hpp"
+#include "vpl_testing.hpp"
 
 #include <filesystem>
 
@@ -10,60 +9,12 @@ using namespace gilab::test;
 
 namespace {
 
-std::string scene_file(const std::string& name) {
-    return std::string(GILAB_SOURCE_DIR) + "/scenes/" + name;
-}
-
-RenderResult box(const std::string& integrator, int res, int spp, uint64_t seed = 0,
-                 const std::string& scene = "cornell-box.xml") {
-    LoadOptions lo;
-    lo.defines = {{"res", std::to_string(res)}, {"spp", std::to_string(spp)}};
-    lo.integrator = integrator;
-    lo.seed = seed;
-    return render_file(scene_file(scene), lo);
-}
-
-double mean(const Image& img) {
-    double s = 0;
-    for (float v : img.data)
-        s += v;
-    return s / double(img.data.size());
-}
-
-double rel_mse(const Image& a, const Image& ref) { return compare_images(a, ref).rel_mse; }
-
 const RenderResult& reference() { // bdpt, max_depth 5, the VPL integrators' default
     static RenderResult r = box("bdpt:max_depth=5", 16, 4096);
     return r;
 }
 
 } // namespace
-
-double
-mean_variance(const RenderResult& r) { // variance of the image mean from the pixels' variances
-    double v = 0;
-    for (float x : r.variance.data)
-        v += x;
-    return v / (double(r.variance.data.size()) * r.variance.data.size());
-}
-
-// Mean and variance of the mean of the image average over seeds (the VPL set is the same for
-// every pixel of one render, so only independent renders show its noise).
-struct SeedStats {
-    double mean = 0, var_of_mean = 0;
-};
-SeedStats over_seeds(const std::string& integrator, int seeds, int res, int spp) {
-    std::vector<double> m;
-    for (int s = 0; s < seeds; ++s)
-        m.push_back(
-            mean(box(integrator + ",seed=" + std::to_string(s), res, spp, uint64_t(s)).image));
-    SeedStats st;
-    for (double x : m)
-        st.mean += x / seeds;
-    for (double x : m)
-        st.var_of_mean += (x - st.mean) * (x - st.mean) / (seeds - 1) / seeds;
-    return st;
-}
 
 // Unclamped IR is a consistent estimator: its error against bdpt falls as VPLs are added
 // (averaged over seeds), and its mean brightness agrees with bdpt's within statistics.

@@ -206,7 +206,9 @@ Color bsdf_albedo(const Scene& sc, const gl_hit& h) {
 uint32_t bsdf_flags(const Scene& sc, const gl_hit& h) { return node_of(sc, h).flags(); }
 
 bool bsdf_is_diffuse(const Scene& sc, int32_t bsdf) {
-    return bsdf < 0 || sc.bsdfs[bsdf]->flags() == GL_BSDF_DIFFUSE;
+    // a normal or bump map moves the shading normal away from the hit's: not Lambertian about it
+    return bsdf < 0 ||
+           (sc.bsdfs[bsdf]->flags() == GL_BSDF_DIFFUSE && !sc.bsdfs[bsdf]->needs_tangents());
 }
 
 } // namespace gilab

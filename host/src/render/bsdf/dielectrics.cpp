@@ -11,7 +11,9 @@ class Dielectric final : public BsdfNode {
   public:
     Dielectric(float eta, TexturePtr sr, TexturePtr st, Roughness r, bool thin)
         : eta_(eta), sr_(std::move(sr)), st_(std::move(st)), r_(std::move(r)), thin_(thin) {}
-    uint32_t flags() const override { return r_.rough ? GL_BSDF_GLOSSY : GL_BSDF_DELTA; }
+    uint32_t flags() const override {
+        return r_.rough ? GL_BSDF_GLOSSY | GL_BSDF_TRANSMISSION : GL_BSDF_DELTA;
+    }
     bool needs_tangents() const override { return r_.rough && r_.anisotropic(); }
 
     Color eval(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {

@@ -46,7 +46,10 @@ float smith_ggx1(Vec3 v, Vec3 m, float alpha) {
 class Principled final : public BsdfNode {
   public:
     explicit Principled(const PrincipledParams& p) : p_(p) {}
-    uint32_t flags() const override { return GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY; }
+    uint32_t flags() const override {
+        return GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY |
+               (p_.spec_trans ? uint32_t(GL_BSDF_TRANSMISSION) : 0u);
+    }
     bool needs_tangents() const override { return p_.anisotropic != nullptr; }
 
     Color eval(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {

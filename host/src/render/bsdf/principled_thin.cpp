@@ -20,7 +20,10 @@ Vec3 mirror_z(Vec3 w) { return {w.x, w.y, -w.z}; }
 class PrincipledThin final : public BsdfNode {
   public:
     explicit PrincipledThin(const PrincipledParams& p) : p_(p) {}
-    uint32_t flags() const override { return GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY; }
+    uint32_t flags() const override {
+        bool transmits = p_.spec_trans || p_.diff_trans;
+        return GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY | (transmits ? uint32_t(GL_BSDF_TRANSMISSION) : 0u);
+    }
     bool needs_tangents() const override { return p_.anisotropic != nullptr; }
 
     Color eval(const ShadingPoint& sp, Vec3 wo_in, Vec3 wi_in) const override {

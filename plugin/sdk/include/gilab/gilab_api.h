@@ -33,6 +33,10 @@
  *      knows whether a vertex can be connected to (any non-delta lobe) before it samples.
  *      BSDFs are no longer all diffuse: conductors, dielectrics, plastics, masks... whose
  *      delta lobes bsdf_sample reports in gl_bsdf_sample.flags (pdf: the lobe's probability).
+ *   7  GL_BSDF_TRANSMISSION in bsdf_flags: a non-delta lobe transmits (bsdf_eval can be
+ *      non-zero with wo and wi on opposite sides), so that a VPL on a rough glass knows it
+ *      lights both sides. Hosts before 7 do not set it: Host::bsdf_flags then assumes it for
+ *      every BSDF that is not diffuse only.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -46,7 +50,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 6u
+#define GILAB_API_VERSION 7u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -116,7 +120,12 @@ typedef struct gl_emitter_ray {
 
 enum gl_transport_mode { GL_MODE_RADIANCE = 0, GL_MODE_IMPORTANCE = 1 };
 
-enum gl_bsdf_flags { GL_BSDF_DIFFUSE = 1u, GL_BSDF_GLOSSY = 2u, GL_BSDF_DELTA = 4u };
+enum gl_bsdf_flags {
+    GL_BSDF_DIFFUSE = 1u,
+    GL_BSDF_GLOSSY = 2u,
+    GL_BSDF_DELTA = 4u,
+    GL_BSDF_TRANSMISSION = 8u /* v7: a non-delta lobe transmits; not a lobe of its own */
+};
 #define GL_BSDF_SMOOTH (GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY) /* lobes eval and pdf see */
 
 typedef struct gl_bsdf_sample {
@@ -192,6 +201,8 @@ typedef struct gl_host_api {
                        int mode, gl_bsdf_sample* out);
     float (*bsdf_pdf)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 wi);
     gl_color (*bsdf_albedo)(void* ctx, const gl_hit* hit);
+    /* nonzero: Lambertian about the hit's shading normal, f = bsdf_albedo / pi, and nothing else
+     * (no delta lobe, no normal or bump map); -1 (no BSDF) counts as diffuse */
     int (*bsdf_is_diffuse)(void* ctx, int32_t bsdf);
 
     /* sensor */

@@ -97,10 +97,14 @@ class Host {
     }
     Color bsdf_albedo(const gl_hit& h) const { return to_color(api_->bsdf_albedo(ctx_, &h)); }
     bool bsdf_is_diffuse(int32_t bsdf) const { return api_->bsdf_is_diffuse(ctx_, bsdf) != 0; }
-    // The lobes of the hit's BSDF (gl_bsdf_flags); hosts before v6 model diffuse BSDFs only.
+    // The lobes of the hit's BSDF (gl_bsdf_flags); hosts before v6 model diffuse BSDFs only,
+    // and hosts before v7 do not say which transmit (any BSDF but a diffuse one may).
     uint32_t bsdf_flags(const gl_hit& h) const {
-        if (api_->version >= 6 && api_->bsdf_flags) return api_->bsdf_flags(ctx_, &h);
-        return GL_BSDF_DIFFUSE;
+        if (api_->version < 6 || !api_->bsdf_flags) return GL_BSDF_DIFFUSE;
+        uint32_t f = api_->bsdf_flags(ctx_, &h);
+        if (api_->version < 7 && (f & GL_BSDF_SMOOTH) && (f & GL_BSDF_SMOOTH) != GL_BSDF_DIFFUSE)
+            f |= GL_BSDF_TRANSMISSION;
+        return f;
     }
 
     uint32_t width() const { return api_->film_width; }
