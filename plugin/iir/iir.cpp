@@ -166,9 +166,9 @@ class IncrementalIr final : public Integrator {
             for (size_t i = 0; i < slots_.size(); ++i) {
                 if (!slots_[i].used || !slots_[i].hit) continue;
                 const Vpl& v = vpls_[i];
-                if (v.lambert) vpl::gather_vpl(v, maps_->view(i), dmin2_, soa);
+                if (v.lambert()) vpl::gather_vpl(v, maps_->view(i), dmin2_, soa);
                 for (size_t k = 0; k < receivers.size(); ++k)
-                    if (!v.lambert || !receivers[k].lambert)
+                    if (!v.lambert() || !receivers[k].lambert)
                         sums[k] += general_term(i, receivers[k]);
             }
             for (size_t j = 0; j < fast.size(); ++j)
@@ -298,7 +298,7 @@ class IncrementalIr final : public Integrator {
             if (host_.intersect(ray, hit) && glm::dot(to_vec(hit.ng), dir) != 0.f) {
                 uint32_t flags = host_.bsdf_flags(hit);
                 Vpl v = vpl::vpl_at(host_, hit, -dir, 1);
-                if (!v.lambert && (flags & GL_BSDF_TRANSMISSION))
+                if (!v.lambert() && (flags & GL_BSDF_TRANSMISSION))
                     throw std::runtime_error(
                         "iir: a VPL would land on a BSDF that transmits (rough glass); iir keeps "
                         "one VPL per slot, lighting the side the light is on: use ir");
@@ -329,7 +329,7 @@ class IncrementalIr final : public Integrator {
         for (size_t i = 0; i < slots_.size(); ++i)
             if (slots_[i].used && slots_[i].hit) {
                 Vpl& v = vpls_[i];
-                v.wl = glm::normalize(light_.c - v.p); // the light has moved
+                if (v.bsdf) v.bsdf->wl = glm::normalize(light_.c - v.p); // the light has moved
                 vpl::set_flux(v, light_.power * float(share[int(i)]));
             }
         maps_->update(host_, vpls_, added);

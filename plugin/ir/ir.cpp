@@ -262,9 +262,7 @@ class InstantRadiosity final : public Integrator {
     // The residual weight of light arriving from wl at a compensation's y (1 outside one).
     float weight(const Toward* t, Vec3 wl) const {
         if (!t) return 1.f;
-        Vpl v = t->sender;
-        v.wl = wl;
-        float s = sender_factor(host_, v, t->wx);
+        float s = sender_factor(host_, t->sender, wl, t->wx);
         return residual(t->fx * s / t->d2, t->d2);
     }
 
@@ -395,7 +393,7 @@ class InstantRadiosity final : public Integrator {
             std::vector<Color> sums(deferred.receivers.size(), Color(0.f));
             for (size_t k = 0; k < vpls_.size(); ++k) {
                 const Vpl& v = vpls_[k];
-                bool by_kernel = v.lambert && v.bounce <= first_hit_bounce && !fast.empty();
+                bool by_kernel = v.lambert() && v.bounce <= first_hit_bounce && !fast.empty();
                 if (by_kernel) gather_vpl(v, maps_->view(k), 0.f, soa);
                 for (size_t i : by_kernel ? general : all(deferred.receivers.size())) {
                     Color t;
@@ -453,7 +451,7 @@ class InstantRadiosity final : public Integrator {
         t.fx = max_component(host_.bsdf_eval(hit, wo, wi));
         t.sender = vpl_at(host_, next, t.wx, 1); // next as a VPL lighting x
         // a Lambertian y: the weight is one number, and often zero
-        if (t.sender.lambert && !(weight(&t, Vec3(0.f)) > 0.f)) return Color(0.f);
+        if (t.sender.lambert() && !(weight(&t, Vec3(0.f)) > 0.f)) return Color(0.f);
         wc = wi;
         Color w = to_color(bs.weight);
         Color Lr =

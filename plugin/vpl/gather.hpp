@@ -71,13 +71,13 @@ inline Receiver make_receiver(const Host& host, const gl_hit& hit, Vec3 wo, int 
 // f(y; wl -> wx) |cos_y| against a Lambertian sender of the same albedo (max(rho) / pi). So
 // G fr keeps its meaning on diffuse scenes, and a glossy lobe's peak counts as the spike it
 // makes. `e` receives f |cos_y| in importance mode (Lambertian: not computed).
-inline float sender_factor(const Host& host, const Vpl& v, Vec3 wx, Color* e = nullptr) {
+inline float sender_factor(const Host& host, const Vpl& v, Vec3 wl, Vec3 wx, Color* e = nullptr) {
     float cos_y = glm::dot(v.n, wx);
     if (cos_y <= 0.f) return 0.f; // the other side has its own VPL, if it is lit at all
-    if (v.lambert) return cos_y;
-    Color f = host.bsdf_eval(v.hit, v.wl, wx, GL_MODE_IMPORTANCE);
+    if (v.lambert()) return cos_y;
+    Color f = host.bsdf_eval(v.bsdf->hit, wl, wx, GL_MODE_IMPORTANCE);
     if (e) *e = f;
-    return max_component(f) / v.lobe_norm;
+    return max_component(f) / v.bsdf->lobe_norm;
 }
 
 // Unclamped light of v at r before visibility: t = (VPL's intensity toward x) fr cos_x / d^2.
@@ -106,11 +106,11 @@ inline bool vpl_term(const Host& host, const Vpl& v, const Receiver& r, VplTerm&
         if (is_black(fx)) return false;
     }
     Color e;
-    float s = sender_factor(host, v, -out.wi, &e);
+    float s = sender_factor(host, v, v.lambert() ? Vec3(0.f) : v.bsdf->wl, -out.wi, &e);
     if (!(s > 0.f)) return false;
     out.g_fr = max_component(fx) * s / out.d2;
-    out.t = v.intensity * fx * ((v.lambert ? s : 1.f) / out.d2);
-    if (!v.lambert) out.t *= e;
+    out.t = v.intensity * fx * ((v.lambert() ? s : 1.f) / out.d2);
+    if (!v.lambert()) out.t *= e;
     return true;
 }
 

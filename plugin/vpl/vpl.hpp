@@ -10,9 +10,20 @@
 
 #include <gilab/plugin.hpp>
 
+#include <memory>
 #include <vector>
 
 namespace gilab::vpl {
+
+// What a VPL that is not on a Lambertian surface needs to send by its BSDF: the hit, the
+// direction its light came from, and max(rho) / pi, which clamping measures the lobe against
+// (gather.hpp, sender_factor). Held apart so that the VPLs the gather loops stream through stay
+// small.
+struct SenderBsdf {
+    gl_hit hit{};
+    Vec3 wl{0.f};
+    float lobe_norm = kInvPi;
+};
 
 struct Vpl {
     Vec3 p{0.f}, n{0.f}; // position and geometric normal (facing the side it lights)
@@ -20,16 +31,12 @@ struct Vpl {
     Color intensity{0.f}; // Lambertian: Phi * rho / pi; otherwise Phi
     Color albedo{0.f};
     int bounce = 1; // surface hits from the light: the path through it has bounce + 2 segments
-    bool lambert = true;
-    // Not Lambertian: the hit, toward where the light came from, and max(rho) / pi, which
-    // clamping measures the lobe against (gather.hpp, sender_factor).
-    Vec3 wl{0.f};
-    float lobe_norm = kInvPi;
-    gl_hit hit{};
+    std::shared_ptr<SenderBsdf> bsdf; // null: Lambertian
+    bool lambert() const { return !bsdf; }
 };
 
 inline void set_flux(Vpl& v, Color flux) {
-    v.intensity = v.lambert ? flux * v.albedo * kInvPi : flux;
+    v.intensity = v.lambert() ? flux * v.albedo * kInvPi : flux;
 }
 
 // A VPL at hit lit from direction wl (its flux not yet set).
@@ -41,12 +48,9 @@ inline Vpl vpl_at(const Host& host, const gl_hit& hit, Vec3 wl, int bounce) {
     v.p_error = to_vec(hit.p_error);
     v.albedo = host.bsdf_albedo(hit);
     v.bounce = bounce;
-    v.lambert = host.bsdf_is_diffuse(hit.bsdf);
-    if (!v.lambert) {
-        v.wl = wl;
-        v.hit = hit;
+    if (!host.bsdf_is_diffuse(hit.bsdf)) {
         float m = max_component(v.albedo);
-        v.lobe_norm = m > 0.f ? m * kInvPi : kInvPi;
+        v.bsdf = std::make_shared<SenderBsdf>(SenderBsdf{hit, wl, m > 0.f ? m * kInvPi : kInvPi});
     }
     return v;
 }
@@ -62,7 +66,7 @@ inline void add_vpls(const Host& host, const gl_hit& hit, Vec3 wl, Color flux, i
     set_flux(v, flux);
     if (is_black(v.intensity)) return;
     out.push_back(v);
-    if (!v.lambert && (flags & GL_BSDF_TRANSMISSION)) {
+    if (!v.lambert() && (flags & GL_BSDF_TRANSMISSION)) {
         v.n = -v.n;
         out.push_back(v);
     }
