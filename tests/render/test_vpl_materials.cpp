@@ -177,3 +177,24 @@ TEST(VplMaterials, EveryVariantRendersBothBoxesFinite) {
             EXPECT_GT(mean(r.image), 0.01) << integrator << " on " << scene;
         }
 }
+
+// iir keeps one VPL per slot, lighting the side the light is on: a slot on rough glass, which
+// would need one per side, is an error that says so rather than half its light.
+TEST(IirMaterials, RoughGlassUnderTheLightIsAnError) {
+    std::string xml = R"(<scene version="3.0.0">
+        <integrator type="iir"><integer name="vpl_count" value="16"/></integrator>
+        <sensor type="perspective"><float name="fov" value="60"/>
+            <transform name="to_world"><lookat origin="0, 1, 3" target="0, 0, 0" up="0, 1, 0"/></transform>
+            <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+            <sampler type="independent"><integer name="sample_count" value="1"/></sampler></sensor>
+        <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><scale value="5"/></transform>
+            <bsdf type="roughdielectric"><float name="alpha" value="0.3"/></bsdf></shape>
+        <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="90"/><translate y="2"/></transform>
+            <emitter type="area"><rgb name="radiance" value="1"/></emitter></shape></scene>)";
+    try {
+        render_xml(xml);
+        ADD_FAILURE() << "iir rendered VPLs on rough glass";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("transmits"), std::string::npos) << e.what();
+    }
+}
