@@ -87,6 +87,25 @@ TEST(Cli, RendersDefaultSceneToExrAndPng) {
     EXPECT_NE(in->spec().find_attribute("chromaticities"), nullptr);
 }
 
+// -a DIR adds a folder that relative file names are searched in, after the scene's own.
+TEST(Cli, SearchFolderOptionFindsAMeshElsewhere) {
+    std::filesystem::create_directories(tmp("cli_a/meshes"));
+    std::ofstream(tmp("cli_a/meshes/tri.obj")) << "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n";
+    std::string scene =
+        write_temp("cli_a_scene.xml",
+                   "<scene version=\"3.0.0\">\n  <shape type=\"obj\"><string name=\"filename\" "
+                   "value=\"tri.obj\"/></shape>\n</scene>\n");
+    std::string out = tmp("cli_a.exr");
+    CliRun missing = run("render " + scene + " -o " + out + " -D res=8 --spp 1 -q");
+    EXPECT_NE(missing.code, 0);
+    EXPECT_NE(missing.output.find("does not exist in any folder searched"), std::string::npos)
+        << missing.output;
+    CliRun found = run("render " + scene + " -a " + tmp("cli_a/meshes") + " -o " + out +
+                       " -D res=8 --spp 1 -q");
+    EXPECT_EQ(found.code, 0) << found.output;
+    EXPECT_TRUE(exists(out));
+}
+
 TEST(Cli, BadSceneGivesLocationAndWritesNothing) {
     std::string scene = write_temp(
         "cli_bad.xml", "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n"

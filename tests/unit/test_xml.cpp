@@ -97,7 +97,7 @@ TEST(Xml, IncludeOfDirectoryAndMissingFile) {
     std::string main = write_temp("incdir.xml", scene3(R"(<include filename="adir"/>)"));
     EXPECT_THROW(load_scene(main, {}), SceneError);
     expect_scene_error(scene3(R"(<include filename="does-not-exist.xml"/>)"),
-                       "cannot open scene file", 2);
+                       "does not exist in any folder searched", 2);
 }
 
 TEST(Xml, ForwardReferencesAndNamedRefs) {

@@ -35,6 +35,7 @@ struct RenderArgs {
     std::string scene;
     std::string output;
     std::vector<std::string> defines;
+    std::vector<std::string> search_dirs; // -a
     int spp = 0;
     int threads = 0;
     int64_t seed = -1;
@@ -107,6 +108,7 @@ LoadOptions load_options(const RenderArgs& a, std::map<std::string, std::string>
     lo.defines = std::move(defines);
     lo.allow_unused = a.allow_unused;
     lo.approximate_unsupported = a.approximate_unsupported;
+    lo.search_dirs = a.search_dirs;
     if (!a.integrator.empty()) lo.integrator = a.integrator;
     if (a.spp > 0) lo.spp = a.spp;
     if (a.seed >= 0) lo.seed = uint64_t(a.seed);
@@ -247,6 +249,9 @@ int main(int argc, char** argv) {
                            "Output image (.exr; a .png display image is written beside it)");
     render_cmd->add_option("-D", ra.defines,
                            "Set a scene parameter: -D name=value (overrides <default>)");
+    render_cmd->add_option("-a", ra.search_dirs,
+                           "Add a folder to search for the scene's relative file names, after the "
+                           "scene's own and its <path>s (as Mitsuba's -a; repeatable)");
     render_cmd->add_option("--spp", ra.spp, "Samples per pixel (overrides the scene's sampler)")
         ->check(CLI::Range(1, 1 << 30));
     render_cmd->add_option("--threads", ra.threads, "Worker threads (default: all cores)")
@@ -296,6 +301,9 @@ int main(int argc, char** argv) {
     animate_cmd->add_option("-D", aa.defines,
                             "name=value for all frames, name=A:B from A (first frame) to B (last); "
                             "A, B numbers or comma lists");
+    animate_cmd->add_option("-a", aa.search_dirs,
+                            "Add a folder to search for the scene's relative file names, after the "
+                            "scene's own and its <path>s (as Mitsuba's -a; repeatable)");
     animate_cmd->add_option("--spp", aa.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 30));
     animate_cmd->add_option("--threads", aa.threads, "Worker threads")->check(CLI::Range(1, 1024));
     animate_cmd->add_option("--seed", aa.seed, "Sampler seed")->check(CLI::NonNegativeNumber);
@@ -347,6 +355,9 @@ int main(int argc, char** argv) {
                      "Seconds of the equal-time summary (default: one all have a result by)")
         ->check(CLI::PositiveNumber);
     compare_cmd->add_option("-D", ca.defines, "Set a scene parameter: -D name=value");
+    compare_cmd->add_option("-a", ca.search_dirs,
+                            "Add a folder to search for the scene's relative file names, after the "
+                            "scene's own and its <path>s (as Mitsuba's -a; repeatable)");
     compare_cmd->add_option("--spp", ca.spp, "Samples per pixel when no time budget is given")
         ->check(CLI::Range(1, 1 << 30));
     compare_cmd->add_option("--threads", ca.threads, "Worker threads per render")

@@ -82,6 +82,8 @@ std::vector<std::string> common_render_args(const CompareArgs& a) {
     std::vector<std::string> v = {"render", a.scene, "-q"};
     for (const std::string& d : a.defines)
         v.insert(v.end(), {"-D", d});
+    for (const std::string& d : a.search_dirs)
+        v.insert(v.end(), {"-a", d});
     if (a.threads > 0) v.insert(v.end(), {"--threads", std::to_string(a.threads)});
     if (a.seed >= 0) v.insert(v.end(), {"--seed", std::to_string(a.seed)});
     for (const std::string& p : a.plugin_paths)
@@ -206,6 +208,7 @@ int run_compare(const CompareArgs& a, const std::string& command_line,
     lo.defines = parse_defines(a.defines);
     lo.integrator = a.reference_integrator; // the scene's own integrator is not compared
     lo.allow_unused = true;
+    lo.search_dirs = a.search_dirs;
     Scene scene = load_scene(a.scene, lo); // fails early, with the file and line, on a bad scene
 
     fs::path out(a.output);

@@ -28,6 +28,7 @@ struct CompareArgs {
     double equal_time = 0;     // equal-time summary time; 0: the time every family has a result
     std::string output;
     std::vector<std::string> defines;
+    std::vector<std::string> search_dirs; // -a
     int spp = 0;
     int threads = 0;
     int64_t seed = -1;

@@ -29,23 +29,8 @@ void Loader::collect_ids(const XmlNode& n) {
 }
 
 std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) const {
-    fs::path p(name);
-    if (p.is_absolute()) {
-        scene_.source_files.push_back(p.string());
-        return p.string();
-    }
-    std::vector<fs::path> dirs = {fs::path(loc.file).parent_path()};
-    for (const std::string& d : xml_.search_dirs)
-        dirs.push_back(d);
-    std::error_code ec;
-    for (const fs::path& d : dirs) {
-        fs::path c = d / p;
-        if (fs::exists(c, ec)) {
-            scene_.source_files.push_back(c.lexically_normal().string());
-            return scene_.source_files.back();
-        }
-    }
-    return (dirs.front() / p).lexically_normal().string(); // the error names the first place
+    scene_.source_files.push_back(find_scene_file(name, loc.file, xml_.search_dirs, loc));
+    return scene_.source_files.back();
 }
 
 void Loader::run() {
@@ -298,6 +283,7 @@ Scene load_scene_string(const std::string& text, const std::string& virtual_path
     XmlOptions xo;
     xo.defines = opts.defines;
     xo.drop_integrator = opts.integrator.has_value();
+    xo.search_dirs = opts.search_dirs;
     XmlScene xml = load_xml_scene_string(text, virtual_path, xo);
     Scene scene;
     scene.path = virtual_path;
@@ -309,6 +295,7 @@ Scene load_scene(const std::string& path, const LoadOptions& opts) {
     XmlOptions xo;
     xo.defines = opts.defines;
     xo.drop_integrator = opts.integrator.has_value();
+    xo.search_dirs = opts.search_dirs;
     XmlScene xml = load_xml_scene(path, xo);
     Scene scene;
     scene.path = path;

@@ -20,6 +20,7 @@ struct LoadOptions {
     std::optional<int> spp;                     // --spp
     std::optional<uint64_t> seed;               // --seed
     bool approximate_unsupported = false;       // unmodelled BSDFs render as diffuse, warned
+    std::vector<std::string> search_dirs;       // -a DIR: searched last for relative files
 };
 
 Scene load_scene(const std::string& path, const LoadOptions& options);

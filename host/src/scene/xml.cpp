@@ -167,8 +167,17 @@ class Reader {
         return node;
     }
 
-    std::vector<std::string> search_dirs;
-    std::vector<std::string> files; // included files, in the order read
+    std::vector<std::string> search_dirs; // the <path> folders, in the order read
+    std::vector<std::string> files;       // included files, in the order read
+    std::string main_dir;                 // the main scene file's folder
+
+    // Where a relative name is looked up after the including file's folder, so far.
+    std::vector<std::string> dirs() const {
+        std::vector<std::string> d = {main_dir};
+        d.insert(d.end(), search_dirs.begin(), search_dirs.end());
+        d.insert(d.end(), opts_.search_dirs.begin(), opts_.search_dirs.end());
+        return d;
+    }
 
   private:
     void expand_includes(XmlNode& scene, const fs::path& dir) {
@@ -177,7 +186,7 @@ class Reader {
             if (c.tag == "include") {
                 std::string file = c.attr("filename");
                 c.check_attrs_used();
-                fs::path p = fs::path(file).is_absolute() ? fs::path(file) : dir / file;
+                fs::path p = find_scene_file(file, c.loc.file, dirs(), c.loc);
                 XmlNode sub = read(read_text_file(p.string(), c.loc), p.string(), c.loc, nullptr);
                 files.push_back(p.lexically_normal().string());
                 for (XmlNode& sc : sub.children)
@@ -250,8 +259,7 @@ XmlScene finish(Reader& reader, XmlNode root, const std::string& path, const std
         if (!used.count(k)) warn("-D " + k + "=" + v + " is not used by the scene");
     XmlScene scene;
     scene.root = std::move(root);
-    scene.search_dirs = reader.search_dirs;
-    scene.search_dirs.push_back(fs::path(path).parent_path().string());
+    scene.search_dirs = reader.dirs();
     scene.version = version;
     std::error_code ec;
     if (fs::is_regular_file(path, ec)) scene.files.push_back(path);
@@ -264,9 +272,27 @@ XmlScene finish(Reader& reader, XmlNode root, const std::string& path, const std
 XmlScene load_xml_scene_string(const std::string& text, const std::string& virtual_path,
                                const XmlOptions& options) {
     Reader reader(options);
+    reader.main_dir = fs::path(virtual_path).parent_path().string();
     std::string version;
     XmlNode root = reader.read(text, virtual_path, {virtual_path, 0, 0}, &version);
     return finish(reader, std::move(root), virtual_path, version, options);
+}
+
+std::string find_scene_file(const std::string& name, const std::string& including_file,
+                            const std::vector<std::string>& dirs, const SourceLoc& loc) {
+    fs::path p(name);
+    if (p.is_absolute()) return p.string();
+    std::vector<fs::path> tried = {fs::path(including_file).parent_path()};
+    for (const std::string& d : dirs)
+        if (std::find(tried.begin(), tried.end(), fs::path(d)) == tried.end()) tried.push_back(d);
+    std::error_code ec;
+    for (const fs::path& d : tried)
+        if (fs::exists(d / p, ec)) return (d / p).lexically_normal().string();
+    std::string list;
+    for (const fs::path& d : tried)
+        list += (list.empty() ? "" : ", ") + ("'" + (d.empty() ? "." : d.string()) + "'");
+    throw SceneError(loc, "'" + name + "' does not exist in any folder searched: " + list +
+                              " (add one with <path value=\"...\"/> or -a DIR)");
 }
 
 XmlScene load_xml_scene(const std::string& path, const XmlOptions& options) {

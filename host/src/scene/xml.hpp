@@ -30,16 +30,25 @@ struct XmlNode {
 struct XmlOptions {
     std::map<std::string, std::string> defines; // -D name=value, override <default>
     bool drop_integrator = false; // --integrator replaces the scene's: its $names need no value
+    std::vector<std::string> search_dirs; // -a DIR: searched last for relative file names
 };
 
 struct XmlScene {
-    XmlNode root;                         // <scene> with includes merged
-    std::vector<std::string> search_dirs; // from <path>, then the scene's own directory
-    std::string version;                  // of the top file
-    std::vector<std::string> files;       // the scene file and its includes
+    XmlNode root; // <scene> with includes merged
+    // where relative file names are looked up after the including file's folder: the main
+    // scene's folder, each <path> in order, then the -a folders
+    std::vector<std::string> search_dirs;
+    std::string version;            // of the top file
+    std::vector<std::string> files; // the scene file and its includes
 };
 
 XmlScene load_xml_scene(const std::string& path, const XmlOptions& options);
+
+// Mitsuba's lookup of a file name written in `including_file`: absolute as it is; relative in
+// the including file's folder, then in each of `dirs`. Returns the first that exists; throws a
+// SceneError at `loc` that names every folder searched.
+std::string find_scene_file(const std::string& name, const std::string& including_file,
+                            const std::vector<std::string>& dirs, const SourceLoc& loc);
 // Same, from a string (tests); `virtual_path` names it in messages and resolves relative files.
 XmlScene load_xml_scene_string(const std::string& text, const std::string& virtual_path,
                                const XmlOptions& options);
