@@ -28,5 +28,6 @@ add_subdirectory(bdpt)
 add_subdirectory(ir)
 add_subdirectory(rsm)
 add_subdirectory(iir)
+add_subdirectory(direct)
 
 install(DIRECTORY sdk/include/gilab DESTINATION include)
