@@ -29,5 +29,6 @@ add_subdirectory(ir)
 add_subdirectory(rsm)
 add_subdirectory(iir)
 add_subdirectory(direct)
+add_subdirectory(ptracer)
 
 install(DIRECTORY sdk/include/gilab DESTINATION include)

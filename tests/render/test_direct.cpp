@@ -1,8 +1,7 @@
 // `direct`, Mitsuba 3's direct illumination: with any mix of emitter and BSDF samples it is an
 // unbiased estimate of the light that arrives after at most one bounce, so it agrees with path
 // at max_depth 2, pixel by pixel, on the glass box (delta lobes, rough gold, glossy plastic).
-#include "analytic.hpp"
-#include "compare/metrics.hpp"
+#include "box_testing.hpp"
 
 using namespace gilab;
 using namespace gilab::test;
@@ -10,10 +9,7 @@ using namespace gilab::test;
 namespace {
 
 RenderResult glass_box(const std::string& integrator, int spp) {
-    LoadOptions lo;
-    lo.defines = {{"res", "24"}, {"spp", std::to_string(spp)}};
-    lo.integrator = integrator;
-    return render_file(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box-glass.xml", lo);
+    return box(integrator, 24, spp, 0, "cornell-box-glass.xml");
 }
 
 } // namespace
@@ -42,12 +38,9 @@ TEST(Direct, AgreesWithPathAtMaxDepthTwo) {
 TEST(Direct, HiddenEmittersAreLookedThrough) {
     RenderResult shown = glass_box("direct", 16),
                  hidden = glass_box("direct:hide_emitters=true", 16);
-    // the light's pixels: the brightest of the shown image
-    size_t brightest = 0;
-    for (size_t i = 0; i < shown.image.data.size(); ++i)
-        if (shown.image.data[i] > shown.image.data[brightest]) brightest = i;
-    EXPECT_GT(shown.image.data[brightest], 1.f);
-    EXPECT_LT(hidden.image.data[brightest], 0.5f);
+    size_t light = brightest(shown.image); // a pixel of the light
+    EXPECT_GT(shown.image.data[light], 1.f);
+    EXPECT_LT(hidden.image.data[light], 0.5f);
 }
 
 TEST(Direct, NeedsASample) {

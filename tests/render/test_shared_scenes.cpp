@@ -162,7 +162,7 @@ void various_emitters(const std::string& integrator, int spp) {
     Image ref = read_image(dir + "refs/test_various_emitters_ref_rgb.exr");
     Image ref_var = read_image(dir + "refs/test_various_emitters_ref_rgb_var.exr");
     LoadOptions lo;
-    lo.integrator = integrator + ":max_depth=4";
+    if (!integrator.empty()) lo.integrator = integrator + ":max_depth=4"; // else the file's
     lo.spp = spp;
     RenderResult r = render_file(dir + "test_various_emitters_ptracer.xml", lo);
     ASSERT_EQ(r.image.width, ref.width);
@@ -170,7 +170,9 @@ void various_emitters(const std::string& integrator, int spp) {
     for (size_t i = 0; i < var.size(); ++i)
         var[i] = std::max(r.variance.data[i], std::max(ref_var.data[i], 1e-4f) / float(r.spp_done));
     ZTestResult z = z_test(r.image.data, var, ref.data, zero);
-    std::printf("%s on various_emitters: %s\n", integrator.c_str(), z.summary().c_str());
+    std::printf("%s on various_emitters: %s\n",
+                integrator.empty() ? "the file's ptracer" : integrator.c_str(),
+                z.summary().c_str());
     EXPECT_GE(z.pass_fraction(), 0.9975) << z.summary();
     EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
     EXPECT_EQ(r.nonfinite, 0u);
@@ -178,3 +180,5 @@ void various_emitters(const std::string& integrator, int spp) {
 
 TEST(SharedScenes, VariousEmittersPathMatchesMitsubaReference) { various_emitters("path", 128); }
 TEST(SharedScenes, VariousEmittersBdptMatchesMitsubaReference) { various_emitters("bdpt", 64); }
+// The file's own integrator: ptracer at its max_depth 4.
+TEST(SharedScenes, VariousEmittersPtracerMatchesMitsubaReference) { various_emitters("", 128); }

@@ -1,6 +1,6 @@
 // The VPL integrators: convergence to bdpt, clamping and its compensation, shadow-map
 // visibility, the corner singularity, and Mitsuba 0.6 scenes.
-#include "vpl_testing.hpp"
+#include "box_testing.hpp"
 
 #include <filesystem>
 

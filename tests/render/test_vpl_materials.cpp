@@ -1,8 +1,8 @@
 // The VPL family on materials that are not diffuse: glossy senders and receivers, camera paths
 // through delta lobes with the caustics they bring, clamping and its compensation on glossy
 // G fr, and rsm's and iir's non-diffuse senders. Each against bdpt, block by block of the image
-// over independent renders (vpl_testing.hpp).
-#include "vpl_testing.hpp"
+// over independent renders (box_testing.hpp).
+#include "box_testing.hpp"
 
 #include <fstream>
 #include <map>

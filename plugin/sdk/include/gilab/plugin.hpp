@@ -210,10 +210,11 @@ class Integrator {
 
 // Every sample of every pixel of a tile: starts the sampler, draws the film position and the
 // lens sample, and adds weight * radiance(ray, sampler, film) to the film (0 where there is no
-// ray); `film` is for Host::checked.
-template <class F>
+// ray); `film` is for Host::checked. Then, ray or not, also(sampler): a light tracer's light
+// path, one per sample.
+template <class F, class G>
 void render_pixels(const Host& host, const gl_tile& tile, uint32_t first, uint32_t count,
-                   F&& radiance) {
+                   F&& radiance, G&& also) {
     for (uint32_t y = tile.y0; y < tile.y1; ++y)
         for (uint32_t x = tile.x0; x < tile.x1; ++x)
             for (uint32_t s = first; s < first + count; ++s) {
@@ -227,7 +228,14 @@ void render_pixels(const Host& host, const gl_tile& tile, uint32_t first, uint32
                 if (host.camera_ray(film, lens, ray, weight))
                     value = weight * radiance(ray, smp, film);
                 host.film_add(tile, film, value);
+                also(smp);
             }
+}
+
+template <class F>
+void render_pixels(const Host& host, const gl_tile& tile, uint32_t first, uint32_t count,
+                   F&& radiance) {
+    render_pixels(host, tile, first, count, radiance, [](gl_sampler&) {});
 }
 
 // render_pixels for integrators whose paths start at the camera ray's closest hit: the camera

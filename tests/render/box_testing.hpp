@@ -1,4 +1,4 @@
-// What the VPL tests share: renders of the bundled boxes, and statistics over independent
+// What the render tests of the bundled boxes share: their renders, and statistics over independent
 // renders (a VPL set is the same for every pixel of one render, so only independent renders
 // show its noise).
 #pragma once
@@ -33,6 +33,14 @@ inline double mean(const Image& img) {
 }
 
 inline double rel_mse(const Image& a, const Image& ref) { return compare_images(a, ref).rel_mse; }
+
+// Index of the brightest value of an image (an emitter seen directly).
+inline size_t brightest(const Image& img) {
+    size_t b = 0;
+    for (size_t i = 0; i < img.data.size(); ++i)
+        if (img.data[i] > img.data[b]) b = i;
+    return b;
+}
 
 // Variance of the image mean, from the pixels' variances.
 inline double mean_variance(const RenderResult& r) {

@@ -1,0 +1,1 @@
+gilab_add_plugin(ptracer ptracer.cpp)
