@@ -254,12 +254,21 @@ TEST(Xml, MitsubaMaterialsLoadWithTheirDefaults) {
     EXPECT_EQ(s.bsdfs[1]->diffuse_reflectance(), nullptr);
 }
 
-TEST(Xml, MomentIntegratorIsUnwrapped) {
+TEST(Xml, MomentAndAovWrappersRenderTheirNestedIntegratorWithOneWarning) {
+    WarningCapture wc;
     Scene s = load_str(scene3(R"(<integrator type="moment"><integrator type="path">
         <integer name="max_depth" value="4"/></integrator></integrator>)"));
     EXPECT_EQ(s.integrator.type, "path");
     ASSERT_EQ(s.integrator.params.size(), 1u);
     EXPECT_EQ(s.integrator.params[0].first, "max_depth");
+    EXPECT_EQ(wc.count("\"moment\"> is not rendered"), 1u);
+    Scene a = load_str(scene3(R"(<integrator type="aov"><string name="aovs" value="dd.y:depth"/>
+        <integrator type="bdpt" name="image"/><integrator type="path" name="other"/></integrator>)"));
+    EXPECT_EQ(a.integrator.type, "bdpt"); // the first nested one
+    EXPECT_EQ(wc.count("AOV channels are not written"), 1u);
+    expect_scene_error(scene3(R"(<integrator type="aov"><string name="aovs" value="dd.y:depth"/>
+        </integrator>)"),
+                       "needs a nested integrator", 2);
 }
 
 TEST(Xml, IntegratorOverrideFromCommandLine) {

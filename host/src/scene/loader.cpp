@@ -33,7 +33,22 @@ std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) 
     return scene_.source_files.back();
 }
 
+namespace {
+const std::string kNoMedia =
+    "participating media are outside what gilab renders (surfaces only, in vacuum):";
+
+// The first <medium> or <phase> anywhere in the scene, which gilab does not render.
+const XmlNode* find_medium(const XmlNode& n) {
+    if (n.tag == "medium" || n.tag == "phase") return &n;
+    for (const XmlNode& c : n.children)
+        if (const XmlNode* m = find_medium(c)) return m;
+    return nullptr;
+}
+} // namespace
+
 void Loader::run() {
+    if (const XmlNode* m = find_medium(xml_.root))
+        throw SceneError(m->loc, kNoMedia + " this <" + m->tag + "> would need them");
     for (const XmlNode& c : xml_.root.children) {
         if (c.tag == "integrator") {
             if (have_integrator_) throw SceneError(c.loc, "the scene has a second <integrator>");
@@ -76,18 +91,30 @@ void Loader::run() {
 
 void Loader::build_integrator(const XmlNode& node) {
     const XmlNode* n = &node;
-    // Mitsuba's `moment` wraps the real integrator to output variances; we unwrap it.
-    while (n->attr_or("type", "") == "moment") {
+    // Mitsuba's `moment` (variances) and `aov` (extra channels) wrap the integrator that makes
+    // the image: that one is rendered, and the wrapper said once.
+    for (std::string type = n->attr_or("type", ""); type == "moment" || type == "aov";
+         type = n->attr_or("type", "")) {
         const XmlNode* child = nullptr;
         for (const XmlNode& c : n->children)
-            if (c.tag == "integrator") child = &c;
+            if (c.tag == "integrator" && !child) child = &c;
         if (!child)
-            throw SceneError(n->loc, "<integrator type=\"moment\"> needs a nested integrator");
+            throw SceneError(n->loc, "<integrator type=\"" + type +
+                                         "\"> needs a nested integrator: gilab renders that one");
+        warn(n->loc.str() + ": <integrator type=\"" + type +
+             "\"> is not rendered, its nested <integrator type=\"" + child->attr_or("type", "") +
+             "\"> is" +
+             (type == "moment" ? " (variances: gilab render --variance)"
+                               : " (the AOV channels are not written)"));
         n = child;
     }
+    std::string type = n->attr_or("type", "");
+    if (type == "volpath" || type == "volpathmis" || type == "prbvolpath")
+        throw SceneError(n->loc, kNoMedia + " <integrator type=\"" + type + "\"> is one");
     scene_.integrator.type = n->attr("type");
     scene_.integrator.loc = n->loc;
     n->attr_or("id", "");
+    n->attr_or("name", ""); // its channel name, inside an aov
     n->check_attrs_used();
     for (const XmlNode& c : n->children) {
         if (c.tag == "integrator" || c.tag == "ref")
