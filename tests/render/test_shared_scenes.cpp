@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 using namespace gilab;
 using namespace gilab::test;
@@ -182,3 +184,44 @@ TEST(SharedScenes, VariousEmittersPathMatchesMitsubaReference) { various_emitter
 TEST(SharedScenes, VariousEmittersBdptMatchesMitsubaReference) { various_emitters("bdpt", 64); }
 // The file's own integrator: ptracer at its max_depth 4.
 TEST(SharedScenes, VariousEmittersPtracerMatchesMitsubaReference) { various_emitters("", 128); }
+
+// Every scene file in ../shared/scenes (not its fragments, common includes or references)
+// renders with the
+// integrator it names, finite, or is refused with an error located in a scene file. Which is
+// which is listed in the README; here a file that starts failing, or a refusal without a
+// location, fails the test.
+TEST(SharedScenes, EveryFileRendersOrIsRefusedWithItsLocation) {
+    REQUIRE_SHARED();
+    namespace fs = std::filesystem;
+    std::vector<std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(shared_dir() + "/scenes")) {
+        std::string p = e.path().string();
+        if (e.path().extension() != ".xml" || p.find("/refs/") != std::string::npos ||
+            p.find("/fragments/") != std::string::npos || p.find("/common/") != std::string::npos)
+            continue;
+        std::ifstream in(p);
+        std::string head((std::istreambuf_iterator<char>(in)), {});
+        if (head.find("<scene") != std::string::npos) files.push_back(p);
+    }
+    std::sort(files.begin(), files.end());
+    ASSERT_GE(files.size(), 20u);
+    int rendered = 0, refused = 0;
+    for (const std::string& f : files) {
+        LoadOptions lo;
+        lo.spp = 1;
+        try {
+            RenderResult r = render_file(f, lo);
+            EXPECT_EQ(r.nonfinite, 0u) << f;
+            ++rendered;
+        } catch (const std::exception& e) {
+            std::string m = e.what();
+            std::string name = fs::path(f).filename().string();
+            EXPECT_NE(m.find(name + ":"), std::string::npos) << "refused without a location: " << m;
+            std::printf("refused: %s\n", m.substr(0, 160).c_str());
+            ++refused;
+        }
+    }
+    std::printf("%d scene files render with their own integrator, %d are refused\n", rendered,
+                refused);
+    EXPECT_GE(rendered, 20);
+}
