@@ -32,7 +32,10 @@ HEAVY="$HEAVY|Scenes/MitsubaBsdfSpheres\..*"
 # the VPL family's block z-tests on materials (their code paths: VplMaterials.* here)
 HEAVY="$HEAVY|IrMaterials.ConvergesToBdptOnTheGlossyBox|IrMaterials.AgreesWithBdptThroughGlass"
 HEAVY="$HEAVY|ClampedIrMaterials.CompensationIsUnbiasedOnTheGlossyBox"
-HEAVY="$HEAVY|RsmMaterials.GlossySendersAreOneBounceTransport"
+HEAVY="$HEAVY|RsmMaterials.GlossySendersAreOneBounceTransport|IirMaterials.GlossySendersAreOneBounceTransport"
+# ptracer against path at five depths (its code: Ptracer.HiddenEmittersAreNotSeen and the
+# various_emitters z-test here)
+HEAVY="$HEAVY|Ptracer.AgreesWithPathOnTheDiffuseBox"
 ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 1200 -E "^($HEAVY)\$"
 
 echo "== libFuzzer"
