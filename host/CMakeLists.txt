@@ -6,7 +6,7 @@ add_library(gilab_host STATIC ${GILAB_HOST_SOURCES})
 target_include_directories(gilab_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(gilab_host PUBLIC gilab_sdk embree OpenImageIO::OpenImageIO
   OpenColorIO::OpenColorIO tinyxml2::tinyxml2 TBB::tbb tinyobjloader::tinyobjloader
-  nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  nlohmann_json::nlohmann_json ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_definitions(gilab_host PUBLIC GILAB_VERSION="${PROJECT_VERSION}"
   GILAB_SOURCE_OCIO_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/ocio/config.ocio")
 

@@ -6,7 +6,7 @@
 set -eu
 PACKAGES="g++ make cmake binutils pkg-config
   libembree-dev libopenimageio-dev libopencolorio-dev libtinyxml2-dev libglm-dev libtbb-dev
-  libcli11-dev libtinyobjloader-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core libcgal-dev"
+  libcli11-dev libtinyobjloader-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core libcgal-dev zlib1g-dev"
 if [ "${1:-}" = "--test" ]; then
   PACKAGES="$PACKAGES chromium clang libclang-rt-14-dev"
 fi

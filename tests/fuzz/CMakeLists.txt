@@ -5,8 +5,9 @@
 set(GILAB_FUZZ_SEEDS_xml ${PROJECT_SOURCE_DIR}/scenes/*.xml ${PROJECT_SOURCE_DIR}/tests/bad/*.xml)
 set(GILAB_FUZZ_SEEDS_obj ${PROJECT_SOURCE_DIR}/tests/bad/data/*.obj)
 set(GILAB_FUZZ_SEEDS_ply ${PROJECT_SOURCE_DIR}/scenes/meshes/*.ply ${PROJECT_SOURCE_DIR}/tests/bad/data/*.ply)
+set(GILAB_FUZZ_SEEDS_serialized ${PROJECT_SOURCE_DIR}/tests/bad/data/*.serialized)
 
-foreach(target xml obj ply)
+foreach(target xml obj ply serialized)
   file(GLOB inputs CONFIGURE_DEPENDS ${GILAB_FUZZ_SEEDS_${target}}
        ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target}/*)
   add_executable(gilab_replay_${target} fuzz_${target}.cpp replay_main.cpp)

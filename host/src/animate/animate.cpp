@@ -45,7 +45,7 @@ bool same_shape(const Shape& a, const Shape& b) {
     return a.kind == b.kind && a.mesh.p == b.mesh.p && a.mesh.n == b.mesh.n &&
            a.mesh.uv == b.mesh.uv && a.mesh.tris == b.mesh.tris && a.center == b.center &&
            a.radius == b.radius && a.flip_normals == b.flip_normals && a.bsdf == b.bsdf &&
-           a.emitter == b.emitter;
+           a.emitter == b.emitter && a.prototype == b.prototype && a.to_world == b.to_world;
 }
 
 bool same_camera(const Camera& a, const Camera& b) {
@@ -107,6 +107,9 @@ std::optional<SceneChange> emitters_only_change(const Scene& a, const Scene& b) 
     std::vector<bool> moved(a.emitters.size(), false);
     for (size_t i = 0; i < a.emitters.size(); ++i)
         moved[i] = !same_emitter(a.emitters[i], b.emitters[i]);
+    if (a.prototypes.size() != b.prototypes.size()) return std::nullopt;
+    for (size_t i = 0; i < a.prototypes.size(); ++i)
+        if (!same_shape(a.prototypes[i], b.prototypes[i])) return std::nullopt;
     for (size_t i = 0; i < a.shapes.size(); ++i) {
         if (same_shape(a.shapes[i], b.shapes[i])) continue;
         int e = a.shapes[i].emitter;

@@ -7,6 +7,7 @@
 #include <embree3/rtcore.h>
 #include <sys/mman.h>
 
+#include <atomic>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -41,58 +42,127 @@ class TriangleTable {
 };
 
 struct Accel::Impl {
+    std::atomic<int64_t> embree_bytes{0}; // what Embree holds, from its memory monitor
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
-    std::vector<uint32_t> geom_to_shape;
+    std::vector<uint32_t> geom_to_shape; // an instance's geometry: its first member's shape
+    std::vector<RTCScene> group_scenes;  // one per <shapegroup>, shared by its instances
+    std::vector<std::vector<uint32_t>> group_geom_to_member;
     TriangleTable triangles;
-    std::vector<size_t> first_triangle; // per shape: its records' offset in `triangles`
-    const TriangleRecord& record(uint32_t shape, uint32_t prim) const {
-        return triangles.data()[first_triangle[shape] + prim];
+    std::vector<size_t> first_triangle;       // per shape: its records' offset in `triangles`
+    std::vector<size_t> proto_first_triangle; // per prototype: the same
+
+    // The records of the triangles a hit on `s` refers to: its own, or its prototype's.
+    const TriangleRecord* records(const Scene& sc, uint32_t shape) const {
+        const Shape& s = sc.shapes[shape];
+        if (s.kind == Shape::Kind::Instance)
+            return triangles.data() + proto_first_triangle[size_t(s.prototype)];
+        return triangles.data() + first_triangle[shape];
+    }
+    uint32_t shape_of(const Scene& sc, const RTCHit& h) const {
+        if (h.instID[0] == RTC_INVALID_GEOMETRY_ID) return geom_to_shape[h.geomID];
+        uint32_t first = geom_to_shape[h.instID[0]];
+        return first + group_geom_to_member[size_t(sc.shapes[first].group)][h.geomID];
     }
 };
+
+namespace {
+// A shape's own Embree geometry (triangles or a sphere), its records filled in; null for an
+// empty mesh.
+RTCGeometry make_geometry(RTCDevice device, const Shape& s, TriangleRecord* recs) {
+    RTCGeometry g;
+    if (s.kind == Shape::Kind::Triangles) {
+        if (s.mesh.tris.empty()) return nullptr;
+        for (uint32_t t = 0; t < s.mesh.tris.size(); ++t)
+            recs[t] = triangle_record(s, t);
+        g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        // Embree reads our arrays in place (it copies what its leaves need while it builds):
+        // no second copy of the mesh's arrays.
+        if (s.mesh.p.capacity() <= s.mesh.p.size())
+            throw Error("internal: mesh '" + s.name + "' lacks the vertex padding Embree reads");
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, s.mesh.p.data(),
+                                   0, sizeof(Vec3), s.mesh.p.size());
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                   s.mesh.tris.data(), 0, sizeof(glm::uvec3), s.mesh.tris.size());
+    } else {
+        g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+            g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+        v[0] = s.center.x;
+        v[1] = s.center.y;
+        v[2] = s.center.z;
+        v[3] = s.radius;
+    }
+    rtcCommitGeometry(g);
+    return g;
+}
+
+RTCScene new_scene(RTCDevice device) {
+    RTCScene sc = rtcNewScene(device);
+    rtcSetSceneBuildQuality(sc, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(sc, RTC_SCENE_FLAG_ROBUST);
+    return sc;
+}
+
+size_t triangle_count(const Shape& s) {
+    return s.kind == Shape::Kind::Triangles ? s.mesh.tris.size() : 0;
+}
+} // namespace
 
 Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene) {
     impl_->device = rtcNewDevice(nullptr);
     if (!impl_->device) throw Error("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(impl_->device, nullptr, nullptr);
-    impl_->scene = rtcNewScene(impl_->device);
-    rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetDeviceMemoryMonitorFunction(
+        impl_->device,
+        [](void* user, ssize_t bytes, bool) {
+            static_cast<std::atomic<int64_t>*>(user)->fetch_add(int64_t(bytes));
+            return true;
+        },
+        &impl_->embree_bytes);
+    impl_->scene = new_scene(impl_->device);
     size_t total = 0;
     for (const Shape& s : scene.shapes) {
         impl_->first_triangle.push_back(total);
-        if (s.kind == Shape::Kind::Triangles) total += s.mesh.tris.size();
+        total += triangle_count(s);
+    }
+    for (const Shape& s : scene.prototypes) {
+        impl_->proto_first_triangle.push_back(total);
+        total += triangle_count(s);
     }
     impl_->triangles.allocate(total);
+    // Each group's geometry is built once, in its own space.
+    for (const std::vector<int>& members : scene.groups) {
+        RTCScene gs = new_scene(impl_->device);
+        std::vector<uint32_t> to_member;
+        for (size_t k = 0; k < members.size(); ++k) {
+            size_t proto = size_t(members[k]);
+            RTCGeometry g =
+                make_geometry(impl_->device, scene.prototypes[proto],
+                              impl_->triangles.data() + impl_->proto_first_triangle[proto]);
+            if (!g) continue;
+            uint32_t id = rtcAttachGeometry(gs, g);
+            rtcReleaseGeometry(g);
+            if (to_member.size() <= id) to_member.resize(id + 1);
+            to_member[id] = uint32_t(k);
+        }
+        rtcCommitScene(gs);
+        impl_->group_scenes.push_back(gs);
+        impl_->group_geom_to_member.push_back(std::move(to_member));
+    }
     for (uint32_t i = 0; i < scene.shapes.size(); ++i) {
         const Shape& s = scene.shapes[i];
         RTCGeometry g;
-        if (s.kind == Shape::Kind::Triangles) {
-            if (s.mesh.tris.empty()) continue;
-            TriangleRecord* recs = impl_->triangles.data() + impl_->first_triangle[i];
-            for (uint32_t t = 0; t < s.mesh.tris.size(); ++t)
-                recs[t] = triangle_record(s, t);
-            g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-            // Embree reads our arrays in place (it copies what its leaves need while it builds):
-            // no second copy of the mesh's arrays.
-            if (s.mesh.p.capacity() <= s.mesh.p.size())
-                throw Error("internal: mesh '" + s.name +
-                            "' lacks the vertex padding Embree reads");
-            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                       s.mesh.p.data(), 0, sizeof(Vec3), s.mesh.p.size());
-            rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                       s.mesh.tris.data(), 0, sizeof(glm::uvec3),
-                                       s.mesh.tris.size());
+        if (s.kind == Shape::Kind::Instance) {
+            if (s.member != 0) continue; // one Embree instance places the whole group
+            g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
+            rtcSetGeometryInstancedScene(g, impl_->group_scenes[size_t(s.group)]);
+            rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &s.to_world[0][0]);
+            rtcCommitGeometry(g);
         } else {
-            g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
-            v[0] = s.center.x;
-            v[1] = s.center.y;
-            v[2] = s.center.z;
-            v[3] = s.radius;
+            g = make_geometry(impl_->device, s, impl_->triangles.data() + impl_->first_triangle[i]);
+            if (!g) continue;
         }
-        rtcCommitGeometry(g);
         uint32_t id = rtcAttachGeometry(impl_->scene, g);
         rtcReleaseGeometry(g);
         if (impl_->geom_to_shape.size() <= id) impl_->geom_to_shape.resize(id + 1);
@@ -106,19 +176,27 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
 
 Accel::~Accel() {
     if (impl_->scene) rtcReleaseScene(impl_->scene);
+    for (RTCScene gs : impl_->group_scenes)
+        rtcReleaseScene(gs);
     if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
 void* Accel::raw_scene() const { return impl_->scene; }
 
-void Accel::fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl_ray& ray, float t,
-                     gl_hit& hit) const {
-    const Shape& s = scene_.shapes[shape];
-    hit.t = t;
-    hit.shape = shape;
-    hit.prim = prim;
-    hit.bsdf = s.bsdf;
-    hit.emitter = s.emitter;
+size_t Accel::memory_bytes() const {
+    size_t records = 0;
+    for (const Shape& s : scene_.shapes)
+        records += triangle_count(s);
+    for (const Shape& s : scene_.prototypes)
+        records += triangle_count(s);
+    return size_t(std::max<int64_t>(impl_->embree_bytes.load(), 0)) +
+           records * sizeof(TriangleRecord);
+}
+
+namespace {
+// The hit on shape `s` (never an instance) whose triangle records start at `recs`, in s's space.
+void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float b1, float b2,
+                const gl_ray& ray, float t, gl_hit& hit) {
     if (s.kind == Shape::Kind::Sphere) {
         Vec3 p = to_vec(ray.org) + t * to_vec(ray.dir);
         gl_point pt = sphere_point(s, p - s.center);
@@ -130,7 +208,7 @@ void Accel::fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl
         hit.v = std::acos(std::clamp(d.z, -1.f, 1.f)) * kInvPi;
         return;
     }
-    const TriangleRecord& r = impl_->record(shape, prim);
+    const TriangleRecord& r = recs[prim];
     gl_point pt = triangle_point(r, b1, b2);
     hit.p = pt.p;
     hit.p_error = pt.p_error;
@@ -150,6 +228,32 @@ void Accel::fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl
         hit.u = b1;
         hit.v = b2;
     }
+}
+} // namespace
+
+void Accel::fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl_ray& ray, float t,
+                     gl_hit& hit) const {
+    const Shape& s = scene_.shapes[shape];
+    hit.t = t;
+    hit.shape = shape;
+    hit.prim = prim;
+    hit.bsdf = s.bsdf;
+    hit.emitter = s.emitter;
+    const TriangleRecord* recs = impl_->records(scene_, shape);
+    if (s.kind != Shape::Kind::Instance) {
+        fill_local(s, recs, prim, b1, b2, ray, t, hit);
+        return;
+    }
+    // Embree intersected the ray mapped into the group's space, where t is the same.
+    gl_ray local = ray;
+    local.org = to_gl(Vec3(s.from_world * glm::vec4(to_vec(ray.org), 1.f)));
+    local.dir = to_gl(glm::mat3(s.from_world) * to_vec(ray.dir));
+    fill_local(scene_.prototypes[size_t(s.prototype)], recs, prim, b1, b2, local, t, hit);
+    gl_point pt = instance_point(s, {hit.p, hit.ng, hit.p_error});
+    hit.p = pt.p;
+    hit.p_error = pt.p_error;
+    hit.ng = pt.n;
+    hit.ns = to_gl(instance_normal(s, to_vec(hit.ns)));
 }
 
 namespace {
@@ -178,8 +282,8 @@ bool Accel::intersect(const gl_ray& ray, gl_hit& hit) const {
     to_rayhit(ray, rh);
     rtcIntersect1(impl_->scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    fill_hit(impl_->geom_to_shape[rh.hit.geomID], rh.hit.primID, rh.hit.u, rh.hit.v, ray,
-             rh.ray.tfar, hit);
+    fill_hit(impl_->shape_of(scene_, rh.hit), rh.hit.primID, rh.hit.u, rh.hit.v, ray, rh.ray.tfar,
+             hit);
     return true;
 }
 
@@ -231,14 +335,17 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
         // no record, and a scene of spheres alone no table.)
         for (uint32_t i = 0; i < m; ++i)
             if (rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-                uint32_t shape = impl_->geom_to_shape[rh[i].hit.geomID];
-                if (scene_.shapes[shape].kind == Shape::Kind::Triangles)
-                    __builtin_prefetch(&impl_->record(shape, rh[i].hit.primID));
+                uint32_t shape = impl_->shape_of(scene_, rh[i].hit);
+                const Shape& hs = scene_.shapes[shape];
+                const Shape& g =
+                    hs.kind == Shape::Kind::Instance ? scene_.prototypes[size_t(hs.prototype)] : hs;
+                if (g.kind == Shape::Kind::Triangles)
+                    __builtin_prefetch(impl_->records(scene_, shape) + rh[i].hit.primID);
             }
         for (uint32_t i = 0; i < m; ++i) {
             did_hit[base + i] = rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
             if (did_hit[base + i])
-                fill_hit(impl_->geom_to_shape[rh[i].hit.geomID], rh[i].hit.primID, rh[i].hit.u,
+                fill_hit(impl_->shape_of(scene_, rh[i].hit), rh[i].hit.primID, rh[i].hit.u,
                          rh[i].hit.v, rays[base + i], rh[i].ray.tfar, hits[base + i]);
         }
     }

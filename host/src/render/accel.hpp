@@ -28,6 +28,9 @@ class Accel {
     void fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl_ray& ray, float t,
                   gl_hit& hit) const;
 
+    // Bytes held for ray queries: Embree's (by its memory monitor) and the triangle records.
+    size_t memory_bytes() const;
+
     // Raw Embree handles, for the benchmark that compares against rtcIntersect1.
     void* raw_scene() const;
 

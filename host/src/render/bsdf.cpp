@@ -3,6 +3,7 @@
 // geometric and the shading normal agree on it: no light leaks through surfaces whose shading
 // normals bend across the geometric one. Importance transport includes the adjoint
 // shading-normal correction (Veach 1997, eq. 5.19).
+#include "render/geometry.hpp"
 #include "render/shading.hpp"
 
 #include "render/bsdf/bsdfs.hpp"
@@ -45,14 +46,22 @@ ShadingPoint shading_point(const Scene& sc, const gl_hit& h, const BsdfNode& b, 
     Vec3 n = to_vec(h.ns);
     sp.frame = Frame(n);
     if (!b.needs_tangents()) return sp;
-    const Shape& s = sc.shapes[h.shape];
+    const Shape& hit_shape = sc.shapes[h.shape];
+    const bool instance = hit_shape.kind == Shape::Kind::Instance;
+    const Shape& s = instance ? sc.prototypes[size_t(hit_shape.prototype)] : hit_shape;
     Vec3 dpdu, dpdv;
     if (s.kind == Shape::Kind::Sphere) {
-        Vec3 d = to_vec(h.p) - s.center;
+        Vec3 p = to_vec(h.p);
+        if (instance) p = Vec3(hit_shape.from_world * glm::vec4(p, 1.f));
+        Vec3 d = p - s.center;
         dpdu = 2.f * kPi * Vec3(-d.y, d.x, 0.f);
-        dpdv = glm::cross(n, dpdu);
+        dpdv = glm::cross(glm::normalize(s.flip_normals ? -d : d), dpdu); // the hit's normal
     } else if (!triangle_tangents(s, h.prim, dpdu, dpdv)) {
         return sp; // no texture coordinates: any frame around the normal
+    }
+    if (instance) {
+        dpdu = instance_vector(hit_shape, dpdu);
+        dpdv = instance_vector(hit_shape, dpdv);
     }
     sp.dpdu = dpdu;
     sp.dpdv = dpdv;

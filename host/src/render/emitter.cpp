@@ -2,9 +2,12 @@
 // Direct sampling returns solid-angle densities seen from the reference point; emitter rays
 // return area and direction densities separately, as bidirectional methods need them.
 #include "render/geometry.hpp"
+#include "render/sampler.hpp"
 #include "render/shading.hpp"
 
 #include <gilab/sampling.hpp>
+
+#include <cstring>
 
 namespace gilab {
 
@@ -113,6 +116,36 @@ gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out) {
     }
     return s.emitter_triangles.empty() ? shape_point(s, uint32_t(tri), b.x, b.y)
                                        : triangle_point(s.emitter_triangles[tri], b.x, b.y);
+}
+
+gl_point sample_instance_point(const Scene& sc, const Shape& inst, Vec2 u, float u_tri) {
+    const Shape& proto = sc.prototypes[size_t(inst.prototype)];
+    if (inst.area_scale > 0.f)
+        return instance_point(inst, sample_shape_point(proto, u, u_tri, nullptr));
+    // A map that scales areas unevenly: points uniform in the group's area, kept in proportion
+    // to how much the map stretches their surface element (rejection; further tries draw from
+    // a hash of the sample). The bound is cof(M)'s Frobenius norm, at least its largest stretch.
+    glm::mat3 cof =
+        glm::determinant(glm::mat3(inst.to_world)) * glm::transpose(glm::mat3(inst.from_world));
+    float bound =
+        std::sqrt(glm::dot(cof[0], cof[0]) + glm::dot(cof[1], cof[1]) + glm::dot(cof[2], cof[2]));
+    auto bits = [](float f) {
+        uint32_t b;
+        std::memcpy(&b, &f, sizeof b);
+        return uint64_t(b);
+    };
+    uint64_t h = (bits(u.x) << 32) ^ bits(u.y) ^ (bits(u_tri) << 16);
+    gl_point local{};
+    for (int attempt = 0; attempt < 256; ++attempt) {
+        local = sample_shape_point(proto, u, u_tri, nullptr);
+        h = mix64(h + 0x9e3779b97f4a7c15ull);
+        float accept = glm::length(cof * to_vec(local.n)) / bound;
+        if (float(h >> 40) * 0x1p-24f < accept) break;
+        h = mix64(h);
+        u = {float(h >> 40) * 0x1p-24f, float(h & 0xffffffu) * 0x1p-24f};
+        u_tri = float(mix64(h) >> 40) * 0x1p-24f;
+    }
+    return instance_point(inst, local);
 }
 
 bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, Vec2 u,

@@ -18,4 +18,17 @@ inline gl_point triangle_point(const TriangleRecord& r, float b1, float b2) {
 gl_point shape_point(const Shape& s, uint32_t prim, float b1, float b2);
 gl_point sphere_point(const Shape& s, Vec3 dir_from_center);
 
+// Instances. A point of the prototype (group space) in the world: position, unit normal and an
+// error bound that also covers the transform's rounding and the ray's trip back into the
+// group's space inside Embree.
+gl_point instance_point(const Shape& inst, const gl_point& local);
+Vec3 instance_vector(const Shape& inst, Vec3 v); // a tangent vector
+Vec3 instance_normal(const Shape& inst, Vec3 n); // unit
+// Bounds and area of an instance of `proto`, exact for any invertible affine map.
+void instance_bounds(const Shape& inst, const Shape& proto, Vec3& lo, Vec3& hi);
+double instance_area(const Shape& inst, const Shape& proto);
+// True when the instance's map scales every area by the same factor (a similarity):
+// `area_scale` is then that factor.
+bool instance_is_similarity(const Shape& inst, float* area_scale);
+
 } // namespace gilab

@@ -221,7 +221,9 @@ int surface_sample(void* ctx, float u_pick, float u1, float u2, gl_point* out, d
     if (sc.shapes.empty() || !(sc.shape_area.total > 0)) return 0;
     float pmf, u_rest;
     size_t i = sc.shape_area.sample(u_pick, &pmf, &u_rest);
-    *out = sample_shape_point(sc.shapes[i], Vec2(u1, u2), u_rest, nullptr);
+    const Shape& s = sc.shapes[i];
+    *out = s.kind == Shape::Kind::Instance ? sample_instance_point(sc, s, Vec2(u1, u2), u_rest)
+                                           : sample_shape_point(s, Vec2(u1, u2), u_rest, nullptr);
     if (total_area) *total_area = sc.shape_area.total;
     return 1;
 }

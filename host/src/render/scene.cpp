@@ -46,8 +46,14 @@ void Scene::recenter() {
     if (glm::length(c) <= 4.f * std::max(bounds_radius(), 1e-30f)) return;
     for (Shape& s : shapes) {
         s.center -= c;
+        s.bounds_lo -= c;
+        s.bounds_hi -= c;
         for (Vec3& p : s.mesh.p)
             p -= c;
+        if (s.kind == Shape::Kind::Instance) {
+            s.to_world[3] -= glm::vec4(c, 0.f);
+            s.from_world = glm::inverse(s.to_world);
+        }
     }
     for (Emitter& e : emitters)
         e.position -= c;
@@ -57,20 +63,42 @@ void Scene::recenter() {
     world_origin += c;
 }
 
+namespace {
+void own_bounds(Shape& s) {
+    if (s.kind == Shape::Kind::Sphere) {
+        s.bounds_lo = s.center - Vec3(s.radius);
+        s.bounds_hi = s.center + Vec3(s.radius);
+        return;
+    }
+    s.bounds_lo = Vec3(kInfinity);
+    s.bounds_hi = Vec3(-kInfinity);
+    for (const Vec3& p : s.mesh.p) {
+        s.bounds_lo = glm::min(s.bounds_lo, p);
+        s.bounds_hi = glm::max(s.bounds_hi, p);
+    }
+}
+} // namespace
+
 void Scene::finalize() {
+    for (Shape& proto : prototypes) {
+        own_bounds(proto);
+        proto.area_f = float(proto.area);
+    }
     bool any = false;
     Vec3 lo(kInfinity), hi(-kInfinity);
-    for (const Shape& s : shapes) {
-        if (s.kind == Shape::Kind::Sphere) {
-            lo = glm::min(lo, s.center - Vec3(s.radius));
-            hi = glm::max(hi, s.center + Vec3(s.radius));
-            any = true;
+    for (Shape& s : shapes) {
+        if (s.kind == Shape::Kind::Instance) {
+            const Shape& proto = prototypes[size_t(s.prototype)];
+            instance_bounds(s, proto, s.bounds_lo, s.bounds_hi);
+            s.area = instance_area(s, proto);
+            if (!instance_is_similarity(s, &s.area_scale)) s.area_scale = 0.f;
         } else {
-            for (const Vec3& p : s.mesh.p) {
-                lo = glm::min(lo, p);
-                hi = glm::max(hi, p);
-                any = true;
-            }
+            own_bounds(s);
+        }
+        if (s.bounds_lo.x <= s.bounds_hi.x) {
+            lo = glm::min(lo, s.bounds_lo);
+            hi = glm::max(hi, s.bounds_hi);
+            any = true;
         }
     }
     for (const Emitter& e : emitters)

@@ -9,6 +9,7 @@
 #include "scene/properties.hpp"
 
 #include <gilab/math.hpp>
+#include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -48,8 +49,16 @@ struct alignas(64) TriangleRecord {
 static_assert(sizeof(TriangleRecord) == 64, "one cache line per triangle");
 
 struct Shape {
-    enum class Kind { Triangles, Sphere };
+    // Instance: one member of a <shapegroup> placed by an <instance>. Its geometry, records and
+    // BSDF are the prototype's (Scene::prototypes, in the group's space), shared by every
+    // instance: what it owns is its transform.
+    enum class Kind { Triangles, Sphere, Instance };
     Kind kind = Kind::Triangles;
+    int prototype = -1;                       // instance: index into Scene::prototypes
+    int group = -1, member = -1;              // instance: Scene::groups[group][member]
+    glm::mat4 to_world{1.f}, from_world{1.f}; // instance: group space <-> world
+    float area_scale = 1.f; // instance: world area / group area; 0 when it varies over the shape
+    Vec3 bounds_lo{0.f}, bounds_hi{0.f}; // own space (prototypes: the group's)
     Mesh mesh;
     Vec3 center{0.f};
     float radius = 1.f;
@@ -115,6 +124,8 @@ struct Scene {
     std::string path;                      // scene file
     std::vector<std::string> source_files; // every file read: XML, includes, meshes, textures
     std::vector<Shape> shapes;
+    std::vector<Shape> prototypes;        // every <shapegroup>'s members, in the group's space
+    std::vector<std::vector<int>> groups; // each <shapegroup>: its members' prototype indices
     std::vector<std::unique_ptr<BsdfNode>> bsdfs;
     std::vector<Emitter> emitters;
     Camera camera;

@@ -35,5 +35,7 @@ Color delta_intensity(const Emitter& e, Vec3 d);
 
 // Uniform point on an emitting shape (area measure pdf = 1 / area).
 gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out);
+// Area-uniform in the world on an instance (exact for any invertible affine map).
+gl_point sample_instance_point(const Scene& sc, const Shape& inst, Vec2 u, float u_tri);
 
 } // namespace gilab

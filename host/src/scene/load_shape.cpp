@@ -1,10 +1,12 @@
-// Shapes: meshes from files and Mitsuba's built-in rectangle, cube, disk and sphere.
+// Shapes: meshes from files, Mitsuba's built-in rectangle, cube, disk, cylinder and sphere,
+// and instances of shape groups.
 #include "scene/loader_internal.hpp"
 #include "scene/mesh_io.hpp"
 
 #include "util/log.hpp"
 
 #include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace gilab {
 
@@ -57,6 +59,40 @@ Mesh make_disk() {
     return m;
 }
 
+// Mitsuba's cylinder: the unit tube x^2 + y^2 = 1, 0 <= z <= 1, open at both ends, placed by
+// translate(p0) * frame(axis) * scale(radius, radius, |p1 - p0|). Tessellated with its exact
+// normals at the vertices: 512 segments put the facets within 2e-5 radii of the tube and its
+// area within 3e-5 of 2 pi r h. u = phi / 2 pi, v = z, as Mitsuba's (v flipped for gilab).
+Mesh make_cylinder(Vec3 p0, Vec3 p1, float radius, glm::mat4& to_local_world) {
+    constexpr int kSegments = 512;
+    Vec3 d = p1 - p0;
+    float length = glm::length(d);
+    Vec3 n = d / length;
+    // the orthonormal basis of Duff et al. 2017, as Mitsuba's Frame builds it
+    float sign = std::copysign(1.f, n.z), a = -1.f / (sign + n.z), b = n.x * n.y * a;
+    Vec3 s(1.f + sign * n.x * n.x * a, sign * b, -sign * n.x), t(b, sign + n.y * n.y * a, -n.y);
+    glm::mat4 frame(glm::vec4(s, 0.f), glm::vec4(t, 0.f), glm::vec4(n, 0.f),
+                    glm::vec4(0.f, 0.f, 0.f, 1.f));
+    to_local_world = glm::translate(glm::mat4(1.f), p0) * frame *
+                     glm::scale(glm::mat4(1.f), Vec3(radius, radius, length));
+    Mesh m;
+    for (int i = 0; i <= kSegments; ++i) {
+        float phi = 2.f * kPi * float(i) / kSegments;
+        Vec3 r(std::cos(phi), std::sin(phi), 0.f);
+        for (float z : {0.f, 1.f}) {
+            m.p.push_back(r + Vec3(0.f, 0.f, z));
+            m.n.push_back(r);
+            m.uv.push_back({float(i) / kSegments, 1.f - z});
+        }
+    }
+    for (uint32_t i = 0; i < uint32_t(kSegments); ++i) {
+        uint32_t v = 2 * i; // (v, v + 1) at phi_i, (v + 2, v + 3) at phi_i+1
+        m.tris.push_back({v, v + 2, v + 3});
+        m.tris.push_back({v, v + 3, v + 1});
+    }
+    return m;
+}
+
 void transform_mesh(Mesh& m, const glm::mat4& to_world) {
     glm::mat3 normal_m = glm::inverseTranspose(glm::mat3(to_world));
     for (Vec3& p : m.p)
@@ -70,20 +106,28 @@ void transform_mesh(Mesh& m, const glm::mat4& to_world) {
 
 } // namespace
 
-void Loader::build_shape(const XmlNode& node) {
-    Properties p = props(node);
+// A shape's geometry and BSDF, in the space its to_world maps to (the world, or its group's).
+Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
     Shape s;
     s.name = p.id().empty() ? p.type() : p.id();
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
     const std::string& type = p.type();
-    if (type == "obj" || type == "ply") {
+    if (type == "obj" || type == "ply" || type == "serialized") {
         if (!p.has("filename"))
             throw SceneError(node.loc, "<shape type=\"" + type + "\"> needs a filename");
         std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
-        s.mesh = type == "obj" ? load_obj(file, p.loc_of("filename"))
-                               : load_ply(file, p.loc_of("filename"));
+        bool flat = false;
         s.name = file;
-        if (p.get_bool("face_normals", false)) s.mesh.n.clear();
+        if (type == "obj") {
+            s.mesh = load_obj(file, p.loc_of("filename"));
+        } else if (type == "ply") {
+            s.mesh = load_ply(file, p.loc_of("filename"));
+        } else {
+            s.mesh =
+                load_serialized(file, p.get_int("shape_index", 0), p.loc_of("filename"), &flat);
+            s.name = file + "@" + std::to_string(p.get_int("shape_index", 0));
+        }
+        if (p.get_bool("face_normals", flat)) s.mesh.n.clear();
         if (!p.get_bool("flip_tex_coords", true))
             for (Vec2& uv : s.mesh.uv)
                 uv.y = 1.f - uv.y;
@@ -93,6 +137,16 @@ void Loader::build_shape(const XmlNode& node) {
         s.mesh = make_cube();
     } else if (type == "disk") {
         s.mesh = make_disk();
+    } else if (type == "cylinder") {
+        float radius = p.get_float("radius", 1.f);
+        if (!(radius > 0.f))
+            throw SceneError(p.loc_of("radius"), "cylinder radius must be positive");
+        Vec3 p0 = p.get_point("p0", Vec3(0.f)), p1 = p.get_point("p1", Vec3(0.f, 0.f, 1.f));
+        if (!(glm::length(p1 - p0) > 0.f))
+            throw SceneError(p.loc_of("p1"), "a cylinder's p0 and p1 must differ");
+        glm::mat4 local;
+        s.mesh = make_cylinder(p0, p1, radius, local);
+        to_world = to_world * local;
     } else if (type == "sphere") {
         s.kind = Shape::Kind::Sphere;
         Vec3 center = p.get_point("center", Vec3(0.f));
@@ -101,9 +155,10 @@ void Loader::build_shape(const XmlNode& node) {
         s.center = Vec3(to_world * glm::vec4(center, 1.f));
         s.radius = radius * glm::length(Vec3(to_world[0]));
     } else {
-        throw SceneError(node.loc, "shape type \"" + type +
-                                       "\" is not supported; expected obj, ply, "
-                                       "rectangle, cube, disk or sphere");
+        throw SceneError(node.loc,
+                         "shape type \"" + type +
+                             "\" is not supported; expected obj, ply, serialized, rectangle, "
+                             "cube, disk, cylinder, sphere, shapegroup or instance");
     }
     if (s.kind == Shape::Kind::Triangles) {
         transform_mesh(s.mesh, to_world);
@@ -124,15 +179,84 @@ void Loader::build_shape(const XmlNode& node) {
         s.area = 4.0 * kPi * double(s.radius) * s.radius;
     }
     s.flip_normals = p.get_bool("flip_normals", false);
-
-    int shape_index = int(scene_.shapes.size());
     std::vector<ChildObject> bsdfs = p.children("bsdf");
     if (bsdfs.size() > 1) throw SceneError(bsdfs[1].loc, "a shape takes at most one <bsdf>");
     if (!bsdfs.empty()) s.bsdf = build_bsdf(bsdfs[0]);
+    return s;
+}
+
+// A <shapegroup>'s members go to the scene's prototypes once, however many instances it has.
+int Loader::build_group(const XmlNode& node) {
+    auto memo = group_memo_.find(&node);
+    if (memo != group_memo_.end()) return memo->second;
+    Properties p = props(node);
+    std::vector<int> members;
+    for (const ChildObject& c : p.children("shape")) {
+        std::string type = c.node->attr_or("type", "");
+        if (type == "shapegroup" || type == "instance")
+            throw SceneError(c.loc, "a <shapegroup> cannot contain a shape of type \"" + type +
+                                        "\"" + " (Mitsuba does not nest instancing either)");
+        Properties cp = props(*c.node);
+        if (!cp.children("emitter").empty())
+            throw SceneError(cp.children("emitter")[0].loc,
+                             "a shape in a <shapegroup> cannot emit: instances of emitters are "
+                             "not supported (nor are they in Mitsuba)");
+        members.push_back(int(scene_.prototypes.size()));
+        scene_.prototypes.push_back(make_shape(*c.node, cp));
+        finish(cp);
+    }
+    if (members.empty()) throw SceneError(node.loc, "a <shapegroup> needs at least one <shape>");
+    finish(p);
+    scene_.groups.push_back(std::move(members));
+    return group_memo_[&node] = int(scene_.groups.size()) - 1;
+}
+
+void Loader::build_instance(const XmlNode& node, const Properties& p) {
+    std::vector<ChildObject> groups = p.children("shape");
+    if (groups.size() != 1 || groups[0].node->attr_or("type", "") != "shapegroup")
+        throw SceneError(
+            groups.empty() ? node.loc : groups.back().loc,
+            "an <instance> takes exactly one <shapegroup> (usually <ref id=\"...\"/>)");
+    for (const char* child : {"bsdf", "emitter"})
+        if (!p.children(child).empty())
+            throw SceneError(p.children(child)[0].loc, std::string("an <instance> takes no <") +
+                                                           child +
+                                                           ">: its group's shapes carry theirs");
+    glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
+    int group = build_group(*groups[0].node);
+    for (size_t k = 0; k < scene_.groups[size_t(group)].size(); ++k) {
+        int proto = scene_.groups[size_t(group)][k];
+        Shape s;
+        s.kind = Shape::Kind::Instance;
+        s.prototype = proto;
+        s.group = group;
+        s.member = int(k);
+        s.to_world = to_world;
+        s.from_world = glm::inverse(to_world);
+        const Shape& g = scene_.prototypes[size_t(proto)];
+        s.bsdf = g.bsdf;
+        s.flip_normals = g.flip_normals;
+        s.name = (p.id().empty() ? "instance" : p.id()) + " of " + g.name;
+        scene_.shapes.push_back(std::move(s));
+    }
+}
+
+void Loader::build_shape(const XmlNode& node) {
+    Properties p = props(node);
+    if (p.type() == "shapegroup") { // its instances place it
+        build_group(node);
+        return;
+    }
+    if (p.type() == "instance") {
+        build_instance(node, p);
+        finish(p);
+        return;
+    }
+    int shape_index = int(scene_.shapes.size());
+    scene_.shapes.push_back(make_shape(node, p));
     std::vector<ChildObject> emitters = p.children("emitter");
     if (emitters.size() > 1)
         throw SceneError(emitters[1].loc, "a shape takes at most one <emitter>");
-    scene_.shapes.push_back(std::move(s));
     if (!emitters.empty()) {
         if (emitters[0].node->attr_or("type", "") != "area")
             throw SceneError(emitters[0].loc, "an emitter inside a <shape> must be type=\"area\"");

@@ -25,6 +25,9 @@ class Loader {
     std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name,
                                                     Color def);
     void build_shape(const XmlNode& node);
+    Shape make_shape(const XmlNode& node, const Properties& p);
+    int build_group(const XmlNode& node); // index into the scene's groups
+    void build_instance(const XmlNode& node, const Properties& p);
     int build_emitter(const XmlNode& node, int shape);
     void build_sensor(const XmlNode& node);
     void field_of_view(const Properties& p, float& fov, std::string& axis) const;
@@ -43,6 +46,7 @@ class Loader {
     IdTable ids_;
     std::map<const XmlNode*, int> bsdf_memo_;
     std::map<const XmlNode*, std::shared_ptr<const Texture>> texture_memo_;
+    std::map<const XmlNode*, int> group_memo_;
     std::set<std::string> fallback_warned_;
     bool have_sensor_ = false, have_integrator_ = false;
 };

@@ -1,5 +1,6 @@
-// Mesh files: Wavefront OBJ (through tinyobjloader) and PLY (ASCII and binary, read here since
-// Debian packages no C++ PLY library). Every index and count is checked before it is used.
+// Mesh files: Wavefront OBJ (through tinyobjloader), PLY (ASCII and binary, read here since
+// Debian packages no C++ PLY library) and Mitsuba's .serialized (through zlib). Every index and
+// count is checked before it is used.
 #pragma once
 
 #include "render/scene.hpp"
@@ -11,5 +12,8 @@ namespace gilab {
 // Errors are SceneErrors at `loc` (the <shape> element) that name the mesh file.
 Mesh load_obj(const std::string& path, const SourceLoc& loc);
 Mesh load_ply(const std::string& path, const SourceLoc& loc);
+// Mesh `shape_index` of a Mitsuba .serialized file; `face_normals`: the file asks for them.
+Mesh load_serialized(const std::string& path, int shape_index, const SourceLoc& loc,
+                     bool* face_normals);
 
 } // namespace gilab

@@ -1,3 +1,3 @@
 <scene version="3.0.0">
-<shape type="serialized"/>
+<shape type="linearcurve"/>
 </scene>
