@@ -67,7 +67,7 @@ class HostModel {
         Geometry g = geometry(cam, next);
         if (g.to_b == 0.f) return 0.f;
         float pp, pdf_sa;
-        host_.api()->sensor_pdf(host_.api()->ctx, to_gl(g.w), &pp, &pdf_sa);
+        host_.sensor_pdf(cam.point(), g.w, pp, pdf_sa);
         return pdf_sa * g.to_b;
     }
 
@@ -261,11 +261,12 @@ class Bdpt final : public Integrator {
         Vertex& c = path[0];
         reset(c);
         c.type = VertexType::Camera;
-        gl_point sp = host_.api()->sensor_position(host_.api()->ctx);
-        c.p = to_vec(sp.p);
+        c.p = ray.org; // the pinhole, or the ray's point on the lens or film plane
+        // An orthographic view cannot be connected to: no light-tracing strategy competes.
+        c.delta = (host_.sensor_flags() & GL_SENSOR_DELTA_DIRECTION) != 0;
         c.beta = w;
         float pp, pdf_dir;
-        host_.api()->sensor_pdf(host_.api()->ctx, to_gl(ray.dir), &pp, &pdf_dir);
+        host_.sensor_pdf(c.point(), ray.dir, pp, pdf_dir);
         return 1 + random_walk(ray, w, pdf_dir, smp, GL_MODE_RADIANCE, path, max_vertices - 1,
                                false, &cr.hit, cr.found);
     }

@@ -298,6 +298,10 @@ void sensor_pdf(void*, gl_vec3 dir, float* pp, float* pd) {
     *pd = project(d, fx, fy) ? 1.f / (4.f * g.tan_x * g.tan_y * c * c * c) : 0.f;
 }
 gl_point sensor_position(void*) { return {to_gl(g.origin), {0, 0, 0}, {0, 0, 0}}; }
+uint32_t sensor_flags(void*) { return GL_SENSOR_DELTA_POSITION; } // a pinhole
+void sensor_pdf_at(void* ctx, const gl_point*, gl_vec3 dir, float* pp, float* pd) {
+    sensor_pdf(ctx, dir, pp, pd); // every ray of a pinhole leaves its one point
+}
 
 // ---- film, sampler, scheduling ----
 void film_add(void*, const gl_tile*, float fx, float fy, gl_color v) {
@@ -430,6 +434,8 @@ int main(int argc, char** argv) {
     h.sensor_sample_direct = sensor_direct;
     h.sensor_pdf = sensor_pdf;
     h.sensor_position = sensor_position;
+    h.sensor_flags = sensor_flags;
+    h.sensor_pdf_at = sensor_pdf_at;
     h.film_add = film_add;
     h.film_splat = film_splat;
     h.sampler_start = sampler_start;

@@ -52,7 +52,9 @@ bool same_camera(const Camera& a, const Camera& b) {
     return a.origin == b.origin && a.left == b.left && a.up == b.up && a.forward == b.forward &&
            a.tan_half_x == b.tan_half_x && a.tan_half_y == b.tan_half_y &&
            a.near_clip == b.near_clip && a.far_clip == b.far_clip && a.width == b.width &&
-           a.height == b.height;
+           a.height == b.height && a.kind == b.kind && a.lens_radius == b.lens_radius &&
+           a.focus_distance == b.focus_distance && a.half_width == b.half_width &&
+           a.half_height == b.half_height && a.near_offset == b.near_offset;
 }
 
 } // namespace

@@ -118,41 +118,36 @@ gl_color albedo(void* ctx, const gl_hit* h) { return to_gl_color(bsdf_albedo(C(c
 int is_diffuse(void* ctx, int32_t b) { return bsdf_is_diffuse(C(ctx).scene, b); }
 uint32_t flags_bsdf(void* ctx, const gl_hit* h) { return bsdf_flags(C(ctx).scene, *h); }
 
-int camera_ray(void* ctx, float fx, float fy, float, float, gl_ray* ray, gl_color* weight) {
-    const Camera& cam = C(ctx).scene.camera;
-    Vec3 d = cam.direction(fx, fy);
-    *ray = {to_gl(cam.origin), to_gl(d), cam.tmin(d), cam.tmax(d)};
+int camera_ray(void* ctx, float fx, float fy, float u1, float u2, gl_ray* ray, gl_color* weight) {
+    Vec3 org, dir;
+    float t0, t1;
+    C(ctx).scene.camera.ray(fx, fy, {u1, u2}, org, dir, t0, t1);
+    *ray = {to_gl(org), to_gl(dir), t0, t1};
     *weight = {1.f, 1.f, 1.f};
     return 1;
 }
 
-int sensor_direct(void* ctx, const gl_point* ref, float, float, gl_sensor_sample* out) {
-    const Camera& cam = C(ctx).scene.camera;
-    Vec3 d = cam.origin - to_vec(ref->p);
-    float dist2 = glm::dot(d, d);
-    if (!(dist2 > 0.f)) return 0;
-    float dist = std::sqrt(dist2);
-    Vec3 wi = d / dist;
-    float fx, fy;
-    if (!cam.project(-wi, fx, fy)) return 0;
-    float cos_cam = glm::dot(-wi, cam.forward);
-    float we =
-        1.f / (cam.image_plane_area() * cos_cam * cos_cam * cos_cam * cos_cam); // projected above
-    out->at = {to_gl(cam.origin), {0, 0, 0}, {0, 0, 0}};
-    out->wi = to_gl(wi);
-    out->dist = dist;
-    out->film_x = fx;
-    out->film_y = fy;
-    out->pdf = dist2 / cos_cam;
-    float w = we / out->pdf;
-    out->weight = {w, w, w};
+int sensor_direct(void* ctx, const gl_point* ref, float u1, float u2, gl_sensor_sample* out) {
+    SensorSample s;
+    if (!C(ctx).scene.camera.sample_toward(to_vec(ref->p), {u1, u2}, s)) return 0;
+    out->at = {to_gl(s.at), {0, 0, 0}, {0, 0, 0}};
+    out->wi = to_gl(s.wi);
+    out->dist = s.dist;
+    out->film_x = s.fx;
+    out->film_y = s.fy;
+    out->pdf = s.pdf;
+    out->weight = {s.weight, s.weight, s.weight};
     return 1;
 }
 
 void sensor_pdf(void* ctx, gl_vec3 dir, float* pdf_pos, float* pdf_dir) {
-    *pdf_pos = 1.f;
-    *pdf_dir = C(ctx).scene.camera.pdf_direction(to_vec(dir));
+    const Camera& cam = C(ctx).scene.camera;
+    cam.pdf(cam.origin, to_vec(dir), *pdf_pos, *pdf_dir);
 }
+void sensor_pdf_at(void* ctx, const gl_point* origin, gl_vec3 dir, float* pdf_pos, float* pdf_dir) {
+    C(ctx).scene.camera.pdf(to_vec(origin->p), to_vec(dir), *pdf_pos, *pdf_dir);
+}
+uint32_t sensor_flags(void* ctx) { return C(ctx).scene.camera.flags(); }
 
 gl_point sensor_position(void* ctx) {
     const Camera& cam = C(ctx).scene.camera;
@@ -273,6 +268,8 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.sensor_sample_direct = sensor_direct;
     h.sensor_pdf = sensor_pdf;
     h.sensor_position = sensor_position;
+    h.sensor_flags = sensor_flags;
+    h.sensor_pdf_at = sensor_pdf_at;
     h.film_add = film_add;
     h.film_splat = film_splat;
     h.sampler_start = sampler_start;

@@ -86,6 +86,13 @@ const RegisteredIntegrator& find_integrator(const Scene& scene, const PluginRegi
                              (names.empty() ? "none; check --plugin-path" : names) +
                              "); --integrator TYPE overrides the scene's choice");
     }
+    // Before interface 8, plugins took every sensor for a pinhole.
+    if (reg->api_version < 8 && scene.camera.kind != Camera::Kind::Perspective)
+        throw SceneError(scene.integrator.loc,
+                         "integrator \"" + scene.integrator.type + "\" (from '" + reg->library +
+                             "') was built for host interface " + std::to_string(reg->api_version) +
+                             ", which knows pinhole sensors only; rebuild it to render a "
+                             "thinlens or orthographic sensor");
     return *reg;
 }
 

@@ -163,17 +163,39 @@ void Loader::field_of_view(const Properties& p, float& fov, std::string& axis) c
 void Loader::build_sensor(const XmlNode& node) {
     Properties p = props(node);
     std::string type = p.type();
-    if (type != "perspective")
+    if (type != "perspective" && type != "thinlens" && type != "orthographic")
         throw SceneError(node.loc, "sensor type \"" + type +
-                                       "\" is not supported; gilab has \"perspective\"");
+                                       "\" is not supported; expected perspective, thinlens or "
+                                       "orthographic");
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
-    float fov;
-    std::string axis;
-    field_of_view(p, fov, axis);
+    float fov = 0.f;
+    std::string axis = "x";
+    if (type != "orthographic") field_of_view(p, fov, axis);
     float near_clip = p.get_float("near_clip", 1e-2f), far_clip = p.get_float("far_clip", 1e4f);
     if (!(near_clip > 0.f) || !(far_clip > near_clip))
         throw SceneError(node.loc, "need 0 < near_clip < far_clip");
-    p.get_float("focus_distance", 0.f); // meaningful only for thin lenses; a pinhole ignores it
+    float aperture = 0.f, focus = far_clip;
+    if (type == "thinlens") { // Mitsuba 3's parameters and defaults
+        if (!p.has("aperture_radius"))
+            throw SceneError(node.loc, "a thinlens sensor needs aperture_radius");
+        aperture = p.get_float("aperture_radius", 0.f);
+        if (!(aperture > 0.f))
+            throw SceneError(p.loc_of("aperture_radius"),
+                             "aperture_radius must be positive (a pinhole is \"perspective\")");
+        focus = p.get_float("focus_distance", far_clip);
+        if (!(focus > 0.f))
+            throw SceneError(p.loc_of("focus_distance"), "focus_distance must be positive");
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(glm::length(Vec3(to_world[c])) - 1.f) > 1e-4f)
+                throw SceneError(p.loc_of("to_world"),
+                                 "a thinlens sensor's to_world must not scale (as in Mitsuba)");
+    } else if (type == "perspective") {
+        p.get_float("focus_distance", 0.f); // meaningful only for thin lenses
+    }
+    if (p.has("shutter_open") || p.has("shutter_close"))
+        warn(p.loc_of(p.has("shutter_open") ? "shutter_open" : "shutter_close").str() +
+             ": the shutter is ignored: nothing in a gilab scene moves during an exposure, so it "
+             "cannot change the image");
     p.get_float("shutter_open", 0.f);
     p.get_float("shutter_close", 0.f);
 
@@ -246,13 +268,22 @@ void Loader::build_sensor(const XmlNode& node) {
         sp.get_int("scramble", 0);
         finish(sp);
     }
+    Camera& cam = scene_.camera;
+    cam.near_clip = near_clip;
+    cam.far_clip = far_clip;
     try {
-        scene_.camera.setup(to_world, fov, axis, scene_.film.width, scene_.film.height);
+        if (type == "orthographic")
+            cam.setup_orthographic(to_world, scene_.film.width, scene_.film.height);
+        else
+            cam.setup(to_world, fov, axis, scene_.film.width, scene_.film.height);
     } catch (const Error& e) {
         throw SceneError(p.loc_of("fov_axis"), e.what());
     }
-    scene_.camera.near_clip = near_clip;
-    scene_.camera.far_clip = far_clip;
+    if (type == "thinlens") {
+        cam.kind = Camera::Kind::ThinLens;
+        cam.lens_radius = aperture;
+        cam.focus_distance = focus;
+    }
     finish(p);
 }
 

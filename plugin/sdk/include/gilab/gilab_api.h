@@ -37,6 +37,12 @@
  *      non-zero with wo and wi on opposite sides), so that a VPL on a rough glass knows it
  *      lights both sides. Hosts before 7 do not set it: Host::bsdf_flags then assumes it for
  *      every BSDF that is not diffuse only.
+ *   8  thin-lens and orthographic sensors: sensor_flags (GL_SENSOR_DELTA_POSITION for a pinhole,
+ *      GL_SENSOR_DELTA_DIRECTION for an orthographic view, which no scene point can be
+ *      connected to: sensor_sample_direct then returns 0), and sensor_pdf_at, the densities of
+ *      a camera ray from a given origin on the lens or film plane (sensor_pdf answers for rays
+ *      from the lens centre). camera_ray reads the lens sample. Hosts refuse plugins built
+ *      before 8 on a scene whose sensor is not a pinhole.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -50,7 +56,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 7u
+#define GILAB_API_VERSION 8u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -127,6 +133,12 @@ enum gl_bsdf_flags {
     GL_BSDF_TRANSMISSION = 8u /* v7: a non-delta lobe transmits; not a lobe of its own */
 };
 #define GL_BSDF_SMOOTH (GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY) /* lobes eval and pdf see */
+
+/* v8: what the sensor's rays have in common (sensor_flags). */
+enum gl_sensor_flags {
+    GL_SENSOR_DELTA_POSITION = 1u, /* a pinhole: every ray leaves one point */
+    GL_SENSOR_DELTA_DIRECTION = 2u /* orthographic: every ray has one direction */
+};
 
 typedef struct gl_bsdf_sample {
     gl_vec3 wi;
@@ -265,6 +277,14 @@ typedef struct gl_host_api {
      * one). bsdf_eval and bsdf_pdf cover the non-delta lobes; a delta lobe is only sampled.
      * NULL when the host does not offer it (then every BSDF is diffuse). */
     uint32_t (*bsdf_flags)(void* ctx, const gl_hit* hit);
+    /* v8: gl_sensor_flags of the scene's sensor (0: a lens, neither position nor direction is
+     * a delta), and the densities of a camera ray leaving `origin` (a point sensor_sample_direct
+     * or camera_ray gave) in direction dir: pdf_pos, area density of the origin (1 for a
+     * pinhole), and pdf_dir, solid-angle density (1 for an orthographic view's one direction);
+     * both 0 when that ray does not reach the film. */
+    uint32_t (*sensor_flags)(void* ctx);
+    void (*sensor_pdf_at)(void* ctx, const gl_point* origin, gl_vec3 dir, float* pdf_pos,
+                          float* pdf_dir);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

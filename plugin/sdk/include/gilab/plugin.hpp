@@ -121,6 +121,17 @@ class Host {
     bool sample_sensor(const gl_point& ref, Vec2 u, gl_sensor_sample& s) const {
         return api_->sensor_sample_direct(ctx_, &ref, u.x, u.y, &s) != 0;
     }
+    // gl_sensor_flags; hosts before v8 have pinholes only.
+    uint32_t sensor_flags() const {
+        return api_->version < 8 ? uint32_t(GL_SENSOR_DELTA_POSITION) : api_->sensor_flags(ctx_);
+    }
+    // Densities of the camera ray from `origin` in `dir` (area, solid angle).
+    void sensor_pdf(const gl_point& origin, Vec3 dir, float& pdf_pos, float& pdf_dir) const {
+        if (api_->version < 8)
+            api_->sensor_pdf(ctx_, to_gl(dir), &pdf_pos, &pdf_dir);
+        else
+            api_->sensor_pdf_at(ctx_, &origin, to_gl(dir), &pdf_pos, &pdf_dir);
+    }
 
     void film_add(const gl_tile& tile, Vec2 film, Color value) const {
         api_->film_add(ctx_, &tile, film.x, film.y, to_gl_color(value));
