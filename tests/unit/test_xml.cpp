@@ -211,7 +211,8 @@ TEST(Xml, UnknownTagsAndPlugins) {
                        "shape type \"teapot\" is not supported", 2);
     expect_scene_error(scene3(R"(<emitter type="sunsky"/>)"),
                        "emitter type \"sunsky\" is not supported", 2);
-    expect_scene_error(scene3(R"(<sensor type="thinlens"/>)"), "sensor type \"thinlens\"", 2);
+    expect_scene_error(scene3(R"(<sensor type="radiancemeter"/>)"), "sensor type \"radiancemeter\"",
+                       2);
     expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="velvetine"/></shape>)"),
                        "BSDF type \"velvetine\" is unknown", 2);
 }

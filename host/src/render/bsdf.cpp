@@ -39,16 +39,38 @@ bool triangle_tangents(const Shape& s, uint32_t prim, Vec3& dpdu, Vec3& dpdv) {
     return true;
 }
 
+// The mesh's colour attributes at the hit: the face's colour, and the vertex colours at the
+// hit's barycentrics, recovered from its position (in the group's space for an instance).
+void mesh_attributes(const Shape& s, const Shape& hit_shape, const gl_hit& h, TexturePoint& tp) {
+    if (s.kind != Shape::Kind::Triangles || h.prim >= s.mesh.tris.size()) return;
+    if (!s.mesh.face_color.empty()) tp.face_color = s.mesh.face_color[h.prim];
+    if (s.mesh.vertex_color.empty()) return;
+    const glm::uvec3& t = s.mesh.tris[h.prim];
+    Vec3 p = to_vec(h.p);
+    if (&s != &hit_shape) p = Vec3(hit_shape.from_world * glm::vec4(p, 1.f));
+    Vec3 e1 = s.mesh.p[t.y] - s.mesh.p[t.x], e2 = s.mesh.p[t.z] - s.mesh.p[t.x];
+    Vec3 d = p - s.mesh.p[t.x];
+    float d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
+    float den = d11 * d22 - d12 * d12;
+    if (!(den > 0.f)) return;
+    float b1 = std::clamp((d22 * glm::dot(d, e1) - d12 * glm::dot(d, e2)) / den, 0.f, 1.f);
+    float b2 = std::clamp((d11 * glm::dot(d, e2) - d12 * glm::dot(d, e1)) / den, 0.f, 1.f - b1);
+    tp.vertex_color = (1.f - b1 - b2) * s.mesh.vertex_color[t.x] + b1 * s.mesh.vertex_color[t.y] +
+                      b2 * s.mesh.vertex_color[t.z];
+}
+
 ShadingPoint shading_point(const Scene& sc, const gl_hit& h, const BsdfNode& b, int mode) {
     ShadingPoint sp;
     sp.uv = Vec2(h.u, 1.f - h.v);
     sp.mode = mode;
     Vec3 n = to_vec(h.ns);
     sp.frame = Frame(n);
-    if (!b.needs_tangents()) return sp;
+    if (!b.needs_tangents() && !sc.has_mesh_attributes) return sp;
     const Shape& hit_shape = sc.shapes[h.shape];
     const bool instance = hit_shape.kind == Shape::Kind::Instance;
     const Shape& s = instance ? sc.prototypes[size_t(hit_shape.prototype)] : hit_shape;
+    if (sc.has_mesh_attributes) mesh_attributes(s, hit_shape, h, sp);
+    if (!b.needs_tangents()) return sp;
     Vec3 dpdu, dpdv;
     if (s.kind == Shape::Kind::Sphere) {
         Vec3 p = to_vec(h.p);

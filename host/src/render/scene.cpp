@@ -80,6 +80,11 @@ void own_bounds(Shape& s) {
 } // namespace
 
 void Scene::finalize() {
+    has_mesh_attributes = false;
+    for (const std::vector<Shape>* list : {&shapes, &prototypes})
+        for (const Shape& s : *list)
+            if (!s.mesh.vertex_color.empty() || !s.mesh.face_color.empty())
+                has_mesh_attributes = true;
     for (Shape& proto : prototypes) {
         own_bounds(proto);
         proto.area_f = float(proto.area);

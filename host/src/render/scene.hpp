@@ -35,6 +35,9 @@ struct Mesh {
     std::vector<Vec3> n;  // per-vertex shading normals, may be empty
     std::vector<Vec2> uv; // may be empty
     std::vector<glm::uvec3> tris;
+    // PLY colour attributes (Mitsuba's vertex_color and face_color), linear RGB; may be empty.
+    std::vector<Color> vertex_color;
+    std::vector<Color> face_color; // per triangle: a polygon's colour on each of its triangles
 };
 
 // What a hit record needs of one triangle, precomputed into one cache line: a hit then costs
@@ -137,6 +140,7 @@ struct Scene {
     Distribution1D emitter_pick;
     Distribution1D shape_area; // for area-uniform points on all surfaces
     std::vector<int> infinite_emitters;
+    bool has_mesh_attributes = false; // some mesh has PLY colours (finalize)
 
     Vec3 bounds_center() const { return 0.5f * (bounds_lo + bounds_hi); }
     float bounds_radius() const { return 0.5f * glm::length(bounds_hi - bounds_lo); }

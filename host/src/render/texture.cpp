@@ -29,13 +29,42 @@ Color Texture::texel(int x, int y) const {
     return pixels[size_t(wrap_index(y, height, wrap)) * width + wrap_index(x, width, wrap)];
 }
 
+// The checkerboard's square at uv: color0 where both halves agree. Mitsuba 3 reads a
+// checkerboard as a number with the opposite phase to the one it has as a colour (its eval_1
+// picks color0 where eval picks color1); scenes, and Mitsuba's references, are written against
+// that, so gilab does the same.
+const Texture& Texture::checker_child(Vec2 uv_in, bool as_number) const {
+    Vec2 uv = transform(uv_in);
+    bool mx = uv.x - std::floor(uv.x) > .5f, my = uv.y - std::floor(uv.y) > .5f;
+    return (mx == my) != as_number ? *color0 : *color1; // children: their own to_uv
+}
+
+Color Texture::eval(const TexturePoint& tp) const {
+    switch (kind) {
+    case Kind::MeshAttribute:
+        return scale * (face_attribute ? tp.face_color : tp.vertex_color);
+    case Kind::Checkerboard:
+        return checker_child(tp.uv, false).eval(tp);
+    default:
+        return eval_uv(tp.uv);
+    }
+}
+
+float Texture::eval_1(const TexturePoint& tp) const {
+    switch (kind) {
+    case Kind::MeshAttribute:
+        return luminance(eval(tp));
+    case Kind::Checkerboard:
+        return checker_child(tp.uv, true).eval_1(tp);
+    default:
+        return eval_1(tp.uv);
+    }
+}
+
 Color Texture::eval_uv(Vec2 uv_in) const {
     if (kind == Kind::Constant) return value;
     Vec2 uv = transform(uv_in);
-    if (kind == Kind::Checkerboard) {
-        bool mx = uv.x - std::floor(uv.x) > .5f, my = uv.y - std::floor(uv.y) > .5f;
-        return mx == my ? color0->eval_uv(uv_in) : color1->eval_uv(uv_in); // children: own to_uv
-    }
+    if (kind == Kind::Checkerboard) return checker_child(uv_in, false).eval_uv(uv_in);
     float x = uv.x * width, y = uv.y * height;
     if (nearest) return texel(int(std::floor(x)), int(std::floor(y)));
     x -= 0.5f;
@@ -48,12 +77,7 @@ Color Texture::eval_uv(Vec2 uv_in) const {
 
 float Texture::eval_1(Vec2 uv_in) const {
     if (kind != Kind::Checkerboard) return luminance(eval_uv(uv_in));
-    // Mitsuba 3 reads a checkerboard as a number with the opposite phase to the one it has as
-    // a colour (its eval_1 picks color0 where eval picks color1); scenes, and Mitsuba's
-    // references, are written against that, so gilab does the same.
-    Vec2 uv = transform(uv_in);
-    bool mx = uv.x - std::floor(uv.x) > .5f, my = uv.y - std::floor(uv.y) > .5f;
-    return mx != my ? color0->eval_1(uv_in) : color1->eval_1(uv_in);
+    return checker_child(uv_in, true).eval_1(uv_in);
 }
 
 Vec2 Texture::grad_1(Vec2 uv_in) const {

@@ -10,8 +10,15 @@
 
 namespace gilab {
 
+// What a texture reads at a shading point: Mitsuba's uv and the mesh's colour attributes there
+// (interpolated vertex colours, the face's colour; zero where the mesh has none).
+struct TexturePoint {
+    Vec2 uv{0.f};
+    Color vertex_color{0.f}, face_color{0.f};
+};
+
 struct Texture {
-    enum class Kind { Constant, Bitmap, Checkerboard };
+    enum class Kind { Constant, Bitmap, Checkerboard, MeshAttribute };
     enum class Wrap { Repeat, Mirror, Clamp };
     Kind kind = Kind::Constant;
     Color value{0.f};          // the constant, or the texture's mean
@@ -22,6 +29,18 @@ struct Texture {
     std::shared_ptr<const Texture> color0, color1; // checkerboard
     glm::mat3 to_uv{1.f};
     bool transformed = false;
+    bool face_attribute = false; // mesh_attribute: face_color, else vertex_color
+    float scale = 1.f;           // mesh_attribute
+
+    // At a shading point: every kind. (The uv-only forms below serve emitters, which hold no
+    // mesh_attribute: the loader refuses one there.)
+    Color eval(const TexturePoint& tp) const;
+    float eval_1(const TexturePoint& tp) const;
+    // True when this texture, or one nested in it, reads a mesh attribute.
+    bool reads_mesh() const {
+        return kind == Kind::MeshAttribute ||
+               (kind == Kind::Checkerboard && (color0->reads_mesh() || color1->reads_mesh()));
+    }
 
     // Mitsuba's coordinates: v = 0 is the top row.
     Color eval_uv(Vec2 uv) const;
@@ -40,6 +59,7 @@ struct Texture {
     }
 
   private:
+    const Texture& checker_child(Vec2 uv_in, bool as_number) const;
     Vec2 transform(Vec2 uv) const;
     Color texel(int x, int y) const;
 };

@@ -250,7 +250,8 @@ int Loader::build_bsdf(const ChildObject& obj) {
         if (textures.size() != 1)
             throw SceneError(obj.node->loc,
                              "bumpmap needs exactly one nested <texture> (the height)");
-        b = make_bumpmap(build_texture(textures[0]), number(p, "scale", 1.f), nested(1, 1)[0]);
+        b = make_bumpmap(uv_texture(textures[0], "a bump map's height"), number(p, "scale", 1.f),
+                         nested(1, 1)[0]);
         p.get_bool("flip_invalid_normals", true);
         p.get_bool("use_shadowing_function", true);
     } else if (kUnmodelled.count(type) && opts_.approximate_unsupported) {

@@ -40,6 +40,19 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
         tex->color0 = color_or_texture(p, "color0", Color(0.4f));
         tex->color1 = color_or_texture(p, "color1", Color(0.2f));
         tex->value = 0.5f * (tex->color0->value + tex->color1->value);
+    } else if (p.type() == "mesh_attribute") {
+        // Mitsuba's attribute of the shape being shaded; gilab reads PLY colours
+        tex->kind = Texture::Kind::MeshAttribute;
+        std::string name = p.get_string("name", "");
+        if (name != "vertex_color" && name != "face_color")
+            throw SceneError(p.has("name") ? p.loc_of("name") : obj.node->loc,
+                             "mesh_attribute name \"" + name +
+                                 "\" is not one gilab reads; expected vertex_color or face_color "
+                                 "(PLY colours)");
+        tex->face_attribute = name == "face_color";
+        tex->scale = p.get_float("scale", 1.f);
+        tex->value =
+            Color(0.5f * tex->scale);       // a stand-in mean; only light power estimates read it
     } else if (p.type() == "rawconstant") { // Mitsuba's constant without colour conversion
         tex->value = p.has("value") && p.find("value")->kind == Property::Kind::Vector
                          ? p.get_vector("value", Vec3(0.f))
@@ -47,10 +60,10 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
     } else {
         throw SceneError(obj.node->loc, "texture type \"" + p.type() +
                                             "\" is not supported; gilab has bitmap, "
-                                            "checkerboard and rawconstant");
+                                            "checkerboard, mesh_attribute and rawconstant");
     }
     if (p.has("to_uv")) {
-        if (tex->is_constant())
+        if (tex->is_constant() || tex->kind == Texture::Kind::MeshAttribute)
             throw SceneError(p.loc_of("to_uv"), "a constant texture has no to_uv");
         glm::mat4 m = p.get_transform("to_uv", glm::mat4(1.f));
         tex->to_uv = glm::mat3(glm::vec3(m[0][0], m[0][1], 0.f), glm::vec3(m[1][0], m[1][1], 0.f),
@@ -60,6 +73,14 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
     finish(p);
     texture_memo_[obj.node] = tex;
     return tex;
+}
+
+std::shared_ptr<const Texture> Loader::uv_texture(const ChildObject& obj, const char* what) {
+    std::shared_ptr<const Texture> t = build_texture(obj);
+    if (t->reads_mesh())
+        throw SceneError(obj.loc, std::string("a mesh_attribute cannot be ") + what +
+                                      ": only a BSDF sees the mesh at a hit");
+    return t;
 }
 
 std::shared_ptr<const Texture> Loader::color_or_texture(const Properties& p,
@@ -89,7 +110,7 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
         e.kind = Emitter::Kind::Area;
         e.shape = shape;
         if (auto child = p.child_named("radiance")) {
-            e.radiance_texture = build_texture(*child);
+            e.radiance_texture = uv_texture(*child, "an emitter's radiance");
             e.radiance = e.radiance_texture->value;
         } else {
             e.radiance = check_color("radiance", p.get_color("radiance", Color(1.f)));
@@ -102,7 +123,8 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
             e.direction = glm::normalize(Vec3(to_world[2]));
             e.axis_x = glm::normalize(Vec3(to_world[0]));
             e.axis_y = glm::normalize(Vec3(to_world[1]));
-            if (auto tex = p.child_named("texture")) e.texture = build_texture(*tex);
+            if (auto tex = p.child_named("texture"))
+                e.texture = uv_texture(*tex, "a spot's texture");
             float cutoff = p.get_float("cutoff_angle", 20.f);
             float beam = p.get_float("beam_width", cutoff * 0.75f);
             if (!(cutoff > 0.f && cutoff <= 180.f) || !(beam > 0.f && beam <= cutoff))
@@ -115,6 +137,7 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
         }
     } else if (type == "projector") {
         e.kind = Emitter::Kind::Projector;
+        if (auto tex = p.child_named("irradiance")) uv_texture(*tex, "a projector's image");
         e.texture = color_or_texture(p, "irradiance", Color(1.f));
         e.scale = p.get_float("scale", 1.f);
         e.position = Vec3(to_world[3]);

@@ -181,8 +181,33 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
     s.flip_normals = p.get_bool("flip_normals", false);
     std::vector<ChildObject> bsdfs = p.children("bsdf");
     if (bsdfs.size() > 1) throw SceneError(bsdfs[1].loc, "a shape takes at most one <bsdf>");
-    if (!bsdfs.empty()) s.bsdf = build_bsdf(bsdfs[0]);
+    if (!bsdfs.empty()) {
+        s.bsdf = build_bsdf(bsdfs[0]);
+        std::set<std::string> names;
+        mesh_attributes_read(*bsdfs[0].node, names);
+        for (const std::string& name : names)
+            if ((name == "vertex_color" ? s.mesh.vertex_color : s.mesh.face_color).empty())
+                throw SceneError(bsdfs[0].loc, "this BSDF reads the mesh attribute \"" + name +
+                                                   "\", which shape '" + s.name +
+                                                   "' does not have (PLY files give r, g, b "
+                                                   "properties of vertices or faces)");
+    }
     return s;
+}
+
+// The mesh_attribute names a BSDF's textures read, through <ref>s too.
+void Loader::mesh_attributes_read(const XmlNode& n, std::set<std::string>& out) const {
+    if (n.tag == "ref") {
+        auto it = ids_.find(n.attr_or("id", ""));
+        if (it != ids_.end()) mesh_attributes_read(*it->second, out);
+        return;
+    }
+    if (n.tag == "texture" && n.attr_or("type", "") == "mesh_attribute")
+        for (const XmlNode& c : n.children)
+            if (c.tag == "string" && c.attr_or("name", "") == "name")
+                out.insert(c.attr_or("value", ""));
+    for (const XmlNode& c : n.children)
+        mesh_attributes_read(c, out);
 }
 
 // A <shapegroup>'s members go to the scene's prototypes once, however many instances it has.

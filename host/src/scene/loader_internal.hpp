@@ -22,12 +22,15 @@ class Loader {
     Roughness roughness(const Properties& p, bool allow_anisotropic, bool allow_texture);
     std::unique_ptr<BsdfNode> build_principled(const Properties& p, bool thin);
     std::shared_ptr<const Texture> build_texture(const ChildObject& obj);
+    // A texture read by uv alone (emitters, bump heights): a mesh_attribute is refused.
+    std::shared_ptr<const Texture> uv_texture(const ChildObject& obj, const char* what);
     std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name,
                                                     Color def);
     void build_shape(const XmlNode& node);
     Shape make_shape(const XmlNode& node, const Properties& p);
     int build_group(const XmlNode& node); // index into the scene's groups
     void build_instance(const XmlNode& node, const Properties& p);
+    void mesh_attributes_read(const XmlNode& n, std::set<std::string>& out) const;
     int build_emitter(const XmlNode& node, int shape);
     void build_sensor(const XmlNode& node);
     void field_of_view(const Properties& p, float& fov, std::string& axis) const;

@@ -1,5 +1,6 @@
 #include "scene/mesh_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -48,6 +49,39 @@ bool type_info(const std::string& t, int& size, bool& is_float, bool& is_signed)
         }
     return false;
 }
+
+// Mitsuba's PLY colours: properties r, g, b (or red, green, blue) of vertices or faces.
+// Integer channels are normalized and read as sRGB-encoded, as Mitsuba reads them; floats are
+// linear as they stand.
+struct ColorProps {
+    int idx[3] = {-1, -1, -1};
+    bool found() const { return idx[0] >= 0 && idx[1] >= 0 && idx[2] >= 0; }
+    static ColorProps find(const PlyElement& e) {
+        ColorProps c;
+        const char* short_names[3] = {"r", "g", "b"};
+        const char* long_names[3] = {"red", "green", "blue"};
+        for (size_t i = 0; i < e.props.size(); ++i)
+            for (int k = 0; k < 3; ++k)
+                if (!e.props[i].is_list &&
+                    (e.props[i].name == short_names[k] || e.props[i].name == long_names[k]))
+                    c.idx[k] = int(i);
+        return c;
+    }
+    Color read(const PlyElement& e, const std::vector<double>& row) const {
+        Color out;
+        for (int k = 0; k < 3; ++k) {
+            const PlyProp& p = e.props[size_t(idx[k])];
+            double v = row[size_t(idx[k])];
+            if (!p.is_float) {
+                double max = std::ldexp(1.0, 8 * p.size - (p.is_signed ? 1 : 0)) - 1.0;
+                v = std::clamp(v / max, 0.0, 1.0);
+                v = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+            }
+            out[k] = float(v);
+        }
+        return out;
+    }
+};
 
 class PlyReader {
   public:
@@ -215,6 +249,7 @@ class PlyReader {
         }
         if (ix < 0 || iy < 0 || iz < 0) fail("vertices have no x, y, z");
         bool has_n = inx >= 0 && iny >= 0 && inz >= 0, has_uv = iu >= 0 && iv >= 0;
+        ColorProps colors = ColorProps::find(e);
         m.p.reserve(e.count);
         std::vector<double> row(e.props.size());
         for (uint64_t i = 0; i < e.count; ++i) {
@@ -235,6 +270,7 @@ class PlyReader {
             m.p.push_back(p);
             if (has_n) m.n.emplace_back(float(row[inx]), float(row[iny]), float(row[inz]));
             if (has_uv) m.uv.emplace_back(float(row[iu]), float(row[iv]));
+            if (colors.found()) m.vertex_color.push_back(colors.read(e, row));
         }
     }
 
@@ -245,12 +281,14 @@ class PlyReader {
                 (e.props[i].name == "vertex_indices" || e.props[i].name == "vertex_index"))
                 list = int(i);
         if (list < 0) fail("faces have no vertex_indices list");
+        ColorProps colors = ColorProps::find(e);
         std::vector<uint32_t> poly;
+        std::vector<double> row(e.props.size());
         for (uint64_t i = 0; i < e.count; ++i) {
             for (size_t k = 0; k < e.props.size(); ++k) {
                 const PlyProp& p = e.props[k];
                 if (!p.is_list) {
-                    read_value(p.size, p.is_float, p.is_signed);
+                    row[k] = read_value(p.size, p.is_float, p.is_signed);
                     continue;
                 }
                 uint64_t n = read_list_length(p, "face " + std::to_string(i));
@@ -272,6 +310,7 @@ class PlyReader {
                 for (size_t j = 1; j + 1 < poly.size(); ++j)
                     m.tris.emplace_back(poly[0], poly[j], poly[j + 1]);
             }
+            if (colors.found()) m.face_color.resize(m.tris.size(), colors.read(e, row));
         }
     }
 

@@ -26,12 +26,12 @@ class Dielectric final : public BsdfNode {
         float G = mf.G(wo, wi, l.m);
         float F = fresnel_dielectric(glm::dot(wo, l.m), eta_);
         float dot_o = glm::dot(wo, l.m), dot_i = glm::dot(wi, l.m);
-        if (l.reflect) return sr_->eval_uv(sp.uv) * (F * d * G / (4.f * std::abs(wo.z)));
+        if (l.reflect) return sr_->eval(sp) * (F * d * G / (4.f * std::abs(wo.z)));
         float denom = dot_o + l.eta * dot_i; // eta: wi's side over wo's side
         float value =
             (1.f - F) * d * G * std::abs(dot_o * dot_i) / (std::abs(wo.z) * denom * denom);
         if (sp.mode == GL_MODE_IMPORTANCE) value *= l.eta * l.eta;
-        return st_->eval_uv(sp.uv) * value;
+        return st_->eval(sp) * value;
     }
 
     float pdf(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {
@@ -73,7 +73,7 @@ class Dielectric final : public BsdfNode {
             out.wi = refract(wo, m_up, cos_t, eta_ti); // refract() wants the +z side normal
             if (out.wi.z * wo.z >= 0.f) return false;
         }
-        Color spec = reflect_lobe ? sr_->eval_uv(sp.uv) : st_->eval_uv(sp.uv);
+        Color spec = reflect_lobe ? sr_->eval(sp) : st_->eval(sp);
         float scale = !reflect_lobe && sp.mode == GL_MODE_RADIANCE ? eta_ti * eta_ti : 1.f;
         if (!r_.rough) {
             out.pdf = reflect_lobe ? F : 1.f - F;
@@ -89,7 +89,7 @@ class Dielectric final : public BsdfNode {
         return true;
     }
 
-    Color albedo(const ShadingPoint& sp) const override { return sr_->eval_uv(sp.uv); }
+    Color albedo(const ShadingPoint& sp) const override { return sr_->eval(sp); }
 
   private:
     struct Lobe {
@@ -121,11 +121,11 @@ class Dielectric final : public BsdfNode {
         if (u_lobe < R) {
             out.wi = reflect_z(wo);
             out.pdf = R;
-            out.weight = sr_->eval_uv(sp.uv);
+            out.weight = sr_->eval(sp);
         } else {
             out.wi = -wo;
             out.pdf = 1.f - R;
-            out.weight = st_->eval_uv(sp.uv);
+            out.weight = st_->eval(sp);
         }
         return out.pdf > 0.f;
     }

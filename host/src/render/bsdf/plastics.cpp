@@ -142,7 +142,7 @@ class Plastic final : public BsdfNode {
         return true;
     }
 
-    Color albedo(const ShadingPoint& sp) const override { return diffuse_->eval_uv(sp.uv); }
+    Color albedo(const ShadingPoint& sp) const override { return diffuse_->eval(sp); }
 
   private:
     // Light through the coat at cos_theta: 1 - F for the smooth coat, the table for a rough one.
@@ -158,12 +158,12 @@ class Plastic final : public BsdfNode {
         return s + d > 0.f ? s / (s + d) : 0.f;
     }
     Color base(const ShadingPoint& sp) const {
-        Color d = diffuse_->eval_uv(sp.uv);
+        Color d = diffuse_->eval(sp);
         Color denom = nonlinear_ ? Color(1.f) - d * internal_ : Color(1.f - internal_);
         return d / denom;
     }
     Color specular(const ShadingPoint& sp) const {
-        return specular_ ? specular_->eval_uv(sp.uv) : Color(1.f);
+        return specular_ ? specular_->eval(sp) : Color(1.f);
     }
 
     float eta_;

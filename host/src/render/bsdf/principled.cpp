@@ -56,7 +56,7 @@ class Principled final : public BsdfNode {
         float cos_o = wo.z, cos_i = wi.z;
         if (cos_o == 0.f) return Color(0.f);
         Values v = values(sp);
-        Color base = p_.base_color->eval_uv(sp.uv);
+        Color base = p_.base_color->eval(sp);
         bool reflect = cos_o * cos_i > 0.f, refract = cos_o * cos_i<0.f, front = cos_o> 0.f;
         float eta_path = front ? p_.eta : 1.f / p_.eta;
         Vec3 wh = glm::normalize(wo + wi * (reflect ? 1.f : eta_path));
@@ -89,11 +89,11 @@ class Principled final : public BsdfNode {
         if (v.brdf > 0.f) {
             float cos_d = glm::dot(wh, wi);
             float f = diffuse_term(v.roughness, cos_i, cos_o, cos_d,
-                                   p_.flatness ? p_.flatness->eval_1(sp.uv) : 0.f,
+                                   p_.flatness ? p_.flatness->eval_1(sp) : 0.f,
                                    p_.flatness != nullptr);
             value += base * (v.brdf * std::abs(cos_i) * kInvPi * f);
             if (p_.sheen && v.sheen > 0.f && 1.f - v.metallic > 0.f)
-                value += sheen_color(base, p_.sheen_tint, sp.uv) *
+                value += sheen_color(base, p_.sheen_tint, sp) *
                          (v.sheen * (1.f - v.metallic) * schlick_weight(std::abs(cos_d)) *
                           std::abs(cos_i));
         }
@@ -168,7 +168,7 @@ class Principled final : public BsdfNode {
         return true;
     }
 
-    Color albedo(const ShadingPoint& sp) const override { return p_.base_color->eval_uv(sp.uv); }
+    Color albedo(const ShadingPoint& sp) const override { return p_.base_color->eval(sp); }
 
   private:
     struct Values {
@@ -177,8 +177,8 @@ class Principled final : public BsdfNode {
     };
     Values values(const ShadingPoint& sp) const {
         Values v;
-        auto get = [&](const TexturePtr& t) { return t ? t->eval_1(sp.uv) : 0.f; };
-        v.roughness = p_.roughness->eval_1(sp.uv);
+        auto get = [&](const TexturePtr& t) { return t ? t->eval_1(sp) : 0.f; };
+        v.roughness = p_.roughness->eval_1(sp);
         v.metallic = get(p_.metallic);
         v.spec_trans = get(p_.spec_trans);
         v.clearcoat = get(p_.clearcoat);
@@ -186,7 +186,7 @@ class Principled final : public BsdfNode {
         v.spec_tint = get(p_.spec_tint);
         v.brdf = (1.f - v.metallic) * (1.f - v.spec_trans);
         v.bsdf = (1.f - v.metallic) * v.spec_trans;
-        v.spec = ggx(v.roughness, p_.anisotropic, sp.uv);
+        v.spec = ggx(v.roughness, p_.anisotropic, sp);
         return v;
     }
     // Lobe probabilities from the macro normal: diffuse, clearcoat, and the specular pair
@@ -215,7 +215,7 @@ class Principled final : public BsdfNode {
         return r + t > 0.f ? s / (r + t) : 0.f;
     }
     float clearcoat_alpha(const ShadingPoint& sp) const {
-        float g = p_.clearcoat_gloss ? p_.clearcoat_gloss->eval_1(sp.uv) : 0.f;
+        float g = p_.clearcoat_gloss ? p_.clearcoat_gloss->eval_1(sp) : 0.f;
         return 0.1f + (0.001f - 0.1f) * g;
     }
     Color fresnel_front(float F, const Values& v, Color base, float cos_i) const {

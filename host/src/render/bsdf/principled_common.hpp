@@ -31,7 +31,7 @@ inline bool compatible(Vec3 m, Vec3 wo, Vec3 wi, float cos_o, bool reflection) {
 }
 
 // GGX roughness from Mitsuba's roughness and anisotropy (alpha = roughness^2, stretched).
-inline Microfacet ggx(float roughness, const TexturePtr& anisotropic, Vec2 uv) {
+inline Microfacet ggx(float roughness, const TexturePtr& anisotropic, const TexturePoint& uv) {
     float r2 = roughness * roughness, ax = std::max(0.001f, r2), ay = ax;
     if (anisotropic) {
         float aspect = std::sqrt(1.f - 0.9f * anisotropic->eval_1(uv));
@@ -57,7 +57,7 @@ inline float diffuse_term(float roughness, float cos_a, float cos_b, float cos_d
 }
 
 // The sheen colour: white, or tinted toward the base colour's hue.
-inline Color sheen_color(Color base, const TexturePtr& tint, Vec2 uv) {
+inline Color sheen_color(Color base, const TexturePtr& tint, const TexturePoint& uv) {
     if (!tint) return Color(1.f);
     float lum = luminance(base);
     Color c_tint = lum > 0.f ? base / lum : Color(1.f);

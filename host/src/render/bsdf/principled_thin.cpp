@@ -33,7 +33,7 @@ class PrincipledThin final : public BsdfNode {
         float cos_o = wo.z, cos_i = wi.z;
         bool reflect = cos_i > 0.f, refract = cos_i < 0.f;
         Values v = values(sp);
-        Color base = p_.base_color->eval_uv(sp.uv);
+        Color base = p_.base_color->eval(sp);
         Vec3 wi_r(wi.x, wi.y, std::abs(wi.z));
         Vec3 wh = glm::normalize(wo + wi_r);
         Color value(0.f);
@@ -59,12 +59,12 @@ class PrincipledThin final : public BsdfNode {
         if (reflect && v.spec_trans < 1.f && v.diff_trans < 1.f) {
             float cos_d = glm::dot(wh, wi);
             float f = diffuse_term(v.roughness, cos_i, cos_o, cos_d,
-                                   p_.flatness ? p_.flatness->eval_1(sp.uv) : 0.f,
+                                   p_.flatness ? p_.flatness->eval_1(sp) : 0.f,
                                    p_.flatness != nullptr);
             float kept = (1.f - v.spec_trans) * (1.f - v.diff_trans);
             value += base * (kept * cos_i * kInvPi * f);
             if (p_.sheen && v.sheen > 0.f)
-                value += sheen_color(base, p_.sheen_tint, sp.uv) *
+                value += sheen_color(base, p_.sheen_tint, sp) *
                          (v.sheen * kept * schlick_weight(std::abs(cos_d)) * std::abs(cos_i));
         }
         if (refract && p_.diff_trans && v.spec_trans < 1.f && v.diff_trans > 0.f)
@@ -126,7 +126,7 @@ class PrincipledThin final : public BsdfNode {
         return true;
     }
 
-    Color albedo(const ShadingPoint& sp) const override { return p_.base_color->eval_uv(sp.uv); }
+    Color albedo(const ShadingPoint& sp) const override { return p_.base_color->eval(sp); }
 
   private:
     struct Values {
@@ -135,15 +135,15 @@ class PrincipledThin final : public BsdfNode {
     };
     Values values(const ShadingPoint& sp) const {
         Values v;
-        auto get = [&](const TexturePtr& t) { return t ? t->eval_1(sp.uv) : 0.f; };
-        v.roughness = p_.roughness->eval_1(sp.uv);
+        auto get = [&](const TexturePtr& t) { return t ? t->eval_1(sp) : 0.f; };
+        v.roughness = p_.roughness->eval_1(sp);
         v.spec_trans = get(p_.spec_trans);
         v.diff_trans = get(p_.diff_trans) / 2.f; // Mitsuba halves it
         v.sheen = get(p_.sheen);
         v.spec_tint = get(p_.spec_tint);
-        v.eta = p_.eta_texture ? p_.eta_texture->eval_1(sp.uv) : p_.eta;
-        v.spec = ggx(v.roughness, p_.anisotropic, sp.uv);
-        v.trans = ggx((0.65f * v.eta - 0.35f) * v.roughness, p_.anisotropic, sp.uv);
+        v.eta = p_.eta_texture ? p_.eta_texture->eval_1(sp) : p_.eta;
+        v.spec = ggx(v.roughness, p_.anisotropic, sp);
+        v.trans = ggx((0.65f * v.eta - 0.35f) * v.roughness, p_.anisotropic, sp);
         return v;
     }
     struct Lobes {

@@ -9,11 +9,13 @@ namespace {
 
 class Diffuse final : public BsdfNode {
   public:
-    explicit Diffuse(TexturePtr r) : r_(std::move(r)) { lambert = r_.get(); }
+    explicit Diffuse(TexturePtr r) : r_(std::move(r)) {
+        if (!r_->reads_mesh()) lambert = r_.get(); // the fast path reads textures by uv alone
+    }
     uint32_t flags() const override { return GL_BSDF_DIFFUSE; }
     Color eval(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {
         if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
-        return r_->eval_uv(sp.uv) * (kInvPi * wi.z);
+        return r_->eval(sp) * (kInvPi * wi.z);
     }
     float pdf(const ShadingPoint&, Vec3 wo, Vec3 wi) const override {
         return wo.z > 0.f && wi.z > 0.f ? wi.z * kInvPi : 0.f;
@@ -23,11 +25,11 @@ class Diffuse final : public BsdfNode {
         out.wi = square_to_cosine_hemisphere(u);
         if (out.wi.z <= 0.f) return false;
         out.pdf = out.wi.z * kInvPi;
-        out.weight = r_->eval_uv(sp.uv);
+        out.weight = r_->eval(sp);
         out.flags = GL_BSDF_DIFFUSE;
         return true;
     }
-    Color albedo(const ShadingPoint& sp) const override { return r_->eval_uv(sp.uv); }
+    Color albedo(const ShadingPoint& sp) const override { return r_->eval(sp); }
     const Texture* diffuse_reflectance() const override { return r_.get(); }
 
   private:
@@ -80,8 +82,7 @@ class Conductor final : public BsdfNode {
 
   private:
     Color fresnel(const ShadingPoint& sp, float cos_i) const {
-        return fresnel_conductor(cos_i, eta_->eval_uv(sp.uv), k_->eval_uv(sp.uv)) *
-               spec_->eval_uv(sp.uv);
+        return fresnel_conductor(cos_i, eta_->eval(sp), k_->eval(sp)) * spec_->eval(sp);
     }
     TexturePtr eta_, k_, spec_;
     Roughness r_;

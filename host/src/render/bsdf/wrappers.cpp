@@ -92,7 +92,7 @@ class Blend final : public BsdfNode {
     }
 
   private:
-    float weight(const ShadingPoint& sp) const { return std::clamp(w_->eval_1(sp.uv), 0.f, 1.f); }
+    float weight(const ShadingPoint& sp) const { return std::clamp(w_->eval_1(sp), 0.f, 1.f); }
     TexturePtr w_;
     const BsdfNode *a_, *b_;
 };
@@ -177,7 +177,7 @@ class NormalMap final : public Perturbed {
 
   protected:
     Vec3 normal(const ShadingPoint& sp) const override {
-        return normals_->eval_uv(sp.uv) * 2.f - Vec3(1.f);
+        return normals_->eval(sp) * 2.f - Vec3(1.f);
     }
     Vec3 tangent(const ShadingPoint&, Vec3 n) const override {
         return glm::normalize(Vec3(1.f, 0.f, 0.f) - n * n.x);

@@ -1,3 +1,3 @@
 <scene version="3.0.0">
-<sensor type="orthographic"/>
+<sensor type="radiancemeter"/>
 </scene>
