@@ -2,6 +2,7 @@
 // several meshes per file) against their OBJ twins; damaged files; and the cylinder shape.
 #include "render/accel.hpp"
 #include "scene/mesh_io.hpp"
+#include "render_util.hpp"
 #include "scene_helpers.hpp"
 
 #include <zlib.h>
@@ -219,4 +220,30 @@ TEST(Cylinder, MitsubasTubeBetweenP0AndP1) {
     EXPECT_NEAR(h.v, 0.5f, 1e-5f); // halfway up: Mitsuba's v = z = 0.5
     expect_scene_error(scene3(R"(<shape type="cylinder"><point name="p1" value="0, 0, 0"/></shape>)"),
                        "p0 and p1 must differ", 2);
+}
+
+// An emitting tube seen from inside: with flip_normals its one-sided emission faces the axis
+// and fills every pixel but the far opening's; without, the camera sees its back: black.
+TEST(Cylinder, FlippedEmittingTubeSeenFromInside) {
+    for (bool flip : {true, false}) {
+        std::string xml = R"(<scene version="3.0.0"><integrator type="path">
+            <integer name="max_depth" value="1"/></integrator>
+          <sensor type="perspective"><float name="fov" value="60"/><transform name="to_world">
+            <lookat origin="0, 0, 0" target="0, 0, 1" up="0, 1, 0"/></transform>
+            <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+            <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/>
+            <rfilter type="box"/></film></sensor>
+          <shape type="cylinder"><point name="p0" value="0, 0, -50"/><point name="p1" value="0, 0, 50"/>
+            <transform name="to_world"><rotate z="1" angle="30"/></transform>
+            <boolean name="flip_normals" value=")" +
+                          std::string(flip ? "true" : "false") + R"("/>
+            <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape></scene>)";
+        RenderResult r = render_xml(xml);
+        for (int j = 0; j < 16; ++j)
+            for (int i = 0; i < 16; ++i) {
+                if (i >= 7 && i <= 8 && j >= 7 && j <= 8) continue; // the far opening
+                float v = r.image.data[size_t(j * 16 + i) * 3];
+                ASSERT_NEAR(v, flip ? 2.f : 0.f, 1e-5f) << i << "," << j;
+            }
+    }
 }
