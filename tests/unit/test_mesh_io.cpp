@@ -137,3 +137,19 @@ TEST(Shapes, BuiltInShapesHaveMitsubaGeometry) {
     const Mesh& r = s.shapes[0].mesh;
     EXPECT_GT(glm::cross(r.p[1] - r.p[0], r.p[2] - r.p[0]).z, 0.f);
 }
+
+TEST(Shapes, SphereTransformsAsMitsubasDo) {
+    // radius from the image of the x axis; a mirroring map turns the sphere inside out
+    Scene s = load_str(scene3(R"(
+        <shape type="sphere"><float name="radius" value="2"/>
+          <transform name="to_world"><scale x="-1.5" y="1.5" z="1.5"/><translate x="3"/></transform></shape>
+        <shape type="sphere"><boolean name="flip_normals" value="true"/>
+          <transform name="to_world"><scale x="1" y="1" z="-1"/></transform></shape>
+        <shape type="sphere"><transform name="to_world"><scale value="0.5"/></transform></shape>)"));
+    ASSERT_EQ(s.shapes.size(), 3u);
+    EXPECT_NEAR(s.shapes[0].radius, 3.f, 1e-6f);
+    EXPECT_NEAR(s.shapes[0].center.x, 3.f, 1e-6f);
+    EXPECT_TRUE(s.shapes[0].flip_normals);
+    EXPECT_FALSE(s.shapes[1].flip_normals); // flipped twice
+    EXPECT_FALSE(s.shapes[2].flip_normals);
+}

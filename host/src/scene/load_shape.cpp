@@ -112,6 +112,7 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
     s.name = p.id().empty() ? p.type() : p.id();
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
     const std::string& type = p.type();
+    bool mirrored = false; // a sphere under a mirroring to_world
     if (type == "obj" || type == "ply" || type == "serialized") {
         if (!p.has("filename"))
             throw SceneError(node.loc, "<shape type=\"" + type + "\"> needs a filename");
@@ -154,6 +155,19 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
         if (!(radius > 0.f)) throw SceneError(p.loc_of("radius"), "sphere radius must be positive");
         s.center = Vec3(to_world * glm::vec4(center, 1.f));
         s.radius = radius * glm::length(Vec3(to_world[0]));
+        // As Mitsuba: the radius is the image of the x axis, with a warning when the map is
+        // not a similarity, and a mirroring map turns the sphere inside out.
+        glm::mat3 m(to_world);
+        glm::mat3 g = glm::transpose(m) * m;
+        float s2 = (g[0][0] + g[1][1] + g[2][2]) / 3.f;
+        bool similarity = true;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                similarity &= std::abs(g[i][j] - (i == j ? s2 : 0.f)) <= 1e-4f * s2;
+        if (!similarity)
+            warn(p.loc_of("to_world").str() + ": a sphere's to_world scales unevenly or shears; "
+                                              "its radius is taken along x, as Mitsuba takes it");
+        mirrored = glm::determinant(m) < 0.f;
     } else {
         throw SceneError(node.loc,
                          "shape type \"" + type +
@@ -178,7 +192,7 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
     } else {
         s.area = 4.0 * kPi * double(s.radius) * s.radius;
     }
-    s.flip_normals = p.get_bool("flip_normals", false);
+    s.flip_normals = p.get_bool("flip_normals", false) != mirrored;
     std::vector<ChildObject> bsdfs = p.children("bsdf");
     if (bsdfs.size() > 1) throw SceneError(bsdfs[1].loc, "a shape takes at most one <bsdf>");
     if (!bsdfs.empty()) {
