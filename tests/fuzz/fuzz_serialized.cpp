@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::string path = gilab::fuzz::write_input(data, size, ".serialized");
     for (int index : {0, 1})
-        gilab::fuzz::expect_clean(
-            [&] { gilab::load_serialized(path, index, {"fuzz.xml", 1, 1}, nullptr); });
+        gilab::fuzz::expect_clean([&] {
+            gilab::load_serialized(path, index, {"fuzz.xml", 1, 1}, nullptr);
+        });
     return 0;
 }

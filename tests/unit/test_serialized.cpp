@@ -1,8 +1,8 @@
 // Mitsuba's .serialized meshes (written here, in versions 3 and 4, single and double precision,
 // several meshes per file) against their OBJ twins; damaged files; and the cylinder shape.
 #include "render/accel.hpp"
-#include "scene/mesh_io.hpp"
 #include "render_util.hpp"
+#include "scene/mesh_io.hpp"
 #include "scene_helpers.hpp"
 
 #include <zlib.h>
@@ -64,8 +64,8 @@ std::string serialized_mesh(const TestMesh& m, int version, bool dbl, uint32_t e
         put(body, t);
     uLongf len = compressBound(uLong(body.size()));
     std::string z(len, '\0');
-    compress(reinterpret_cast<Bytef*>(z.data()), &len,
-             reinterpret_cast<const Bytef*>(body.data()), uLong(body.size()));
+    compress(reinterpret_cast<Bytef*>(z.data()), &len, reinterpret_cast<const Bytef*>(body.data()),
+             uLong(body.size()));
     z.resize(len);
     std::string out;
     put(out, uint16_t(0x041C));
@@ -126,17 +126,17 @@ TEST(Serialized, LoadsTheSameTrianglesAsItsObjTwin) {
         <rotate x="1" angle="20"/><translate z="3"/></transform>)";
     for (int version : {3, 4})
         for (bool dbl : {false, true}) {
-            std::string file = write_temp("m" + std::to_string(version) + (dbl ? "d" : "f") +
-                                              ".serialized",
-                                          serialized_file(meshes, version, dbl));
+            std::string file =
+                write_temp("m" + std::to_string(version) + (dbl ? "d" : "f") + ".serialized",
+                           serialized_file(meshes, version, dbl));
             for (int index : {0, 2}) {
                 std::string obj = write_temp("twin" + std::to_string(index) + ".obj",
                                              obj_text(meshes[size_t(index)]));
                 Scene s = load_str(scene3(
                     R"(<shape type="serialized"><string name="filename" value=")" + file +
-                    R"("/><integer name="shape_index" value=")" + std::to_string(index) +
-                    R"("/>)" + tf + R"(</shape><shape type="obj"><string name="filename" value=")" +
-                    obj + R"("/>)" + tf + "</shape>"));
+                    R"("/><integer name="shape_index" value=")" + std::to_string(index) + R"("/>)" +
+                    tf + R"(</shape><shape type="obj"><string name="filename" value=")" + obj +
+                    R"("/>)" + tf + "</shape>"));
                 SCOPED_TRACE("version " + std::to_string(version) + (dbl ? " double" : " float") +
                              " mesh " + std::to_string(index));
                 expect_same_triangles(s.shapes[0], s.shapes[1]);
@@ -152,8 +152,9 @@ TEST(Serialized, FaceNormalsFromTheFileOrTheSceneAndVertexColoursSkipped) {
     EXPECT_TRUE(face_normals);
     EXPECT_EQ(m.tris.size(), 12u);
     std::string smooth = write_temp("smooth.serialized", serialized_mesh(strip(0.5f), 4, false));
-    Scene s = load_str(scene3(R"(<shape type="serialized"><string name="filename" value=")" +
-                              smooth + R"("/><boolean name="face_normals" value="true"/></shape>)"));
+    Scene s =
+        load_str(scene3(R"(<shape type="serialized"><string name="filename" value=")" + smooth +
+                        R"("/><boolean name="face_normals" value="true"/></shape>)"));
     EXPECT_TRUE(s.shapes[0].mesh.n.empty());
 }
 
@@ -186,7 +187,7 @@ TEST(Serialized, DamagedFilesAreRefusedWithTheFileNamed) {
     fails("oob.serialized", serialized_mesh(liar, 4, false), "refers to vertex 99");
 }
 
-TEST(Cylinder, MitsubasTubeBetweenP0AndP1) {
+TEST(Cylinder, OpenTubeFromP0ToP1) {
     Scene s = load_str(scene3(R"(<shape type="cylinder"><point name="p0" value="1, 2, 3"/>
         <point name="p1" value="1, 2, 7"/><float name="radius" value="0.5"/></shape>
         <shape type="cylinder"><transform name="to_world"><scale value="2"/>
@@ -218,8 +219,9 @@ TEST(Cylinder, MitsubasTubeBetweenP0AndP1) {
     ASSERT_TRUE(accel.intersect(across, h));
     EXPECT_NEAR(h.t, 5.5f, 2e-5f);
     EXPECT_NEAR(h.v, 0.5f, 1e-5f); // halfway up: Mitsuba's v = z = 0.5
-    expect_scene_error(scene3(R"(<shape type="cylinder"><point name="p1" value="0, 0, 0"/></shape>)"),
-                       "p0 and p1 must differ", 2);
+    expect_scene_error(
+        scene3(R"(<shape type="cylinder"><point name="p1" value="0, 0, 0"/></shape>)"),
+        "p0 and p1 must differ", 2);
 }
 
 // An emitting tube seen from inside: with flip_normals its one-sided emission faces the axis

@@ -90,8 +90,7 @@ void instance_bounds(const Shape& inst, const Shape& proto, Vec3& lo, Vec3& hi) 
     }
 }
 
-bool instance_is_similarity(const Shape& inst, float* area_scale) {
-    glm::mat3 m(inst.to_world);
+bool is_similarity(const glm::mat3& m, float* area_scale) {
     glm::mat3 g = glm::transpose(m) * m; // s^2 I for a similarity
     float s2 = (g[0][0] + g[1][1] + g[2][2]) / 3.f;
     *area_scale = s2;

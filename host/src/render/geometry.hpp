@@ -27,8 +27,11 @@ Vec3 instance_normal(const Shape& inst, Vec3 n); // unit
 // Bounds and area of an instance of `proto`, exact for any invertible affine map.
 void instance_bounds(const Shape& inst, const Shape& proto, Vec3& lo, Vec3& hi);
 double instance_area(const Shape& inst, const Shape& proto);
-// True when the instance's map scales every area by the same factor (a similarity):
-// `area_scale` is then that factor.
-bool instance_is_similarity(const Shape& inst, float* area_scale);
+// True when a linear map is a similarity (rotation, mirror and uniform scale): it scales every
+// area by one factor, `area_scale`.
+bool is_similarity(const glm::mat3& m, float* area_scale);
+inline bool instance_is_similarity(const Shape& inst, float* area_scale) {
+    return is_similarity(glm::mat3(inst.to_world), area_scale);
+}
 
 } // namespace gilab

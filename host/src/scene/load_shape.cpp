@@ -1,5 +1,6 @@
 // Shapes: meshes from files, Mitsuba's built-in rectangle, cube, disk, cylinder and sphere,
 // and instances of shape groups.
+#include "render/geometry.hpp"
 #include "scene/loader_internal.hpp"
 #include "scene/mesh_io.hpp"
 
@@ -157,17 +158,11 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
         s.radius = radius * glm::length(Vec3(to_world[0]));
         // As Mitsuba: the radius is the image of the x axis, with a warning when the map is
         // not a similarity, and a mirroring map turns the sphere inside out.
-        glm::mat3 m(to_world);
-        glm::mat3 g = glm::transpose(m) * m;
-        float s2 = (g[0][0] + g[1][1] + g[2][2]) / 3.f;
-        bool similarity = true;
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-                similarity &= std::abs(g[i][j] - (i == j ? s2 : 0.f)) <= 1e-4f * s2;
-        if (!similarity)
+        float area_scale;
+        if (!is_similarity(glm::mat3(to_world), &area_scale))
             warn(p.loc_of("to_world").str() + ": a sphere's to_world scales unevenly or shears; "
                                               "its radius is taken along x, as Mitsuba takes it");
-        mirrored = glm::determinant(m) < 0.f;
+        mirrored = glm::determinant(glm::mat3(to_world)) < 0.f;
     } else {
         throw SceneError(node.loc,
                          "shape type \"" + type +

@@ -17,7 +17,7 @@
 namespace gilab {
 
 // What a BSDF sees of the point it scatters at.
-struct ShadingPoint : TexturePoint { // uv: Mitsuba's texture coordinates
+struct ShadingPoint : TexturePoint {  // uv: Mitsuba's texture coordinates
     Frame frame{Vec3(0.f, 0.f, 1.f)}; // world shading frame; s along dp/du where it matters
     Vec3 dpdu{0.f}, dpdv{0.f};        // world, against Mitsuba's uv (bump maps)
     int mode = GL_MODE_RADIANCE;

@@ -15,8 +15,7 @@ struct Roughness {
     TexturePtr alpha_u, alpha_v; // equal for isotropic surfaces
     bool anisotropic() const { return alpha_u != alpha_v; }
     Microfacet at(const ShadingPoint& sp) const {
-        return {type, std::max(1e-4f, alpha_u->eval_1(sp)),
-                std::max(1e-4f, alpha_v->eval_1(sp))};
+        return {type, std::max(1e-4f, alpha_u->eval_1(sp)), std::max(1e-4f, alpha_v->eval_1(sp))};
     }
 };
 

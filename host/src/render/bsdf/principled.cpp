@@ -88,9 +88,9 @@ class Principled final : public BsdfNode {
         }
         if (v.brdf > 0.f) {
             float cos_d = glm::dot(wh, wi);
-            float f = diffuse_term(v.roughness, cos_i, cos_o, cos_d,
-                                   p_.flatness ? p_.flatness->eval_1(sp) : 0.f,
-                                   p_.flatness != nullptr);
+            float f =
+                diffuse_term(v.roughness, cos_i, cos_o, cos_d,
+                             p_.flatness ? p_.flatness->eval_1(sp) : 0.f, p_.flatness != nullptr);
             value += base * (v.brdf * std::abs(cos_i) * kInvPi * f);
             if (p_.sheen && v.sheen > 0.f && 1.f - v.metallic > 0.f)
                 value += sheen_color(base, p_.sheen_tint, sp) *

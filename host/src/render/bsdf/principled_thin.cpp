@@ -58,9 +58,9 @@ class PrincipledThin final : public BsdfNode {
         }
         if (reflect && v.spec_trans < 1.f && v.diff_trans < 1.f) {
             float cos_d = glm::dot(wh, wi);
-            float f = diffuse_term(v.roughness, cos_i, cos_o, cos_d,
-                                   p_.flatness ? p_.flatness->eval_1(sp) : 0.f,
-                                   p_.flatness != nullptr);
+            float f =
+                diffuse_term(v.roughness, cos_i, cos_o, cos_d,
+                             p_.flatness ? p_.flatness->eval_1(sp) : 0.f, p_.flatness != nullptr);
             float kept = (1.f - v.spec_trans) * (1.f - v.diff_trans);
             value += base * (kept * cos_i * kInvPi * f);
             if (p_.sheen && v.sheen > 0.f)
