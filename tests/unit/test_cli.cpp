@@ -1,4 +1,5 @@
 // The gilab executable end to end: outputs, errors, exit codes, atomic writes, interruption.
+#include "compare/metrics.hpp"
 #include "io/image_io.hpp"
 
 #include "scene_helpers.hpp"
@@ -275,6 +276,28 @@ TEST(Cli, TimeBudgetWritesImageAndVariance) {
     for (float x : img.data)
         sum += x;
     EXPECT_GT(sum, 0.0);
+}
+
+// `gilab diff`: an image against itself has no error, a 4-spp render against a 64-spp one has
+// the error metrics.cpp computes for the pair, and a missing file is an error naming it.
+TEST(Cli, DiffPrintsTheMetricsOfCompare) {
+    std::string a = tmp("cli_diff_a.exr"), b = tmp("cli_diff_b.exr");
+    ASSERT_EQ(run("render " + box() + " -o " + a + " -D res=16 --spp 4 --no-png -q").code, 0);
+    ASSERT_EQ(run("render " + box() + " -o " + b + " -D res=16 --spp 64 --no-png -q").code, 0);
+    CliRun same = run("diff " + a + " " + a);
+    ASSERT_EQ(same.code, 0) << same.output;
+    EXPECT_EQ(same.output.rfind("relMSE 0  RMSE 0  bias +0.0000  SSIM 1.0000", 0), 0u)
+        << same.output;
+    CliRun pair = run("diff " + a + " " + b);
+    ASSERT_EQ(pair.code, 0) << pair.output;
+    ImageError e = compare_images(read_image(a), read_image(b));
+    char want[64];
+    std::snprintf(want, sizeof want, "relMSE %.4g ", e.rel_mse);
+    EXPECT_EQ(pair.output.rfind(want, 0), 0u) << pair.output << " (want " << want << ")";
+    EXPECT_GT(e.rel_mse, 1e-3);
+    CliRun missing = run("diff " + a + " " + tmp("no_such.exr"));
+    EXPECT_EQ(missing.code, 1);
+    EXPECT_NE(missing.output.find("no_such.exr"), std::string::npos) << missing.output;
 }
 
 TEST(Cli, JpegOutputAndDisplayOptions) {

@@ -1,6 +1,8 @@
-// gilab command line: `gilab render`, `gilab animate`, `gilab compare`, `gilab plugins`.
+// gilab command line: `gilab render`, `gilab animate`, `gilab compare`, `gilab diff`,
+// `gilab plugins`.
 #include "animate/animate.hpp"
 #include "compare/compare.hpp"
+#include "compare/metrics.hpp"
 #include "io/image_io.hpp"
 #include "plugins/registry.hpp"
 #include "render/renderer.hpp"
@@ -16,6 +18,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -165,7 +168,8 @@ int cmd_render(const RenderArgs& a) {
     if (!a.quiet)
         info(r.integrator + ": " + std::to_string(r.spp_done) + " spp in " +
              std::to_string(r.seconds) + " s, " +
-             std::to_string(r.rays / std::max(r.seconds, 1e-9) * 1e-6) + " Mrays/s");
+             std::to_string(r.rays / std::max(r.seconds, 1e-9) * 1e-6) + " Mrays/s; " +
+             r.ray_kernels);
     return 0;
 }
 
@@ -210,6 +214,19 @@ int cmd_animate(const RenderArgs& a, int frames) {
                       : "new instance"));
         previous = std::move(scene);
     }
+    return 0;
+}
+
+// One image against a reference, with the metrics of `gilab compare`, on one line.
+int cmd_diff(const std::string& image, const std::string& reference, const std::string& variance) {
+    Image a = read_image(image), r = read_image(reference);
+    std::optional<Image> v;
+    if (!variance.empty()) v = read_image(variance);
+    ImageError e = compare_images(a, r, v ? &*v : nullptr);
+    std::printf("relMSE %.4g  RMSE %.4g  bias %+.4f  SSIM %.4f", e.rel_mse, e.rmse, e.bias, e.ssim);
+    if (e.z_fail >= 0) std::printf("  z-test failures %.4g", e.z_fail);
+    if (e.nonfinite > 0) std::printf("  non-finite values %zu", e.nonfinite);
+    std::printf("\n");
     return 0;
 }
 
@@ -379,6 +396,15 @@ int main(int argc, char** argv) {
     plugins_cmd->add_flag("--markdown", markdown,
                           "Print the parameter tables as Markdown (docs/integrators.md)");
 
+    std::string diff_image, diff_reference, diff_variance;
+    CLI::App* diff_cmd = app.add_subcommand(
+        "diff", "Measure an image against a reference with gilab compare's metrics (relMSE with "
+                "eps 1e-2, RMSE, relative bias, SSIM; z-test with the reference's variance)");
+    diff_cmd->add_option("image", diff_image, "Image (EXR)")->required();
+    diff_cmd->add_option("reference", diff_reference, "Reference (EXR)")->required();
+    diff_cmd->add_option("--reference-variance", diff_variance,
+                         "Per-pixel variance of the reference's mean (EXR)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -387,6 +413,7 @@ int main(int argc, char** argv) {
     try {
         if (*render_cmd) return cmd_render(ra);
         if (*plugins_cmd) return cmd_plugins(plugin_paths, markdown);
+        if (*diff_cmd) return cmd_diff(diff_image, diff_reference, diff_variance);
         if (*animate_cmd) return cmd_animate(aa, frames);
         if (*compare_cmd) {
             std::string command;

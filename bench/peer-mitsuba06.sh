@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# gilab against Mitsuba 0.6 on the same scene files, side by side in one run.
+#
+# Usage: bench/peer-mitsuba06.sh [BUILD_DIR]      (default: build)
+# Environment: ROUNDS (default 3), SPP (default 64), THREADS (default: all cores),
+#   MITSUBA_DIST (default $HOME/peers/src/mitsuba/dist, where
+#   ../shared/peers/build-mitsuba06.sh puts it), SHARED (default ../shared beside the checkout).
+#
+# Each round renders every scene with Mitsuba, then with gilab, both as a user runs them (wall
+# time of the whole command: start-up, scene load, render, writing the EXR). The images are
+# measured against peer-cbox's reference with `gilab diff`, so that the time ratio is one at
+# equal error; on the material scenes, which have no reference, gilab's image is measured
+# against Mitsuba's (the bias column says whether both rendered the same scene).
+set -euo pipefail
+
+HERE=$(cd "$(dirname "$0")/.." && pwd)
+BUILD=$(cd "${1:-$HERE/build}" && pwd)
+SHARED=${SHARED:-$HERE/../shared}
+ROUNDS=${ROUNDS:-3}
+SPP=${SPP:-64}
+THREADS=${THREADS:-$(nproc)}
+MTS=${MITSUBA_DIST:-$HOME/peers/src/mitsuba/dist}
+GILAB=$BUILD/gilab
+
+if [ ! -x "$MTS/mitsuba" ]; then
+    echo "peer-mitsuba06: Mitsuba 0.6 not found at $MTS (build it with" \
+        "../shared/peers/build-mitsuba06.sh, or set MITSUBA_DIST); skipped"
+    exit 0
+fi
+CBOX=$SHARED/scenes/peer-cbox/cbox.xml
+REF=$SHARED/scenes/peer-cbox/refs/path_maxdepth5_16384spp.exr
+if [ ! -f "$CBOX" ]; then
+    echo "peer-mitsuba06: $CBOX not found (../shared is absent); skipped"
+    exit 0
+fi
+[ -x "$GILAB" ] || { echo "peer-mitsuba06: no $GILAB (build first)" >&2; exit 1; }
+
+OUT=$(mktemp -d)
+trap 'rm -rf "$OUT"' EXIT
+
+echo "peer-mitsuba06: $(date -u +%F), $(lscpu | sed -n 's/^Model name: *//p' | head -1)," \
+    "$(nproc) cores, $THREADS threads, $SPP spp, $ROUNDS rounds"
+echo "gilab $(git -C "$HERE" rev-parse --short HEAD 2>/dev/null || echo '?'), Mitsuba" \
+    "$(git -C "$MTS/.." rev-parse --short HEAD 2>/dev/null || echo '?')"
+"$GILAB" render "$CBOX" --allow-unused --spp 1 -o "$OUT/choice.exr" --no-png 2>&1 |
+    grep -i "chose\|choice" || true
+
+# name|scene file|integrator|reference (empty: Mitsuba's image is the reference)
+CASES=(
+    "path|$CBOX|path|$REF"
+    "bdpt|$CBOX|bdpt|$REF"
+    "path rough conductor|$HERE/scenes/peer/cbox-rough-conductor.xml|path|"
+    "path glass sphere|$HERE/scenes/peer/cbox-glass-sphere.xml|path|"
+)
+
+seconds() { # command... : wall seconds of the command, its output discarded
+    local t0 t1
+    t0=$(date +%s.%N)
+    "$@" >"$OUT/log" 2>&1 || { cat "$OUT/log" >&2; return 1; }
+    t1=$(date +%s.%N)
+    echo "$t0 $t1" | awk '{printf "%.3f", $2 - $1}'
+}
+
+declare -A T_MTS T_GL ERR_MTS ERR_GL
+for round in $(seq 1 "$ROUNDS"); do
+    for c in "${CASES[@]}"; do
+        IFS='|' read -r name scene integ ref <<<"$c"
+        m=$OUT/mts.exr g=$OUT/gilab.exr
+        rm -f "$m" "$g"
+        tm=$(cd "$(dirname "$scene")" && LD_LIBRARY_PATH=$MTS seconds "$MTS/mitsuba" -q \
+            -p "$THREADS" -D integrator="$integ" -D spp="$SPP" -o "$m" "$scene")
+        [ -f "$m" ] || { echo "Mitsuba wrote no image for $name" >&2; exit 1; }
+        tg=$(seconds "$GILAB" render "$scene" -D integrator="$integ" -D spp="$SPP" \
+            --allow-unused --threads "$THREADS" -q --no-png -o "$g")
+        if [ -n "$ref" ]; then
+            em=$("$GILAB" diff "$m" "$ref" | awk '{print $2}')
+            eg=$("$GILAB" diff "$g" "$ref" | awk '{print $2}')
+        else
+            em="-"
+            eg=$("$GILAB" diff "$g" "$m" | awk '{print $2 " (bias " $6 ")"}')
+        fi
+        T_MTS[$name]+="$tm " T_GL[$name]+="$tg "
+        ERR_MTS[$name]=$em ERR_GL[$name]=$eg
+        printf "round %d  %-22s Mitsuba %7.2f s   gilab %7.2f s   speed-up %5.2fx\n" \
+            "$round" "$name" "$tm" "$tg" "$(echo "$tm $tg" | awk '{print $1 / $2}')"
+    done
+done
+
+echo
+echo "summary (wall seconds over the rounds; speed-up = Mitsuba's time / gilab's, per round)"
+printf "  %-22s %-16s %-16s %-13s %s\n" case Mitsuba gilab speed-up "relMSE Mitsuba / gilab"
+for c in "${CASES[@]}"; do
+    IFS='|' read -r name _ _ ref <<<"$c"
+    read -ra a <<<"${T_MTS[$name]}"
+    read -ra b <<<"${T_GL[$name]}"
+    range() { printf '%s\n' "$@" | sort -n | awk 'NR==1{lo=$1} {hi=$1} END{printf "%.2f-%.2f", lo, hi}'; }
+    ratios=$(for i in "${!a[@]}"; do echo "${a[$i]} ${b[$i]}" | awk '{print $1 / $2}'; done)
+    printf "  %-22s %-16s %-16s %-13s %s / %s\n" "$name" "$(range "${a[@]}")" "$(range "${b[@]}")" \
+        "$(range $ratios)x" "${ERR_MTS[$name]}" "${ERR_GL[$name]}"
+done
+
+echo
+echo "gilab thread scaling (peer-cbox, $SPP spp; render seconds as gilab reports them, without"
+echo "start-up: with 1 thread / with $THREADS)"
+render_seconds() { # integrator threads
+    "$GILAB" render "$CBOX" -D integrator="$1" --allow-unused --threads "$2" --no-png \
+        -o "$OUT/t.exr" 2>&1 | sed -n 's/.* spp in \([0-9.]*\) s.*/\1/p'
+}
+for integ in path bdpt; do
+    t1=$(render_seconds $integ 1)
+    tn=$(render_seconds $integ "$THREADS")
+    printf "  %-6s 1 thread %6.2f s   %d threads %6.2f s   scaling %.2fx\n" "$integ" "$t1" \
+        "$THREADS" "$tn" "$(echo "$t1 $tn" | awk '{print $1 / $2}')"
+done
+
+if [ -x "$BUILD/bench/gilab_bench" ]; then
+    echo
+    echo "ray queries against raw Embree, for the next machine (gilab_bench)"
+    "$BUILD/bench/gilab_bench" | sed 's/^/  /'
+fi
