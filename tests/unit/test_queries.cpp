@@ -3,6 +3,7 @@
 // bound covers the exact point at its barycentrics.
 #include "render/accel.hpp"
 #include "render/geometry.hpp"
+#include "render/ray_kernels.hpp"
 #include "scene_helpers.hpp"
 
 #include <random>
@@ -36,6 +37,7 @@ bool expect_same(const gl_hit& a, const gl_hit& b) {
 TEST(Queries, SingleBatchedAndCoherentHitsAgree) {
     Scene s = box();
     Accel accel(s);
+    accel.set_kernels(RayKernels{}); // streams, whichever kernel this CPU was measured to prefer
     std::mt19937 rng(3);
     std::uniform_real_distribution<float> u(-1.f, 1.f);
     // a fan of rays from one point (coherent) followed by rays from anywhere (incoherent)
@@ -74,6 +76,7 @@ TEST(Queries, SingleBatchedAndCoherentHitsAgree) {
 TEST(Queries, BatchedOcclusionAgreesWithSingle) {
     Scene s = box();
     Accel accel(s);
+    accel.set_kernels(RayKernels{}); // streams, whichever kernel this CPU was measured to prefer
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(-0.95f, 0.95f);
     std::vector<gl_ray> segments; // between points anywhere in the room
@@ -106,6 +109,7 @@ TEST(Queries, BatchedHitsOnSpheresAlone) {
         <shape type="sphere"><point name="center" x="0.5" y="0" z="0"/>
             <float name="radius" value="0.25"/></shape>)"));
     Accel accel(s);
+    accel.set_kernels(RayKernels{}); // streams, whichever kernel this CPU was measured to prefer
     std::mt19937 rng(4);
     std::uniform_real_distribution<float> u(-1.f, 1.f);
     std::vector<gl_ray> rays;
@@ -156,4 +160,43 @@ TEST(Queries, ErrorBoundCoversTheExactPoint) {
             }
         }
     }
+}
+
+// Rays from inside a closed, rotated cube aimed exactly at its triangles' edges (diagonals
+// included): Embree's default traversal lets some pass between the two triangles of an edge,
+// its robust mode (Mitsuba 3's embree_use_robust_intersections) none. Random directions do not
+// find the gap (none in 2e7 when this was written), which is why robust mode is not gilab's
+// default; the scene switch must reach Embree, which the first count proves.
+TEST(Queries, RobustModeIsWatertightAtSharedEdges) {
+    auto escaped = [](bool robust) {
+        Scene s = load_str(scene3(std::string(robust ? "<boolean name=\"embree_use_robust_"
+                                                       "intersections\" value=\"true\"/>"
+                                                     : "") +
+                                  R"(<shape type="cube"><transform name="to_world">
+                                       <scale x="0.7" y="0.9" z="0.8"/><rotate y="1" angle="17"/>
+                                       <rotate x="1" angle="31"/><translate x="0.1" y="0.2"/>
+                                     </transform></shape>)"));
+        EXPECT_EQ(s.robust_intersections, robust);
+        Accel accel(s);
+        const Mesh& m = s.shapes.at(0).mesh;
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<float> u(0.f, 1.f);
+        int count = 0;
+        for (int i = 0; i < 200000; ++i) {
+            const glm::uvec3& t = m.tris[rng() % m.tris.size()];
+            int e = int(rng() % 3);
+            Vec3 a = m.p[t[e]], b = m.p[t[(e + 1) % 3]];
+            Vec3 target = glm::mix(a, b, u(rng));
+            Vec3 o =
+                Vec3(0.1f, 0.2f, 0.f) + 0.3f * Vec3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f);
+            gl_hit h;
+            if (!accel.intersect({to_gl(o), to_gl(target - o), 0.f, kInfinity}, h)) ++count;
+        }
+        return count;
+    };
+    int fast = escaped(false), robust = escaped(true);
+    std::printf("edge-aimed rays escaping a closed cube: %d of 200000 by default, %d robust\n",
+                fast, robust);
+    EXPECT_GT(fast, 0);
+    EXPECT_EQ(robust, 0);
 }

@@ -1,6 +1,7 @@
 #include "accel.hpp"
 
 #include "render/geometry.hpp"
+#include "render/ray_kernels.hpp"
 
 #include "util/error.hpp"
 
@@ -51,6 +52,7 @@ struct Accel::Impl {
     TriangleTable triangles;
     std::vector<size_t> first_triangle;       // per shape: its records' offset in `triangles`
     std::vector<size_t> proto_first_triangle; // per prototype: the same
+    RayKernels kernels;                       // measured on this scene once it is built
 
     // The records of the triangles a hit on `s` refers to: its own, or its prototype's.
     const TriangleRecord* records(const Scene& sc, uint32_t shape) const {
@@ -97,10 +99,10 @@ RTCGeometry make_geometry(RTCDevice device, const Shape& s, TriangleRecord* recs
     return g;
 }
 
-RTCScene new_scene(RTCDevice device) {
+RTCScene new_scene(RTCDevice device, bool robust) {
     RTCScene sc = rtcNewScene(device);
     rtcSetSceneBuildQuality(sc, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(sc, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneFlags(sc, robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
     return sc;
 }
 
@@ -120,7 +122,7 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
             return true;
         },
         &impl_->embree_bytes);
-    impl_->scene = new_scene(impl_->device);
+    impl_->scene = new_scene(impl_->device, scene.robust_intersections);
     size_t total = 0;
     for (const Shape& s : scene.shapes) {
         impl_->first_triangle.push_back(total);
@@ -133,7 +135,7 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
     impl_->triangles.allocate(total);
     // Each group's geometry is built once, in its own space.
     for (const std::vector<int>& members : scene.groups) {
-        RTCScene gs = new_scene(impl_->device);
+        RTCScene gs = new_scene(impl_->device, scene.robust_intersections);
         std::vector<uint32_t> to_member;
         for (size_t k = 0; k < members.size(); ++k) {
             size_t proto = size_t(members[k]);
@@ -172,7 +174,11 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
     RTCError err = rtcGetDeviceError(impl_->device);
     if (err != RTC_ERROR_NONE)
         throw Error("Embree could not build the scene (error " + std::to_string(int(err)) + ")");
+    impl_->kernels = measure_ray_kernels(impl_->scene, scene);
 }
+
+const RayKernels& Accel::kernels() const { return impl_->kernels; }
+void Accel::set_kernels(const RayKernels& k) { impl_->kernels = k; }
 
 Accel::~Accel() {
     if (impl_->scene) rtcReleaseScene(impl_->scene);
@@ -307,15 +313,11 @@ bool Accel::occluded(Vec3 org, Vec3 dir, float tmax) const {
     return r.tfar < 0.f;
 }
 
-// Embree's stream queries pay off from a few dozen rays; below that they cost more than the same
-// rays traced one by one (incoherent occlusion rays in batches of 4: 0.6 of the one-by-one
-// rate, 0.9 in batches of 16, even at 32, 1.2 at 64), and bdpt's connections of one sample
-// come in batches of a few.
-constexpr uint32_t kMinStream = 32;
-
 void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n,
                         bool coherent) const {
-    constexpr uint32_t kChunk = 64;
+    constexpr uint32_t kChunk = RayKernels::kChunk;
+    const bool stream =
+        coherent ? impl_->kernels.stream_coherent : impl_->kernels.stream_incoherent;
     RTCRayHit rh[kChunk];
     for (uint32_t base = 0; base < n; base += kChunk) {
         uint32_t m = std::min(kChunk, n - base);
@@ -325,7 +327,7 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
         rtcInitIntersectContext(&ctx);
         ctx.flags =
             coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        if (m < kMinStream) {
+        if (!stream || m < RayKernels::kMinStream) {
             for (uint32_t i = 0; i < m; ++i)
                 rtcIntersect1(impl_->scene, &ctx, &rh[i]);
         } else {
@@ -352,7 +354,7 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
 }
 
 void Accel::occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const {
-    constexpr uint32_t kChunk = 64;
+    constexpr uint32_t kChunk = RayKernels::kChunk;
     RTCRay r[kChunk];
     for (uint32_t base = 0; base < n; base += kChunk) {
         uint32_t m = std::min(kChunk, n - base);
@@ -364,7 +366,7 @@ void Accel::occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const 
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        if (m < kMinStream) {
+        if (!impl_->kernels.stream_occlusion || m < RayKernels::kMinStream) {
             for (uint32_t i = 0; i < m; ++i)
                 rtcOccluded1(impl_->scene, &ctx, &r[i]);
         } else {

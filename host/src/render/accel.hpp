@@ -10,6 +10,8 @@
 
 namespace gilab {
 
+struct RayKernels;
+
 class Accel {
   public:
     explicit Accel(const Scene& scene);
@@ -30,6 +32,11 @@ class Accel {
 
     // Bytes held for ray queries: Embree's (by its memory monitor) and the triangle records.
     size_t memory_bytes() const;
+
+    // Whether batches go to Embree's stream kernels, as measured when the scene was built;
+    // set_kernels overrides the measurement (tests of both kernels).
+    const RayKernels& kernels() const;
+    void set_kernels(const RayKernels& k);
 
     // Raw Embree handles, for the benchmark that compares against rtcIntersect1.
     void* raw_scene() const;

@@ -2,6 +2,7 @@
 
 #include "render/accel.hpp"
 #include "render/context.hpp"
+#include "render/ray_kernels.hpp"
 #include "render/sampler.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
@@ -224,6 +225,7 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
                   : "; the first: " + res.nonfinite_samples.front() + " (--debug-nan lists more)"));
     }
     res.stats = ctx.stats;
+    res.ray_kernels = accel_->kernels().describe();
     res.aux = film.develop_aux(std::max<uint32_t>(done, 1));
     return res;
 }

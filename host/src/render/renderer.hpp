@@ -37,6 +37,7 @@ struct RenderResult {
     std::map<std::string, double> stats;        // reported by the integrator
     std::vector<std::pair<std::string, std::string>> params; // effective integrator parameters
     std::string integrator;
+    std::string ray_kernels; // which Embree kernels the batches went to (RayKernels::describe)
     std::vector<std::pair<std::string, Image>> aux; // auxiliary images by name
 };
 

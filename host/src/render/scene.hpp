@@ -141,6 +141,9 @@ struct Scene {
     Distribution1D shape_area; // for area-uniform points on all surfaces
     std::vector<int> infinite_emitters;
     bool has_mesh_attributes = false; // some mesh has PLY colours (finalize)
+    // Embree's robust traversal (Mitsuba 3's embree_use_robust_intersections, default off):
+    // no ray passes between two triangles that share an edge, at about 15 % of a render's time
+    bool robust_intersections = false;
 
     Vec3 bounds_center() const { return 0.5f * (bounds_lo + bounds_hi); }
     float bounds_radius() const { return 0.5f * glm::length(bounds_hi - bounds_lo); }

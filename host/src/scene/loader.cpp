@@ -72,11 +72,16 @@ void Loader::run() {
             build_emitter(c, -1);
         } else if (c.tag == "bsdf" || c.tag == "texture") {
             continue; // built on reference
+        } else if (c.tag == "boolean" &&
+                   c.attr_or("name", "") == "embree_use_robust_intersections") {
+            // Mitsuba 3's switch for Embree's robust mode: watertight at shared edges, slower
+            scene_.robust_intersections = parse_bool(c.attr("value"), c.loc);
         } else {
             throw SceneError(c.loc,
                              "unknown element <" + c.tag +
                                  "> in <scene>; expected integrator, "
-                                 "sensor, shape, emitter, bsdf, texture, include, default or path");
+                                 "sensor, shape, emitter, bsdf, texture, include, default, path or "
+                                 "<boolean name=\"embree_use_robust_intersections\">");
         }
     }
     if (opts_.integrator) scene_.integrator = parse_integrator_spec(*opts_.integrator);
