@@ -9,7 +9,8 @@ file(GLOB GILAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/
 add_executable(gilab_tests ${GILAB_TEST_SOURCES})
 # plugin/ too: the MIS tests exercise bdpt/mis_weight.hpp on synthetic paths
 target_include_directories(gilab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/plugin)
-target_link_libraries(gilab_tests PRIVATE gilab_host GTest::gtest_main)
+target_link_libraries(gilab_tests PRIVATE gilab_host OpenImageIO::OpenImageIO
+  OpenColorIO::OpenColorIO GTest::gtest_main)
 target_compile_definitions(gilab_tests PRIVATE
   GILAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
   GILAB_BINARY="$<TARGET_FILE:gilab>"

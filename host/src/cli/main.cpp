@@ -9,6 +9,7 @@
 #include "scene/loader.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+#include "util/parallel.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -105,6 +106,11 @@ void write_outputs(const std::string& base, const RenderResult& r, const Scene& 
     }
 }
 
+bool user_display(const DisplayOptions& d) {
+    const char* env = std::getenv("OCIO");
+    return !d.config.empty() || !d.display.empty() || !d.view.empty() || (env && *env);
+}
+
 // The scene-loading options of render and animate, with the given -D values.
 LoadOptions load_options(const RenderArgs& a, std::map<std::string, std::string> defines) {
     LoadOptions lo;
@@ -124,6 +130,12 @@ int cmd_render(const RenderArgs& a) {
 
     PluginRegistry plugins;
     plugins.find_or_load(scene.integrator.type, PluginRegistry::search_path(a.plugin_paths));
+    // OIIO loads while the scene renders. Its 260 libraries hold the dynamic loader's lock
+    // for 0.3 s, so what else loads libraries goes first: the plugin, and TBB, which opens
+    // tbbmalloc and its thread-pool library on its first parallel loop. (A scene with textures
+    // has loaded OIIO already.)
+    parallel_for_chunks(2, 0, [](size_t, size_t) {});
+    start_loading_image_io();
 
     std::string out = a.output.empty() ? fs::path(a.scene).stem().string() + ".exr" : a.output;
     { // Refuse an unwritable output before spending the render time.
@@ -135,7 +147,9 @@ int cmd_render(const RenderArgs& a) {
             throw Error("cannot write into the output folder of '" + out + "'");
     }
 
-    if (!a.no_png) check_display(a.display); // a bad display must not cost the render
+    // A display the user chose must be usable before the render is spent on it; gilab's own
+    // config is checked when the image is written, not to wait for OCIO here.
+    if (!a.no_png && user_display(a.display)) check_display(a.display);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     RenderOptions ro;

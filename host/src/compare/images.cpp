@@ -1,11 +1,9 @@
-// The report's pictures that OIIO draws: false-colour error maps and the labelled contact sheet.
+// The report's pictures: false-colour error maps and the labelled contact sheet (OIIO's colour
+// map, resampling and text, through the image I/O module).
 #include "compare/report.hpp"
 
-#include "util/error.hpp"
+#include "io/image_io.hpp"
 #include "util/log.hpp"
-
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include <cmath>
 #include <filesystem>
@@ -15,30 +13,8 @@ namespace fs = std::filesystem;
 
 namespace gilab {
 
-namespace {
-
-Image from_buf(const OIIO::ImageBuf& b) {
-    Image img;
-    img.width = b.spec().width;
-    img.height = b.spec().height;
-    img.channels = 3;
-    img.data.resize(size_t(img.width) * img.height * 3);
-    b.get_pixels(OIIO::ROI(0, img.width, 0, img.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
-                 img.data.data());
-    return img;
-}
-
-OIIO::ImageBuf to_buf(const Image& img) {
-    OIIO::ImageBuf b(OIIO::ImageSpec(img.width, img.height, 3, OIIO::TypeDesc::FLOAT));
-    b.set_pixels(OIIO::ROI(0, img.width, 0, img.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
-                 img.data.data());
-    return b;
-}
-
-} // namespace
-
 void write_error_image(const std::string& path, const Image& img, const Image& ref) {
-    OIIO::ImageBuf level(OIIO::ImageSpec(img.width, img.height, 1, OIIO::TypeDesc::FLOAT));
+    Image level{img.width, img.height, 1, std::vector<float>(size_t(img.width) * img.height)};
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
             double e = 0;
@@ -47,12 +23,10 @@ void write_error_image(const std::string& path, const Image& img, const Image& r
                 double d = std::isfinite(a) && std::isfinite(r) ? a - r : 1e3;
                 e += d * d / (r * r + kRelMseEpsilon) / 3.0;
             }
-            float v = float(std::clamp((std::log10(std::max(e, 1e-12)) + 4.0) / 4.0, 0.0, 1.0));
-            level.setpixel(x, y, &v, 1);
+            *level.at(x, y) =
+                float(std::clamp((std::log10(std::max(e, 1e-12)) + 4.0) / 4.0, 0.0, 1.0));
         }
-    OIIO::ImageBuf coloured = OIIO::ImageBufAlgo::color_map(level, 0, "inferno");
-    if (coloured.has_error()) throw Error("false-colour map: " + coloured.geterror());
-    write_display_referred(path, from_buf(coloured));
+    write_display_referred(path, color_map(level, "inferno"));
 }
 
 // Greedy word wrap to lines of at most `width` characters.
@@ -99,14 +73,14 @@ void write_contact_sheet(const std::string& dir, const CompareReport& report) {
         lines = std::max(lines, l.size());
     int cols = int(labels.size());
     int width = cols * (tw + pad) + pad, height = 2 * th + 3 * pad + int(lines) * line_h + pad;
-    OIIO::ImageBuf sheet(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
-    const float bg[3] = {0.12f, 0.12f, 0.12f};
-    OIIO::ImageBufAlgo::fill(sheet, bg);
+    Image sheet{width, height, 3, std::vector<float>(size_t(width) * height * 3, 0.12f)};
     auto place = [&](const std::string& file, int col, int row) {
-        OIIO::ImageBuf src = to_buf(read_image(file));
-        OIIO::ImageBuf small = OIIO::ImageBufAlgo::resize(src, "", 0.f, OIIO::ROI(0, tw, 0, th));
-        OIIO::ImageBufAlgo::paste(sheet, pad + col * (tw + pad), pad + row * (th + pad), 0, 0,
-                                  small);
+        Image small = resize_image(read_image(file), tw, th);
+        int x0 = pad + col * (tw + pad), y0 = pad + row * (th + pad);
+        for (int y = 0; y < small.height && y0 + y < height; ++y)
+            for (int x = 0; x < small.width && x0 + x < width; ++x)
+                for (int c = 0; c < 3; ++c)
+                    sheet.at(x0 + x, y0 + y)[c] = small.at(x, y)[c];
     };
     bool text_ok = true;
     place((d / "reference.png").string(), 0, 0);
@@ -114,16 +88,13 @@ void write_contact_sheet(const std::string& dir, const CompareReport& report) {
         place((d / "images" / (shown[i]->id + ".png")).string(), int(i) + 1, 0);
         place((d / "errors" / (shown[i]->id + ".png")).string(), int(i) + 1, 1);
     }
-    const float white[3] = {0.95f, 0.95f, 0.95f};
     for (int c = 0; c < cols; ++c)
-        for (size_t k = 0; k < labels[size_t(c)].size(); ++k) {
+        for (size_t k = 0; k < labels[size_t(c)].size() && text_ok; ++k) {
             int x = pad + c * (tw + pad), y = 2 * th + 3 * pad + 10 + int(k) * line_h;
-            if (!OIIO::ImageBufAlgo::render_text(sheet, x, y, labels[size_t(c)][k], font,
-                                                 "DejaVuSans", white))
-                text_ok = false;
+            text_ok = draw_text(sheet, x, y, labels[size_t(c)][k], font, Color(0.95f));
         }
     if (!text_ok) warn("compare: the contact sheet has no labels (no DejaVuSans font found)");
-    write_display_referred((d / "contact.png").string(), from_buf(sheet));
+    write_display_referred((d / "contact.png").string(), sheet);
 }
 
 } // namespace gilab

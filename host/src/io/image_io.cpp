@@ -1,111 +1,88 @@
-#include "image_io.hpp"
+// The host's side of image I/O: finds and loads the module that links OIIO and OCIO, on a
+// helper thread started at the beginning of main(), and forwards every call to it.
+#include "io/image_io.hpp"
+#include "io/image_io_module.hpp"
 
 #include "scene/spectrum.hpp"
 #include "util/error.hpp"
 
-#include <OpenColorIO/OpenColorIO.h>
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 
-#include <unistd.h>
-
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
+#include <future>
+#include <mutex>
 
 namespace fs = std::filesystem;
-namespace OCIO = OCIO_NAMESPACE;
 
 namespace gilab {
 
 namespace {
 
-std::string lower_ext(const std::string& path) {
-    std::string e = fs::path(path).extension().string();
-    for (char& c : e)
-        c = char(std::tolower(static_cast<unsigned char>(c)));
-    return e;
+constexpr const char* kModuleFile = "libgilab-image-io.so";
+
+// Next to the executable (the build tree's gilab), in the installed lib/gilab, or where this
+// build put it (tests and benchmarks, which live in other folders of the build tree).
+std::vector<std::string> module_candidates() {
+    std::vector<std::string> c;
+    std::error_code ec;
+    fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        c.push_back((exe.parent_path() / kModuleFile).string());
+        c.push_back((exe.parent_path() / ".." / "lib" / "gilab" / kModuleFile).string());
+    }
+#ifdef GILAB_IMAGE_IO_MODULE_PATH
+    c.push_back(GILAB_IMAGE_IO_MODULE_PATH);
+#endif
+    return c;
 }
 
-// Writes through OIIO into a temporary file next to `path`, then renames it over `path`.
-void write_atomic(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc src_type,
-                  const void* pixels) {
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw Error("cannot write '" + path + "': " + OIIO::geterror());
-    std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-    if (!out->open(tmp, spec)) {
-        std::string why = out->geterror();
-        std::remove(tmp.c_str());
-        throw Error("cannot write '" + path + "': " + why);
+const ImageIoModule* load_module() {
+    std::string tried, why;
+    for (const std::string& path : module_candidates()) {
+        std::error_code ec;
+        if (!fs::exists(path, ec)) {
+            tried += (tried.empty() ? "" : ", ") + path;
+            continue;
+        }
+        void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (!h) throw Error("cannot load gilab's image I/O module '" + path + "': " + dlerror());
+        auto get = reinterpret_cast<const ImageIoModule* (*)()>(dlsym(h, "gilab_image_io_module"));
+        const ImageIoModule* m = get ? get() : nullptr;
+        if (!m || m->version != kImageIoModuleVersion)
+            throw Error("'" + path + "' is not this build's image I/O module");
+        return m; // never unloaded: OIIO keeps threads and caches until exit
     }
-    bool ok = out->write_image(src_type, pixels) && out->close();
-    if (!ok) {
-        std::string why = out->geterror();
-        std::remove(tmp.c_str());
-        throw Error("cannot write '" + path + "': " + why);
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw Error("cannot move the finished image into '" + path + "': " + ec.message());
-    }
+    throw Error("gilab's image I/O module (" + std::string(kModuleFile) +
+                ") is missing; looked for " + tried);
 }
 
-std::string exe_dir() {
-    std::error_code ec;
-    fs::path p = fs::read_symlink("/proc/self/exe", ec);
-    return ec ? std::string(".") : p.parent_path().string();
+std::once_flag g_started;
+std::shared_future<const ImageIoModule*> g_module;
+
+const ImageIoModule& io() {
+    start_loading_image_io();
+    return *g_module.get(); // rethrows the loader's error to every caller
 }
 
 } // namespace
 
-bool is_display_format(const std::string& path) {
-    std::string e = lower_ext(path);
-    return e == ".png" || e == ".jpg" || e == ".jpeg";
-}
-
-std::string default_ocio_config() {
-    fs::path dir = exe_dir();
-    for (fs::path c :
-         {dir / "ocio" / "config.ocio", dir / ".." / "share" / "gilab" / "ocio" / "config.ocio",
-          dir / ".." / "ocio" / "config.ocio"}) {
-        std::error_code ec;
-        if (fs::exists(c, ec)) return c.lexically_normal().string();
-    }
-#ifdef GILAB_SOURCE_OCIO_CONFIG
-    return GILAB_SOURCE_OCIO_CONFIG;
-#else
-    return "";
-#endif
+void start_loading_image_io() {
+    std::call_once(g_started,
+                   [] { g_module = std::async(std::launch::async, load_module).share(); });
 }
 
 Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& loc) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec))
-        throw SceneError(loc, "texture file '" + path + "' does not exist or is not a file");
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw SceneError(loc, "cannot read texture '" + path + "': " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||
-        double(spec.width) * spec.height > double(1 << 28))
-        throw SceneError(loc, "texture '" + path + "' has unusable dimensions");
-    int nch = spec.nchannels;
-    std::vector<float> px(size_t(spec.width) * spec.height * nch);
-    bool srgb =
-        !raw && (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
-    if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, px.data()))
-        throw SceneError(loc, "cannot read texture '" + path + "': " + in->geterror());
-    in->close();
+    TexturePixels px = io().read_texture(path, loc);
     Texture t;
     t.kind = Texture::Kind::Bitmap;
-    t.width = spec.width;
-    t.height = spec.height;
+    t.width = px.width;
+    t.height = px.height;
     t.pixels.resize(size_t(t.width) * t.height);
+    bool srgb = px.srgb && !raw;
     Color sum(0.f);
     for (size_t i = 0; i < t.pixels.size(); ++i) {
-        const float* p = &px[i * nch];
-        Color c = nch >= 3 ? Color(p[0], p[1], p[2]) : Color(p[0]);
+        const float* p = &px.data[i * size_t(px.channels)];
+        Color c = px.channels >= 3 ? Color(p[0], p[1], p[2]) : Color(p[0]);
         if (srgb) c = Color(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z));
         if (!is_finite(c))
             throw SceneError(loc, "texture '" + path + "' contains non-finite values");
@@ -116,120 +93,33 @@ Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& l
     return t;
 }
 
-void write_exr(const std::string& path, const Image& img, const ExrOptions& opts) {
-    int nch = opts.channels == "luminance" ? 1 : opts.channels == "rgba" ? 4 : 3;
-    std::vector<float> data(size_t(img.width) * img.height * nch);
-    for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
-        const float* s = &img.data[i * img.channels];
-        float* d = &data[i * nch];
-        auto clean = [](float v) { return std::isfinite(v) ? v : 0.f; };
-        if (nch == 1)
-            d[0] = clean(luminance(Color(s[0], s[1], s[2])));
-        else {
-            for (int c = 0; c < 3; ++c)
-                d[c] = clean(s[c]);
-            if (nch == 4) d[3] = 1.f;
-        }
-    }
-    OIIO::ImageSpec spec(img.width, img.height, nch,
-                         opts.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    if (nch == 1) spec.channelnames = {"Y"};
-    static const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
-    spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), rec709);
-    spec.attribute("compression", "zip");
-    for (const auto& [k, v] : opts.metadata)
-        spec.attribute("gilab:" + k, v);
-    write_atomic(path, spec, OIIO::TypeDesc::FLOAT, data.data());
-}
-
-namespace {
-// The CPU processor for the options' display and view; errors name what is missing.
-OCIO::ConstCPUProcessorRcPtr display_processor(const DisplayOptions& opts) {
-    std::string cfg_path = opts.config;
-    if (cfg_path.empty()) {
-        const char* env = std::getenv("OCIO");
-        cfg_path = env && *env ? env : default_ocio_config();
-    }
-    if (cfg_path.empty()) throw Error("no OCIO config: set $OCIO or pass --ocio-config");
-    try {
-        OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(cfg_path.c_str());
-        std::string display = opts.display.empty() ? config->getDefaultDisplay() : opts.display;
-        bool found = false;
-        for (int i = 0; i < config->getNumDisplays(); ++i)
-            found = found || display == config->getDisplay(i);
-        if (!found) throw Error("OCIO config '" + cfg_path + "' has no display '" + display + "'");
-        std::string view = opts.view.empty() ? config->getDefaultView(display.c_str()) : opts.view;
-        found = false;
-        for (int i = 0; i < config->getNumViews(display.c_str()); ++i)
-            found = found || view == config->getView(display.c_str(), i);
-        if (!found) throw Error("OCIO display '" + display + "' has no view '" + view + "'");
-        auto t = OCIO::DisplayViewTransform::Create();
-        t->setSrc(OCIO::ROLE_SCENE_LINEAR);
-        t->setDisplay(display.c_str());
-        t->setView(view.c_str());
-        return config->getProcessor(t)->getDefaultCPUProcessor();
-    } catch (const OCIO::Exception& e) {
-        throw Error("OCIO (" + cfg_path + "): " + e.what());
-    }
-}
-} // namespace
-
-void check_display(const DisplayOptions& opts) { display_processor(opts); }
-
-void write_display(const std::string& path, const Image& img, const DisplayOptions& opts) {
-    OCIO::ConstCPUProcessorRcPtr cpu = display_processor(opts);
-    std::vector<float> px(size_t(img.width) * img.height * 3);
-    float scale = std::exp2(opts.exposure);
-    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
-        for (int c = 0; c < 3; ++c) {
-            float v = img.data[i * img.channels + c] * scale;
-            px[i * 3 + c] = std::isfinite(v) ? v : 0.f;
-        }
-    try {
-        OCIO::PackedImageDesc desc(px.data(), img.width, img.height, 3);
-        cpu->apply(desc);
-    } catch (const OCIO::Exception& e) {
-        throw Error(std::string("OCIO: ") + e.what());
-    }
-    Image encoded{img.width, img.height, 3, std::move(px)};
-    write_display_referred(path, encoded);
-}
-
-void write_display_referred(const std::string& path, const Image& img) {
-    std::vector<unsigned char> bytes(size_t(img.width) * img.height * 3);
-    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
-        for (int c = 0; c < 3; ++c) {
-            float v = img.data[i * img.channels + std::min(c, img.channels - 1)];
-            v = std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 0.f;
-            bytes[i * 3 + c] = static_cast<unsigned char>(std::lround(v * 255.f));
-        }
-    OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    write_atomic(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+bool is_display_format(const std::string& path) {
+    std::string e = fs::path(path).extension().string();
+    for (char& c : e)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e == ".png" || e == ".jpg" || e == ".jpeg";
 }
 
 Image read_image(const std::string& path, std::map<std::string, std::string>* metadata) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw Error("cannot read '" + path + "': " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (metadata)
-        for (const OIIO::ParamValue& pv : spec.extra_attribs) {
-            std::string name = pv.name().string();
-            if (name.rfind("gilab:", 0) == 0 && pv.type() == OIIO::TypeDesc::STRING)
-                (*metadata)[name.substr(6)] = pv.get_string();
-        }
-    Image img;
-    img.width = spec.width;
-    img.height = spec.height;
-    img.channels = 3;
-    std::vector<float> px(size_t(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
-        throw Error("cannot read '" + path + "': " + in->geterror());
-    img.data.resize(size_t(img.width) * img.height * 3);
-    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
-        for (int c = 0; c < 3; ++c)
-            img.data[i * 3 + c] = px[i * spec.nchannels + std::min(c, spec.nchannels - 1)];
-    return img;
+    return io().read_image(path, metadata);
+}
+void write_exr(const std::string& path, const Image& img, const ExrOptions& opts) {
+    io().write_exr(path, img, opts);
+}
+void check_display(const DisplayOptions& opts) { io().check_display(opts); }
+void write_display(const std::string& path, const Image& img, const DisplayOptions& opts) {
+    io().write_display(path, img, opts);
+}
+void write_display_referred(const std::string& path, const Image& img) {
+    io().write_display_referred(path, img);
+}
+std::string default_ocio_config() { return io().default_ocio_config(); }
+Image color_map(const Image& levels, const std::string& map) { return io().color_map(levels, map); }
+Image resize_image(const Image& img, int width, int height) {
+    return io().resize(img, width, height);
+}
+bool draw_text(Image& img, int x, int y, const std::string& text, int size, Color color) {
+    return io().draw_text(img, x, y, text, size, color);
 }
 
 } // namespace gilab

@@ -1,33 +1,24 @@
 // Image files through OpenImageIO; display images through an OpenColorIO view transform.
 // Every write goes to a temporary file in the target's folder and is renamed into place, so a
 // failure never leaves a half-written file or replaces an earlier result.
+// The work is done by the image I/O module (io/image_io_module.hpp), loaded on first use or
+// ahead of it by start_loading_image_io(); each function here waits for it.
 #pragma once
 
-#include "render/film.hpp"
+#include "io/image_types.hpp"
 #include "render/scene.hpp"
 
-#include <map>
-#include <string>
-
 namespace gilab {
+
+// Starts loading the image I/O module on a helper thread (call it first thing in main).
+void start_loading_image_io();
 
 // Texture from an image file; 8-bit data is sRGB-decoded unless raw.
 Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& loc);
 
-// Linear image with metadata (string attributes "gilab:<key>").
-struct ExrOptions {
-    bool half = true;
-    std::string channels = "rgb"; // rgb, rgba, luminance
-    std::map<std::string, std::string> metadata;
-};
+// Linear EXR of `img` with the options' channels, precision and metadata.
 void write_exr(const std::string& path, const Image& img, const ExrOptions& opts);
 
-struct DisplayOptions {
-    std::string config;   // path of an OCIO config; empty: $OCIO, else the one installed with gilab
-    std::string display;  // empty: the config's default
-    std::string view;     // empty: the display's default
-    float exposure = 0.f; // stops
-};
 // Throws when the config, display or view cannot be used: checked before rendering.
 void check_display(const DisplayOptions& opts);
 // PNG or JPEG (by extension), scene-linear -> display through OCIO, 8 bits.
@@ -45,5 +36,12 @@ Image read_image(const std::string& path, std::map<std::string, std::string>* me
 
 // 8-bit PNG of values already display-referred (sRGB-encoded, in [0, 1]); no OCIO.
 void write_display_referred(const std::string& path, const Image& img);
+
+// For the compare report: a one-channel image of values in [0, 1] through a colour map of
+// OIIO's ("inferno", ...); an image resampled to width x height; text drawn in DejaVuSans
+// (false when no such font is installed).
+Image color_map(const Image& levels, const std::string& map);
+Image resize_image(const Image& img, int width, int height);
+bool draw_text(Image& img, int x, int y, const std::string& text, int size, Color color);
 
 } // namespace gilab
