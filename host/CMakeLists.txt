@@ -14,7 +14,9 @@ target_compile_definitions(gilab_image_io PRIVATE
 set_target_properties(gilab_image_io PROPERTIES OUTPUT_NAME gilab-image-io
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
-target_link_options(gilab_image_io PRIVATE -Wl,--no-undefined)
+if(NOT GILAB_SANITIZE AND NOT GILAB_FUZZ) # sanitizer runtimes come from the executable
+  target_link_options(gilab_image_io PRIVATE -Wl,--no-undefined)
+endif()
 
 # Everything but the CLI, so that tests and benchmarks use the very same host.
 add_library(gilab_host STATIC ${GILAB_HOST_SOURCES})
