@@ -42,8 +42,8 @@ echo "peer-mitsuba06: $(date -u +%F), $(lscpu | sed -n 's/^Model name: *//p' | h
     "$(nproc) cores, $THREADS threads, $SPP spp, $ROUNDS rounds"
 echo "gilab $(git -C "$HERE" rev-parse --short HEAD 2>/dev/null || echo '?'), Mitsuba" \
     "$(git -C "$MTS/.." rev-parse --short HEAD 2>/dev/null || echo '?')"
-"$GILAB" render "$CBOX" --allow-unused --spp 1 -o "$OUT/choice.exr" --no-png 2>&1 |
-    grep -i "chose\|choice" || true
+echo "gilab's $("$GILAB" render "$CBOX" --allow-unused --spp 1 -o "$OUT/choice.exr" --no-png 2>&1 |
+    grep -o 'ray batches.*')"
 
 # name|scene file|integrator|reference (empty: Mitsuba's image is the reference)
 CASES=(

@@ -101,9 +101,9 @@ TEST(Queries, BatchedOcclusionAgreesWithSingle) {
 }
 
 // A scene of spheres alone has no triangle records: batched queries must not look for any
-// (under UBSan, binding a record reference into the empty table fails this test). Embree's
-// sphere test rounds differently in its packet and single-ray kernels: the hits agree to a
-// few ulps, not bit for bit as on triangles.
+// (under UBSan, binding a record reference into the empty table fails this test). Spheres are
+// gilab's own user geometry, one test for every kernel: the hits agree bit for bit, as on
+// triangles (Embree's built-in spheres rounded differently in packets).
 TEST(Queries, BatchedHitsOnSpheresAlone) {
     Scene s = load_str(scene3(R"(<shape type="sphere"><float name="radius" value="2"/></shape>
         <shape type="sphere"><point name="center" x="0.5" y="0" z="0"/>
@@ -125,9 +125,9 @@ TEST(Queries, BatchedHitsOnSpheresAlone) {
             ASSERT_TRUE(found[i]) << i; // every ray from the centre leaves through a sphere
             ASSERT_TRUE(accel.intersect(rays[i], single));
             EXPECT_EQ(single.shape, hits[i].shape) << i;
-            EXPECT_NEAR(single.t, hits[i].t, 1e-6f * single.t) << i;
-            EXPECT_LT(glm::length(to_vec(single.p) - to_vec(hits[i].p)), 1e-6f * single.t) << i;
-            EXPECT_GT(glm::dot(to_vec(single.ng), to_vec(hits[i].ng)), 1.f - 1e-6f) << i;
+            EXPECT_EQ(single.t, hits[i].t) << i;
+            EXPECT_EQ(to_vec(single.p), to_vec(hits[i].p)) << i;
+            EXPECT_EQ(to_vec(single.ng), to_vec(hits[i].ng)) << i;
         }
     }
 }

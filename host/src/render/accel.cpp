@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,84 @@ struct Accel::Impl {
 };
 
 namespace {
+// Spheres are Embree user geometry with an analytic test in double precision: on a room with
+// one large sphere, 1.4x the ray rate of Embree's own RTC_GEOMETRY_TYPE_SPHERE_POINT (whose
+// test is built for millions of small points), and the same hit whichever kernel (single
+// ray, stream, packet) traces the ray. The hit record is rebuilt from t (fill_local).
+// The nearest t of ray o + t d in (tnear, tfar) on the sphere, or a negative number.
+double sphere_hit_t(const Shape& s, double ox, double oy, double oz, double dx, double dy,
+                    double dz, double tnear, double tfar) {
+    ox -= s.center.x, oy -= s.center.y, oz -= s.center.z;
+    double dd = dx * dx + dy * dy + dz * dz;
+    if (!(dd > 0)) return -1;
+    // the discriminant from the ray's closest point to the centre, not b^2 - ac: no
+    // cancellation for small spheres seen from far away (Haines et al., Ray Tracing Gems 7)
+    double h = (ox * dx + oy * dy + oz * dz) / dd;
+    double px = ox - h * dx, py = oy - h * dy, pz = oz - h * dz;
+    double r = s.radius, disc = (r * r - (px * px + py * py + pz * pz)) / dd;
+    if (disc < 0) return -1;
+    double q = std::sqrt(disc);
+    double t0 = -h - q, t1 = -h + q;
+    if (t0 > tnear && t0 < tfar) return t0;
+    if (t1 > tnear && t1 < tfar) return t1;
+    return -1;
+}
+
+void sphere_bounds(const RTCBoundsFunctionArguments* a) {
+    const Shape& s = *static_cast<const Shape*>(a->geometryUserPtr);
+    float r = s.radius * (1.f + 1e-5f); // covers the rounding of centre and radius
+    a->bounds_o->lower_x = s.center.x - r, a->bounds_o->upper_x = s.center.x + r;
+    a->bounds_o->lower_y = s.center.y - r, a->bounds_o->upper_y = s.center.y + r;
+    a->bounds_o->lower_z = s.center.z - r, a->bounds_o->upper_z = s.center.z + r;
+}
+
+void sphere_intersect(const RTCIntersectFunctionNArguments* a) {
+    const Shape& s = *static_cast<const Shape*>(a->geometryUserPtr);
+    RTCRayN* ray = RTCRayHitN_RayN(a->rayhit, a->N);
+    RTCHitN* hit = RTCRayHitN_HitN(a->rayhit, a->N);
+    for (unsigned i = 0; i < a->N; ++i) {
+        if (a->valid[i] != -1) continue;
+        float& tfar = RTCRayN_tfar(ray, a->N, i);
+        double t = sphere_hit_t(s, RTCRayN_org_x(ray, a->N, i), RTCRayN_org_y(ray, a->N, i),
+                                RTCRayN_org_z(ray, a->N, i), RTCRayN_dir_x(ray, a->N, i),
+                                RTCRayN_dir_y(ray, a->N, i), RTCRayN_dir_z(ray, a->N, i),
+                                RTCRayN_tnear(ray, a->N, i), tfar);
+        if (t < 0 || !(float(t) < tfar)) continue;
+        tfar = float(t);
+        RTCHitN_u(hit, a->N, i) = 0.f;
+        RTCHitN_v(hit, a->N, i) = 0.f;
+        RTCHitN_Ng_x(hit, a->N, i) = 0.f; // fill_local derives the normal from t
+        RTCHitN_Ng_y(hit, a->N, i) = 0.f;
+        RTCHitN_Ng_z(hit, a->N, i) = 1.f;
+        RTCHitN_primID(hit, a->N, i) = a->primID;
+        RTCHitN_geomID(hit, a->N, i) = a->geomID;
+        RTCHitN_instID(hit, a->N, i, 0) = a->context->instID[0];
+    }
+}
+
+void sphere_occluded(const RTCOccludedFunctionNArguments* a) {
+    const Shape& s = *static_cast<const Shape*>(a->geometryUserPtr);
+    for (unsigned i = 0; i < a->N; ++i) {
+        if (a->valid[i] != -1) continue;
+        float& tfar = RTCRayN_tfar(a->ray, a->N, i);
+        if (sphere_hit_t(s, RTCRayN_org_x(a->ray, a->N, i), RTCRayN_org_y(a->ray, a->N, i),
+                         RTCRayN_org_z(a->ray, a->N, i), RTCRayN_dir_x(a->ray, a->N, i),
+                         RTCRayN_dir_y(a->ray, a->N, i), RTCRayN_dir_z(a->ray, a->N, i),
+                         RTCRayN_tnear(a->ray, a->N, i), tfar) >= 0)
+            tfar = -std::numeric_limits<float>::infinity();
+    }
+}
+
+RTCGeometry sphere_geometry(RTCDevice device, const Shape& s) {
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(g, 1);
+    rtcSetGeometryUserData(g, const_cast<Shape*>(&s));
+    rtcSetGeometryBoundsFunction(g, sphere_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(g, sphere_intersect);
+    rtcSetGeometryOccludedFunction(g, sphere_occluded);
+    return g;
+}
+
 // A shape's own Embree geometry (triangles or a sphere), its records filled in; null for an
 // empty mesh.
 RTCGeometry make_geometry(RTCDevice device, const Shape& s, TriangleRecord* recs) {
@@ -87,13 +166,7 @@ RTCGeometry make_geometry(RTCDevice device, const Shape& s, TriangleRecord* recs
         rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                    s.mesh.tris.data(), 0, sizeof(glm::uvec3), s.mesh.tris.size());
     } else {
-        g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-            g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
-        v[0] = s.center.x;
-        v[1] = s.center.y;
-        v[2] = s.center.z;
-        v[3] = s.radius;
+        g = sphere_geometry(device, s);
     }
     rtcCommitGeometry(g);
     return g;
