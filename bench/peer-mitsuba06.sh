@@ -67,7 +67,7 @@ for round in $(seq 1 "$ROUNDS"); do
         IFS='|' read -r name scene integ ref <<<"$c"
         m=$OUT/mts.exr g=$OUT/gilab.exr
         rm -f "$m" "$g"
-        tm=$(cd "$(dirname "$scene")" && LD_LIBRARY_PATH=$MTS seconds "$MTS/mitsuba" -q \
+        tm=$(cd "$OUT" && LD_LIBRARY_PATH=$MTS seconds "$MTS/mitsuba" -q \
             -p "$THREADS" -D integrator="$integ" -D spp="$SPP" -o "$m" "$scene")
         [ -f "$m" ] || { echo "Mitsuba wrote no image for $name" >&2; exit 1; }
         tg=$(seconds "$GILAB" render "$scene" -D integrator="$integ" -D spp="$SPP" \
