@@ -13,8 +13,13 @@ namespace gilab {
 
 namespace {
 
-constexpr uint32_t kRays = 1024; // per kind and measurement: 16 batches
-constexpr int kRounds = 5;       // the fastest round of each kernel counts
+constexpr uint32_t kRays = 1024; // per timed pass: 16 batches
+constexpr int kPasses = 10;      // per kernel, alternating with the other; the fastest counts
+
+// Every timed pass traces rays of its own: the same rays again would teach the branch
+// predictor their traversal, which favours single rays (camera rays on the box: streams at
+// 1.6x single rays when 1,024 rays were traced over and over, 2.3x on fresh ones).
+constexpr size_t kRaysPerKind = size_t(kRays) * 2 * kPasses;
 
 RTCRay embree_ray(Vec3 o, Vec3 d, float tmax) {
     RTCRay r{};
@@ -26,24 +31,18 @@ RTCRay embree_ray(Vec3 o, Vec3 d, float tmax) {
     return r;
 }
 
-// Seconds for the fastest of kRounds passes over `rays`, traced in batches of kChunk.
-template <class Trace> double fastest(Trace&& trace) {
-    double best = 1e30;
-    for (int round = 0; round < kRounds; ++round) {
-        auto t0 = std::chrono::steady_clock::now();
-        trace();
-        best = std::min(
-            best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    return best;
+template <class Trace> double seconds(Trace&& trace) {
+    auto t0 = std::chrono::steady_clock::now();
+    trace();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Stream rate / one-by-one rate of closest-hit queries for these rays.
+// Stream rate / one-by-one rate of closest-hit queries; `rays` holds kRaysPerKind rays.
 float hit_gain(RTCScene scene, const std::vector<RTCRay>& rays, bool coherent) {
-    std::vector<RTCRayHit> rh(rays.size());
-    auto reset = [&] {
-        for (size_t i = 0; i < rays.size(); ++i) {
-            rh[i].ray = rays[i];
+    std::vector<RTCRayHit> rh(kRays);
+    auto load = [&](size_t slice) {
+        for (size_t i = 0; i < kRays; ++i) {
+            rh[i].ray = rays[slice * kRays + i];
             rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
             rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         }
@@ -52,41 +51,46 @@ float hit_gain(RTCScene scene, const std::vector<RTCRay>& rays, bool coherent) {
     rtcInitIntersectContext(&ctx);
     ctx.flags =
         coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    double single = 0, stream = 0;
-    for (int k = 0; k < 2; ++k) { // interleaved, so that a slow moment falls on both
-        single += fastest([&] {
-            reset();
-            for (RTCRayHit& r : rh)
-                rtcIntersect1(scene, &ctx, &r);
-        });
-        stream += fastest([&] {
-            reset();
-            for (size_t b = 0; b < rh.size(); b += RayKernels::kChunk)
-                rtcIntersect1M(scene, &ctx, &rh[b], RayKernels::kChunk, sizeof(RTCRayHit));
-        });
+    double single = 1e30, stream = 1e30;
+    for (int p = 0; p < kPasses; ++p) {
+        load(2 * size_t(p));
+        single = std::min(single, seconds([&] {
+                              for (RTCRayHit& r : rh)
+                                  rtcIntersect1(scene, &ctx, &r);
+                          }));
+        load(2 * size_t(p) + 1);
+        stream = std::min(stream, seconds([&] {
+                              for (size_t b = 0; b < rh.size(); b += RayKernels::kChunk)
+                                  rtcIntersect1M(scene, &ctx, &rh[b], RayKernels::kChunk,
+                                                 sizeof(RTCRayHit));
+                          }));
     }
-    return stream > 0 ? float(single / stream) : 1.f;
+    return float(single / stream);
 }
 
 float occlusion_gain(RTCScene scene, const std::vector<RTCRay>& rays) {
-    std::vector<RTCRay> r(rays.size());
+    std::vector<RTCRay> r(kRays);
+    auto load = [&](size_t slice) {
+        std::copy_n(rays.begin() + std::ptrdiff_t(slice * kRays), kRays, r.begin());
+    };
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    double single = 0, stream = 0;
-    for (int k = 0; k < 2; ++k) {
-        single += fastest([&] {
-            r = rays;
-            for (RTCRay& x : r)
-                rtcOccluded1(scene, &ctx, &x);
-        });
-        stream += fastest([&] {
-            r = rays;
-            for (size_t b = 0; b < r.size(); b += RayKernels::kChunk)
-                rtcOccluded1M(scene, &ctx, &r[b], RayKernels::kChunk, sizeof(RTCRay));
-        });
+    double single = 1e30, stream = 1e30;
+    for (int p = 0; p < kPasses; ++p) {
+        load(2 * size_t(p));
+        single = std::min(single, seconds([&] {
+                              for (RTCRay& x : r)
+                                  rtcOccluded1(scene, &ctx, &x);
+                          }));
+        load(2 * size_t(p) + 1);
+        stream =
+            std::min(stream, seconds([&] {
+                         for (size_t b = 0; b < r.size(); b += RayKernels::kChunk)
+                             rtcOccluded1M(scene, &ctx, &r[b], RayKernels::kChunk, sizeof(RTCRay));
+                     }));
     }
-    return stream > 0 ? float(single / stream) : 1.f;
+    return float(single / stream);
 }
 
 } // namespace
@@ -112,12 +116,14 @@ RayKernels measure_ray_kernels(RTCScene scene, const Scene& sc) {
         state = mix64(state + 0x9e3779b97f4a7c15ull);
         return float(state >> 40) * 0x1p-24f;
     };
-    // Camera rays: the samples of consecutive pixels of the middle row, as render_pixels_from_hits
-    // batches them (here 16 samples per pixel).
+    // Camera rays: 16 samples per pixel of consecutive pixels from the middle row on, as
+    // render_pixels_from_hits batches them.
     std::vector<RTCRay> camera, random, shadow;
-    for (uint32_t i = 0; i < kRays; ++i) {
-        float fx = float(sc.film.width) * 0.25f + float(i / 16) + u();
-        float fy = float(sc.film.height) * 0.5f + u();
+    const uint32_t w = uint32_t(std::max(1, sc.film.width)),
+                   h = uint32_t(std::max(1, sc.film.height));
+    for (size_t i = 0; i < kRaysPerKind; ++i) {
+        uint32_t pixel = uint32_t(i / 16) + (h / 2) * w;
+        float fx = float(pixel % w) + u(), fy = float((pixel / w) % h) + u();
         Vec3 o, d;
         float t0, t1;
         sc.camera.ray(fx, fy, Vec2(u(), u()), o, d, t0, t1);

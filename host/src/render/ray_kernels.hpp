@@ -29,9 +29,10 @@ struct RayKernels {
     std::string describe() const;
 };
 
-// Times both kernels on rays like the integrators' (camera rays of one image row, random
-// rays inside the scene's bounds, shadow rays between random surface points), a few
-// milliseconds in all, and picks the faster for each kind; streams must win by 5 %.
+// Times both kernels on rays like the integrators' (camera rays of consecutive pixels, random
+// rays inside the scene's bounds, shadow rays between random points in them), fresh rays for
+// every timed pass, a few milliseconds in all, and picks the faster for each kind; streams
+// must win by 5 %.
 RayKernels measure_ray_kernels(RTCScene scene, const Scene& sc);
 
 } // namespace gilab
