@@ -37,60 +37,62 @@ template <class Trace> double seconds(Trace&& trace) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Stream rate / one-by-one rate of closest-hit queries; `rays` holds kRaysPerKind rays.
+// Stream rate / one-by-one rate: kPasses of each kernel, alternating, each on the slice of
+// fresh rays load(i) puts in place; the fastest pass of each counts.
+template <class Load, class Single, class Stream>
+float gain(Load&& load, Single&& single, Stream&& stream) {
+    double t_single = 1e30, t_stream = 1e30;
+    for (int p = 0; p < kPasses; ++p) {
+        load(2 * size_t(p));
+        t_single = std::min(t_single, seconds(single));
+        load(2 * size_t(p) + 1);
+        t_stream = std::min(t_stream, seconds(stream));
+    }
+    return float(t_single / t_stream);
+}
+
+// Closest-hit queries; `rays` holds kRaysPerKind rays.
 float hit_gain(RTCScene scene, const std::vector<RTCRay>& rays, bool coherent) {
     std::vector<RTCRayHit> rh(kRays);
-    auto load = [&](size_t slice) {
-        for (size_t i = 0; i < kRays; ++i) {
-            rh[i].ray = rays[slice * kRays + i];
-            rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        }
-    };
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags =
         coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    double single = 1e30, stream = 1e30;
-    for (int p = 0; p < kPasses; ++p) {
-        load(2 * size_t(p));
-        single = std::min(single, seconds([&] {
-                              for (RTCRayHit& r : rh)
-                                  rtcIntersect1(scene, &ctx, &r);
-                          }));
-        load(2 * size_t(p) + 1);
-        stream = std::min(stream, seconds([&] {
-                              for (size_t b = 0; b < rh.size(); b += RayKernels::kChunk)
-                                  rtcIntersect1M(scene, &ctx, &rh[b], RayKernels::kChunk,
-                                                 sizeof(RTCRayHit));
-                          }));
-    }
-    return float(single / stream);
+    return gain(
+        [&](size_t slice) {
+            for (size_t i = 0; i < kRays; ++i) {
+                rh[i].ray = rays[slice * kRays + i];
+                rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            }
+        },
+        [&] {
+            for (RTCRayHit& r : rh)
+                rtcIntersect1(scene, &ctx, &r);
+        },
+        [&] {
+            for (size_t b = 0; b < rh.size(); b += RayKernels::kChunk)
+                rtcIntersect1M(scene, &ctx, &rh[b], RayKernels::kChunk, sizeof(RTCRayHit));
+        });
 }
 
 float occlusion_gain(RTCScene scene, const std::vector<RTCRay>& rays) {
     std::vector<RTCRay> r(kRays);
-    auto load = [&](size_t slice) {
-        std::copy_n(rays.begin() + std::ptrdiff_t(slice * kRays), kRays, r.begin());
-    };
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    double single = 1e30, stream = 1e30;
-    for (int p = 0; p < kPasses; ++p) {
-        load(2 * size_t(p));
-        single = std::min(single, seconds([&] {
-                              for (RTCRay& x : r)
-                                  rtcOccluded1(scene, &ctx, &x);
-                          }));
-        load(2 * size_t(p) + 1);
-        stream =
-            std::min(stream, seconds([&] {
-                         for (size_t b = 0; b < r.size(); b += RayKernels::kChunk)
-                             rtcOccluded1M(scene, &ctx, &r[b], RayKernels::kChunk, sizeof(RTCRay));
-                     }));
-    }
-    return float(single / stream);
+    return gain(
+        [&](size_t slice) {
+            std::copy_n(rays.begin() + std::ptrdiff_t(slice * kRays), kRays, r.begin());
+        },
+        [&] {
+            for (RTCRay& x : r)
+                rtcOccluded1(scene, &ctx, &x);
+        },
+        [&] {
+            for (size_t b = 0; b < r.size(); b += RayKernels::kChunk)
+                rtcOccluded1M(scene, &ctx, &r[b], RayKernels::kChunk, sizeof(RTCRay));
+        });
 }
 
 } // namespace
