@@ -1,5 +1,6 @@
 // The host's side of image I/O: finds and loads the module that links OIIO and OCIO, on a
-// helper thread started at the beginning of main(), and forwards every call to it.
+// helper thread (started by `gilab render` once its plugin is loaded, else by the first image
+// call), and forwards every call to it.
 #include "io/image_io.hpp"
 #include "io/image_io_module.hpp"
 

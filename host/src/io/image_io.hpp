@@ -10,7 +10,9 @@
 
 namespace gilab {
 
-// Starts loading the image I/O module on a helper thread (call it first thing in main).
+// Starts loading the image I/O module on a helper thread. Call it once nothing else needs the
+// dynamic loader for a while (it holds the loader's lock for about 0.3 s): gilab render calls
+// it after loading its plugin and starting TBB.
 void start_loading_image_io();
 
 // Texture from an image file; 8-bit data is sRGB-decoded unless raw.
