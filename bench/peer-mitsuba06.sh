@@ -100,17 +100,36 @@ for c in "${CASES[@]}"; do
 done
 
 echo
-echo "gilab thread scaling (peer-cbox, $SPP spp; render seconds as gilab reports them, without"
-echo "start-up: with 1 thread / with $THREADS)"
-render_seconds() { # integrator threads
-    "$GILAB" render "$CBOX" -D integrator="$1" --allow-unused --threads "$2" --no-png \
-        -o "$OUT/t.exr" 2>&1 | sed -n 's/.* spp in \([0-9.]*\) s.*/\1/p'
+echo "thread scaling (peer-cbox, $SPP spp; render seconds as each renderer reports them, without"
+echo "start-up). $THREADS processes: $THREADS independent 1-thread gilab renders at once, their combined"
+echo "throughput against one alone (what this machine's cores give gilab's code when all are busy)."
+render_seconds() { # integrator threads output
+    "$GILAB" render "$CBOX" -D integrator="$1" -D spp="$SPP" --allow-unused --threads "$2" \
+        --no-png -o "$3" 2>&1 | sed -n 's/.* spp in \([0-9.]*\) s.*/\1/p'
+}
+mitsuba_seconds() { # integrator threads
+    (cd "$OUT" && LD_LIBRARY_PATH=$MTS "$MTS/mitsuba" -p "$2" -D integrator="$1" -D spp="$SPP" \
+        -o "$OUT/mt.exr" "$CBOX" 2>&1 | sed -n 's/.*Render time: \([0-9.]*\)s.*/\1/p' | tail -1)
+}
+ceiling() { # integrator: N x (one alone) / (mean of N at once)
+    local alone together i
+    alone=$(render_seconds "$1" 1 "$OUT/c0.exr")
+    for i in $(seq 1 "$THREADS"); do render_seconds "$1" 1 "$OUT/c$i.exr" >"$OUT/c$i.t" & done
+    wait
+    together=$(cat "$OUT"/c[1-9]*.t | awk '{s += $1} END {print s / NR}')
+    echo "$alone $together" | awk -v n="$THREADS" '{print n * $1 / $2}'
 }
 for integ in path bdpt; do
-    t1=$(render_seconds $integ 1)
-    tn=$(render_seconds $integ "$THREADS")
-    printf "  %-6s 1 thread %6.2f s   %d threads %6.2f s   scaling %.2fx\n" "$integ" "$t1" \
-        "$THREADS" "$tn" "$(echo "$t1 $tn" | awk '{print $1 / $2}')"
+    for round in $(seq 1 "$ROUNDS"); do
+        t1=$(render_seconds $integ 1 "$OUT/t.exr")
+        tn=$(render_seconds $integ "$THREADS" "$OUT/t.exr")
+        m1=$(mitsuba_seconds $integ 1)
+        mn=$(mitsuba_seconds $integ "$THREADS")
+        cap=$(ceiling $integ)
+        printf "  %-5s round %d  gilab %6.2f / %6.2f s = %.2fx   Mitsuba %6.2f / %6.2f s = %.2fx   %d processes %.2fx\n" \
+            "$integ" "$round" "$t1" "$tn" "$(echo "$t1 $tn" | awk '{print $1 / $2}')" "$m1" "$mn" \
+            "$(echo "$m1 $mn" | awk '{print $1 / $2}')" "$THREADS" "$cap"
+    done
 done
 
 if [ -x "$BUILD/bench/gilab_bench" ]; then
