@@ -60,6 +60,11 @@ find_package(GTest REQUIRED)
 
 add_subdirectory(plugin)
 add_subdirectory(host)
+# What rendering needs and nothing else (README command 1): the executable, its image I/O
+# module and the plugins. The tests, benchmarks and fuzzers come with the default target.
+get_property(GILAB_PLUGIN_TARGETS GLOBAL PROPERTY GILAB_PLUGIN_TARGETS)
+add_custom_target(renderer)
+add_dependencies(renderer gilab gilab_image_io ${GILAB_PLUGIN_TARGETS})
 if(GILAB_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,27 +1,18 @@
-# The SDK: C ABI header plus header-only C++ helpers. Plugins see nothing else.
+# The SDK: the C ABI header plus header-only C++ helpers. Plugins see nothing else.
+add_library(gilab_c_api INTERFACE)
+target_include_directories(gilab_c_api INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sdk/include> $<INSTALL_INTERFACE:include>)
+set_target_properties(gilab_c_api PROPERTIES EXPORT_NAME c_api)
 add_library(gilab_sdk INTERFACE)
-target_include_directories(gilab_sdk INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/sdk/include)
-target_link_libraries(gilab_sdk INTERFACE glm::glm)
+target_link_libraries(gilab_sdk INTERFACE gilab_c_api glm::glm)
+target_compile_features(gilab_sdk INTERFACE cxx_std_20)
+set_target_properties(gilab_sdk PROPERTIES EXPORT_NAME sdk)
+add_library(gilab::c_api ALIAS gilab_c_api)
+add_library(gilab::sdk ALIAS gilab_sdk)
 
-# gilab_add_plugin(NAME sources...): a loadable module linked against the SDK alone. The poison
-# folder comes first on its include path, so including Embree, OIIO, OCIO or tinyxml2 from a
-# plugin is a compile error, and --no-undefined makes a link against them impossible too.
-function(gilab_add_plugin name)
-  add_library(gilab_${name} MODULE ${ARGN})
-  target_link_libraries(gilab_${name} PRIVATE gilab_sdk)
-  target_include_directories(gilab_${name} BEFORE PRIVATE ${PROJECT_SOURCE_DIR}/plugin/sdk/poison)
-  # (clang links the sanitizer runtimes into executables only: a sanitized plugin leaves them
-  # undefined for the host to provide)
-  if(NOT GILAB_SANITIZE AND NOT GILAB_FUZZ)
-    target_link_options(gilab_${name} PRIVATE -Wl,--no-undefined)
-  endif()
-  set_target_properties(gilab_${name} PROPERTIES
-    PREFIX ""
-    CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON
-    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
-  install(TARGETS gilab_${name} LIBRARY DESTINATION lib/gilab)
-endfunction()
+set(GILAB_POISON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/sdk/poison)
+set(GILAB_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
+include(GilabPlugin)
 
 add_subdirectory(path)
 add_subdirectory(bdpt)
@@ -31,4 +22,27 @@ add_subdirectory(iir)
 add_subdirectory(direct)
 add_subdirectory(ptracer)
 
+# The installed SDK: headers, the poison folder, a CMake package (find_package(gilab CONFIG))
+# and a pkg-config file for builds without CMake.
+include(CMakePackageConfigHelpers)
+set(GILAB_INSTALL_POISON_DIR share/gilab/poison)
+set(GILAB_INSTALL_PLUGIN_DIR lib/gilab)
+set(GILAB_INSTALL_CMAKE_DIR lib/cmake/gilab)
+file(STRINGS sdk/include/gilab/gilab_api.h api_line REGEX "^#define GILAB_API_VERSION ")
+string(REGEX MATCH "[0-9]+" GILAB_API_VERSION "${api_line}")
 install(DIRECTORY sdk/include/gilab DESTINATION include)
+install(DIRECTORY sdk/poison/ DESTINATION ${GILAB_INSTALL_POISON_DIR})
+install(TARGETS gilab_c_api gilab_sdk EXPORT gilabTargets)
+install(EXPORT gilabTargets NAMESPACE gilab:: DESTINATION ${GILAB_INSTALL_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/package/gilabConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/gilabConfig.cmake INSTALL_DESTINATION ${GILAB_INSTALL_CMAKE_DIR}
+  PATH_VARS GILAB_INSTALL_POISON_DIR GILAB_INSTALL_PLUGIN_DIR)
+# The package version is the project's; the interface version is GILAB_API_VERSION.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gilabConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gilabConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/gilabConfigVersion.cmake ${PROJECT_SOURCE_DIR}/cmake/GilabPlugin.cmake
+  DESTINATION ${GILAB_INSTALL_CMAKE_DIR})
+configure_file(${PROJECT_SOURCE_DIR}/cmake/package/gilab-sdk.pc.in
+  ${CMAKE_CURRENT_BINARY_DIR}/gilab-sdk.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gilab-sdk.pc DESTINATION lib/pkgconfig)

@@ -73,3 +73,9 @@ add_executable(gilab_iir_tests iir/test_coverage.cpp)
 target_include_directories(gilab_iir_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugin)
 target_link_libraries(gilab_iir_tests PRIVATE CGAL::CGAL gilab_sdk GTest::gtest_main)
 gtest_discover_tests(gilab_iir_tests DISCOVERY_TIMEOUT 60)
+
+# The installed SDK: install, build examples/ out of tree against the prefix, render with them.
+add_test(NAME sdk_install_and_out_of_tree_plugins
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check-install.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(sdk_install_and_out_of_tree_plugins PROPERTIES TIMEOUT 300)

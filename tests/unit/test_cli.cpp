@@ -300,6 +300,21 @@ TEST(Cli, DiffPrintsTheMetricsOfCompare) {
     EXPECT_NE(missing.output.find("no_such.exr"), std::string::npos) << missing.output;
 }
 
+TEST(Cli, StatsPrintsSizeMeanAndRange) {
+    std::string path = tmp("cli_stats.exr");
+    Image img;
+    img.width = 2;
+    img.height = 1;
+    img.data = {0.5f, 1.f, 2.f, 1.5f, 3.f, 4.f}; // exact in half precision
+    write_exr(path, img, ExrOptions{});
+    CliRun r = run("stats " + path);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.rfind("2x1  mean 1 2 3  min 0.5  max 4  non-finite 0", 0), 0u) << r.output;
+    CliRun missing = run("stats " + tmp("no_such_stats.exr"));
+    EXPECT_EQ(missing.code, 1);
+    EXPECT_NE(missing.output.find("no_such_stats.exr"), std::string::npos) << missing.output;
+}
+
 TEST(Cli, JpegOutputAndDisplayOptions) {
     std::string out = tmp("cli_disp.jpg");
     std::filesystem::remove(out);

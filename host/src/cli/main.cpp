@@ -15,10 +15,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -244,6 +247,30 @@ int cmd_diff(const std::string& image, const std::string& reference, const std::
     return 0;
 }
 
+// An image's size, per-channel mean, range and non-finite count: for scripts that check an
+// image against an analytic value.
+int cmd_stats(const std::string& image) {
+    Image a = read_image(image);
+    double sum[3] = {0, 0, 0};
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    size_t nonfinite = 0, n = size_t(a.width) * a.height;
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = a.data[i * 3 + c];
+            if (!std::isfinite(v)) {
+                ++nonfinite;
+                continue;
+            }
+            sum[c] += v;
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+    double m = n > 0 ? 1.0 / double(n) : 0.0;
+    std::printf("%dx%d  mean %.6g %.6g %.6g  min %.6g  max %.6g  non-finite %zu\n", a.width,
+                a.height, sum[0] * m, sum[1] * m, sum[2] * m, double(lo), double(hi), nonfinite);
+    return 0;
+}
+
 int cmd_plugins(const std::vector<std::string>& paths, bool markdown) {
     PluginRegistry plugins;
     plugins.load_all(PluginRegistry::search_path(paths));
@@ -419,6 +446,11 @@ int main(int argc, char** argv) {
     diff_cmd->add_option("--reference-variance", diff_variance,
                          "Per-pixel variance of the reference's mean (EXR)");
 
+    std::string stats_image;
+    CLI::App* stats_cmd = app.add_subcommand(
+        "stats", "Print an image's size, per-channel mean, minimum, maximum and non-finite count");
+    stats_cmd->add_option("image", stats_image, "Image (EXR)")->required();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -428,6 +460,7 @@ int main(int argc, char** argv) {
         if (*render_cmd) return cmd_render(ra);
         if (*plugins_cmd) return cmd_plugins(plugin_paths, markdown);
         if (*diff_cmd) return cmd_diff(diff_image, diff_reference, diff_variance);
+        if (*stats_cmd) return cmd_stats(stats_image);
         if (*animate_cmd) return cmd_animate(aa, frames);
         if (*compare_cmd) {
             std::string command;
