@@ -79,3 +79,9 @@ add_test(NAME sdk_install_and_out_of_tree_plugins
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check-install.sh ${CMAKE_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(sdk_install_and_out_of_tree_plugins PROPERTIES TIMEOUT 300)
+
+# The plugin interface's ABI against the committed baseline (libabigail): breaks fail, members
+# appended to the growable tables pass; both shown on edited copies of the header.
+add_test(NAME plugin_abi_matches_baseline
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/abi/check-abi.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(plugin_abi_matches_baseline PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

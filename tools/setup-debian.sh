@@ -2,13 +2,14 @@
 # Installs what gilab needs on Debian 12, and nothing when it is all there already.
 #   sh tools/setup-debian.sh          build and render
 #   sh tools/setup-debian.sh --test   also what the test suite uses: headless Chromium for the
-#                                     compare report, clang with libFuzzer and the sanitizers
+#                                     compare report, clang with libFuzzer and the sanitizers,
+#                                     libabigail for the plugin ABI check
 set -eu
 PACKAGES="g++ make cmake binutils pkg-config
   libembree-dev libopenimageio-dev libopencolorio-dev libtinyxml2-dev libglm-dev libtbb-dev
   libcli11-dev libtinyobjloader-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core libcgal-dev zlib1g-dev"
 if [ "${1:-}" = "--test" ]; then
-  PACKAGES="$PACKAGES chromium clang libclang-rt-14-dev"
+  PACKAGES="$PACKAGES chromium clang libclang-rt-14-dev abigail-tools"
 fi
 missing=""
 for p in $PACKAGES; do
