@@ -65,6 +65,25 @@ add_subdirectory(host)
 get_property(GILAB_PLUGIN_TARGETS GLOBAL PROPERTY GILAB_PLUGIN_TARGETS)
 add_custom_target(renderer)
 add_dependencies(renderer gilab gilab_image_io ${GILAB_PLUGIN_TARGETS})
+
+# The Python module, where pybind11 and NumPy are installed (Debian: pybind11-dev,
+# python3-dev, python3-numpy); not in sanitizer or fuzzing builds, whose runtimes a plain
+# interpreter lacks. Debian's interpreter, which those packages belong to, goes before any
+# other python3 on the PATH (pyenv's, say).
+option(GILAB_PYTHON "Build the Python module when pybind11 and NumPy are present" ON)
+if(GILAB_PYTHON AND NOT GILAB_SANITIZE AND NOT GILAB_FUZZ)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "gilab: the Python module is not built (needs pybind11-dev, python3-dev and python3-numpy)")
+  endif()
+endif()
 if(GILAB_BENCH)
   add_subdirectory(bench)
 endif()

@@ -85,3 +85,18 @@ set_tests_properties(sdk_install_and_out_of_tree_plugins PROPERTIES TIMEOUT 300)
 add_test(NAME plugin_abi_matches_baseline
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/abi/check-abi.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(plugin_abi_matches_baseline PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The Python module (pytest), where it is built and pytest is installed.
+if(TARGET gilab_python)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE no_pytest
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(no_pytest)
+    message(STATUS "gilab: Python tests not registered (needs python3-pytest)")
+  else()
+    add_test(NAME python_module
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_module PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GILAB_BINARY=$<TARGET_FILE:gilab>;GILAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endif()
+endif()

@@ -3,13 +3,15 @@
 #   sh tools/setup-debian.sh          build and render
 #   sh tools/setup-debian.sh --test   also what the test suite uses: headless Chromium for the
 #                                     compare report, clang with libFuzzer and the sanitizers,
-#                                     libabigail for the plugin ABI check
+#                                     libabigail for the plugin ABI check, pybind11, NumPy and
+#                                     pytest for the Python module (matplotlib for its example)
 set -eu
 PACKAGES="g++ make cmake binutils pkg-config
   libembree-dev libopenimageio-dev libopencolorio-dev libtinyxml2-dev libglm-dev libtbb-dev
   libcli11-dev libtinyobjloader-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core libcgal-dev zlib1g-dev"
 if [ "${1:-}" = "--test" ]; then
-  PACKAGES="$PACKAGES chromium clang libclang-rt-14-dev abigail-tools"
+  PACKAGES="$PACKAGES chromium clang libclang-rt-14-dev abigail-tools
+    pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
 fi
 missing=""
 for p in $PACKAGES; do

@@ -52,6 +52,22 @@ done
 # one estimator, one sampler stream: C and C++ render the same image
 "$GILAB" diff "$WORK/corner-ao_c.exr" "$WORK/corner-ao_cpp.exr" | grep -q "RMSE 0 " ||
     { echo "ao_c and ao_cpp differ: $("$GILAB" diff "$WORK/corner-ao_c.exr" "$WORK/corner-ao_cpp.exr")"; fail=1; }
+# the installed Python module (where it was built) finds the installed plugins and image
+# module beside it, and an out-of-tree plugin through plugin_path
+if ls "$P"/lib/gilab/python/gilab*.so >/dev/null 2>&1; then
+    PY=/usr/bin/python3
+    [ -x "$PY" ] || PY=python3
+    PYTHONPATH=$P/lib/gilab/python "$PY" - "$SRC" "$WORK" <<'PYEOF' || fail=1
+import sys, gilab
+src, work = sys.argv[1], sys.argv[2]
+r = gilab.render(gilab.load(src + "/tests/sdk/plane.xml", defines={"integrator": "ao_cpp"}),
+                 plugin_path=[work + "/ao-cpp"])
+assert r["image"].min() == 1 and r["image"].max() == 1, r["image"]
+assert any(p["name"] == "bdpt" and "/lib/gilab/" in p["library"] for p in gilab.plugins())
+gilab.write_display(work + "/plane.png", r["image"])
+print("installed Python module: ao_cpp renders the open plane at 1; bdpt from lib/gilab")
+PYEOF
+fi
 # the installed gilab lists both, with the library each came from
 "$GILAB" plugins --plugin-path "$WORK/ao-c" | grep -E '^ao_(c|cpp):' || fail=1
 exit $fail

@@ -31,6 +31,14 @@ std::vector<std::string> module_candidates() {
         c.push_back((exe.parent_path() / kModuleFile).string());
         c.push_back((exe.parent_path() / ".." / "lib" / "gilab" / kModuleFile).string());
     }
+    // The binary this code is in, when it is not the executable: the Python module, installed
+    // in lib/gilab/python beside the image module's lib/gilab.
+    Dl_info self{};
+    if (dladdr(reinterpret_cast<void*>(&module_candidates), &self) && self.dli_fname) {
+        fs::path dir = fs::path(self.dli_fname).parent_path();
+        c.push_back((dir / kModuleFile).string());
+        c.push_back((dir / ".." / kModuleFile).string());
+    }
 #ifdef GILAB_IMAGE_IO_MODULE_PATH
     c.push_back(GILAB_IMAGE_IO_MODULE_PATH);
 #endif

@@ -99,16 +99,28 @@ const RegisteredIntegrator& find_integrator(const Scene& scene, const PluginRegi
 
 } // namespace
 
+namespace {
+std::atomic<int> g_live_sessions{0}, g_live_instances{0};
+} // namespace
+
+LiveCounts live_counts() { return {g_live_sessions.load(), g_live_instances.load()}; }
+
 RenderSession::RenderSession(const PluginRegistry& plugins, const RenderOptions& opts)
-    : plugins_(plugins), opts_(opts) {}
+    : plugins_(plugins), opts_(opts) {
+    ++g_live_sessions;
+}
 
 RenderSession::~RenderSession() {
     destroy_instance();
     if (ctx_) ctx_->~RenderContext();
+    --g_live_sessions;
 }
 
 void RenderSession::destroy_instance() {
-    if (self_) reg_->desc->destroy(self_);
+    if (self_) {
+        reg_->desc->destroy(self_);
+        --g_live_instances;
+    }
     self_ = nullptr;
 }
 
@@ -160,6 +172,7 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
         if (!self_)
             throw Error("integrator '" + std::string(d.name) +
                         "' could not be created: " + err.message);
+        ++g_live_instances;
         if (d.preprocess && d.preprocess(self_, &err.sink) != GL_OK)
             throw Error("integrator '" + std::string(d.name) +
                         "' failed in preprocess: " + err.message);
@@ -172,9 +185,11 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     res.params = params.describe();
     Progress progress(opts.progress, spp, film.tile_count(), opts.time_budget);
     // At least 64 passes when spp allows: the batch variance of splatting integrators needs
-    // them, and Ctrl-C loses at most one pass. A time budget renders 1-spp passes until spent.
+    // them. At most 16 spp a pass: cancelling (Ctrl-C) waits for the tiles being rendered,
+    // which a 1M-spp render's 15,625-spp passes made minutes. A time budget renders 1-spp
+    // passes until spent.
     bool timed = opts.time_budget > 0;
-    uint32_t pass_spp = timed ? 1 : std::max<uint32_t>(1, spp / 64);
+    uint32_t pass_spp = timed ? 1 : std::clamp<uint32_t>(spp / 64, 1, 16);
     uint32_t done = 0;
     auto budget_left = [&] {
         return !timed ||

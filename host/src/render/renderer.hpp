@@ -58,6 +58,13 @@ class Sampler;
 // An integrator instance that lives across the frames of an animation (gilab animate): each
 // frame gets a new acceleration structure, film and context, and the instance is told what
 // changed (gl_integrator_desc.scene_changed) when it can take it, else created anew.
+// Render sessions and integrator instances alive in this process: for tests that a cancelled
+// or failed render (from Python, say) leaves nothing behind.
+struct LiveCounts {
+    int sessions = 0, instances = 0;
+};
+LiveCounts live_counts();
+
 class RenderSession {
   public:
     RenderSession(const PluginRegistry& plugins, const RenderOptions& opts);
