@@ -58,6 +58,8 @@ find_package(CGAL REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(GTest REQUIRED)
 
+# The headers that #error, first on the include path of plugins and of the foreign host.
+set(GILAB_POISON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/plugin/sdk/poison)
 add_subdirectory(plugin)
 add_subdirectory(host)
 # What rendering needs and nothing else (README command 1): the executable, its image I/O

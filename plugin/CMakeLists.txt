@@ -10,7 +10,6 @@ set_target_properties(gilab_sdk PROPERTIES EXPORT_NAME sdk)
 add_library(gilab::c_api ALIAS gilab_c_api)
 add_library(gilab::sdk ALIAS gilab_sdk)
 
-set(GILAB_POISON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/sdk/poison)
 set(GILAB_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
 include(GilabPlugin)
 

@@ -1,6 +1,7 @@
 # One GoogleTest binary for unit, statistical and render tests; a second, minimal host that
-# implements the plugin interface without Embree, OIIO, OCIO or tinyxml2.
-add_subdirectory(foreign_host)
+# implements the plugin interface without Embree, OIIO, OCIO or tinyxml2 (examples/foreign-host,
+# also built out of tree against an installed gilab by the install test).
+add_subdirectory(${PROJECT_SOURCE_DIR}/examples/foreign-host ${CMAKE_CURRENT_BINARY_DIR}/foreign_host)
 add_subdirectory(bad_plugins)
 add_subdirectory(fuzz)
 

@@ -1,4 +1,4 @@
-// The same `path` plugin binary, run by the real host and by tests/foreign_host (which knows
+// The same `path` plugin binary, run by the real host and by examples/foreign-host (which knows
 // nothing of Embree, OIIO, OCIO or tinyxml2), must produce statistically the same image.
 #include "render_util.hpp"
 #include "stats.hpp"

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The installed SDK end to end: install gilab into a temporary prefix, build the two example
-# plugins of examples/ out of tree against that prefix alone (CMake package for C++, the same
-# package's C interface for C11), render with them through the installed gilab and check
-# their images against the analytic values: ambient occlusion 1 everywhere on an open plane,
-# 1/4 on the floor of a corner.
+# The installed SDK end to end: install gilab into a temporary prefix, build the projects of
+# examples/ out of tree against that prefix alone (two plugins: CMake package for C++, the
+# same package's C interface for C11; and the foreign host, a renderer that loads gilab's
+# plugins), render with the plugins through the installed gilab and check their images
+# against the analytic values (ambient occlusion 1 everywhere on an open plane, 1/4 on the
+# floor of a corner), and run the installed path plugin in the foreign host.
 # Usage: check-install.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 BUILD=$1 SRC=$2
@@ -12,7 +13,7 @@ trap 'rm -rf "$WORK"' EXIT
 mkdir "$WORK/pc"
 P=$WORK/prefix
 cmake --install "$BUILD" --prefix "$P" >"$WORK/install.log"
-for ex in ao-cpp ao-c; do
+for ex in ao-cpp ao-c foreign-host; do
     cmake -S "$SRC/examples/$ex" -B "$WORK/$ex" -DCMAKE_PREFIX_PATH="$P" \
         -DCMAKE_BUILD_TYPE=Release >"$WORK/$ex.log" 2>&1 || { cat "$WORK/$ex.log"; exit 1; }
     cmake --build "$WORK/$ex" >>"$WORK/$ex.log" 2>&1 || { cat "$WORK/$ex.log"; exit 1; }
@@ -52,6 +53,17 @@ done
 # one estimator, one sampler stream: C and C++ render the same image
 "$GILAB" diff "$WORK/corner-ao_c.exr" "$WORK/corner-ao_cpp.exr" | grep -q "RMSE 0 " ||
     { echo "ao_c and ao_cpp differ: $("$GILAB" diff "$WORK/corner-ao_c.exr" "$WORK/corner-ao_cpp.exr")"; fail=1; }
+# the foreign host, built out of tree, runs the installed path plugin exactly as the one built
+# in this tree does (one source file, one plugin binary: byte-identical images)
+FOREIGN_IN_TREE=$BUILD/tests/foreign_host/gilab_foreign_host
+"$WORK/foreign-host/gilab_foreign_host" "$P/lib/gilab/gilab_path.so" path "$WORK/out.bin" 8 16 4
+"$FOREIGN_IN_TREE" "$P/lib/gilab/gilab_path.so" path "$WORK/in.bin" 8 16 4
+if cmp -s "$WORK/out.bin" "$WORK/in.bin"; then
+    echo "foreign host built against the prefix: the same image as the one built in the tree"
+else
+    echo "FAILED: the foreign host built against the prefix renders another image"
+    fail=1
+fi
 # the installed Python module (where it was built) finds the installed plugins and image
 # module beside it, and an out-of-tree plugin through plugin_path
 if ls "$P"/lib/gilab/python/gilab*.so >/dev/null 2>&1; then

@@ -371,8 +371,11 @@ int main(int argc, char** argv) {
     auto version =
         reinterpret_cast<gl_plugin_api_version_fn>(dlsym(lib, "gilab_plugin_api_version"));
     auto reg_fn = reinterpret_cast<gl_plugin_register_fn>(dlsym(lib, "gilab_plugin_register"));
-    if (!version || !reg_fn || version() != GILAB_API_VERSION) {
-        std::fprintf(stderr, "%s is not a gilab plugin of interface version %u\n", argv[1],
+    // A plugin built for this interface version or an older one (it reads a prefix of the
+    // table); one built for a newer version would read past its end.
+    uint32_t v = version ? version() : 0;
+    if (!reg_fn || v < 1 || v > GILAB_API_VERSION) {
+        std::fprintf(stderr, "%s is not a gilab plugin of interface version 1 to %u\n", argv[1],
                      GILAB_API_VERSION);
         return 1;
     }
