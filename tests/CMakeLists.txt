@@ -76,10 +76,14 @@ target_link_libraries(gilab_iir_tests PRIVATE CGAL::CGAL gilab_sdk GTest::gtest_
 gtest_discover_tests(gilab_iir_tests DISCOVERY_TIMEOUT 60)
 
 # The installed SDK: install, build examples/ out of tree against the prefix, render with them.
-add_test(NAME sdk_install_and_out_of_tree_plugins
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check-install.sh ${CMAKE_BINARY_DIR}
-                 ${PROJECT_SOURCE_DIR})
-set_tests_properties(sdk_install_and_out_of_tree_plugins PROPERTIES TIMEOUT 300)
+# Not in sanitizer builds: their plugins need the sanitizer runtime of an instrumented
+# executable, which the examples, built as users build them, are not.
+if(NOT GILAB_SANITIZE AND NOT GILAB_FUZZ)
+  add_test(NAME sdk_install_and_out_of_tree_plugins
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check-install.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sdk_install_and_out_of_tree_plugins PROPERTIES TIMEOUT 300)
+endif()
 
 # The plugin interface's ABI against the committed baseline (libabigail): breaks fail, members
 # appended to the growable tables pass; both shown on edited copies of the header.
