@@ -53,6 +53,25 @@ def test_render_equals_the_executable_bit_for_bit(tmp_path, integrator):
     assert r["variance"].shape == img.shape and np.all(r["variance"] >= 0)
 
 
+def test_display_image_equals_the_executables(tmp_path):
+    """write_display is the executable's colour management: the same image gives the same PNG."""
+    s = small_box()
+    out = tmp_path / "exe.exr"
+    subprocess.run([GILAB, "render", BOX, "-D", "res=24", "--spp", "4", "--seed", "5", "-q",
+                    "-o", str(out)], check=True)
+    r = gilab.render(s, spp=4, seed=5)
+    gilab.write_display(str(tmp_path / "py.png"), r["image"])
+    assert np.array_equal(gilab.read_image(str(tmp_path / "py.png")),
+                          gilab.read_image(str(tmp_path / "exe.png")))
+
+
+def test_thread_count_does_not_change_the_image():
+    s = small_box()
+    one = gilab.render(s, spp=4, seed=9, threads=1)["image"]
+    two = gilab.render(s, spp=4, seed=9, threads=2)["image"]
+    assert np.array_equal(one, two)
+
+
 def test_seed_changes_the_image_and_repeats():
     s = small_box()
     a = gilab.render(s, spp=2, seed=1)["image"]
