@@ -200,3 +200,35 @@ TEST(Queries, RobustModeIsWatertightAtSharedEdges) {
     EXPECT_GT(fast, 0);
     EXPECT_EQ(robust, 0);
 }
+
+// The two BVH builders the host chooses between (Accel measures which is faster on the scene)
+// answer every query the same: closest hits record for record, occlusion ray for ray, on the
+// box and on a room with a glass sphere (user geometry).
+TEST(Queries, MortonAndSahBvhsAnswerAlike) {
+    for (const char* file : {"/scenes/cornell-box.xml", "/scenes/peer/cbox-glass-sphere.xml"}) {
+        Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + file, {});
+        Accel sah(s, BvhChoice::Sah), morton(s, BvhChoice::Morton);
+        EXPECT_FALSE(sah.kernels().bvh.morton);
+        EXPECT_TRUE(morton.kernels().bvh.morton);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<float> u(-0.95f, 0.95f);
+        int hits = 0, ties = 0, blocked = 0;
+        for (int i = 0; i < 2000; ++i) {
+            Vec3 o(u(rng), 1 + u(rng), u(rng)), b(u(rng), 1 + u(rng), u(rng));
+            gl_ray ray{to_gl(o), to_gl(glm::normalize(b - o)), 0.f, kInfinity};
+            gl_hit hs, hm;
+            bool a = sah.intersect(ray, hs), c = morton.intersect(ray, hm);
+            ASSERT_EQ(a, c) << file << " ray " << i;
+            if (a) {
+                ++hits;
+                ties += expect_same(hs, hm);
+            }
+            bool os = sah.occluded(o, b - o, 1.f), om = morton.occluded(o, b - o, 1.f);
+            ASSERT_EQ(os, om) << file << " segment " << i;
+            blocked += os;
+        }
+        EXPECT_GT(hits, 1500) << file;
+        EXPECT_LE(ties, 20) << file; // rays from inside a box onto the floor it stands on
+        EXPECT_GT(blocked, 100) << file;
+    }
+}

@@ -172,19 +172,24 @@ RTCGeometry make_geometry(RTCDevice device, const Shape& s, TriangleRecord* recs
     return g;
 }
 
-RTCScene new_scene(RTCDevice device, bool robust) {
+RTCScene new_scene(RTCDevice device, bool robust,
+                   RTCBuildQuality quality = RTC_BUILD_QUALITY_HIGH) {
     RTCScene sc = rtcNewScene(device);
-    rtcSetSceneBuildQuality(sc, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneBuildQuality(sc, quality);
     rtcSetSceneFlags(sc, robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
     return sc;
 }
+
+// Scenes of at most this many top-level primitives are built with both BVH builders.
+constexpr size_t kBvhTrialPrimitives = 100000;
 
 size_t triangle_count(const Shape& s) {
     return s.kind == Shape::Kind::Triangles ? s.mesh.tris.size() : 0;
 }
 } // namespace
 
-Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene) {
+Accel::Accel(const Scene& scene, BvhChoice choice)
+    : impl_(std::make_unique<Impl>()), scene_(scene) {
     impl_->device = rtcNewDevice(nullptr);
     if (!impl_->device) throw Error("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(impl_->device, nullptr, nullptr);
@@ -225,29 +230,58 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()), scene_(scene
         impl_->group_scenes.push_back(gs);
         impl_->group_geom_to_member.push_back(std::move(to_member));
     }
-    for (uint32_t i = 0; i < scene.shapes.size(); ++i) {
-        const Shape& s = scene.shapes[i];
-        RTCGeometry g;
-        if (s.kind == Shape::Kind::Instance) {
-            if (s.member != 0) continue; // one Embree instance places the whole group
-            g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
-            rtcSetGeometryInstancedScene(g, impl_->group_scenes[size_t(s.group)]);
-            rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &s.to_world[0][0]);
-            rtcCommitGeometry(g);
-        } else {
-            g = make_geometry(impl_->device, s, impl_->triangles.data() + impl_->first_triangle[i]);
-            if (!g) continue;
+    // The scene's own geometry under one BVH of the given build quality.
+    auto build = [&](RTCBuildQuality quality) {
+        RTCScene top = new_scene(impl_->device, scene.robust_intersections, quality);
+        impl_->geom_to_shape.clear();
+        for (uint32_t i = 0; i < scene.shapes.size(); ++i) {
+            const Shape& s = scene.shapes[i];
+            RTCGeometry g;
+            if (s.kind == Shape::Kind::Instance) {
+                if (s.member != 0) continue; // one Embree instance places the whole group
+                g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
+                rtcSetGeometryInstancedScene(g, impl_->group_scenes[size_t(s.group)]);
+                rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &s.to_world[0][0]);
+                rtcCommitGeometry(g);
+            } else {
+                g = make_geometry(impl_->device, s,
+                                  impl_->triangles.data() + impl_->first_triangle[i]);
+                if (!g) continue;
+            }
+            uint32_t id = rtcAttachGeometry(top, g);
+            rtcReleaseGeometry(g);
+            if (impl_->geom_to_shape.size() <= id) impl_->geom_to_shape.resize(id + 1);
+            impl_->geom_to_shape[id] = i;
         }
-        uint32_t id = rtcAttachGeometry(impl_->scene, g);
-        rtcReleaseGeometry(g);
-        if (impl_->geom_to_shape.size() <= id) impl_->geom_to_shape.resize(id + 1);
-        impl_->geom_to_shape[id] = i;
+        rtcCommitScene(top);
+        RTCError err = rtcGetDeviceError(impl_->device);
+        if (err != RTC_ERROR_NONE) {
+            rtcReleaseScene(top);
+            throw Error("Embree could not build the scene (error " + std::to_string(int(err)) +
+                        ")");
+        }
+        return top;
+    };
+    impl_->scene = build(RTC_BUILD_QUALITY_HIGH);
+    // Which BVH traces this scene faster is measured, not assumed: on peer-cbox Embree's
+    // Morton builder (low quality) traced rays with 23-37 % fewer instructions than its SAH
+    // builder, on the 1M-triangle height field its shadow rays at 0.6x. Small scenes are
+    // built both ways (milliseconds) and keep the faster, which must win by 5 %.
+    size_t top_primitives = scene.shapes.size();
+    for (const Shape& s : scene.shapes)
+        top_primitives += triangle_count(s);
+    BvhGain bvh;
+    if (choice == BvhChoice::Morton ||
+        (choice == BvhChoice::Measure && top_primitives <= kBvhTrialPrimitives)) {
+        RTCScene morton = build(RTC_BUILD_QUALITY_LOW);
+        bvh.measured = choice == BvhChoice::Measure;
+        bvh.gain = bvh.measured ? morton_gain(morton, impl_->scene, scene) : 1.f;
+        bvh.morton = choice == BvhChoice::Morton || bvh.gain > 1.05f;
+        if (bvh.morton) std::swap(impl_->scene, morton);
+        rtcReleaseScene(morton); // the slower of the two
     }
-    rtcCommitScene(impl_->scene);
-    RTCError err = rtcGetDeviceError(impl_->device);
-    if (err != RTC_ERROR_NONE)
-        throw Error("Embree could not build the scene (error " + std::to_string(int(err)) + ")");
     impl_->kernels = measure_ray_kernels(impl_->scene, scene);
+    impl_->kernels.bvh = bvh;
 }
 
 const RayKernels& Accel::kernels() const { return impl_->kernels; }

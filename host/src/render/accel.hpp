@@ -12,9 +12,14 @@ namespace gilab {
 
 struct RayKernels;
 
+// The BVH over the scene's own shapes: Embree's SAH builder (high quality) or its Morton
+// builder (low quality), the faster on this scene as measured when it is built (small scenes;
+// large ones take SAH); tests force either.
+enum class BvhChoice { Measure, Sah, Morton };
+
 class Accel {
   public:
-    explicit Accel(const Scene& scene);
+    explicit Accel(const Scene& scene, BvhChoice choice = BvhChoice::Measure);
     ~Accel();
     Accel(const Accel&) = delete;
     Accel& operator=(const Accel&) = delete;

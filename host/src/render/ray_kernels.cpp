@@ -104,23 +104,33 @@ std::string RayKernels::describe() const {
                       stream ? "streamed" : "one by one", double(gain));
         return std::string(buf);
     };
+    char tree[96];
+    if (bvh.measured)
+        std::snprintf(tree, sizeof tree, "; BVH %s (Morton at %.2fx SAH)",
+                      bvh.morton ? "Morton" : "SAH", double(bvh.gain));
+    else
+        std::snprintf(tree, sizeof tree, "; BVH %s", bvh.morton ? "Morton" : "SAH");
     return "ray batches: " + one("camera rays", stream_coherent, coherent_gain) + ", " +
            one("closest hits", stream_incoherent, incoherent_gain) + ", " +
-           one("shadow rays", stream_occlusion, occlusion_gain);
+           one("shadow rays", stream_occlusion, occlusion_gain) + tree;
 }
 
-RayKernels measure_ray_kernels(RTCScene scene, const Scene& sc) {
-    RayKernels k;
-    if (sc.shapes.empty()) return k;
+namespace {
+struct ProbeRays {
+    std::vector<RTCRay> camera, random, shadow; // kRaysPerKind each
+};
+
+// Rays like the integrators': camera rays, 16 samples per pixel of consecutive pixels from the
+// middle row on (as render_pixels_from_hits batches them), random rays inside the scene's
+// bounds, and shadow rays between random points in them. The same rays on every run.
+ProbeRays probe_rays(const Scene& sc) {
+    ProbeRays p;
     Vec3 lo = sc.bounds_lo, hi = sc.bounds_hi, ext = hi - lo;
-    uint64_t state = 0x243f6a8885a308d3ull; // fixed: the same rays on every run
+    uint64_t state = 0x243f6a8885a308d3ull;
     auto u = [&] {
         state = mix64(state + 0x9e3779b97f4a7c15ull);
         return float(state >> 40) * 0x1p-24f;
     };
-    // Camera rays: 16 samples per pixel of consecutive pixels from the middle row on, as
-    // render_pixels_from_hits batches them.
-    std::vector<RTCRay> camera, random, shadow;
     const uint32_t w = uint32_t(std::max(1, sc.film.width)),
                    h = uint32_t(std::max(1, sc.film.height));
     for (size_t i = 0; i < kRaysPerKind; ++i) {
@@ -131,19 +141,63 @@ RayKernels measure_ray_kernels(RTCScene scene, const Scene& sc) {
         sc.camera.ray(fx, fy, Vec2(u(), u()), o, d, t0, t1);
         RTCRay r = embree_ray(o, d, t1);
         r.tnear = t0;
-        camera.push_back(r);
+        p.camera.push_back(r);
         Vec3 a = lo + ext * Vec3(u(), u(), u());
-        random.push_back(embree_ray(a, square_to_uniform_sphere(Vec2(u(), u())), kInfinity));
+        p.random.push_back(embree_ray(a, square_to_uniform_sphere(Vec2(u(), u())), kInfinity));
         Vec3 b = lo + ext * Vec3(u(), u(), u());
-        shadow.push_back(embree_ray(a, b - a, 1.f));
+        p.shadow.push_back(embree_ray(a, b - a, 1.f));
     }
-    k.coherent_gain = hit_gain(scene, camera, true);
-    k.incoherent_gain = hit_gain(scene, random, false);
-    k.occlusion_gain = occlusion_gain(scene, shadow);
+    return p;
+}
+} // namespace
+
+RayKernels measure_ray_kernels(RTCScene scene, const Scene& sc) {
+    RayKernels k;
+    if (sc.shapes.empty()) return k;
+    ProbeRays p = probe_rays(sc);
+    k.coherent_gain = hit_gain(scene, p.camera, true);
+    k.incoherent_gain = hit_gain(scene, p.random, false);
+    k.occlusion_gain = occlusion_gain(scene, p.shadow);
     k.stream_coherent = k.coherent_gain > 1.05f;
     k.stream_incoherent = k.incoherent_gain > 1.05f;
     k.stream_occlusion = k.occlusion_gain > 1.05f;
     return k;
+}
+
+float morton_gain(RTCScene morton, RTCScene sah, const Scene& sc) {
+    if (sc.shapes.empty()) return 1.f;
+    ProbeRays p = probe_rays(sc);
+    std::vector<RTCRayHit> rh(kRays);
+    std::vector<RTCRay> occ(kRays);
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    // One pass: kRays of each kind through `scene`, from slice `slice` of the probe rays.
+    auto pass = [&](RTCScene scene, size_t slice) {
+        double t = 0;
+        for (const std::vector<RTCRay>* rays : {&p.camera, &p.random}) {
+            for (size_t i = 0; i < kRays; ++i) {
+                rh[i].ray = (*rays)[slice * kRays + i];
+                rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            }
+            t += seconds([&] {
+                for (RTCRayHit& r : rh)
+                    rtcIntersect1(scene, &ctx, &r);
+            });
+        }
+        std::copy_n(p.shadow.begin() + std::ptrdiff_t(slice * kRays), kRays, occ.begin());
+        t += seconds([&] {
+            for (RTCRay& r : occ)
+                rtcOccluded1(scene, &ctx, &r);
+        });
+        return t;
+    };
+    double t_morton = 1e30, t_sah = 1e30;
+    for (int i = 0; i < kPasses; ++i) {
+        t_sah = std::min(t_sah, pass(sah, 2 * size_t(i)));
+        t_morton = std::min(t_morton, pass(morton, 2 * size_t(i) + 1));
+    }
+    return float(t_sah / t_morton);
 }
 
 } // namespace gilab

@@ -13,6 +13,14 @@
 
 namespace gilab {
 
+// The BVH builder's choice (Accel): whether the Morton BVH replaced the SAH one, and the ray
+// rate it measured against it (single rays: closest hits and shadow rays).
+struct BvhGain {
+    bool measured = false;
+    bool morton = false;
+    float gain = 1.f;
+};
+
 struct RayKernels {
     // Batches of fewer rays than this are always traced one by one (0.5-0.8 of the rate in
     // streams of 4-16 on both machines).
@@ -25,6 +33,7 @@ struct RayKernels {
     bool stream_occlusion = true;  // shadow rays
     // Rate of the stream kernel over the one-by-one rate, as measured (1 when not measured).
     float coherent_gain = 1.f, incoherent_gain = 1.f, occlusion_gain = 1.f;
+    BvhGain bvh;
 
     std::string describe() const;
 };
@@ -34,5 +43,10 @@ struct RayKernels {
 // every timed pass, a few milliseconds in all, and picks the faster for each kind; streams
 // must win by 5 %.
 RayKernels measure_ray_kernels(RTCScene scene, const Scene& sc);
+
+// Ray rate of the scene `morton` over the same scene `sah`: single closest hits of random
+// rays and camera rays and single shadow rays, alternating between the two, fresh rays for
+// every timed pass; the fastest pass of each counts.
+float morton_gain(RTCScene morton, RTCScene sah, const Scene& sc);
 
 } // namespace gilab
