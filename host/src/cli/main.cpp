@@ -252,8 +252,8 @@ int cmd_diff(const std::string& image, const std::string& reference, const std::
 int cmd_stats(const std::string& image) {
     Image a = read_image(image);
     double sum[3] = {0, 0, 0};
+    size_t finite[3] = {0, 0, 0}, nonfinite = 0, n = size_t(a.width) * a.height;
     float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    size_t nonfinite = 0, n = size_t(a.width) * a.height;
     for (size_t i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) {
             float v = a.data[i * 3 + c];
@@ -262,12 +262,14 @@ int cmd_stats(const std::string& image) {
                 continue;
             }
             sum[c] += v;
+            ++finite[c];
             lo = std::min(lo, v);
             hi = std::max(hi, v);
         }
-    double m = n > 0 ? 1.0 / double(n) : 0.0;
+    auto mean = [&](int c) { return finite[c] > 0 ? sum[c] / double(finite[c]) : 0.0; };
+    // the mean and range are over the finite values; the non-finite ones are only counted
     std::printf("%dx%d  mean %.6g %.6g %.6g  min %.6g  max %.6g  non-finite %zu\n", a.width,
-                a.height, sum[0] * m, sum[1] * m, sum[2] * m, double(lo), double(hi), nonfinite);
+                a.height, mean(0), mean(1), mean(2), double(lo), double(hi), nonfinite);
     return 0;
 }
 
