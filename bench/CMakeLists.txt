@@ -2,7 +2,8 @@
 add_executable(gilab_bench bench_queries.cpp)
 add_executable(gilab_bench_integrators bench_integrators.cpp)
 add_executable(gilab_bench_vpl bench_vpl.cpp)
-foreach(t gilab_bench gilab_bench_integrators gilab_bench_vpl)
+add_executable(gilab_bench_lightcuts bench_lightcuts.cpp)
+foreach(t gilab_bench gilab_bench_integrators gilab_bench_vpl gilab_bench_lightcuts)
   target_link_libraries(${t} PRIVATE gilab_host)
   target_compile_definitions(${t} PRIVATE GILAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
     GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "render/scene.hpp"
+#include "scene/loader.hpp"
 
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
@@ -11,6 +12,14 @@
 #include <vector>
 
 namespace gilab::bench {
+
+// The bundled Cornell box at res x res, 1 spp, with the given integrator.
+inline Scene box(int res, const std::string& integrator) {
+    LoadOptions lo;
+    lo.defines = {{"res", std::to_string(res)}, {"spp", "1"}};
+    lo.integrator = integrator;
+    return load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
+}
 
 using Clock = std::chrono::steady_clock;
 

@@ -16,17 +16,6 @@
 using namespace gilab;
 using namespace gilab::bench;
 
-namespace {
-
-Scene box(int res, const std::string& integrator) {
-    LoadOptions lo;
-    lo.defines = {{"res", std::to_string(res)}, {"spp", "1"}};
-    lo.integrator = integrator;
-    return load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", lo);
-}
-
-} // namespace
-
 int main(int argc, char** argv) {
     int target = 1024, smres = 64;
     for (int i = 1; i + 1 < argc; ++i) {

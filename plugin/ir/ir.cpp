@@ -5,6 +5,7 @@
 // (eq. 12) and can recover the clamped energy (Kollig & Keller 2004) without bias.
 #include "../vpl/camera_path.hpp"
 #include "../vpl/gather.hpp"
+#include "../vpl/lightcut.hpp"
 #include "../vpl/shadow_gather.hpp"
 #include "../vpl/shadow_map.hpp"
 #include "../vpl/vpl.hpp"
@@ -60,6 +61,20 @@ namespace {
          0,                                                                                        \
          "VPL visibility: ray (exact shadow rays), shadowmap (per-VPL paraboloid depth maps) "     \
          "or ism (imperfect shadow maps: splatted surface points, holes filled by pull-push)."},   \
+        {"gather",                                                                                 \
+         GL_PARAM_STRING,                                                                          \
+         "all",                                                                                    \
+         0,                                                                                        \
+         0,                                                                                        \
+         "How a point sums the VPLs: all (every VPL) or lightcuts (a cut through a light tree, "   \
+         "Walter et al. 2005; visibility=ray)."},                                                  \
+        {"error",                                                                                  \
+         GL_PARAM_FLOAT,                                                                           \
+         "0.02",                                                                                   \
+         0,                                                                                        \
+         1,                                                                                        \
+         "gather=lightcuts: a cut node's error bound, relative to the point's total, at most."},   \
+        {"max_cut", GL_PARAM_INT, "1000", 1, 1e8, "gather=lightcuts: most nodes in one cut."},     \
         GILAB_ISM_PARAMS, GILAB_SHADOW_MAP_PARAMS, {                                               \
         "hide_emitters", GL_PARAM_BOOL, "false", 0, 1,                                             \
             "Hide emitters that the camera sees directly."                                         \
@@ -132,6 +147,15 @@ class InstantRadiosity final : public Integrator {
             trace_.halton = p.get_bool("quasi_random");
             seed_ = uint32_t(p.get_int("seed"));
             hide_emitters_ = p.get_bool("hide_emitters");
+            std::string gather = p.get_string("gather");
+            if (gather != "all" && gather != "lightcuts")
+                throw std::runtime_error("gather must be all or lightcuts, got '" + gather + "'");
+            lightcuts_ = gather == "lightcuts";
+            if (lightcuts_ && vis != "ray")
+                throw std::runtime_error("gather=lightcuts needs visibility=ray, got '" + vis +
+                                         "'");
+            cut_error_ = float(p.get_float("error"));
+            max_cut_ = uint32_t(p.get_int("max_cut"));
         }
         if (flavor == Flavor::Clamped) {
             clamp_ = float(p.get_float("clamp"));
@@ -160,6 +184,12 @@ class InstantRadiosity final : public Integrator {
             maps_ = std::make_unique<ShadowMaps>(host_, vpls_, sm_res_, sm_bias_);
             build_light_cubes();
         }
+        if (lightcuts_) {
+            tree_ = LightTree(host_, vpls_, 2.f * radius, seed_);
+            host_.report_stat("lightcuts_tree_nodes", double(tree_.size()));
+            host_.report_stat("lightcuts_tree_bytes", double(tree_.bytes()));
+            host_.report_stat("lightcuts_vpls_beside_tree", double(tree_.singles().size()));
+        }
         host_.report_stat("vpl_count", double(vpls_.size()));
         host_.log(GL_LOG_INFO, std::to_string(vpls_.size()) + " VPLs from " +
                                    std::to_string(trace_.paths) + " light paths");
@@ -169,7 +199,7 @@ class InstantRadiosity final : public Integrator {
         Energy energy;
         if (shadow_maps_) {
             render_tile_vpl_major(tile, first, count, energy);
-            if (flavor_ != Flavor::Ir) record(energy);
+            record(energy);
             return;
         }
         for (uint32_t y = tile.y0; y < tile.y1; ++y)
@@ -187,13 +217,14 @@ class InstantRadiosity final : public Integrator {
                         value = w * radiance(ray, smp, film, energy, nullptr);
                     host_.film_add(tile, film, value);
                 }
-        if (flavor_ != Flavor::Ir) record(energy);
+        record(energy);
     }
 
   private:
     struct Energy {
         double total = 0,
                removed = 0; // luminance of the VPL terms before clamping, and clamped away
+        uint64_t cuts = 0, cut_nodes = 0, capped = 0, full = 0; // gather=lightcuts
     };
 
     // Receivers whose VPL sums the tile-wide shadow-map gather adds later, with the path
@@ -249,7 +280,7 @@ class InstantRadiosity final : public Integrator {
             Receiver r = receiver(hit, wo, segments);
             if (r.reflects) deferred->push(r, throughput);
         } else {
-            L += gather(hit, wo, segments, energy, toward);
+            L += gather(hit, wo, segments, energy, toward, luminance(L));
         }
         if (compensate_ && segments < compensation_depth_) {
             Vec3 wc;
@@ -297,19 +328,62 @@ class InstantRadiosity final : public Integrator {
         return is_finite(t); // a VPL on top of x: never a NaN into the image
     }
 
-    // Sum over VPLs at one point: shadow rays in batches, or shadow-map lookups; each term
-    // weighted for a compensation's receiver when `toward` is given.
-    Color gather(const gl_hit& hit, Vec3 wo, int segments, Energy& energy,
-                 const Toward* toward) const {
+    // Sum over VPLs at one point: every VPL, by shadow rays in batches or shadow-map lookups,
+    // or a lightcut, whose error is relative to the point's whole light (`known`: what it
+    // already has, its direct light); each term weighted for a compensation's receiver when
+    // `toward` is given.
+    Color gather(const gl_hit& hit, Vec3 wo, int segments, Energy& energy, const Toward* toward,
+                 float known) const {
+        Receiver r = receiver(hit, wo, segments);
+        if (!r.reflects) return Color(0.f);
+        // the tree holds VPLs of every bounce: a point behind a specular chain, which takes only
+        // the lower ones, gathers them all
+        if (!lightcuts_ || tree_.empty() || !r.lambert || r.max_bounce < tree_.max_bounce()) {
+            if (lightcuts_) ++energy.full;
+            return gather_each(all_vpls(), r, point_of(hit), energy, toward);
+        }
+        Color L = gather_each(tree_.singles(), r, point_of(hit), energy, toward);
+        CutReceiver cr;
+        cr.x = r.x;
+        cr.ns = r.ns;
+        cr.fr_max = max_component(r.fr);
+        cr.clamp = flavor_ == Flavor::Ir ? 0.f : clamp_;
+        cr.min_dist2 = flavor_ == Flavor::Ir || clamp_ > 0.f ? 0.f : dmin2_;
+        auto cut_term = [&](uint32_t k, CutTerm& out) {
+            Energy e;
+            Color t;
+            Vec3 wi;
+            float dist;
+            if (!term(k, r, e, t, wi, dist)) return false;
+            if (toward) t *= weight(toward, wi);
+            if (is_black(t)) return false;
+            const Vpl& v = vpls_[k];
+            out = {t,
+                   {to_gl(v.p), to_gl(v.n), to_gl(v.p_error)},
+                   float(e.total),
+                   float(e.total - e.removed)};
+            return true;
+        };
+        CutResult cut = lightcut(host_, tree_, cr, point_of(hit), cut_error_, max_cut_,
+                                 known + luminance(L), cut_term);
+        energy.total += cut.lum_all;
+        energy.removed += cut.lum_all - cut.lum_kept;
+        ++energy.cuts;
+        energy.cut_nodes += cut.size;
+        energy.capped += cut.capped;
+        return L + cut.L;
+    }
+
+    // The sum over the VPLs `which` (indices) at r.
+    template <class Indices>
+    Color gather_each(const Indices& which, const Receiver& r, gl_point here, Energy& energy,
+                      const Toward* toward) const {
         constexpr uint32_t kBatch = 128;
         gl_point from[kBatch], to[kBatch];
         Color terms[kBatch];
         int32_t occ[kBatch];
         uint32_t n = 0;
         Color L(0.f);
-        Receiver r = receiver(hit, wo, segments);
-        if (!r.reflects) return L;
-        gl_point here = point_of(hit);
         auto flush = [&] {
             if (n == 0) return;
             host_.occluded_n(from, to, occ, n);
@@ -317,7 +391,7 @@ class InstantRadiosity final : public Integrator {
                 if (!occ[k]) L += terms[k];
             n = 0;
         };
-        for (size_t k = 0; k < vpls_.size(); ++k) {
+        for (size_t k : which) {
             Color t;
             Vec3 wi;
             float dist;
@@ -339,6 +413,23 @@ class InstantRadiosity final : public Integrator {
         flush();
         return L;
     }
+
+    // 0 .. vpls_.size() - 1, without storing them.
+    struct AllVpls {
+        size_t n;
+        struct It {
+            size_t i;
+            size_t operator*() const { return i; }
+            It& operator++() {
+                ++i;
+                return *this;
+            }
+            bool operator!=(const It& o) const { return i != o.i; }
+        };
+        It begin() const { return {0}; }
+        It end() const { return {n}; }
+    };
+    AllVpls all_vpls() const { return {vpls_.size()}; }
 
     // Shadow maps: VPL-major over the whole tile, so that each VPL's map is read from cache for
     // every receiver instead of from memory for every receiver-VPL pair. The camera paths run
@@ -483,9 +574,20 @@ class InstantRadiosity final : public Integrator {
 
     void record(const Energy& e) const {
         std::lock_guard<std::mutex> lock(energy_mutex_);
-        total_ += e.total;
-        removed_ += e.removed;
-        host_.report_stat("clamped_energy_fraction", total_ > 0 ? removed_ / total_ : 0.0);
+        sum_.total += e.total;
+        sum_.removed += e.removed;
+        if (flavor_ != Flavor::Ir)
+            host_.report_stat("clamped_energy_fraction",
+                              sum_.total > 0 ? sum_.removed / sum_.total : 0.0);
+        if (!lightcuts_) return;
+        sum_.cuts += e.cuts;
+        sum_.cut_nodes += e.cut_nodes;
+        sum_.capped += e.capped;
+        sum_.full += e.full;
+        double cuts = double(std::max<uint64_t>(sum_.cuts, 1));
+        host_.report_stat("lightcuts_mean_cut_size", double(sum_.cut_nodes) / cuts);
+        host_.report_stat("lightcuts_capped_fraction", double(sum_.capped) / cuts);
+        host_.report_stat("lightcuts_full_gathers", double(sum_.full));
     }
 
     Host host_;
@@ -503,8 +605,12 @@ class InstantRadiosity final : public Integrator {
     std::vector<Vpl> vpls_;
     std::unique_ptr<ShadowMaps> maps_;
     std::vector<std::unique_ptr<DepthCube>> cubes_;
+    bool lightcuts_ = false;
+    float cut_error_ = 0.02f;
+    uint32_t max_cut_ = 1000;
+    LightTree tree_;
     mutable std::mutex energy_mutex_;
-    mutable double total_ = 0, removed_ = 0;
+    mutable Energy sum_;
 };
 
 // The three integrator names are one estimator with three schemas.

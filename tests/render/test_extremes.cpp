@@ -44,6 +44,7 @@ const IntegratorUnderTest kIntegrators[] = {
     {"ir_shadowmap", "ir:vpl_count=64,visibility=shadowmap", -1, Visibility::DepthMap},
     {"clamped_ir", "clamped_ir:vpl_count=64", -1},
     {"clamped_ir_compensated", "clamped_ir:vpl_count=64,bias_compensation=true", -1},
+    {"clamped_ir_lightcuts", "clamped_ir:vpl_count=64,bias_compensation=true,gather=lightcuts", -1},
     {"vpl", "vpl:vpl_count=64", -1},
     {"rsm", "rsm", 3, Visibility::None},
     // its VPLs are texels of a rasterized map: depth-map precision

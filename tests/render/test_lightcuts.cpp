@@ -1,0 +1,115 @@
+// gather=lightcuts against the full gather over the same VPL set, its cut-size limit, and
+// clamping with bias compensation over cuts (still unbiased).
+#include "box_testing.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+
+float lum(const float* c) { return 0.212671f * c[0] + 0.715160f * c[1] + 0.072169f * c[2]; }
+
+struct CutError {
+    double within = 0; // fraction of pixels whose relative error is at most `tol`
+    double mean = 0;   // mean relative error
+};
+CutError cut_error(const Image& cut, const Image& full, double tol) {
+    CutError e;
+    size_t n = size_t(full.width) * full.height;
+    for (size_t i = 0; i < n; ++i) {
+        double f = lum(&full.data[3 * i]), c = lum(&cut.data[3 * i]);
+        double rel = std::abs(c - f) / std::max(f, 1e-6);
+        e.within += (rel <= tol) / double(n);
+        e.mean += rel / double(n);
+    }
+    return e;
+}
+
+} // namespace
+
+// The same light paths (seed, sampler) gathered both ways, one sample per pixel. Walter's
+// criterion bounds each node's error, not their sum over the cut: on the box at error 0.02 the
+// mean relative error is about 1 % and 88-91 % of the pixels are within 2 %, all but 0.1-0.2 %
+// within 5 %; at error 0.005, 98-99.5 % are within 2 %.
+TEST(Lightcuts, StayWithinTheirErrorOfTheFullGather) {
+    struct Case {
+        const char* scene;
+        int paths, res;
+    };
+    for (Case c :
+         {Case{"cornell-box.xml", 2730, 64}, Case{"cornell-box.xml", 21850, 32},
+          Case{"cornell-box-glossy.xml", 2730, 48}, Case{"cornell-box-glossy.xml", 21850, 24}}) {
+        std::string ir = "ir:max_depth=5,vpl_count=" + std::to_string(c.paths);
+        RenderResult full = box(ir, c.res, 1, 0, c.scene);
+        double vpls = full.stats.at("vpl_count");
+        for (double error : {0.005, 0.02}) {
+            RenderResult cut =
+                box(ir + ",gather=lightcuts,error=" + std::to_string(error), c.res, 1, 0, c.scene);
+            CutError e2 = cut_error(cut.image, full.image, 0.02);
+            CutError e5 = cut_error(cut.image, full.image, 0.05);
+            double size = cut.stats.at("lightcuts_mean_cut_size");
+            std::printf("%s, %.0f VPLs, error %.3f: mean cut %.0f; %.2f %% of pixels within 2 %%, "
+                        "%.2f %% within 5 %%, mean relative error %.4f (%.2f s against %.2f s)\n",
+                        c.scene, vpls, error, size, 100 * e2.within, 100 * e5.within, e2.mean,
+                        cut.seconds, full.seconds);
+            bool tight = error < 0.01;
+            EXPECT_LT(e2.mean, tight ? 0.01 : 0.02) << c.scene << " " << vpls;
+            EXPECT_GE(tight ? e2.within : e5.within, tight ? 0.97 : 0.99) << c.scene << " " << vpls;
+            EXPECT_LT(size, 0.12 * vpls) << c.scene;
+        }
+    }
+}
+
+// max_cut bounds every cut; points seen through the glass take the full gather (they may take
+// only the VPLs of lower bounces, and the tree mixes all of them).
+TEST(Lightcuts, CutSizeLimitAndFullGatherBehindGlass) {
+    RenderResult capped = box("ir:max_depth=5,vpl_count=1024,gather=lightcuts,max_cut=16", 24, 1);
+    EXPECT_LE(capped.stats.at("lightcuts_mean_cut_size"), 16.0);
+    EXPECT_GT(capped.stats.at("lightcuts_capped_fraction"), 0.5);
+    EXPECT_GT(capped.stats.at("lightcuts_tree_bytes"), 0.0);
+    EXPECT_EQ(capped.nonfinite, 0u);
+
+    RenderResult glass =
+        box("ir:max_depth=5,vpl_count=1024,gather=lightcuts", 24, 1, 0, "cornell-box-glass.xml");
+    EXPECT_GT(glass.stats.at("lightcuts_full_gathers"), 0.0);
+    EXPECT_GT(glass.stats.at("lightcuts_vpls_beside_tree"), 0.0); // VPLs on the glossy floor
+}
+
+// A cut node stands for its cluster by a representative drawn in proportion to luminance and
+// scaled by lum(cluster) / lum(representative), an unbiased estimate of the cluster's sum; the
+// clamp applies to that term, and Kollig & Keller's compensation puts back what it removed.
+// Paired over seeds (the same VPLs and pixel samples in all three renders, so that the VPL
+// set's noise cancels): the compensated cut agrees with the unclamped one, the clamped cut
+// alone is darker.
+TEST(Lightcuts, ClampedCutsWithCompensationStayUnbiased) {
+    const int seeds = 12;
+    std::vector<double> comp_minus_ir, clamped_minus_ir;
+    double removed = 0;
+    for (int s = 0; s < seeds; ++s) {
+        std::string tail = ",max_depth=5,vpl_count=1024,gather=lightcuts,seed=" + std::to_string(s);
+        std::string clamped = "clamped_ir:clamping=0.3" + tail;
+        double ir = mean(box("ir:" + tail.substr(1), 16, 16, s).image);
+        RenderResult c = box(clamped, 16, 16, s);
+        removed += c.stats.at("clamped_energy_fraction") / seeds;
+        clamped_minus_ir.push_back(mean(c.image) - ir);
+        comp_minus_ir.push_back(mean(box(clamped + ",bias_compensation=true", 16, 16, s).image) -
+                                ir);
+    }
+    auto z_of = [&](const std::vector<double>& d) {
+        double m = 0, v = 0;
+        for (double x : d)
+            m += x / seeds;
+        for (double x : d)
+            v += (x - m) * (x - m) / (seeds - 1);
+        return m / std::sqrt(v / seeds);
+    };
+    double z_comp = z_of(comp_minus_ir), z_clamped = z_of(clamped_minus_ir);
+    std::printf("lightcuts, clamping 0.3 removes %.1f %% of the VPL energy; against unclamped: "
+                "compensated z %.2f, clamped z %.2f\n",
+                100 * removed, z_comp, z_clamped);
+    EXPECT_LT(std::abs(z_comp), 3.5); // t with 11 degrees of freedom: 0.5 % two-sided
+    EXPECT_LT(z_clamped, -3.5);
+}
