@@ -2,7 +2,8 @@
 # gilab against Mitsuba 0.6 on the same scene files, side by side in one run.
 #
 # Usage: bench/peer-mitsuba06.sh [BUILD_DIR]      (default: build)
-# Environment: ROUNDS (default 3), SPP (default 64), THREADS (default: all cores),
+# Environment: ROUNDS (default 3), SPP (default 64), THREADS (default: all cores), ONLY (a
+#   regular expression: only the cases whose name matches, and no thread scaling),
 #   MITSUBA_DIST (default $HOME/peers/src/mitsuba/dist, where
 #   ../shared/peers/build-mitsuba06.sh puts it), SHARED (default ../shared beside the checkout).
 #
@@ -45,13 +46,31 @@ echo "gilab $(git -C "$HERE" rev-parse --short HEAD 2>/dev/null || echo '?'), Mi
 echo "gilab's $("$GILAB" render "$CBOX" --allow-unused --spp 1 -o "$OUT/choice.exr" --no-png 2>&1 |
     grep -o 'ray batches.*')"
 
-# name|scene file|integrator|reference (empty: Mitsuba's image is the reference)
+# name|scene file|integrator|reference (empty: Mitsuba's image is the reference)|spp (empty:
+# $SPP; vpl: its VPL count, at Mitsuba's other parameters)
 CASES=(
-    "path|$CBOX|path|$REF"
-    "bdpt|$CBOX|bdpt|$REF"
-    "path rough conductor|$HERE/scenes/peer/cbox-rough-conductor.xml|path|"
-    "path glass sphere|$HERE/scenes/peer/cbox-glass-sphere.xml|path|"
+    "path|$CBOX|path|$REF|"
+    "bdpt|$CBOX|bdpt|$REF|"
+    "path rough conductor|$HERE/scenes/peer/cbox-rough-conductor.xml|path||"
+    "path glass sphere|$HERE/scenes/peer/cbox-glass-sphere.xml|path||"
+    "vpl, 1024 VPLs|$CBOX|vpl|$REF|1024"
+    "vpl, 4096 VPLs|$CBOX|vpl|$REF|4096"
 )
+# Mitsuba's vpl renders with OpenGL: under xvfb-run where there is no display
+GL_WRAP=()
+if [ -z "${DISPLAY:-}" ]; then
+    if command -v xvfb-run >/dev/null; then
+        GL_WRAP=(xvfb-run -a)
+    else
+        echo "peer-mitsuba06: no display and no xvfb-run (Debian: xvfb): the vpl cases are skipped"
+        CASES=("${CASES[@]:0:4}")
+    fi
+fi
+if [ -n "${ONLY:-}" ]; then
+    kept=()
+    for c in "${CASES[@]}"; do [[ "${c%%|*}" =~ $ONLY ]] && kept+=("$c"); done
+    CASES=("${kept[@]}")
+fi
 
 seconds() { # command... : wall seconds of the command, its output discarded
     local t0 t1
@@ -64,13 +83,16 @@ seconds() { # command... : wall seconds of the command, its output discarded
 declare -A T_MTS T_GL ERR_MTS ERR_GL
 for round in $(seq 1 "$ROUNDS"); do
     for c in "${CASES[@]}"; do
-        IFS='|' read -r name scene integ ref <<<"$c"
+        IFS='|' read -r name scene integ ref spp <<<"$c"
+        spp=${spp:-$SPP}
+        wrap=()
+        [ "$integ" = vpl ] && wrap=("${GL_WRAP[@]}")
         m=$OUT/mts.exr g=$OUT/gilab.exr
         rm -f "$m" "$g"
-        tm=$(cd "$OUT" && LD_LIBRARY_PATH=$MTS seconds "$MTS/mitsuba" -q \
-            -p "$THREADS" -D integrator="$integ" -D spp="$SPP" -o "$m" "$scene")
+        tm=$(cd "$OUT" && LD_LIBRARY_PATH=$MTS seconds "${wrap[@]}" "$MTS/mitsuba" -q \
+            -p "$THREADS" -D integrator="$integ" -D spp="$spp" -o "$m" "$scene")
         [ -f "$m" ] || { echo "Mitsuba wrote no image for $name" >&2; exit 1; }
-        tg=$(seconds "$GILAB" render "$scene" -D integrator="$integ" -D spp="$SPP" \
+        tg=$(seconds "$GILAB" render "$scene" -D integrator="$integ" -D spp="$spp" \
             --allow-unused --threads "$THREADS" -q --no-png -o "$g")
         if [ -n "$ref" ]; then
             em=$("$GILAB" diff "$m" "$ref" | awk '{print $2}')
@@ -90,7 +112,7 @@ echo
 echo "summary (wall seconds over the rounds; speed-up = Mitsuba's time / gilab's, per round)"
 printf "  %-22s %-16s %-16s %-13s %s\n" case Mitsuba gilab speed-up "relMSE Mitsuba / gilab"
 for c in "${CASES[@]}"; do
-    IFS='|' read -r name _ _ ref <<<"$c"
+    IFS='|' read -r name _ _ ref _ <<<"$c"
     read -ra a <<<"${T_MTS[$name]}"
     read -ra b <<<"${T_GL[$name]}"
     range() { printf '%s\n' "$@" | sort -n | awk 'NR==1{lo=$1} {hi=$1} END{printf "%.2f-%.2f", lo, hi}'; }
@@ -99,6 +121,7 @@ for c in "${CASES[@]}"; do
         "$(range $ratios)x" "${ERR_MTS[$name]}" "${ERR_GL[$name]}"
 done
 
+[ -n "${ONLY:-}" ] && exit 0
 echo
 echo "thread scaling (peer-cbox, $SPP spp; render seconds as each renderer reports them, without"
 echo "start-up). $THREADS processes: $THREADS independent 1-thread gilab renders at once, their combined"

@@ -2,13 +2,15 @@
 // takes Mitsuba 0.6's vpl parameters. At the first camera hit: emission, direct light from the
 // real emitters (next-event estimation), and the sum over VPLs of their light, with visibility
 // by batched shadow rays or by per-VPL shadow maps. clamped_ir bounds each VPL's geometry term
-// (eq. 12) and can recover the clamped energy (Kollig & Keller 2004) without bias.
+// (eq. 12) and can recover the clamped tally (Kollig & Keller 2004) without bias.
 #include "../vpl/camera_path.hpp"
+#include "../vpl/clamp_distance.hpp"
 #include "../vpl/gather.hpp"
 #include "../vpl/lightcut.hpp"
 #include "../vpl/shadow_gather.hpp"
 #include "../vpl/shadow_map.hpp"
 #include "../vpl/vpl.hpp"
+#include "params.hpp"
 
 #include <atomic>
 #include <functional>
@@ -18,107 +20,20 @@
 namespace gilab::vpl {
 namespace {
 
-// visibility=ism: the point set and each VPL's map (Ritschel et al. 2008).
-#define GILAB_ISM_PARAMS                                                                           \
-    {"ism_points", GL_PARAM_INT, "100000",                                                         \
-     16,           1e8,          "visibility=ism: area-uniform points on the scene's surfaces."},  \
-        {"ism_points_per_vpl",                                                                     \
-         GL_PARAM_INT,                                                                             \
-         "4096",                                                                                   \
-         1,                                                                                        \
-         1e8,                                                                                      \
-         "visibility=ism: points splatted into each VPL's map (a random subset)."},                \
-        {"ism_resolution",                                                                         \
-         GL_PARAM_INT,                                                                             \
-         "32",                                                                                     \
-         2,                                                                                        \
-         1024,                                                                                     \
-         "visibility=ism: texels per side of each VPL's map; a power of two (pull-push)."},        \
-    {                                                                                              \
-        "ism_bias", GL_PARAM_FLOAT, "0.02", 0, 10,                                                 \
-            "visibility=ism: depth bias relative to the distance (a slope-scaled term is added)."  \
-    }
-
-#define GILAB_VPL_COMMON_PARAMS                                                                    \
-    {"vpl_count",                                                                                  \
-     GL_PARAM_INT,                                                                                 \
-     "1024",                                                                                       \
-     0,                                                                                            \
-     1e8,                                                                                          \
-     "Light paths traced from the emitters; each leaves a VPL at every hit with a smooth lobe."},  \
-        {"seed", GL_PARAM_INT, "0",                                                                \
-         0,      1e9,          "Seed of the light paths (with the scene's sampler seed)."},        \
-        {"quasi_random",                                                                           \
-         GL_PARAM_BOOL,                                                                            \
-         "false",                                                                                  \
-         0,                                                                                        \
-         1,                                                                                        \
-         "Halton light paths (as Keller used) instead of independent ones."},                      \
-        {"visibility",                                                                             \
-         GL_PARAM_STRING,                                                                          \
-         "ray",                                                                                    \
-         0,                                                                                        \
-         0,                                                                                        \
-         "VPL visibility: ray (exact shadow rays), shadowmap (per-VPL paraboloid depth maps) "     \
-         "or ism (imperfect shadow maps: splatted surface points, holes filled by pull-push)."},   \
-        {"gather",                                                                                 \
-         GL_PARAM_STRING,                                                                          \
-         "all",                                                                                    \
-         0,                                                                                        \
-         0,                                                                                        \
-         "How a point sums the VPLs: all (every VPL) or lightcuts (a cut through a light tree, "   \
-         "Walter et al. 2005; visibility=ray)."},                                                  \
-        {"error",                                                                                  \
-         GL_PARAM_FLOAT,                                                                           \
-         "0.02",                                                                                   \
-         0,                                                                                        \
-         1,                                                                                        \
-         "gather=lightcuts: a cut node's error bound, relative to the point's total, at most."},   \
-        {"max_cut", GL_PARAM_INT, "1000", 1, 1e8, "gather=lightcuts: most nodes in one cut."},     \
-        GILAB_ISM_PARAMS, GILAB_SHADOW_MAP_PARAMS, {                                               \
-        "hide_emitters", GL_PARAM_BOOL, "false", 0, 1,                                             \
-            "Hide emitters that the camera sees directly."                                         \
-    }
-
-const gl_param_def kIrParams[] = {
-    {"max_depth", GL_PARAM_INT, "5", -1, 1e9,
-     "Longest path, in segments (2: direct light only); -1 = unbounded."},
-    GILAB_VPL_COMMON_PARAMS,
-};
-
-const gl_param_def kClampedParams[] = {
-    {"max_depth", GL_PARAM_INT, "5", -1, 1e9,
-     "Longest path, in segments (2: direct light only); -1 = unbounded."},
-    GILAB_VPL_COMMON_PARAMS,
-    {"clamp", GL_PARAM_FLOAT, "0", 0, 1e30,
-     "Absolute bound c on G(y,x) fr(x) per VPL (eq. 12); 0: use clamping."},
-    {"clamping", GL_PARAM_FLOAT, "0.1", 0, 1,
-     "Relative clamping as Mitsuba 0.6: distances below clamping x the scene's bounding radius "
-     "count as that distance."},
-    {"bias_compensation", GL_PARAM_BOOL, "false", 0, 1,
-     "Recover the clamped energy by BSDF sampling (Kollig & Keller 2004): unbiased again."},
-    {"compensation_depth", GL_PARAM_INT, "8", 1, 64, "Recursion limit of the bias compensation."},
-};
-
-// Mitsuba 0.6's `vpl`: its sample count is the number of VPL light paths, each pixel is gathered
-// once.
-const gl_param_def kMitsubaParams[] = {
-    {"max_depth", GL_PARAM_INT, "5", -1, 1e9,
-     "Longest path, in segments, as Mitsuba 0.6's maxDepth."},
-    {"shadow_map_resolution", GL_PARAM_INT, "512", 4, 4096,
-     "Mitsuba 0.6's shadowMapResolution (with visibility=shadowmap)."},
-    {"clamping", GL_PARAM_FLOAT, "0.1", 0, 1, "Mitsuba 0.6's relative clamping."},
-    {"vpl_count", GL_PARAM_INT, "0", 0, 1e8,
-     "Light paths; 0: the scene's sample count, as Mitsuba 0.6 does."},
-    {"visibility", GL_PARAM_STRING, "ray", 0, 0, "ray, shadowmap or ism."},
-    GILAB_ISM_PARAMS,
-    {"shadow_bias", GL_PARAM_FLOAT, "0.01", 0, 1,
-     "Shadow-map depth bias, relative to the distance."},
-};
-
 enum class Flavor { Ir, Clamped, Mitsuba };
 
 class InstantRadiosity final : public Integrator {
+  private:
+    // What one tile's samples count, and which VPLs the current camera sample gathers.
+    struct Tally {
+        double total = 0,
+               removed = 0; // luminance of the VPL terms before clamping, and clamped away
+        uint64_t cuts = 0, cut_nodes = 0, capped = 0, full = 0; // gather=lightcuts
+        // vpl's pixel_samples: this camera sample gathers the VPLs k with k % subsets == subset,
+        // each weighted by `subsets`
+        uint32_t subset = 0, subsets = 1;
+    };
+
   public:
     InstantRadiosity(Host host, Params p, Flavor flavor) : host_(host), flavor_(flavor) {
         max_depth_ = int(p.get_int("max_depth"));
@@ -137,11 +52,19 @@ class InstantRadiosity final : public Integrator {
         ism_bias_ = float(p.get_float("ism_bias"));
         sm_res_ = int(p.get_int("shadow_map_resolution"));
         sm_bias_ = float(p.get_float("shadow_bias"));
+        std::string direct = p.get_string("direct");
+        if (direct != "sample" && direct != "vpl")
+            throw std::runtime_error("direct must be sample or vpl, got '" + direct + "'");
+        direct_vpl_ = trace_.emitter_vpls = direct == "vpl";
         if (flavor == Flavor::Mitsuba) {
             int64_t n = p.get_int("vpl_count");
-            trace_.paths = uint32_t(n > 0 ? n : host_.spp());
+            trace_.min_vpls = uint32_t(n > 0 ? n : host_.spp());
+            trace_.prune = p.get_bool("prune");
+            trace_.roulette_first = true;
             clamping_ = float(p.get_float("clamping"));
+            per_vpl_clamp_ = true;
             gather_once_ = true;
+            pixel_samples_ = uint32_t(p.get_int("pixel_samples"));
         } else {
             trace_.paths = uint32_t(p.get_int("vpl_count"));
             trace_.halton = p.get_bool("quasi_random");
@@ -167,11 +90,16 @@ class InstantRadiosity final : public Integrator {
 
     void preprocess() override {
         trace_.seed = seed_;
-        vpls_ = trace_vpls(host_, trace_);
+        uint32_t paths = 0;
+        vpls_ = trace_vpls(host_, trace_, &paths);
         gl_vec3 lo, hi;
         host_.api()->scene_bounds(host_.api()->ctx, &lo, &hi);
         float radius = 0.5f * glm::length(to_vec(hi) - to_vec(lo));
-        dmin2_ = clamping_ * radius * clamping_ * radius;
+        if (per_vpl_clamp_)
+            set_clamp_distances(host_, vpls_, clamping_, to_vec(lo), to_vec(hi));
+        else
+            dmin2_ = clamping_ * radius * clamping_ * radius;
+        if (direct_vpl_) find_unrepresented_emitters();
         if (ism_) {
             ism_settings_.seed = seed_;
             std::vector<Vec3> points = surface_points(host_, ism_settings_.points, seed_);
@@ -191,41 +119,55 @@ class InstantRadiosity final : public Integrator {
             host_.report_stat("lightcuts_vpls_beside_tree", double(tree_.singles().size()));
         }
         host_.report_stat("vpl_count", double(vpls_.size()));
+        host_.report_stat("light_paths", double(paths));
         host_.log(GL_LOG_INFO, std::to_string(vpls_.size()) + " VPLs from " +
-                                   std::to_string(trace_.paths) + " light paths");
+                                   std::to_string(paths) + " light paths");
     }
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
-        Energy energy;
+        Tally tally;
         if (shadow_maps_) {
-            render_tile_vpl_major(tile, first, count, energy);
-            record(energy);
+            render_tile_vpl_major(tile, first, count, tally);
+            record(tally);
             return;
         }
         for (uint32_t y = tile.y0; y < tile.y1; ++y)
             for (uint32_t x = tile.x0; x < tile.x1; ++x)
-                for (uint32_t s = first; s < first + count; ++s) {
-                    if (gather_once_ && s > 0) continue;
-                    gl_sampler smp;
-                    host_.sampler_start(smp, x, y, s);
-                    Vec2 film =
-                        Vec2(float(x), float(y)) + (gather_once_ ? Vec2(0.5f) : host_.next_2d(smp));
-                    Ray ray;
-                    Color w;
-                    Color value(0.f);
-                    if (host_.camera_ray(film, host_.next_2d(smp), ray, w))
-                        value = w * radiance(ray, smp, film, energy, nullptr);
-                    host_.film_add(tile, film, value);
-                }
-        record(energy);
+                for (uint32_t s = first; s < first + count; ++s)
+                    for (uint32_t k = 0; k < camera_samples(s); ++k) {
+                        gl_sampler smp;
+                        Vec2 film = start_sample(smp, x, y, s, k, tally);
+                        Ray ray;
+                        Color w;
+                        Color value(0.f);
+                        if (host_.camera_ray(film, host_.next_2d(smp), ray, w))
+                            value = w * radiance(ray, smp, film, tally, nullptr);
+                        host_.film_add(tile, film, value);
+                    }
+        record(tally);
     }
 
   private:
-    struct Energy {
-        double total = 0,
-               removed = 0; // luminance of the VPL terms before clamping, and clamped away
-        uint64_t cuts = 0, cut_nodes = 0, capped = 0, full = 0; // gather=lightcuts
-    };
+    // Camera samples that pass s takes in each pixel: vpl gathers once, in pass 0, over
+    // pixel_samples camera samples that divide the VPLs between them.
+    uint32_t camera_samples(uint32_t s) const {
+        if (!gather_once_) return 1;
+        return s == 0 ? pixel_samples_ : 0;
+    }
+
+    // Starts camera sample k of pass s at pixel (x, y); its film position.
+    Vec2 start_sample(gl_sampler& smp, uint32_t x, uint32_t y, uint32_t s, uint32_t k,
+                      Tally& tally) const {
+        Vec2 px{float(x), float(y)};
+        if (!gather_once_) {
+            host_.sampler_start(smp, x, y, s);
+            return px + host_.next_2d(smp);
+        }
+        host_.sampler_start(smp, x, y, k);
+        tally.subset = k;
+        tally.subsets = pixel_samples_;
+        return px + (pixel_samples_ == 1 ? Vec2(0.5f) : host_.next_2d(smp));
+    }
 
     // Receivers whose VPL sums the tile-wide shadow-map gather adds later, with the path
     // throughput that reached them and the pixel they belong to.
@@ -233,11 +175,14 @@ class InstantRadiosity final : public Integrator {
         std::vector<Receiver> receivers;
         std::vector<Color> throughput;
         std::vector<size_t> pixel;
+        std::vector<uint32_t> subsets; // which VPLs each receiver gathers (Tally::subset)
         size_t current = 0;
+        uint32_t subset = 0;
         void push(const Receiver& r, Color w) {
             receivers.push_back(r);
             throughput.push_back(w);
             pixel.push_back(current);
+            subsets.push_back(subset);
         }
     };
 
@@ -253,12 +198,12 @@ class InstantRadiosity final : public Integrator {
 
     using Path = CameraPath<std::function<Color(const gl_hit&, Vec3, int, Color, gl_sampler&)>>;
 
-    Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film, Energy& energy,
+    Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film, Tally& tally,
                    Deferred* deferred) const {
         const Path* self = nullptr;
         std::function<Color(const gl_hit&, Vec3, int, Color, gl_sampler&)> smooth =
             [&](const gl_hit& hit, Vec3 wo, int segments, Color w, gl_sampler& s) {
-                return reflected(*self, hit, wo, s, energy, segments, nullptr, w, deferred);
+                return reflected(*self, hit, wo, s, tally, segments, nullptr, w, deferred);
             };
         Path path(host_, max_depth_, hide_emitters_, smooth);
         self = &path;
@@ -268,23 +213,27 @@ class InstantRadiosity final : public Integrator {
     // Light leaving `hit` toward wo through its smooth lobes: direct light, VPLs and bias
     // compensation; `segments` counts the path from the camera to hit. toward: weighted for a
     // compensation (above). deferred: the VPL sum is left to the tile-wide gather.
-    Color reflected(const Path& path, const gl_hit& hit, Vec3 wo, gl_sampler& smp, Energy& energy,
+    Color reflected(const Path& path, const gl_hit& hit, Vec3 wo, gl_sampler& smp, Tally& tally,
                     int segments, const Toward* toward, Color throughput,
                     Deferred* deferred) const {
         Color L(0.f);
         if (max_depth_ >= 0 && segments + 1 > max_depth_) return L;
-        Vec3 wl;
-        Color d = direct_light(host_, hit, wo, smp, shadow_maps_ ? &cubes_ : nullptr, &wl);
-        if (!is_black(d)) L += d * weight(toward, wl);
+        if (direct_vpl_) {
+            L += direct_rest(hit, wo, smp, toward);
+        } else {
+            Vec3 wl;
+            Color d = direct_light(host_, hit, wo, smp, shadow_maps_ ? &cubes_ : nullptr, &wl);
+            if (!is_black(d)) L += d * weight(toward, wl);
+        }
         if (deferred && !toward) {
             Receiver r = receiver(hit, wo, segments);
             if (r.reflects) deferred->push(r, throughput);
         } else {
-            L += gather(hit, wo, segments, energy, toward, luminance(L));
+            L += gather(hit, wo, segments, tally, toward, luminance(L));
         }
         if (compensate_ && segments < compensation_depth_) {
             Vec3 wc;
-            Color c = compensation(path, hit, wo, smp, energy, segments, throughput, wc);
+            Color c = compensation(path, hit, wo, smp, tally, segments, throughput, wc);
             if (!is_black(c)) L += c * weight(toward, wc);
         }
         return L;
@@ -297,12 +246,14 @@ class InstantRadiosity final : public Integrator {
         return residual(t->fx * s / t->d2, t->d2);
     }
 
-    // Residual weight of the clamp for a light point at distance^2 d2 seen under q = G fr.
-    float residual(float q, float d2) const {
+    // Residual weight of the clamp for a light point at distance^2 d2 seen under q = G fr,
+    // where distances below sqrt(dmin2) are clamped.
+    float residual(float q, float d2, float dmin2) const {
         if (clamp_ > 0.f) return q > clamp_ ? 1.f - clamp_ / q : 0.f;
-        if (dmin2_ > 0.f) return d2 < dmin2_ ? 1.f - d2 / dmin2_ : 0.f;
+        if (dmin2 > 0.f) return d2 < dmin2 ? 1.f - d2 / dmin2 : 0.f;
         return 0.f;
     }
+    float residual(float q, float d2) const { return residual(q, d2, dmin2_); }
 
     Receiver receiver(const gl_hit& hit, Vec3 wo, int segments) const {
         // VPL at bounce b: light -> y (b segments) -> x -> camera (segments)
@@ -310,7 +261,7 @@ class InstantRadiosity final : public Integrator {
     }
 
     // VPL k's light at r, clamped, before visibility; false when it sends none.
-    bool term(size_t k, const Receiver& r, Energy& energy, Color& t, Vec3& wi, float& dist) const {
+    bool term(size_t k, const Receiver& r, Tally& tally, Color& t, Vec3& wi, float& dist) const {
         VplTerm vt;
         if (!vpl_term(host_, vpls_[k], r, vt)) return false;
         t = vt.t;
@@ -318,10 +269,11 @@ class InstantRadiosity final : public Integrator {
         dist = vt.dist;
         if (flavor_ != Flavor::Ir) {
             float lum = luminance(t);
-            energy.total += lum;
-            float kept = 1.f - residual(vt.g_fr, vt.d2);
+            tally.total += lum;
+            float kept =
+                1.f - residual(vt.g_fr, vt.d2, per_vpl_clamp_ ? vpls_[k].clamp_dist2 : dmin2_);
             if (kept < 1.f) {
-                energy.removed += lum * (1.f - kept);
+                tally.removed += lum * (1.f - kept);
                 t *= kept;
             }
         }
@@ -332,17 +284,21 @@ class InstantRadiosity final : public Integrator {
     // or a lightcut, whose error is relative to the point's whole light (`known`: what it
     // already has, its direct light); each term weighted for a compensation's receiver when
     // `toward` is given.
-    Color gather(const gl_hit& hit, Vec3 wo, int segments, Energy& energy, const Toward* toward,
+    Color gather(const gl_hit& hit, Vec3 wo, int segments, Tally& tally, const Toward* toward,
                  float known) const {
         Receiver r = receiver(hit, wo, segments);
         if (!r.reflects) return Color(0.f);
         // the tree holds VPLs of every bounce: a point behind a specular chain, which takes only
         // the lower ones, gathers them all
+        if (tally.subsets > 1) // vpl's pixel_samples
+            return gather_each(AllVpls{vpls_.size(), tally.subset, tally.subsets}, r, point_of(hit),
+                               tally, toward) *
+                   float(tally.subsets);
         if (!lightcuts_ || tree_.empty() || !r.lambert || r.max_bounce < tree_.max_bounce()) {
-            if (lightcuts_) ++energy.full;
-            return gather_each(all_vpls(), r, point_of(hit), energy, toward);
+            if (lightcuts_) ++tally.full;
+            return gather_each(all_vpls(), r, point_of(hit), tally, toward);
         }
-        Color L = gather_each(tree_.singles(), r, point_of(hit), energy, toward);
+        Color L = gather_each(tree_.singles(), r, point_of(hit), tally, toward);
         CutReceiver cr;
         cr.x = r.x;
         cr.ns = r.ns;
@@ -350,7 +306,7 @@ class InstantRadiosity final : public Integrator {
         cr.clamp = flavor_ == Flavor::Ir ? 0.f : clamp_;
         cr.min_dist2 = flavor_ == Flavor::Ir || clamp_ > 0.f ? 0.f : dmin2_;
         auto cut_term = [&](uint32_t k, CutTerm& out) {
-            Energy e;
+            Tally e;
             Color t;
             Vec3 wi;
             float dist;
@@ -366,17 +322,17 @@ class InstantRadiosity final : public Integrator {
         };
         CutResult cut = lightcut(host_, tree_, cr, point_of(hit), cut_error_, max_cut_,
                                  known + luminance(L), cut_term);
-        energy.total += cut.lum_all;
-        energy.removed += cut.lum_all - cut.lum_kept;
-        ++energy.cuts;
-        energy.cut_nodes += cut.size;
-        energy.capped += cut.capped;
+        tally.total += cut.lum_all;
+        tally.removed += cut.lum_all - cut.lum_kept;
+        ++tally.cuts;
+        tally.cut_nodes += cut.size;
+        tally.capped += cut.capped;
         return L + cut.L;
     }
 
     // The sum over the VPLs `which` (indices) at r.
     template <class Indices>
-    Color gather_each(const Indices& which, const Receiver& r, gl_point here, Energy& energy,
+    Color gather_each(const Indices& which, const Receiver& r, gl_point here, Tally& tally,
                       const Toward* toward) const {
         constexpr uint32_t kBatch = 128;
         gl_point from[kBatch], to[kBatch];
@@ -395,7 +351,7 @@ class InstantRadiosity final : public Integrator {
             Color t;
             Vec3 wi;
             float dist;
-            if (!term(k, r, energy, t, wi, dist)) continue;
+            if (!term(k, r, tally, t, wi, dist)) continue;
             if (toward) {
                 t *= weight(toward, wi);
                 if (is_black(t)) continue;
@@ -414,20 +370,20 @@ class InstantRadiosity final : public Integrator {
         return L;
     }
 
-    // 0 .. vpls_.size() - 1, without storing them.
+    // first, first + step, ... below n, without storing them.
     struct AllVpls {
-        size_t n;
+        size_t n, first = 0, step = 1;
         struct It {
-            size_t i;
+            size_t i, step;
             size_t operator*() const { return i; }
             It& operator++() {
-                ++i;
+                i += step;
                 return *this;
             }
-            bool operator!=(const It& o) const { return i != o.i; }
+            bool operator!=(const It& o) const { return i < o.i; }
         };
-        It begin() const { return {0}; }
-        It end() const { return {n}; }
+        It begin() const { return {first, step}; }
+        It end() const { return {n, step}; }
     };
     AllVpls all_vpls() const { return {vpls_.size()}; }
 
@@ -435,8 +391,7 @@ class InstantRadiosity final : public Integrator {
     // every receiver instead of from memory for every receiver-VPL pair. The camera paths run
     // first, deferring their VPL sums; Lambertian pairs at first hits go through the vectorized
     // kernel (unclamped ir), all others through the general term.
-    void render_tile_vpl_major(const gl_tile& tile, uint32_t first, uint32_t count,
-                               Energy& energy) {
+    void render_tile_vpl_major(const gl_tile& tile, uint32_t first, uint32_t count, Tally& tally) {
         struct Px {
             Vec2 film;
             Color w, L;
@@ -447,25 +402,25 @@ class InstantRadiosity final : public Integrator {
         Receivers soa;
         Deferred deferred;
         for (uint32_t s = first; s < first + count; ++s) {
-            if (gather_once_ && s > 0) continue;
+            if (camera_samples(s) == 0) continue;
             px.clear();
             deferred = Deferred{};
             for (uint32_t y = tile.y0; y < tile.y1; ++y)
-                for (uint32_t x = tile.x0; x < tile.x1; ++x) {
-                    gl_sampler smp;
-                    host_.sampler_start(smp, x, y, s);
-                    Px p;
-                    p.film =
-                        Vec2(float(x), float(y)) + (gather_once_ ? Vec2(0.5f) : host_.next_2d(smp));
-                    p.L = Color(0.f);
-                    Ray ray;
-                    deferred.current = px.size();
-                    if (host_.camera_ray(p.film, host_.next_2d(smp), ray, p.w))
-                        p.L = radiance(ray, smp, p.film, energy, &deferred);
-                    else
-                        p.w = Color(0.f);
-                    px.push_back(p);
-                }
+                for (uint32_t x = tile.x0; x < tile.x1; ++x)
+                    for (uint32_t k = 0; k < camera_samples(s); ++k) {
+                        gl_sampler smp;
+                        Px p;
+                        p.film = start_sample(smp, x, y, s, k, tally);
+                        p.L = Color(0.f);
+                        Ray ray;
+                        deferred.current = px.size();
+                        deferred.subset = tally.subset;
+                        if (host_.camera_ray(p.film, host_.next_2d(smp), ray, p.w))
+                            p.L = radiance(ray, smp, p.film, tally, &deferred);
+                        else
+                            p.w = Color(0.f);
+                        px.push_back(p);
+                    }
             fast.clear();
             fast_owner.clear();
             general.clear();
@@ -487,11 +442,12 @@ class InstantRadiosity final : public Integrator {
                 bool by_kernel = v.lambert() && v.bounce <= first_hit_bounce && !fast.empty();
                 if (by_kernel) gather_vpl(v, maps_->view(k), 0.f, soa);
                 for (size_t i : by_kernel ? general : all(deferred.receivers.size())) {
+                    if (deferred.subsets[i] != k % pixel_samples_) continue;
                     Color t;
                     Vec3 wi;
                     float dist;
                     const Receiver& r = deferred.receivers[i];
-                    if (term(k, r, energy, t, wi, dist) &&
+                    if (term(k, r, tally, t, wi, dist) &&
                         maps_->visible(k, -wi, dist, std::abs(glm::dot(r.ng, wi))))
                         sums[i] += t;
                 }
@@ -500,7 +456,9 @@ class InstantRadiosity final : public Integrator {
                 sums[fast_owner[j]] += soa.sum(j);
             for (size_t i = 0; i < sums.size(); ++i) {
                 Px& p = px[deferred.pixel[i]];
-                p.L += host_.checked(deferred.throughput[i] * sums[i], p.film, -1, "vpl gather");
+                p.L += host_.checked(deferred.throughput[i] * sums[i] *
+                                         float(gather_once_ ? pixel_samples_ : 1),
+                                     p.film, -1, "vpl gather");
             }
             for (Px& p : px)
                 host_.film_add(tile, p.film, p.w * p.L);
@@ -521,8 +479,8 @@ class InstantRadiosity final : public Integrator {
     // Kollig & Keller: sample a direction wc at x; where the clamp removed part of the light
     // that point y sends to x, add that part, computing y's reflected light the same way, with
     // the light y gets through delta lobes further on.
-    Color compensation(const Path& path, const gl_hit& hit, Vec3 wo, gl_sampler& smp,
-                       Energy& energy, int segments, Color throughput, Vec3& wc) const {
+    Color compensation(const Path& path, const gl_hit& hit, Vec3 wo, gl_sampler& smp, Tally& tally,
+                       int segments, Color throughput, Vec3& wc) const {
         float u_lobe = host_.next_1d(smp);
         Vec2 u = host_.next_2d(smp);
         wc = Vec3(0.f);
@@ -531,33 +489,83 @@ class InstantRadiosity final : public Integrator {
             return Color(0.f);
         Vec3 wi = to_vec(bs.wi);
         gl_hit next;
-        if (!host_.intersect(host_.spawn(hit, wi), next) ||
-            !(host_.bsdf_flags(next) & GL_BSDF_SMOOTH))
-            return Color(0.f);
+        if (!host_.intersect(host_.spawn(hit, wi), next)) return Color(0.f);
         Toward t;
         t.wx = -wi;
         Vec3 d = to_vec(next.p) - to_vec(hit.p);
         t.d2 = glm::dot(d, d);
         if (clamp_ <= 0.f && !(t.d2 < dmin2_)) return Color(0.f); // distance clamping only
         t.fx = max_component(host_.bsdf_eval(hit, wo, wi));
+        Color w = to_color(bs.weight);
+        // direct=vpl: the emitter VPLs' light was clamped too; its residual is y's emission
+        Color emitted(0.f);
+        if (direct_vpl_ && next.emitter >= 0) {
+            Vec3 ng = to_vec(next.ng);
+            float cos_y = std::abs(glm::dot(ng, t.wx));
+            Color le = to_color(
+                host_.api()->emitter_eval(host_.api()->ctx, next.emitter, &next, to_gl(t.wx)));
+            emitted = w * le * residual(t.fx * cos_y / t.d2, t.d2);
+        }
+        if (!(host_.bsdf_flags(next) & GL_BSDF_SMOOTH)) return emitted;
         t.sender = vpl_at(host_, next, t.wx, 1); // next as a VPL lighting x
         // a Lambertian y: the weight is one number, and often zero
-        if (t.sender.lambert() && !(weight(&t, Vec3(0.f)) > 0.f)) return Color(0.f);
+        if (t.sender.lambert() && !(weight(&t, Vec3(0.f)) > 0.f)) return emitted;
         wc = wi;
-        Color w = to_color(bs.weight);
         Color Lr =
-            reflected(path, next, t.wx, smp, energy, segments + 1, &t, throughput * w, nullptr);
+            reflected(path, next, t.wx, smp, tally, segments + 1, &t, throughput * w, nullptr);
         Vec3 w_caustic;
         Color c = path.caustic(next, t.wx, segments + 1, throughput * w, smp, &w_caustic);
         if (!is_black(c)) Lr += c * weight(&t, w_caustic);
-        return w * Lr;
+        return emitted + w * Lr;
+    }
+
+    // direct=vpl: the light of the emitters that the VPLs do not carry. A point-like emitter's
+    // sample is deterministic, so each is taken exactly (picked at the middle of its interval of
+    // the host's pick, its pmf taken out again); the infinite ones by one sample.
+    Color direct_rest(const gl_hit& hit, Vec3 wo, gl_sampler& smp, const Toward* toward) const {
+        Color L(0.f);
+        for (const auto& [emitter, u_pick] : point_emitters_) {
+            gl_emitter_sample ls;
+            if (!host_.sample_emitter(point_of(hit), u_pick, Vec2(0.5f), ls) ||
+                ls.emitter != emitter || !(ls.pdf > 0.f))
+                continue;
+            Vec3 wl = to_vec(ls.wi);
+            Color f = host_.bsdf_eval(hit, wo, wl);
+            if (is_black(f)) continue;
+            const DepthCube* cube =
+                shadow_maps_ && size_t(emitter) < cubes_.size() ? cubes_[emitter].get() : nullptr;
+            if (cube ? cube->visible(to_vec(hit.p)) : !host_.occluded(point_of(hit), ls.at))
+                L += f * to_color(ls.weight) * ls.pdf * weight(toward, wl);
+        }
+        if (infinite_emitters_) {
+            Vec3 wl;
+            Color d = direct_light(host_, hit, wo, smp, nullptr, &wl, GL_EMITTER_INFINITE);
+            if (!is_black(d)) L += d * weight(toward, wl);
+        }
+        return L;
+    }
+
+    // The emitters' intervals in the host's pick (in index order, by their pmfs).
+    std::vector<float> emitter_cdf() const {
+        std::vector<float> cdf{0.f};
+        for (uint32_t i = 0; i < host_.emitter_count(); ++i)
+            cdf.push_back(cdf.back() + host_.emitter_pmf(int32_t(i)));
+        return cdf;
+    }
+
+    void find_unrepresented_emitters() {
+        std::vector<float> cdf = emitter_cdf();
+        for (uint32_t i = 0; i < host_.emitter_count(); ++i) {
+            uint32_t f = host_.emitter_flags(int32_t(i));
+            if ((f & GL_EMITTER_DELTA_POSITION) && cdf[i + 1] > cdf[i])
+                point_emitters_.push_back({int32_t(i), 0.5f * (cdf[i] + cdf[i + 1])});
+            infinite_emitters_ |= (f & GL_EMITTER_INFINITE) != 0;
+        }
     }
 
     // visibility=shadowmap: point-like real emitters (point, spot, projector) get depth cubes.
     void build_light_cubes() {
-        std::vector<float> cdf{0.f};
-        for (uint32_t i = 0; i < host_.emitter_count(); ++i)
-            cdf.push_back(cdf.back() + host_.emitter_pmf(int32_t(i)));
+        std::vector<float> cdf = emitter_cdf();
         cubes_.resize(host_.emitter_count());
         for (uint32_t i = 0; i < host_.emitter_count(); ++i) {
             if (!(host_.emitter_flags(int32_t(i)) & GL_EMITTER_DELTA_POSITION) ||
@@ -572,7 +580,7 @@ class InstantRadiosity final : public Integrator {
         }
     }
 
-    void record(const Energy& e) const {
+    void record(const Tally& e) const {
         std::lock_guard<std::mutex> lock(energy_mutex_);
         sum_.total += e.total;
         sum_.removed += e.removed;
@@ -601,16 +609,19 @@ class InstantRadiosity final : public Integrator {
     IsmSettings ism_settings_;
     bool hide_emitters_ = false, shadow_maps_ = false, gather_once_ = false, compensate_ = false;
     int sm_res_ = 64, compensation_depth_ = 8;
+    uint32_t pixel_samples_ = 1;
     float sm_bias_ = 0.01f, clamp_ = 0.f, clamping_ = 0.f, dmin2_ = 0.f;
     std::vector<Vpl> vpls_;
     std::unique_ptr<ShadowMaps> maps_;
     std::vector<std::unique_ptr<DepthCube>> cubes_;
-    bool lightcuts_ = false;
+    bool lightcuts_ = false, direct_vpl_ = false, per_vpl_clamp_ = false,
+         infinite_emitters_ = false;
+    std::vector<std::pair<int32_t, float>> point_emitters_; // direct=vpl: (emitter, its pick)
     float cut_error_ = 0.02f;
     uint32_t max_cut_ = 1000;
     LightTree tree_;
     mutable std::mutex energy_mutex_;
-    mutable Energy sum_;
+    mutable Tally sum_;
 };
 
 // The three integrator names are one estimator with three schemas.

@@ -31,6 +31,7 @@ struct Vpl {
     Color intensity{0.f}; // Lambertian: Phi * rho / pi; otherwise Phi
     Color albedo{0.f};
     int bounce = 1; // surface hits from the light: the path through it has bounce + 2 segments
+    float clamp_dist2 = 0.f;          // vpl (Mitsuba 0.6): its own clamping distance, squared
     std::shared_ptr<SenderBsdf> bsdf; // null: Lambertian
     bool lambert() const { return !bsdf; }
 };
@@ -118,49 +119,146 @@ struct TraceParams {
     int max_depth = 5; // full path segments (Mitsuba's meaning); VPLs at bounces <= max_depth - 2
     bool halton = false;
     uint32_t seed = 0;
+    // A VPL where each light path leaves an area emitter (bounce 0): the emitters' direct
+    // light as VPLs, as Keller and Mitsuba 0.6's vpl do.
+    bool emitter_vpls = false;
+    // > 0: `paths` is ignored; as many light paths as it takes to leave this many VPLs (the
+    // whole of the last one), Mitsuba 0.6's meaning of its sample count.
+    uint32_t min_vpls = 0;
+    // Mitsuba 0.6's pruning: a VPL is kept with probability (k + 1) / 51, k of 50 random camera
+    // points seeing it, and its intensity divided by that probability.
+    bool prune = false;
+    // Mitsuba 0.6's order: Russian roulette (survival max(weight), at most 0.95) before the VPL
+    // at a hit, which only a survivor leaves, with its flux divided by the survival probability:
+    // fewer VPLs a path, so a VPL budget buys more paths.
+    bool roulette_first = false;
 };
 
-// Traces `paths` light paths; deterministic for the host's seed. Runs in parallel.
-inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp) {
-    if (host.emitter_count() == 0 || tp.paths == 0) return {};
-    if (tp.max_depth >= 0 && tp.max_depth < 3) return {}; // direct light only: no VPL is needed
-    std::vector<std::vector<Vpl>> per_path(tp.paths);
-    host.parallel_for(tp.paths, [&](uint64_t begin, uint64_t end) {
-        int mb = tp.max_depth < 0 ? 1 << 20 : tp.max_depth - 2;
-        for (uint64_t i = begin; i < end; ++i) {
-            PathSampler ps(host, uint32_t(i), tp.seed, tp.halton);
-            gl_emitter_ray er;
-            float u_pick = ps.next();
-            Vec2 u_pos = ps.next_2d(), u_dir = ps.next_2d();
-            if (!host.sample_emitter_ray(u_pick, u_pos, u_dir, er)) continue;
-            Color flux = to_color(er.weight) / float(tp.paths);
-            Ray ray{to_vec(er.origin.p), to_vec(er.dir), 0.f, kInfinity};
-            Vec3 n0 = to_vec(er.origin.n);
-            if ((er.flags & GL_EMITTER_SURFACE) && glm::dot(n0, n0) > 0.f)
-                ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), n0, ray.dir);
-            for (int bounce = 1; bounce <= mb && !is_black(flux); ++bounce) {
+// The VPLs of light path i, their flux that of one path (the caller divides by the count).
+inline void trace_path(const Host& host, const TraceParams& tp, uint32_t i, std::vector<Vpl>& out) {
+    PathSampler ps(host, i, tp.seed, tp.halton);
+    gl_emitter_ray er;
+    float u_pick = ps.next();
+    Vec2 u_pos = ps.next_2d(), u_dir = ps.next_2d();
+    if (!host.sample_emitter_ray(u_pick, u_pos, u_dir, er)) return;
+    // pruning draws from a stream of its own (as Mitsuba's does), so the path's dimensions stay
+    // those of its (quasi-random) sequence
+    PathSampler pr(host, i, tp.seed + 0x9e3779b9u, false);
+    auto keep = [&](size_t first) { // pruning, for the VPLs from `first` on
+        if (!tp.prune) return;
+        size_t kept = first;
+        for (size_t k = first; k < out.size(); ++k) {
+            int seen = 0;
+            for (int j = 0; j < 50; ++j) {
+                Vec2 film = pr.next_2d() * Vec2(float(host.width()), float(host.height()));
+                Ray ray;
+                Color w;
                 gl_hit hit;
-                if (!host.intersect(ray, hit)) break;
-                Vec3 wo = -ray.dir;
-                add_vpls(host, hit, wo, flux, bounce, per_path[i]);
-                // Russian roulette on the scattering weight (a Lambertian surface's albedo):
-                // survivors keep their flux; a null or glass surface passes every particle on
-                float u_rr = ps.next();
-                float u_lobe = ps.next();
-                Vec2 u = ps.next_2d();
-                gl_bsdf_sample bs;
-                if (!host.bsdf_sample(hit, wo, u_lobe, u, bs, GL_MODE_IMPORTANCE)) break;
-                Color w = to_color(bs.weight);
-                float q = std::min(max_component(w), 1.f);
-                if (!(u_rr < q)) break;
-                flux *= w / q;
-                ray = host.spawn(hit, to_vec(bs.wi));
+                if (!host.camera_ray(film, Vec2(0.5f), ray, w) || !host.intersect(ray, hit)) {
+                    ++seen; // as Mitsuba: a camera ray into the void counts as seeing it
+                    continue;
+                }
+                const Vpl& v = out[k];
+                seen += !host.occluded(point_of(hit), {to_gl(v.p), to_gl(v.n), to_gl(v.p_error)});
             }
+            float accept = float(seen + 1) / 51.f;
+            if (!(pr.next() < accept)) continue;
+            out[kept] = out[k];
+            out[kept].intensity /= accept;
+            ++kept;
         }
-    });
+        out.resize(kept);
+    };
+    Vec3 n0 = to_vec(er.origin.n);
+    if (tp.emitter_vpls && (er.flags & GL_EMITTER_SURFACE) && er.pmf > 0.f && er.pdf_pos > 0.f) {
+        // one-sided and cosine-weighted: a Lambertian VPL of intensity Le / (pmf pdf_pos)
+        Vpl v;
+        v.p = to_vec(er.origin.p);
+        v.n = glm::dot(n0, to_vec(er.dir)) < 0.f ? -n0 : n0;
+        v.p_error = to_vec(er.origin.p_error);
+        v.intensity = to_color(er.le) / (er.pmf * er.pdf_pos);
+        v.albedo = Color(1.f);
+        v.bounce = 0;
+        if (!is_black(v.intensity) && is_finite(v.intensity)) {
+            size_t first = out.size();
+            out.push_back(v);
+            keep(first);
+        }
+    }
+    int mb = tp.max_depth < 0 ? 1 << 20 : tp.max_depth - 2;
+    Color flux = to_color(er.weight);
+    Ray ray{to_vec(er.origin.p), to_vec(er.dir), 0.f, kInfinity};
+    if ((er.flags & GL_EMITTER_SURFACE) && glm::dot(n0, n0) > 0.f)
+        ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), n0, ray.dir);
+    for (int bounce = 1; bounce <= mb && !is_black(flux); ++bounce) {
+        gl_hit hit;
+        if (!host.intersect(ray, hit)) break;
+        Vec3 wo = -ray.dir;
+        size_t first = out.size();
+        if (!tp.roulette_first) {
+            add_vpls(host, hit, wo, flux, bounce, out);
+            keep(first);
+        }
+        // Russian roulette on the scattering weight (a Lambertian surface's albedo):
+        // survivors keep their flux; a null or glass surface passes every particle on
+        float u_rr = ps.next();
+        float u_lobe = ps.next();
+        Vec2 u = ps.next_2d();
+        gl_bsdf_sample bs;
+        if (!host.bsdf_sample(hit, wo, u_lobe, u, bs, GL_MODE_IMPORTANCE)) break;
+        Color w = to_color(bs.weight);
+        float q = std::min(max_component(w), tp.roulette_first ? 0.95f : 1.f);
+        if (!(u_rr < q)) break;
+        if (tp.roulette_first) { // the VPL only where the particle survives, its flux / q
+            flux /= q;
+            add_vpls(host, hit, wo, flux, bounce, out);
+            keep(first);
+            flux *= w;
+        } else {
+            flux *= w / q;
+        }
+        ray = host.spawn(hit, to_vec(bs.wi));
+    }
+}
+
+// Traces the light paths; deterministic for the host's seed, whatever the thread count. Runs
+// in parallel. `paths_used` receives the number of light paths the VPLs stand for.
+inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp,
+                                   uint32_t* paths_used = nullptr) {
+    if (paths_used) *paths_used = 0;
+    if (host.emitter_count() == 0) return {};
+    if (tp.max_depth >= 0 && tp.max_depth < (tp.emitter_vpls ? 2 : 3))
+        return {}; // no VPL is needed: direct light only, or not even that
+    if (tp.min_vpls == 0 && tp.paths == 0) return {};
+    std::vector<std::vector<Vpl>> per_path;
+    uint32_t paths = 0;
+    size_t count = 0;
+    for (;;) { // batches of paths until there are enough VPLs
+        uint32_t begin = uint32_t(per_path.size());
+        uint32_t n = tp.min_vpls == 0 ? tp.paths : std::max<uint32_t>(tp.min_vpls, 256);
+        per_path.resize(size_t(begin) + n);
+        host.parallel_for(n, [&](uint64_t b, uint64_t e) {
+            for (uint64_t i = b; i < e; ++i)
+                trace_path(host, tp, uint32_t(begin + i), per_path[begin + i]);
+        });
+        if (tp.min_vpls == 0) {
+            paths = n;
+            break;
+        }
+        for (paths = begin; paths < per_path.size() && count < tp.min_vpls; ++paths)
+            count += per_path[paths].size();
+        // enough, or no VPL from 10,000 paths (Mitsuba gives up there too), or 2^31 paths
+        if (count >= tp.min_vpls || (count == 0 && per_path.size() >= 10000) ||
+            per_path.size() > (1u << 31))
+            break;
+    }
     std::vector<Vpl> all;
-    for (auto& v : per_path)
-        all.insert(all.end(), v.begin(), v.end());
+    for (uint32_t i = 0; i < paths; ++i)
+        for (Vpl& v : per_path[i]) {
+            v.intensity /= float(paths);
+            all.push_back(v);
+        }
+    if (paths_used) *paths_used = paths;
     return all;
 }
 

@@ -1,0 +1,135 @@
+// `vpl` as Mitsuba 0.6's vpl: its sample count as VPLs, direct light from VPLs on the emitters,
+// each VPL clamped at its own distance, the camera jittered over the VPLs; and the smooth
+// direct light (`direct=vpl`) that ir and clamped_ir can take too.
+#include "box_testing.hpp"
+#include "io/image_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+
+// Grain: the median over pixels of |value - mean of its four neighbours| / value, which a
+// smooth gradient leaves near zero and the median keeps away from edges.
+double grain(const Image& img) {
+    std::vector<double> d;
+    for (int y = 1; y + 1 < img.height; ++y)
+        for (int x = 1; x + 1 < img.width; ++x) {
+            double c = img.at(x, y)[1];
+            double n = 0.25 * (img.at(x - 1, y)[1] + img.at(x + 1, y)[1] + img.at(x, y - 1)[1] +
+                               img.at(x, y + 1)[1]);
+            if (c > 1e-4) d.push_back(std::abs(c - n) / c);
+        }
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    return d[d.size() / 2];
+}
+
+struct Spread {
+    double mean = 0, var_of_mean = 0;
+};
+Spread spread(const std::vector<double>& v) {
+    Spread s;
+    for (double x : v)
+        s.mean += x / double(v.size());
+    for (double x : v)
+        s.var_of_mean += (x - s.mean) * (x - s.mean) / double(v.size() - 1) / double(v.size());
+    return s;
+}
+
+} // namespace
+
+// direct=vpl moves the area light's direct light into VPLs on it: the same expectation as one
+// emitter sample per point (paired over seeds: the indirect VPLs are the same ones), without the
+// sample's grain in a one-sample image.
+TEST(DirectVpl, AgreesWithSampledDirectLightWithoutItsGrain) {
+    std::vector<double> diff;
+    for (int s = 0; s < 8; ++s) {
+        std::string ir = "ir:max_depth=5,vpl_count=256,seed=" + std::to_string(s);
+        double sampled = mean(box(ir, 16, 16, s).image);
+        diff.push_back(mean(box(ir + ",direct=vpl", 16, 16, s).image) - sampled);
+    }
+    Spread d = spread(diff);
+    double z = d.mean / std::sqrt(d.var_of_mean);
+    std::printf("direct=vpl minus direct=sample, over 8 seeds: %.5f (z %.2f)\n", d.mean, z);
+    EXPECT_LT(std::abs(z), 3.5); // t with 7 degrees of freedom: 1 % two-sided
+
+    // one gather per pixel, at its centre (vpl with one camera sample), 1024 VPLs
+    auto once = [](const char* direct) {
+        LoadOptions lo;
+        lo.defines = {{"res", "64"}, {"spp", "1024"}};
+        lo.integrator = std::string("vpl:max_depth=5,pixel_samples=1,direct=") + direct;
+        return render_file(scene_file("cornell-box.xml"), lo);
+    };
+    double g_sampled = grain(once("sample").image), g_smooth = grain(once("vpl").image);
+    std::printf("grain of one gather per pixel: direct=sample %.4f, direct=vpl %.4f\n", g_sampled,
+                g_smooth);
+    EXPECT_LT(g_smooth, 0.25 * g_sampled);
+}
+
+// Mitsuba 0.6 counts VPLs, not light paths: it traces paths until there are as many VPLs as
+// its sample count (the last path whole).
+TEST(Vpl, SampleCountIsTheNumberOfVpls) {
+    for (int n : {64, 1000}) {
+        LoadOptions lo;
+        lo.defines = {{"res", "8"}, {"spp", std::to_string(n)}};
+        lo.integrator = "vpl:max_depth=5";
+        RenderResult r = render_file(scene_file("cornell-box.xml"), lo);
+        double vpls = r.stats.at("vpl_count"), paths = r.stats.at("light_paths");
+        std::printf("vpl, sample count %d: %.0f VPLs from %.0f light paths\n", n, vpls, paths);
+        EXPECT_GE(vpls, n);
+        EXPECT_LE(vpls, n + 3); // an emitter VPL and at most three bounces from the last path
+        EXPECT_LT(paths, n);
+    }
+}
+
+// Without clamping, `vpl` (pruned or not, camera jittered over the VPLs) and `ir` with
+// direct=vpl are both unbiased estimates of the same max_depth-5 transport: their means over
+// independent renders agree.
+TEST(Vpl, AgreesWithIrInEnergyWithoutClamping) {
+    const int seeds = 10;
+    std::vector<double> ir, vpl, pruned;
+    for (int s = 0; s < seeds; ++s) {
+        ir.push_back(
+            mean(box("ir:max_depth=5,vpl_count=400,direct=vpl,seed=" + std::to_string(s), 16, 16, s)
+                     .image));
+        LoadOptions lo;
+        lo.defines = {{"res", "16"}, {"spp", "1024"}};
+        lo.seed = uint64_t(s);
+        lo.integrator = "vpl:max_depth=5,clamping=0,prune=false";
+        vpl.push_back(mean(render_file(scene_file("cornell-box.xml"), lo).image));
+        lo.integrator = "vpl:max_depth=5,clamping=0";
+        pruned.push_back(mean(render_file(scene_file("cornell-box.xml"), lo).image));
+    }
+    Spread a = spread(ir);
+    for (const auto& [name, v] : {std::pair{"vpl", vpl}, std::pair{"vpl, pruned", pruned}}) {
+        Spread b = spread(v);
+        double z = (b.mean - a.mean) / std::sqrt(a.var_of_mean + b.var_of_mean);
+        std::printf("%s, unclamped: mean %.5f against ir %.5f (z %.2f)\n", name, b.mean, a.mean, z);
+        EXPECT_LT(std::abs(z), 3.6) << name; // Welch's t, ~18 degrees of freedom: 0.2 %
+    }
+}
+
+// peer-cbox at Mitsuba 0.6's parameters (1024 VPLs, clamping 0.1): the clamp removes what
+// Mitsuba's removes (5.1 % of the light outside the emitter's pixels, measured from its own
+// clamped and unclamped renders), and the error against the path reference is Mitsuba's
+// (relMSE 3.4e-3, measured; 2.6-4.0e-3 over four seeds here).
+TEST(Vpl, PeerCboxAtMitsubasParametersHasMitsubasError) {
+    std::string dir = shared_dir() + "/scenes/peer-cbox/";
+    if (!std::filesystem::exists(dir + "cbox.xml")) GTEST_SKIP() << "../shared/scenes is absent";
+    LoadOptions lo;
+    lo.defines = {{"integrator", "vpl"}, {"spp", "1024"}};
+    RenderResult r = render_file(dir + "cbox.xml", lo);
+    Image ref = read_image(dir + "refs/path_maxdepth5_16384spp.exr");
+    double e = compare_images(r.image, ref).rel_mse;
+    double removed = r.stats.at("clamped_energy_fraction");
+    std::printf("peer-cbox, vpl at Mitsuba's parameters: %.0f VPLs, relMSE %.4g, clamped %.1f %% "
+                "(%.2f s)\n",
+                r.stats.at("vpl_count"), e, 100 * removed, r.seconds);
+    EXPECT_LT(e, 4.5e-3);
+    EXPECT_GT(removed, 0.035);
+    EXPECT_LT(removed, 0.065);
+}
