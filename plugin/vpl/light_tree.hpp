@@ -25,10 +25,11 @@ struct LightNode {
     Vec3 lo{0.f}, hi{0.f}; // bounds of the cluster's positions
     Vec3 axis{0.f};        // every normal is within `half_angle` of axis
     float half_angle = 0.f;
-    float lum = 0.f;     // summed luminance of the intensities
-    float rep_lum = 0.f; // the representative's luminance
-    uint32_t rep = 0;    // representative: an index into the VPL array
-    uint32_t right = 0;  // the left child is the next node; 0: a leaf
+    float cos_half = 1.f, sin_half = 0.f; // of half_angle, for the bound
+    float lum = 0.f;                      // summed luminance of the intensities
+    float rep_lum = 0.f;                  // the representative's luminance
+    uint32_t rep = 0;                     // representative: an index into the VPL array
+    uint32_t right = 0;                   // the left child is the next node; 0: a leaf
     bool leaf() const { return right == 0; }
 };
 
@@ -218,6 +219,8 @@ class LightTree {
             n.lo = n.hi = it.p;
             n.axis = it.n;
             n.half_angle = 0.f;
+            n.cos_half = 1.f;
+            n.sin_half = 0.f;
             n.lum = n.rep_lum = it.lum;
             n.rep = it.vpl;
             n.right = 0;
@@ -240,6 +243,8 @@ class LightTree {
         n.lo = glm::min(a.lo, b.lo);
         n.hi = glm::max(a.hi, b.hi);
         merge_cones(a, b, n);
+        n.cos_half = std::cos(n.half_angle);
+        n.sin_half = std::sin(n.half_angle);
         n.lum = a.lum + b.lum;
         float u = hash_unit((uint64_t(seed_) << 32) ^ i);
         const LightNode& pick = u * n.lum < a.lum ? a : b;
@@ -264,28 +269,41 @@ struct CutReceiver {
     float min_dist2 = 0.f; // distance clamping: nearer counts as this far (0: none)
 };
 
-// cos(max(0, angle)) for an angle in [-pi, pi], 0 past a right angle.
-inline float cos_bound(float angle) {
-    if (angle <= 0.f) return 1.f;
-    return angle >= 0.5f * kPi ? 0.f : std::cos(angle);
+// max(0, cos(max(0, theta - beta))) for theta, beta in [0, pi], from their cosines and sines
+// (no inverse trigonometry: the bound is evaluated for every node a cut looks at).
+inline float cos_bound(float cos_theta, float sin_theta, float cos_beta, float sin_beta) {
+    if (cos_theta >= cos_beta) return 1.f; // theta <= beta
+    return std::max(0.f, cos_theta * cos_beta + sin_theta * sin_beta);
 }
 
 // An upper bound on the luminance of the light node n's cluster sends to r (visibility 1):
 // lum * fr * cos_x * cos_y / d^2 with each factor at its largest over the cluster's box and cone.
+// The box is seen from x within the cone of half-angle alpha (sin alpha = radius / distance)
+// about `toward`; cos_x is bounded by the shading normal's angle to that cone, cos_y by the
+// angle between the cone of normals and the directions back to x.
 inline float cluster_bound(const LightNode& n, const CutReceiver& r) {
     Vec3 nearest = glm::clamp(r.x, n.lo, n.hi);
     float d2 = glm::dot(nearest - r.x, nearest - r.x);
     Vec3 c = 0.5f * (n.lo + n.hi);
-    float radius = 0.5f * glm::length(n.hi - n.lo);
+    Vec3 half = 0.5f * (n.hi - n.lo);
+    float radius2 = glm::dot(half, half);
     Vec3 toward = c - r.x;
-    float dist = glm::length(toward);
+    float dist2 = glm::dot(toward, toward);
     float cos_x = 1.f, cos_y = 1.f;
-    if (dist > radius) { // the box is seen within a cone of half-angle alpha about `toward`
-        Vec3 a = toward / dist;
-        float alpha = std::asin(radius / dist);
-        cos_x = cos_bound(std::acos(std::clamp(glm::dot(r.ns, a), -1.f, 1.f)) - alpha);
-        cos_y = cos_bound(std::acos(std::clamp(-glm::dot(n.axis, a), -1.f, 1.f)) - alpha -
-                          n.half_angle);
+    if (dist2 > radius2) {
+        float inv_dist = 1.f / std::sqrt(dist2);
+        Vec3 a = toward * inv_dist;
+        float sin_a = std::sqrt(radius2) * inv_dist, cos_a = std::sqrt(1.f - sin_a * sin_a);
+        auto sin_of = [](float cos_v) { return std::sqrt(std::max(0.f, 1.f - cos_v * cos_v)); };
+        float cx = std::clamp(glm::dot(r.ns, a), -1.f, 1.f);
+        cos_x = cos_bound(cx, sin_of(cx), cos_a, sin_a);
+        // beta = alpha + the cone's half-angle; past pi every direction is possible
+        float cos_b = cos_a * n.cos_half - sin_a * n.sin_half;
+        float sin_b = sin_a * n.cos_half + cos_a * n.sin_half;
+        if (sin_b >= 0.f && n.half_angle < kPi) {
+            float cy = std::clamp(-glm::dot(n.axis, a), -1.f, 1.f);
+            cos_y = cos_bound(cy, sin_of(cy), cos_b, sin_b);
+        }
     }
     if (cos_x == 0.f || cos_y == 0.f) return 0.f;
     d2 = std::max(d2, r.min_dist2);

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <vector>
 
 namespace gilab::vpl {
@@ -32,103 +31,110 @@ struct CutResult {
 
 // `term(k, out)`: VPL k's term, false when it sends nothing. `known`: luminance already gathered
 // beside the cut (its VPLs not in the tree), part of the total the error is relative to.
-// sqrt(ln(2 / 0.01) / 2): Hoeffding's deviation, in units of sqrt(sum of squared ranges), that
-// a sum of independent zero-mean terms exceeds with probability 1 %.
-constexpr float kHoeffding99 = 1.6276f;
-
 template <class Term>
 CutResult lightcut(const Host& host, const LightTree& tree, const CutReceiver& r, gl_point here,
                    float error, uint32_t max_cut, float known, Term&& term) {
     struct Entry {
         uint32_t node;
-        float bound;     // 0 for a leaf: its term is exact
+        float bound; // 0 for a leaf: its term is exact
+        float scale; // lum(cluster) / lum(representative)
+        uint32_t rep_vpl;
         Color unit{0.f}; // the representative's visible term
         CutTerm rep{};
+        bool live = true; // false once replaced by its children
     };
-    thread_local std::vector<Entry> cut, next;
-    thread_local std::vector<uint32_t> pend;
-    thread_local std::vector<float> order;
-    thread_local std::vector<gl_point> from, to;
-    thread_local std::vector<int32_t> occ;
+    struct Refinable { // a node of the cut that can be split, by its bound
+        float bound;
+        uint32_t entry;
+        bool operator<(const Refinable& o) const { return bound < o.bound; }
+    };
+    // Scratch kept per thread: a cut is evaluated for every shading point.
+    struct Scratch {
+        std::vector<Entry> entries;
+        std::vector<Refinable> heap; // max-heap over the live non-leaf entries
+        std::vector<uint32_t> pend, fresh;
+        std::vector<gl_point> from, to;
+        std::vector<int32_t> occ;
+    };
+    thread_local Scratch sc;
+    auto& entries = sc.entries;
+    entries.clear();
+    sc.heap.clear();
+    sc.pend.clear();
+    sc.fresh.clear();
 
-    // Appends node to `next`, with its representative's term (the parent's when it is the same).
-    auto add = [&](uint32_t node, const Entry* parent) {
+    auto estimate = [](const Entry& e) { return e.unit * e.scale; };
+    // Adds node to the cut, with its representative's term (the parent's when it is the same);
+    // a term needing a shadow ray waits in `pend`.
+    auto add = [&](uint32_t node, int64_t parent) {
         const LightNode& n = tree.node(node);
-        Entry e{node, n.leaf() ? 0.f : cluster_bound(n, r)};
+        Entry e{node, n.leaf() ? 0.f : cluster_bound(n, r), n.lum / n.rep_lum, n.rep};
         if (!n.leaf() && e.bound == 0.f) { // nothing in the cluster reaches r
-        } else if (parent && tree.node(parent->node).rep == n.rep) {
-            e.unit = parent->unit;
-            e.rep = parent->rep;
+        } else if (parent >= 0 && entries[size_t(parent)].rep_vpl == n.rep) {
+            e.unit = entries[size_t(parent)].unit;
+            e.rep = entries[size_t(parent)].rep;
         } else if (term(n.rep, e.rep)) {
-            pend.push_back(uint32_t(next.size()));
+            sc.pend.push_back(uint32_t(entries.size()));
         }
-        next.push_back(e);
-    };
-    auto estimate = [&](const Entry& e) {
-        const LightNode& n = tree.node(e.node);
-        return e.unit * (n.lum / n.rep_lum);
+        sc.fresh.push_back(uint32_t(entries.size()));
+        entries.push_back(e);
     };
 
     CutResult res;
-    next.clear();
-    pend.clear();
-    add(0, nullptr);
+    float total = known;
+    uint32_t live = 1; // entries in the cut, children not yet traced included
+    add(0, -1);
     for (;;) {
-        std::swap(cut, next);
-        // this round's shadow rays, in one batch
-        uint32_t m = uint32_t(pend.size());
-        from.assign(m, here);
-        to.resize(m);
-        occ.resize(m);
+        // the new entries' shadow rays, in one batch; then they join the total and the heap
+        uint32_t m = uint32_t(sc.pend.size());
+        sc.from.assign(m, here);
+        sc.to.resize(m);
+        sc.occ.resize(m);
         for (uint32_t i = 0; i < m; ++i)
-            to[i] = cut[pend[i]].rep.to;
-        if (m > 0) host.occluded_n(from.data(), to.data(), occ.data(), m);
-        for (uint32_t i = 0; i < m; ++i)
-            cut[pend[i]].unit = occ[i] ? Color(0.f) : cut[pend[i]].rep.t;
-        pend.clear();
-
-        float total = known;
-        for (const Entry& e : cut)
-            total += luminance(estimate(e));
-        float threshold = error * total;
-        size_t over = 0;
-        for (const Entry& e : cut)
-            over += e.bound > threshold;
-        if (over == 0) break;
-        size_t room = max_cut > cut.size() ? max_cut - cut.size() : 0;
-        size_t ties = 0; // how many nodes at exactly the threshold are still refined
-        if (over > room) {
-            res.capped = true;
-            if (room == 0) break;
-            order.clear();
-            for (const Entry& e : cut)
-                if (e.bound > threshold) order.push_back(e.bound);
-            std::nth_element(order.begin(), order.begin() + (room - 1), order.end(),
-                             std::greater<float>());
-            threshold = order[room - 1];
-            ties = room;
-            for (const Entry& e : cut)
-                ties -= e.bound > threshold;
+            sc.to[i] = entries[sc.pend[i]].rep.to;
+        if (m > 0) host.occluded_n(sc.from.data(), sc.to.data(), sc.occ.data(), m);
+        for (uint32_t i = 0; i < m; ++i) {
+            Entry& e = entries[sc.pend[i]];
+            e.unit = sc.occ[i] ? Color(0.f) : e.rep.t;
         }
-        next.clear();
-        for (const Entry& e : cut) {
-            bool split = e.bound > threshold || (ties > 0 && e.bound == threshold && ties--);
-            if (!split) {
-                next.push_back(e);
-                continue;
+        sc.pend.clear();
+        for (uint32_t i : sc.fresh) {
+            total += luminance(estimate(entries[i]));
+            if (entries[i].bound > 0.f) {
+                sc.heap.push_back({entries[i].bound, i});
+                std::push_heap(sc.heap.begin(), sc.heap.end());
             }
-            add(e.node + 1, &e);
-            add(tree.node(e.node).right, &e);
         }
+        sc.fresh.clear();
+        // this round refines every node whose bound exceeds error * total, the largest first,
+        // as long as the cut stays within max_cut
+        float threshold = error * std::max(total, 0.f);
+        bool refined = false;
+        while (!sc.heap.empty() && sc.heap.front().bound > threshold) {
+            if (live + 1 > max_cut) {
+                res.capped = true;
+                break;
+            }
+            std::pop_heap(sc.heap.begin(), sc.heap.end());
+            uint32_t i = sc.heap.back().entry;
+            sc.heap.pop_back();
+            entries[i].live = false;
+            total -= luminance(estimate(entries[i]));
+            uint32_t node = entries[i].node;
+            add(node + 1, i);
+            add(tree.node(node).right, i);
+            ++live; // one node out, two in
+            refined = true;
+        }
+        if (!refined) break;
     }
-    for (const Entry& e : cut) {
+    for (const Entry& e : entries) {
+        if (!e.live) continue;
         res.L += estimate(e);
-        const LightNode& n = tree.node(e.node);
-        double scale = n.lum / n.rep_lum;
-        res.lum_all += e.rep.lum_all * scale;
-        res.lum_kept += e.rep.lum_kept * scale;
+        res.lum_all += double(e.rep.lum_all) * e.scale;
+        res.lum_kept += double(e.rep.lum_kept) * e.scale;
+        ++res.size;
     }
-    res.size = uint32_t(cut.size());
     return res;
 }
 
