@@ -235,7 +235,7 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp,
     size_t count = 0;
     for (;;) { // batches of paths until there are enough VPLs
         uint32_t begin = uint32_t(per_path.size());
-        uint32_t n = tp.min_vpls == 0 ? tp.paths : std::max<uint32_t>(tp.min_vpls, 256);
+        uint32_t n = tp.min_vpls == 0 ? tp.paths : std::clamp<uint32_t>(tp.min_vpls, 256, 1u << 20);
         per_path.resize(size_t(begin) + n);
         host.parallel_for(n, [&](uint64_t b, uint64_t e) {
             for (uint64_t i = b; i < e; ++i)
