@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <numeric>
 
 namespace gilab::vpl {
 namespace {
@@ -32,6 +33,7 @@ class InstantRadiosity final : public Integrator {
         // vpl's pixel_samples: this camera sample gathers the VPLs k with k % subsets == subset,
         // each weighted by `subsets`
         uint32_t subset = 0, subsets = 1;
+        CutScratch cut; // gather=lightcuts' working memory
     };
 
   public:
@@ -116,6 +118,7 @@ class InstantRadiosity final : public Integrator {
             tree_ = LightTree(host_, vpls_, 2.f * radius, seed_);
             host_.report_stat("lightcuts_tree_nodes", double(tree_.size()));
             host_.report_stat("lightcuts_tree_bytes", double(tree_.bytes()));
+            host_.report_stat("lightcuts_tree_depth", double(tree_.depth()));
             host_.report_stat("lightcuts_vpls_beside_tree", double(tree_.singles().size()));
         }
         host_.report_stat("vpl_count", double(vpls_.size()));
@@ -321,7 +324,7 @@ class InstantRadiosity final : public Integrator {
             return true;
         };
         CutResult cut = lightcut(host_, tree_, cr, point_of(hit), cut_error_, max_cut_,
-                                 known + luminance(L), cut_term);
+                                 known + luminance(L), tally.cut, cut_term);
         tally.total += cut.lum_all;
         tally.removed += cut.lum_all - cut.lum_kept;
         ++tally.cuts;
@@ -398,7 +401,7 @@ class InstantRadiosity final : public Integrator {
         };
         std::vector<Px> px;
         std::vector<Receiver> fast;
-        std::vector<size_t> fast_owner, general;
+        std::vector<size_t> fast_owner, general, everyone;
         Receivers soa;
         Deferred deferred;
         for (uint32_t s = first; s < first + count; ++s) {
@@ -436,12 +439,14 @@ class InstantRadiosity final : public Integrator {
                 }
             }
             soa.assign(fast);
+            everyone.resize(deferred.receivers.size());
+            std::iota(everyone.begin(), everyone.end(), size_t(0));
             std::vector<Color> sums(deferred.receivers.size(), Color(0.f));
             for (size_t k = 0; k < vpls_.size(); ++k) {
                 const Vpl& v = vpls_[k];
                 bool by_kernel = v.lambert() && v.bounce <= first_hit_bounce && !fast.empty();
                 if (by_kernel) gather_vpl(v, maps_->view(k), 0.f, soa);
-                for (size_t i : by_kernel ? general : all(deferred.receivers.size())) {
+                for (size_t i : by_kernel ? general : everyone) {
                     if (deferred.subsets[i] != k % pixel_samples_) continue;
                     Color t;
                     Vec3 wi;
@@ -463,17 +468,6 @@ class InstantRadiosity final : public Integrator {
             for (Px& p : px)
                 host_.film_add(tile, p.film, p.w * p.L);
         }
-    }
-
-    // 0 .. n-1, for the loop above when every receiver takes the general term.
-    const std::vector<size_t>& all(size_t n) const {
-        thread_local std::vector<size_t> v;
-        if (v.size() != n) {
-            v.resize(n);
-            for (size_t i = 0; i < n; ++i)
-                v[i] = i;
-        }
-        return v;
     }
 
     // Kollig & Keller: sample a direction wc at x; where the clamp removed part of the light

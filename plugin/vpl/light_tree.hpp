@@ -92,11 +92,13 @@ class LightTree {
         // of n leaves takes 2n - 1 nodes, left subtree first); the subtrees below are built in
         // parallel, then the top nodes are joined from their children.
         std::vector<Range> tasks, top;
-        split_top({0, uint32_t(items_.size()), 0}, 6, tasks, top);
+        split_top({0, uint32_t(items_.size()), 0, 0}, 6, tasks, top);
+        std::vector<uint32_t> depth(tasks.size());
         host.parallel_for(tasks.size(), [&](uint64_t b, uint64_t e) {
             for (uint64_t t = b; t < e; ++t)
-                build(tasks[t]);
+                depth[t] = build(tasks[t]);
         });
+        depth_ = *std::max_element(depth.begin(), depth.end());
         for (auto it = top.rbegin(); it != top.rend(); ++it)
             join(it->node);
     }
@@ -105,6 +107,7 @@ class LightTree {
     const LightNode& node(uint32_t i) const { return nodes_[i]; }
     size_t size() const { return nodes_.size(); }
     int max_bounce() const { return max_bounce_; }
+    uint32_t depth() const { return depth_; } // of the deepest leaf
     // VPLs not in the tree (not Lambertian): gathered one by one.
     const std::vector<uint32_t>& singles() const { return singles_; }
     size_t bytes() const {
@@ -118,7 +121,7 @@ class LightTree {
         uint32_t vpl = 0;
     };
     struct Range {
-        uint32_t begin, end, node;
+        uint32_t begin, end, node, depth = 0;
     };
 
     // Walter's cluster metric, with the normals' spread measured by their bounding box: the
@@ -208,11 +211,12 @@ class LightTree {
         uint32_t mid = split(r);
         uint32_t left = r.node + 1, right = left + 2 * (mid - r.begin) - 1;
         nodes_[r.node].right = right;
-        split_top({r.begin, mid, left}, levels - 1, tasks, top);
-        split_top({mid, r.end, right}, levels - 1, tasks, top);
+        split_top({r.begin, mid, left, r.depth + 1}, levels - 1, tasks, top);
+        split_top({mid, r.end, right, r.depth + 1}, levels - 1, tasks, top);
     }
 
-    void build(const Range& r) {
+    // Builds the subtree of r; returns its deepest leaf's depth.
+    uint32_t build(const Range& r) {
         if (r.end - r.begin == 1) {
             const Item& it = items_[r.begin];
             LightNode& n = nodes_[r.node];
@@ -224,14 +228,15 @@ class LightTree {
             n.lum = n.rep_lum = it.lum;
             n.rep = it.vpl;
             n.right = 0;
-            return;
+            return r.depth;
         }
         uint32_t mid = split(r);
         uint32_t left = r.node + 1, right = left + 2 * (mid - r.begin) - 1;
         nodes_[r.node].right = right;
-        build({r.begin, mid, left});
-        build({mid, r.end, right});
+        uint32_t d = std::max(build({r.begin, mid, left, r.depth + 1}),
+                              build({mid, r.end, right, r.depth + 1}));
         join(r.node);
+        return d;
     }
 
     // A node from its two children: bounds, cone, luminance, and the representative drawn from
@@ -258,6 +263,7 @@ class LightTree {
     uint32_t seed_ = 0;
     float extent_ = 1.f;
     int max_bounce_ = 0;
+    uint32_t depth_ = 0;
 };
 
 // What a Lambertian receiver needs for the bound on a cluster's light: position, shading normal

@@ -29,11 +29,11 @@ struct CutResult {
     double lum_all = 0, lum_kept = 0; // scaled to the clusters
 };
 
-// `term(k, out)`: VPL k's term, false when it sends nothing. `known`: luminance already gathered
-// beside the cut (its VPLs not in the tree), part of the total the error is relative to.
-template <class Term>
-CutResult lightcut(const Host& host, const LightTree& tree, const CutReceiver& r, gl_point here,
-                   float error, uint32_t max_cut, float known, Term&& term) {
+// What a cut works in, kept by the caller (one per tile) so that a cut per shading point does not
+// allocate. Not thread_local: in a plugin, a thread's first touch of a thread_local waits for
+// the dynamic loader's lock, which another thread loading a library (the host's image module)
+// can hold for a third of a second.
+struct CutScratch {
     struct Entry {
         uint32_t node;
         float bound; // 0 for a leaf: its term is exact
@@ -48,15 +48,19 @@ CutResult lightcut(const Host& host, const LightTree& tree, const CutReceiver& r
         uint32_t entry;
         bool operator<(const Refinable& o) const { return bound < o.bound; }
     };
-    // Scratch kept per thread: a cut is evaluated for every shading point.
-    struct Scratch {
-        std::vector<Entry> entries;
-        std::vector<Refinable> heap; // max-heap over the live non-leaf entries
-        std::vector<uint32_t> pend, fresh;
-        std::vector<gl_point> from, to;
-        std::vector<int32_t> occ;
-    };
-    thread_local Scratch sc;
+    std::vector<Entry> entries;
+    std::vector<Refinable> heap; // max-heap over the live non-leaf entries
+    std::vector<uint32_t> pend, fresh;
+    std::vector<gl_point> from, to;
+    std::vector<int32_t> occ;
+};
+
+// `term(k, out)`: VPL k's term, false when it sends nothing. `known`: luminance already gathered
+// beside the cut (its VPLs not in the tree), part of the total the error is relative to.
+template <class Term>
+CutResult lightcut(const Host& host, const LightTree& tree, const CutReceiver& r, gl_point here,
+                   float error, uint32_t max_cut, float known, CutScratch& sc, Term&& term) {
+    using Entry = CutScratch::Entry;
     auto& entries = sc.entries;
     entries.clear();
     sc.heap.clear();
