@@ -1,8 +1,9 @@
-// Instant radiosity (Keller 1997) and its clamped form: `ir`, `clamped_ir`, and `vpl`, which
-// takes Mitsuba 0.6's vpl parameters. At the first camera hit: emission, direct light from the
-// real emitters (next-event estimation), and the sum over VPLs of their light, with visibility
-// by batched shadow rays or by per-VPL shadow maps. clamped_ir bounds each VPL's geometry term
-// (eq. 12) and can recover the clamped tally (Kollig & Keller 2004) without bias.
+// Instant radiosity (Keller 1997) and its clamped form: `ir`, `clamped_ir`, and `vpl`, Mitsuba
+// 0.6's vpl with its parameters and their meaning. At every camera hit with a smooth lobe:
+// emission, direct light from the real emitters (one emitter sample, or with direct=vpl VPLs on
+// the area emitters), and the sum over VPLs of their light, every VPL or a lightcut, with
+// visibility by batched shadow rays or by per-VPL shadow maps. clamped_ir bounds each VPL's
+// geometry term (eq. 12) and can recover the clamped energy (Kollig & Keller 2004) without bias.
 #include "../vpl/camera_path.hpp"
 #include "../vpl/clamp_distance.hpp"
 #include "../vpl/gather.hpp"
@@ -25,10 +26,13 @@ enum class Flavor { Ir, Clamped, Mitsuba };
 
 class InstantRadiosity final : public Integrator {
   private:
+    // Luminance of VPL terms before clamping, and what the clamp took away.
+    struct Energy {
+        double total = 0, removed = 0;
+    };
     // What one tile's samples count, and which VPLs the current camera sample gathers.
     struct Tally {
-        double total = 0,
-               removed = 0; // luminance of the VPL terms before clamping, and clamped away
+        Energy energy;
         uint64_t cuts = 0, cut_nodes = 0, capped = 0, full = 0; // gather=lightcuts
         // vpl's pixel_samples: this camera sample gathers the VPLs k with k % subsets == subset,
         // each weighted by `subsets`
@@ -264,7 +268,7 @@ class InstantRadiosity final : public Integrator {
     }
 
     // VPL k's light at r, clamped, before visibility; false when it sends none.
-    bool term(size_t k, const Receiver& r, Tally& tally, Color& t, Vec3& wi, float& dist) const {
+    bool term(size_t k, const Receiver& r, Energy& energy, Color& t, Vec3& wi, float& dist) const {
         VplTerm vt;
         if (!vpl_term(host_, vpls_[k], r, vt)) return false;
         t = vt.t;
@@ -272,11 +276,11 @@ class InstantRadiosity final : public Integrator {
         dist = vt.dist;
         if (flavor_ != Flavor::Ir) {
             float lum = luminance(t);
-            tally.total += lum;
+            energy.total += lum;
             float kept =
                 1.f - residual(vt.g_fr, vt.d2, per_vpl_clamp_ ? vpls_[k].clamp_dist2 : dmin2_);
             if (kept < 1.f) {
-                tally.removed += lum * (1.f - kept);
+                energy.removed += lum * (1.f - kept);
                 t *= kept;
             }
         }
@@ -291,12 +295,12 @@ class InstantRadiosity final : public Integrator {
                  float known) const {
         Receiver r = receiver(hit, wo, segments);
         if (!r.reflects) return Color(0.f);
-        // the tree holds VPLs of every bounce: a point behind a specular chain, which takes only
-        // the lower ones, gathers them all
         if (tally.subsets > 1) // vpl's pixel_samples
             return gather_each(AllVpls{vpls_.size(), tally.subset, tally.subsets}, r, point_of(hit),
                                tally, toward) *
                    float(tally.subsets);
+        // the tree holds VPLs of every bounce: a point behind a specular chain, which takes only
+        // the lower ones, gathers them all
         if (!lightcuts_ || tree_.empty() || !r.lambert || r.max_bounce < tree_.max_bounce()) {
             if (lightcuts_) ++tally.full;
             return gather_each(all_vpls(), r, point_of(hit), tally, toward);
@@ -309,7 +313,7 @@ class InstantRadiosity final : public Integrator {
         cr.clamp = flavor_ == Flavor::Ir ? 0.f : clamp_;
         cr.min_dist2 = flavor_ == Flavor::Ir || clamp_ > 0.f ? 0.f : dmin2_;
         auto cut_term = [&](uint32_t k, CutTerm& out) {
-            Tally e;
+            Energy e;
             Color t;
             Vec3 wi;
             float dist;
@@ -325,8 +329,8 @@ class InstantRadiosity final : public Integrator {
         };
         CutResult cut = lightcut(host_, tree_, cr, point_of(hit), cut_error_, max_cut_,
                                  known + luminance(L), tally.cut, cut_term);
-        tally.total += cut.lum_all;
-        tally.removed += cut.lum_all - cut.lum_kept;
+        tally.energy.total += cut.lum_all;
+        tally.energy.removed += cut.lum_all - cut.lum_kept;
         ++tally.cuts;
         tally.cut_nodes += cut.size;
         tally.capped += cut.capped;
@@ -354,7 +358,7 @@ class InstantRadiosity final : public Integrator {
             Color t;
             Vec3 wi;
             float dist;
-            if (!term(k, r, tally, t, wi, dist)) continue;
+            if (!term(k, r, tally.energy, t, wi, dist)) continue;
             if (toward) {
                 t *= weight(toward, wi);
                 if (is_black(t)) continue;
@@ -452,7 +456,7 @@ class InstantRadiosity final : public Integrator {
                     Vec3 wi;
                     float dist;
                     const Receiver& r = deferred.receivers[i];
-                    if (term(k, r, tally, t, wi, dist) &&
+                    if (term(k, r, tally.energy, t, wi, dist) &&
                         maps_->visible(k, -wi, dist, std::abs(glm::dot(r.ng, wi))))
                         sums[i] += t;
                 }
@@ -484,6 +488,7 @@ class InstantRadiosity final : public Integrator {
         Vec3 wi = to_vec(bs.wi);
         gl_hit next;
         if (!host_.intersect(host_.spawn(hit, wi), next)) return Color(0.f);
+        wc = wi; // what a compensation above this one weighs whatever is returned by
         Toward t;
         t.wx = -wi;
         Vec3 d = to_vec(next.p) - to_vec(hit.p);
@@ -504,7 +509,6 @@ class InstantRadiosity final : public Integrator {
         t.sender = vpl_at(host_, next, t.wx, 1); // next as a VPL lighting x
         // a Lambertian y: the weight is one number, and often zero
         if (t.sender.lambert() && !(weight(&t, Vec3(0.f)) > 0.f)) return emitted;
-        wc = wi;
         Color Lr =
             reflected(path, next, t.wx, smp, tally, segments + 1, &t, throughput * w, nullptr);
         Vec3 w_caustic;
@@ -576,11 +580,12 @@ class InstantRadiosity final : public Integrator {
 
     void record(const Tally& e) const {
         std::lock_guard<std::mutex> lock(energy_mutex_);
-        sum_.total += e.total;
-        sum_.removed += e.removed;
+        Energy& en = sum_.energy;
+        en.total += e.energy.total;
+        en.removed += e.energy.removed;
         if (flavor_ != Flavor::Ir)
             host_.report_stat("clamped_energy_fraction",
-                              sum_.total > 0 ? sum_.removed / sum_.total : 0.0);
+                              en.total > 0 ? en.removed / en.total : 0.0);
         if (!lightcuts_) return;
         sum_.cuts += e.cuts;
         sum_.cut_nodes += e.cut_nodes;

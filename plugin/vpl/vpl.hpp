@@ -247,11 +247,17 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp,
         }
         for (paths = begin; paths < per_path.size() && count < tp.min_vpls; ++paths)
             count += per_path[paths].size();
-        // enough, or no VPL from 10,000 paths (Mitsuba gives up there too), or 2^31 paths
+        // enough; or no VPL from 10,000 paths (Mitsuba gives up there too); or a scene that
+        // leaves almost none, where 1024 paths per VPL asked for is where this stops looking
+        size_t cap = std::min(std::max<size_t>(10000, size_t(tp.min_vpls) * 1024), size_t(1) << 31);
         if (count >= tp.min_vpls || (count == 0 && per_path.size() >= 10000) ||
-            per_path.size() > (1u << 31))
+            per_path.size() >= cap)
             break;
     }
+    if (tp.min_vpls > 0 && count < tp.min_vpls)
+        host.log(GL_LOG_WARN, "only " + std::to_string(count) + " VPLs from " +
+                                  std::to_string(paths) + " light paths, of " +
+                                  std::to_string(tp.min_vpls) + " asked for");
     std::vector<Vpl> all;
     for (uint32_t i = 0; i < paths; ++i)
         for (Vpl& v : per_path[i]) {

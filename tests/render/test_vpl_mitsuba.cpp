@@ -133,3 +133,65 @@ TEST(Vpl, PeerCboxAtMitsubasParametersHasMitsubasError) {
     EXPECT_GT(removed, 0.035);
     EXPECT_LT(removed, 0.065);
 }
+
+// A light that faces away from everything leaves no VPL: `vpl` stops looking after 10,000 light
+// paths (in batches of 256) instead of tracing forever.
+TEST(Vpl, SceneThatLeavesNoVplsEndsTheSearch) {
+    std::string xml = R"(<scene version="3.0.0">
+      <integrator type="vpl"><string name="direct" value="sample"/></integrator>
+      <sensor type="perspective"><float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+      </sensor>
+      <shape type="rectangle"><bsdf type="diffuse"/></shape>
+      <shape type="rectangle">
+        <transform name="to_world"><scale value="0.2"/><rotate x="1" angle="180"/>
+          <translate z="-1"/></transform>
+        <emitter type="area"><rgb name="radiance" value="10"/></emitter></shape></scene>)";
+    RenderResult r = render_xml(xml);
+    EXPECT_EQ(r.stats.at("vpl_count"), 0.0);
+    EXPECT_GE(r.stats.at("light_paths"), 10000.0);
+    EXPECT_LT(r.stats.at("light_paths"), 10256.0);
+    EXPECT_EQ(r.nonfinite, 0u);
+}
+
+// With direct=vpl the clamp bounds the emitter VPLs' light too; bias compensation puts it back
+// as the residual of the emission it finds. A light 0.15 above a floor whose clamping distance
+// is 0.85, at max_depth 2 (direct light alone, all of it from emitter VPLs), paired over seeds
+// against unclamped ir with the same VPLs: the compensated mean agrees, the clamped one does not.
+TEST(DirectVpl, CompensationRecoversTheEmitterVplsClampedLight) {
+    const std::string xml = R"(<scene version="3.0.0">
+      <sensor type="perspective"><float name="fov" value="50"/>
+        <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="16"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/></film>
+      </sensor>
+      <shape type="rectangle"><transform name="to_world"><scale value="2"/></transform>
+        <bsdf type="diffuse"/></shape>
+      <shape type="rectangle">
+        <transform name="to_world"><scale value="0.3"/><rotate x="1" angle="180"/>
+          <translate z="0.15"/></transform>
+        <emitter type="area"><rgb name="radiance" value="10"/></emitter></shape></scene>)";
+    const int seeds = 12;
+    std::vector<double> comp, clamped;
+    for (int s = 0; s < seeds; ++s) {
+        LoadOptions lo;
+        lo.seed = uint64_t(s);
+        std::string tail = ",max_depth=2,vpl_count=256,direct=vpl,seed=" + std::to_string(s);
+        lo.integrator = "ir:" + tail.substr(1);
+        double ir = mean(render_xml(xml, lo).image);
+        lo.integrator = "clamped_ir:clamping=0.3" + tail;
+        clamped.push_back(mean(render_xml(xml, lo).image) - ir);
+        lo.integrator = "clamped_ir:clamping=0.3,bias_compensation=true" + tail;
+        comp.push_back(mean(render_xml(xml, lo).image) - ir);
+    }
+    Spread a = spread(comp), b = spread(clamped);
+    double z_comp = a.mean / std::sqrt(a.var_of_mean),
+           z_clamped = b.mean / std::sqrt(b.var_of_mean);
+    std::printf(
+        "emitter VPLs, clamping 0.3 against unclamped: compensated z %.2f, clamped z %.2f\n",
+        z_comp, z_clamped);
+    EXPECT_LT(std::abs(z_comp), 3.5); // t with 11 degrees of freedom: 0.5 % two-sided
+    EXPECT_LT(z_clamped, -3.5);
+}

@@ -1,0 +1,3 @@
+<scene version="3.0.0">
+<integrator type="ir"><string name="direct" value="photons"/></integrator>
+</scene>
