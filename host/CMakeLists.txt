@@ -1,6 +1,8 @@
 file(GLOB_RECURSE GILAB_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM GILAB_HOST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/image_io_module.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/image_io_module.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/dist/mpi_cluster.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/dist/no_mpi_cluster.cpp)
 
 # The image I/O module: the only code that links OpenImageIO and OpenColorIO, loaded by the
 # host on a helper thread (io/image_io.cpp) so that OIIO's 0.3 s of library loading overlaps
@@ -27,8 +29,23 @@ target_compile_definitions(gilab_host PUBLIC GILAB_VERSION="${PROJECT_VERSION}"
   PRIVATE GILAB_IMAGE_IO_MODULE_PATH="$<TARGET_FILE:gilab_image_io>")
 add_dependencies(gilab_host gilab_image_io)
 
-add_executable(gilab src/cli/main.cpp)
-target_link_libraries(gilab PRIVATE gilab_host CLI11::CLI11)
+# MPI (Open MPI from Debian) is linked into the executable alone: the host library reaches it
+# through dist/cluster.hpp, so tests, benchmarks and the Python module run without it.
+set(MPI_CXX_SKIP_MPICXX ON) # the C interface is all gilab uses
+option(GILAB_MPI "Run under mpirun when MPI is installed (libopenmpi-dev)" ON)
+if(GILAB_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  add_executable(gilab src/cli/main.cpp src/dist/mpi_cluster.cpp)
+  target_link_libraries(gilab PRIVATE gilab_host CLI11::CLI11 MPI::MPI_CXX)
+  set(GILAB_HAVE_MPI ON PARENT_SCOPE)
+else()
+  message(STATUS "gilab: built without MPI (install libopenmpi-dev to run under mpirun)")
+  add_executable(gilab src/cli/main.cpp src/dist/no_mpi_cluster.cpp)
+  target_link_libraries(gilab PRIVATE gilab_host CLI11::CLI11)
+  set(GILAB_HAVE_MPI OFF PARENT_SCOPE)
+endif()
 set_target_properties(gilab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The OCIO config travels with the binary: build tree and install tree alike.

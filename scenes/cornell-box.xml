@@ -1,13 +1,15 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- gilab's default scene: a Cornell box in a 2 x 2 x 2 room (x in [-1,1], y in [0,2],
      z in [-1,1], open toward the camera), one square area light below the ceiling, two boxes.
-     Override with -D name=value: spp, res, max_depth, integrator, light_x and light_z (the
-     light's centre; gilab animate can sweep them, e.g. -D light_x=-0.5:0.5). -->
+     Override with -D name=value: spp, res, max_depth, integrator, rfilter (box, tent,
+     gaussian), light_x and light_z (the light's centre; gilab animate can sweep them, e.g.
+     -D light_x=-0.5:0.5). -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="256"/>
     <default name="max_depth" value="8"/>
     <default name="integrator" value="path"/>
+    <default name="rfilter" value="box"/>
     <default name="light_x" value="0"/>
     <default name="light_z" value="0"/>
 
@@ -27,7 +29,7 @@
         <film type="hdrfilm">
             <integer name="width" value="$res"/>
             <integer name="height" value="$res"/>
-            <rfilter type="box"/>
+            <rfilter type="$rfilter"/>
         </film>
     </sensor>
 

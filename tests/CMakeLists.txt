@@ -7,6 +7,8 @@ add_subdirectory(fuzz)
 
 file(GLOB GILAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+# join_cluster as a build without MPI has it, for its refusal to run as one of several ranks
+list(APPEND GILAB_TEST_SOURCES ${PROJECT_SOURCE_DIR}/host/src/dist/no_mpi_cluster.cpp)
 add_executable(gilab_tests ${GILAB_TEST_SOURCES})
 # plugin/ too: the MIS tests exercise bdpt/mis_weight.hpp on synthetic paths
 target_include_directories(gilab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/plugin)
@@ -58,6 +60,18 @@ target_compile_definitions(gilab_compare_tests PRIVATE
   GILAB_COMPARE_REPORT_CACHED="${GILAB_COMPARE_DIR}/report-cached")
 gtest_discover_tests(gilab_compare_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES FIXTURES_REQUIRED compare_report TIMEOUT 120)
+
+# gilab under mpirun (Open MPI): renders, animations and comparisons against one process, and
+# the faults. Where gilab is built without MPI, tests/unit/test_cluster.cpp checks its refusal.
+if(GILAB_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(gilab_mpi_tests mpi/test_mpi.cpp)
+  target_link_libraries(gilab_mpi_tests PRIVATE gilab_host GTest::gtest_main)
+  target_compile_definitions(gilab_mpi_tests PRIVATE GILAB_BINARY="$<TARGET_FILE:gilab>"
+    GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GILAB_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bad_plugins"
+    MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(gilab_mpi_tests gilab ${GILAB_PLUGIN_TARGETS} gilab_throws)
+  gtest_discover_tests(gilab_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
 
 # The parallel film, splats and map building; built alone under ThreadSanitizer by
 # tools/check-robustness.sh, and run here too for its thread-count checks.

@@ -8,7 +8,8 @@
 set -eu
 PACKAGES="g++ make cmake binutils pkg-config
   libembree-dev libopenimageio-dev libopencolorio-dev libtinyxml2-dev libglm-dev libtbb-dev
-  libcli11-dev libtinyobjloader-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core libcgal-dev zlib1g-dev"
+  libcli11-dev libtinyobjloader-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core libcgal-dev zlib1g-dev
+  libopenmpi-dev openmpi-bin"
 if [ "${1:-}" = "--test" ]; then
   PACKAGES="$PACKAGES chromium clang libclang-rt-14-dev abigail-tools
     pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"

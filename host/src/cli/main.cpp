@@ -3,6 +3,7 @@
 #include "animate/animate.hpp"
 #include "compare/compare.hpp"
 #include "compare/metrics.hpp"
+#include "dist/agreement.hpp"
 #include "io/image_io.hpp"
 #include "plugins/registry.hpp"
 #include "render/renderer.hpp"
@@ -127,42 +128,50 @@ LoadOptions load_options(const RenderArgs& a, std::map<std::string, std::string>
     return lo;
 }
 
-int cmd_render(const RenderArgs& a) {
-    if (a.quiet) set_log_verbosity(LogLevel::Warn);
-    Scene scene = load_scene(a.scene, load_options(a, parse_defines(a.defines)));
-
+// Under mpirun every rank runs this: they render disjoint tiles (RenderOptions::cluster) and
+// rank 0 alone writes the image.
+int cmd_render(const RenderArgs& a, Cluster& cluster, const std::vector<std::string>& argv) {
+    bool root = cluster.root();
+    if (a.quiet || !root) set_log_verbosity(root ? LogLevel::Warn : LogLevel::Error);
+    Scene scene;
     PluginRegistry plugins;
-    plugins.find_or_load(scene.integrator.type, PluginRegistry::search_path(a.plugin_paths));
-    // OIIO loads while the scene renders. Its 260 libraries hold the dynamic loader's lock
-    // for 0.3 s, so what else loads libraries goes first: the plugin, and TBB, which opens
-    // tbbmalloc and its thread-pool library on its first parallel loop. (A scene with textures
-    // has loaded OIIO already.)
-    parallel_for_chunks(2, 0, [](size_t, size_t) {});
-    start_loading_image_io();
-
     std::string out = a.output.empty() ? fs::path(a.scene).stem().string() + ".exr" : a.output;
-    { // Refuse an unwritable output before spending the render time.
+    bool ready = agree_on_setup(cluster, [&] {
+        scene = load_scene(a.scene, load_options(a, parse_defines(a.defines)));
+        plugins.find_or_load(scene.integrator.type, PluginRegistry::search_path(a.plugin_paths));
+        if (!root) return inputs_digest(argv, scene.source_files);
+        // OIIO loads while the scene renders. Its 260 libraries hold the dynamic loader's lock
+        // for 0.3 s, so what else loads libraries goes first: the plugin, and TBB, which opens
+        // tbbmalloc and its thread-pool library on its first parallel loop. (A scene with
+        // textures has loaded OIIO already.)
+        parallel_for_chunks(2, 0, [](size_t, size_t) {});
+        start_loading_image_io();
+        // Refuse an unwritable output before spending the render time.
         fs::path dir = fs::path(out).parent_path();
         std::error_code ec;
         if (!dir.empty() && !fs::is_directory(dir, ec))
             throw Error("output folder '" + dir.string() + "' does not exist");
         if (!dir.empty() ? access(dir.c_str(), W_OK) != 0 : access(".", W_OK) != 0)
             throw Error("cannot write into the output folder of '" + out + "'");
-    }
-
-    // A display the user chose must be usable before the render is spent on it; gilab's own
-    // config is checked when the image is written, not to wait for OCIO here.
-    if (!a.no_png && user_display(a.display)) check_display(a.display);
+        // A display the user chose must be usable before the render is spent on it; gilab's
+        // own config is checked when the image is written, not to wait for OCIO here.
+        if (!a.no_png && user_display(a.display)) check_display(a.display);
+        return inputs_digest(argv, scene.source_files);
+    });
+    if (!ready) return 1;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     RenderOptions ro;
     ro.threads = a.threads;
     ro.allow_unused = a.allow_unused;
-    ro.progress = !a.quiet && isatty(STDERR_FILENO);
+    ro.progress = root && !a.quiet && isatty(STDERR_FILENO);
     ro.cancel = &g_cancel;
     ro.time_budget = a.time_budget;
     ro.debug_nan = a.debug_nan;
+    ro.cluster = &cluster;
     RenderResult r = render(scene, plugins, ro);
+    int interrupted = 128 + (g_signal ? g_signal.load() : SIGINT);
+    if (!root) return r.cancelled ? interrupted : 0;
     if (r.cancelled) {
         fs::path p(out);
         std::string partial =
@@ -170,7 +179,7 @@ int cmd_render(const RenderArgs& a) {
         write_outputs(partial, r, scene, a);
         std::fprintf(stderr, "gilab: interrupted after %u of %d spp; partial image in %s\n",
                      r.spp_done, scene.sampler.sample_count, partial.c_str());
-        return 128 + (g_signal ? g_signal.load() : SIGINT);
+        return interrupted;
     }
     if (a.debug_nan && (r.nonfinite || !r.nonfinite_samples.empty())) {
         std::fprintf(stderr,
@@ -186,49 +195,64 @@ int cmd_render(const RenderArgs& a) {
         info(r.integrator + ": " + std::to_string(r.spp_done) + " spp in " +
              std::to_string(r.seconds) + " s, " +
              std::to_string(r.rays / std::max(r.seconds, 1e-9) * 1e-6) + " Mrays/s; " +
-             r.ray_kernels);
+             r.ray_kernels +
+             (cluster.size() > 1 ? "; " + std::to_string(cluster.size()) + " ranks" : ""));
     return 0;
 }
 
 // Frames of a scene whose defaults change over time; one integrator instance for the run.
-int cmd_animate(const RenderArgs& a, int frames) {
-    if (a.quiet) set_log_verbosity(LogLevel::Warn);
+// Under mpirun each frame is rendered by all ranks, tile by tile, as `render` does: the
+// integrator instance carries state from frame to frame (incremental IR), which every rank
+// keeps alike, so that the frames equal a single process's.
+int cmd_animate(const RenderArgs& a, int frames, Cluster& cluster,
+                const std::vector<std::string>& argv) {
+    bool root = cluster.root();
+    if (a.quiet || !root) set_log_verbosity(root ? LogLevel::Warn : LogLevel::Error);
     FrameDefines defines(a.defines);
     PluginRegistry plugins;
-    if (!a.no_png) check_display(a.display);
+    std::optional<Scene> first;
+    bool ready = agree_on_setup(cluster, [&] {
+        first = load_scene(a.scene, load_options(a, defines.at(0, frames)));
+        plugins.find_or_load(first->integrator.type, PluginRegistry::search_path(a.plugin_paths));
+        if (root && !a.no_png) check_display(a.display);
+        return inputs_digest(argv, first->source_files);
+    });
+    if (!ready) return 1;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     RenderOptions ro;
     ro.threads = a.threads;
     ro.allow_unused = a.allow_unused;
     ro.cancel = &g_cancel;
+    ro.cluster = &cluster;
     RenderSession session(plugins, ro);
     std::optional<Scene> previous;
     for (int f = 0; f < frames; ++f) {
-        Scene scene = load_scene(a.scene, load_options(a, defines.at(f, frames)));
-        if (f == 0)
-            plugins.find_or_load(scene.integrator.type,
-                                 PluginRegistry::search_path(a.plugin_paths));
+        Scene scene = f == 0 ? std::move(*first)
+                             : load_scene(a.scene, load_options(a, defines.at(f, frames)));
         std::optional<SceneChange> change;
         if (previous) change = emitters_only_change(*previous, scene);
         if (change) change->frame = uint32_t(f);
         RenderResult r = session.render_frame(scene, change ? &*change : nullptr);
         if (r.cancelled) {
-            std::fprintf(stderr,
-                         "gilab: interrupted in frame %d of %d; frames before it are "
-                         "written\n",
-                         f, frames);
+            if (root)
+                std::fprintf(stderr,
+                             "gilab: interrupted in frame %d of %d; frames before it are "
+                             "written\n",
+                             f, frames);
             return 128 + (g_signal ? g_signal.load() : SIGINT);
         }
-        std::string out = frame_path(a.output, f);
-        write_outputs(out, r, scene, a);
-        if (!a.quiet)
-            info("frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": " +
-                 std::to_string(r.seconds) + " s, " +
-                 (session.kept_instance()
-                      ? "instance updated (" + std::to_string(change->moved_emitters.size()) +
-                            " emitters moved)"
-                      : "new instance"));
+        if (root) {
+            std::string out = frame_path(a.output, f);
+            write_outputs(out, r, scene, a);
+            if (!a.quiet)
+                info("frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": " +
+                     std::to_string(r.seconds) + " s, " +
+                     (session.kept_instance()
+                          ? "instance updated (" + std::to_string(change->moved_emitters.size()) +
+                                " emitters moved)"
+                          : "new instance"));
+        }
         previous = std::move(scene);
     }
     return 0;
@@ -297,6 +321,14 @@ int cmd_plugins(const std::vector<std::string>& paths, bool markdown) {
 } // namespace
 
 int main(int argc, char** argv) {
+    std::unique_ptr<Cluster> cluster;
+    try {
+        cluster = join_cluster(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "gilab: error: %s\n", e.what());
+        return 1;
+    }
+    std::vector<std::string> args(argv, argv + argc);
     CLI::App app{"gilab: a global-illumination renderer for comparing light-transport algorithms"};
     app.require_subcommand(1);
     app.set_version_flag("--version", GILAB_VERSION);
@@ -456,14 +488,17 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
+        if (!cluster->root()) return e.get_exit_code(); // rank 0 says what was wrong
         return app.exit(e);
     }
     try {
-        if (*render_cmd) return cmd_render(ra);
+        if (*render_cmd) return cmd_render(ra, *cluster, args);
+        // The commands that only print: once, from rank 0, under mpirun.
+        if ((*plugins_cmd || *diff_cmd || *stats_cmd) && !cluster->root()) return 0;
         if (*plugins_cmd) return cmd_plugins(plugin_paths, markdown);
         if (*diff_cmd) return cmd_diff(diff_image, diff_reference, diff_variance);
         if (*stats_cmd) return cmd_stats(stats_image);
-        if (*animate_cmd) return cmd_animate(aa, frames);
+        if (*animate_cmd) return cmd_animate(aa, frames, *cluster, args);
         if (*compare_cmd) {
             std::string command;
             for (int i = 0; i < argc; ++i)
@@ -471,13 +506,12 @@ int main(int argc, char** argv) {
             std::signal(SIGINT, on_signal);
             std::signal(SIGTERM, on_signal);
             if (ca.quiet) set_log_verbosity(LogLevel::Warn);
-            return run_compare(ca, command, g_cancel);
+            return run_compare(ca, command, g_cancel, *cluster);
         }
-    } catch (const SceneError& e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 1;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "gilab: error: %s\n", e.what());
+        // Past the ranks' agreement on the set-up: the others cannot know, so the run ends.
+        if (cluster->size() > 1) fail_run(*cluster, error_line(e));
+        std::fprintf(stderr, "%s\n", error_line(e).c_str());
         return 1;
     }
     return 0;

@@ -39,6 +39,16 @@ ChildResult run_self(const std::vector<std::string>& args, const std::string& lo
         argv.push_back(a.data());
     argv.push_back(nullptr);
 
+    // A render of its own, also when this process is a rank of an MPI run: the environment
+    // mpirun gave this process would make the child try to join that run.
+    std::vector<std::string> env_strings = {"GILAB_NO_MPI=1"};
+    for (char** e = environ; *e; ++e)
+        if (std::strncmp(*e, "GILAB_NO_MPI=", 13) != 0) env_strings.push_back(*e);
+    std::vector<char*> env;
+    for (std::string& e : env_strings)
+        env.push_back(e.data());
+    env.push_back(nullptr);
+
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log_path.c_str(),
@@ -46,7 +56,7 @@ ChildResult run_self(const std::vector<std::string>& args, const std::string& lo
     posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
     auto t0 = std::chrono::steady_clock::now();
     pid_t pid = 0;
-    int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+    int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), env.data());
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) throw Error("cannot start '" + exe + "': " + std::strerror(rc));
 

@@ -3,9 +3,12 @@
 #include "compare/child.hpp"
 #include "compare/report.hpp"
 #include "compare/sweep.hpp"
+#include "dist/agreement.hpp"
 #include "scene/loader.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
@@ -183,119 +186,243 @@ std::string reference_cache_key(const std::vector<std::string>& files,
     return buf;
 }
 
-int run_compare(const CompareArgs& a, const std::string& command_line,
-                const std::atomic<bool>& cancel) {
-    if (a.integrators.empty()) throw Error("compare needs at least one --integrator");
-    if (a.repeat < 1) throw Error("--repeat must be at least 1");
-    std::vector<double> global_budgets = {0};
-    if (!a.time_budgets.empty())
-        global_budgets = parse_positive_list(a.time_budgets, "--time-budgets");
-    // "SWEEP@1,2,4": time budgets for this sweep alone (a progressive integrator's curve)
-    std::vector<std::pair<SweepConfig, std::vector<double>>> configs;
-    for (const std::string& s : a.integrators) {
-        size_t at = s.find('@');
-        std::vector<double> budgets =
-            at == std::string::npos
-                ? global_budgets
-                : parse_positive_list(s.substr(at + 1), "time budgets of '" + s + "'");
-        for (const SweepConfig& c : expand_sweep(s.substr(0, at)))
-            configs.push_back({c, budgets});
+namespace {
+
+// A row as its rank ran it: the timings of its runs and, from a rank other than 0, the files
+// of its first run, which rank 0 writes into the report folder.
+struct RowRun {
+    CompareRow row;
+    std::vector<double> render_s, wall_s, cpu_s;
+    std::vector<std::pair<std::string, std::string>> files; // report-relative path, bytes
+};
+
+std::string read_bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// What a rank sends rank 0: its rows, as JSON, then the files' bytes.
+std::string pack(const std::vector<RowRun>& runs, bool interrupted) {
+    nlohmann::json j = {{"interrupted", interrupted}, {"rows", nlohmann::json::array()}};
+    std::string blobs;
+    for (const RowRun& r : runs) {
+        nlohmann::json files = nlohmann::json::array();
+        for (const auto& [path, bytes] : r.files) {
+            files.push_back({{"path", path}, {"size", bytes.size()}});
+            blobs += bytes;
+        }
+        j["rows"].push_back({{"index", std::stoi(r.row.id)},
+                             {"failure", r.row.failure},
+                             {"spp", r.row.spp},
+                             {"rays", r.row.rays},
+                             {"peak_rss_mib", r.row.peak_rss_mib},
+                             {"host", r.row.host},
+                             {"rank", r.row.rank},
+                             {"render_s", r.render_s},
+                             {"wall_s", r.wall_s},
+                             {"cpu_s", r.cpu_s},
+                             {"files", files}});
     }
-    if (!a.display.config.empty() || !a.display.display.empty() || !a.display.view.empty())
-        check_display(a.display);
+    std::string head = j.dump();
+    return std::to_string(head.size()) + "\n" + head + blobs;
+}
 
-    LoadOptions lo;
-    lo.defines = parse_defines(a.defines);
-    lo.integrator = a.reference_integrator; // the scene's own integrator is not compared
-    lo.allow_unused = true;
-    lo.search_dirs = a.search_dirs;
-    Scene scene = load_scene(a.scene, lo); // fails early, with the file and line, on a bad scene
+void unpack(const std::string& bytes, std::vector<RowRun>& rows, bool& interrupted,
+            const fs::path& out) {
+    size_t nl = bytes.find('\n');
+    size_t n = std::stoull(bytes.substr(0, nl));
+    nlohmann::json j = nlohmann::json::parse(bytes.substr(nl + 1, n));
+    interrupted = interrupted || j["interrupted"].get<bool>();
+    size_t at = nl + 1 + n;
+    for (const nlohmann::json& r : j["rows"]) {
+        RowRun& run = rows[size_t(r["index"].get<int>() - 1)];
+        run.row.failure = r["failure"];
+        run.row.spp = r["spp"];
+        run.row.rays = r["rays"];
+        run.row.peak_rss_mib = r["peak_rss_mib"];
+        run.row.host = r["host"];
+        run.row.rank = r["rank"];
+        run.render_s = r["render_s"].get<std::vector<double>>();
+        run.wall_s = r["wall_s"].get<std::vector<double>>();
+        run.cpu_s = r["cpu_s"].get<std::vector<double>>();
+        for (const nlohmann::json& f : r["files"]) {
+            size_t size = f["size"];
+            std::ofstream o(out / f["path"].get<std::string>(), std::ios::binary);
+            o.write(bytes.data() + at, std::streamsize(size));
+            if (!o) throw Error("cannot write into the report folder '" + out.string() + "'");
+            at += size;
+        }
+    }
+}
 
+// Renders one row's runs in `dir` (the report folder, or a rank's own scratch folder).
+void run_row(RowRun& run, const CompareArgs& a, const fs::path& dir,
+             const std::atomic<bool>& cancel) {
+    CompareRow& row = run.row;
+    for (int rep = 0; rep < a.repeat && !cancel; ++rep) {
+        // The first run's image is the row's; the repeats only measure time.
+        fs::path exr =
+            rep == 0 ? dir / "images" / (row.id + ".exr") : dir / "logs" / (row.id + ".repeat.exr");
+        std::vector<std::string> args = common_render_args(a);
+        args.insert(args.end(), {"--integrator", row.spec, "--variance", "-o", exr.string()});
+        if (row.time_budget > 0)
+            args.insert(args.end(), {"--time", std::to_string(row.time_budget)});
+        else if (a.spp > 0)
+            args.insert(args.end(), {"--spp", std::to_string(a.spp)});
+        if (rep > 0) args.push_back("--no-png");
+        ChildResult c = run_self(args, (dir / "logs" / (row.id + ".log")).string());
+        if (c.exit_code != 0) {
+            row.failure =
+                c.last_error.empty() ? "exit code " + std::to_string(c.exit_code) : c.last_error;
+            return;
+        }
+        std::map<std::string, std::string> meta;
+        read_image(exr.string(), &meta);
+        run.render_s.push_back(number(meta, "seconds"));
+        run.wall_s.push_back(c.wall_seconds);
+        run.cpu_s.push_back(c.cpu_seconds);
+        row.peak_rss_mib = std::max(row.peak_rss_mib, c.peak_rss_mib);
+        if (rep == 0) {
+            row.spp = uint64_t(number(meta, "spp"));
+            row.rays = uint64_t(number(meta, "rays"));
+        } else {
+            fs::remove(exr);
+            fs::path v = exr;
+            fs::remove(v.replace_extension(".variance.exr"));
+        }
+    }
+}
+
+} // namespace
+
+int run_compare(const CompareArgs& a, const std::string& command_line,
+                const std::atomic<bool>& cancel, Cluster& cluster) {
+    bool root = cluster.root();
+    std::vector<std::pair<SweepConfig, std::vector<double>>> configs;
+    Scene scene;
     fs::path out(a.output);
-    for (const char* sub : {"images", "errors", "logs"})
-        fs::create_directories(out / sub);
-    if (access(out.c_str(), W_OK) != 0)
-        throw Error("cannot write into the report folder '" + out.string() + "'");
+    bool ready = agree_on_setup(cluster, [&] {
+        if (a.integrators.empty()) throw Error("compare needs at least one --integrator");
+        if (a.repeat < 1) throw Error("--repeat must be at least 1");
+        std::vector<double> global_budgets = {0};
+        if (!a.time_budgets.empty())
+            global_budgets = parse_positive_list(a.time_budgets, "--time-budgets");
+        // "SWEEP@1,2,4": time budgets for this sweep alone (a progressive integrator's curve)
+        for (const std::string& s : a.integrators) {
+            size_t at = s.find('@');
+            std::vector<double> budgets =
+                at == std::string::npos
+                    ? global_budgets
+                    : parse_positive_list(s.substr(at + 1), "time budgets of '" + s + "'");
+            for (const SweepConfig& c : expand_sweep(s.substr(0, at)))
+                configs.push_back({c, budgets});
+        }
+        if (!a.display.config.empty() || !a.display.display.empty() || !a.display.view.empty())
+            check_display(a.display);
+
+        LoadOptions lo;
+        lo.defines = parse_defines(a.defines);
+        lo.integrator = a.reference_integrator; // the scene's own integrator is not compared
+        lo.allow_unused = true;
+        lo.search_dirs = a.search_dirs;
+        scene = load_scene(a.scene, lo); // fails early, with the file and line, on a bad scene
+        if (root) {
+            for (const char* sub : {"images", "errors", "logs"})
+                fs::create_directories(out / sub);
+            if (access(out.c_str(), W_OK) != 0)
+                throw Error("cannot write into the report folder '" + out.string() + "'");
+        }
+        return inputs_digest({command_line}, scene.source_files);
+    });
+    if (!ready) return 1;
+
+    std::vector<RowRun> runs; // the rows to be, filled in as they run
+    for (const auto& [c, budgets] : configs)
+        for (double b : budgets) {
+            RowRun run;
+            CompareRow& row = run.row;
+            row.id = row_id(int(runs.size()), c.family);
+            row.family = c.family;
+            row.spec = c.spec;
+            row.label = c.label + (b > 0 ? " @ " + format_seconds(b) : "");
+            row.time_budget = b;
+            row.rank = cluster.tile_owner(runs.size());
+            runs.push_back(run);
+        }
 
     CompareReport report;
     report.scene = a.scene;
     report.command = command_line;
     Image ref, ref_var;
-    report.reference = obtain_reference(a, scene, out, ref, ref_var);
-    write_display((out / "reference.png").string(), ref, a.display);
+    if (root) {
+        report.reference = obtain_reference(a, scene, out, ref, ref_var);
+        write_display((out / "reference.png").string(), ref, a.display);
+    }
 
-    std::vector<CompareRow> jobs; // the rows to be, filled in as they run
-    for (const auto& [c, budgets] : configs)
-        for (double b : budgets) {
-            CompareRow row;
-            row.id = row_id(int(jobs.size()), c.family);
-            row.family = c.family;
-            row.spec = c.spec;
-            row.label = c.label + (b > 0 ? " @ " + format_seconds(b) : "");
-            row.time_budget = b;
-            jobs.push_back(row);
-        }
-
-    RunProgress progress(jobs.size() * size_t(a.repeat), a.quiet);
+    // This rank's rows; a rank other than 0 renders them in a scratch folder of its own.
+    fs::path dir = out;
+    if (!root) {
+        dir = fs::temp_directory_path() / ("gilab-compare-" + std::to_string(getpid()));
+        for (const char* sub : {"images", "logs"})
+            fs::create_directories(dir / sub);
+    }
+    size_t mine = 0;
+    for (const RowRun& r : runs)
+        mine += r.row.rank == cluster.rank();
+    RunProgress progress(mine * size_t(a.repeat), a.quiet || !root);
     size_t step = 0;
-    for (CompareRow& row : jobs) {
-        std::vector<double> render_s, wall_s, cpu_s;
-        for (int rep = 0; rep < a.repeat && !cancel; ++rep, ++step) {
-            progress.start(step,
-                           row.label + (a.repeat > 1 ? " (run " + std::to_string(rep + 1) + "/" +
-                                                           std::to_string(a.repeat) + ")"
-                                                     : ""));
-            // The first run's image is the row's; the repeats only measure time.
-            fs::path exr = rep == 0 ? out / "images" / (row.id + ".exr")
-                                    : out / "logs" / (row.id + ".repeat.exr");
-            std::vector<std::string> args = common_render_args(a);
-            args.insert(args.end(), {"--integrator", row.spec, "--variance", "-o", exr.string()});
-            if (row.time_budget > 0)
-                args.insert(args.end(), {"--time", std::to_string(row.time_budget)});
-            else if (a.spp > 0)
-                args.insert(args.end(), {"--spp", std::to_string(a.spp)});
-            if (rep > 0) args.push_back("--no-png");
-            ChildResult c = run_self(args, (out / "logs" / (row.id + ".log")).string());
-            if (c.exit_code != 0) {
-                row.failure = c.last_error.empty() ? "exit code " + std::to_string(c.exit_code)
-                                                   : c.last_error;
-                break;
-            }
-            std::map<std::string, std::string> meta;
-            Image img = read_image(exr.string(), &meta);
-            render_s.push_back(number(meta, "seconds"));
-            wall_s.push_back(c.wall_seconds);
-            cpu_s.push_back(c.cpu_seconds);
-            row.peak_rss_mib = std::max(row.peak_rss_mib, c.peak_rss_mib);
-            if (rep == 0) {
-                row.spp = uint64_t(number(meta, "spp"));
-                row.rays = uint64_t(number(meta, "rays"));
-                fs::path var_path = exr;
-                var_path.replace_extension(".variance.exr");
-                Image var = add(read_image(var_path.string()),
-                                report.reference.has_variance ? &ref_var : nullptr);
-                row.error = compare_images(img, ref, &var);
-                write_error_image((out / "errors" / (row.id + ".png")).string(), img, ref);
-            } else {
-                fs::remove(exr);
-                fs::path v = exr;
-                fs::remove(v.replace_extension(".variance.exr"));
-            }
-        }
+    std::vector<RowRun> done;
+    for (RowRun& run : runs) {
+        if (run.row.rank != cluster.rank()) continue;
         if (cancel) {
             report.interrupted = true;
-            if (render_s.empty()) break;
+            break;
         }
-        row.ok = row.failure.empty() && !render_s.empty();
-        if (row.ok) {
-            row.render_seconds = spread(render_s);
-            row.wall_seconds = spread(wall_s);
-            row.cpu_seconds = spread(cpu_s);
-        }
-        report.rows.push_back(row);
-        if (report.interrupted) break;
+        progress.start(step, run.row.label);
+        step += size_t(a.repeat);
+        run.row.host = cluster.host();
+        run_row(run, a, dir, cancel);
+        if (cancel) report.interrupted = true;
+        if (!root && !run.render_s.empty())
+            for (const char* rel : {"images/%s.exr", "images/%s.variance.exr", "images/%s.png"}) {
+                char buf[256];
+                std::snprintf(buf, sizeof buf, rel, run.row.id.c_str());
+                if (fs::exists(dir / buf)) run.files.push_back({buf, read_bytes(dir / buf)});
+            }
+        if (!root)
+            run.files.push_back(
+                {"logs/" + run.row.id + ".log", read_bytes(dir / "logs" / (run.row.id + ".log"))});
+        done.push_back(run);
     }
     progress.finish();
+    if (!root) fs::remove_all(dir);
+    std::vector<std::string> parts = cluster.gather(pack(done, report.interrupted));
+    if (!root) return report.interrupted ? 130 : 0;
+    for (const RowRun& r : done)
+        runs[size_t(std::stoi(r.row.id) - 1)] = r;
+    for (size_t r = 1; r < parts.size(); ++r)
+        unpack(parts[r], runs, report.interrupted, out);
+
+    // The rows in their order, measured against the reference here on rank 0.
+    for (RowRun& run : runs) {
+        CompareRow& row = run.row;
+        if (run.render_s.empty() && row.failure.empty()) continue; // not run: interrupted
+        row.ok = row.failure.empty();
+        if (row.ok) {
+            row.render_seconds = spread(run.render_s);
+            row.wall_seconds = spread(run.wall_s);
+            row.cpu_seconds = spread(run.cpu_s);
+            fs::path exr = out / "images" / (row.id + ".exr");
+            Image img = read_image(exr.string());
+            Image var = add(read_image(exr.replace_extension(".variance.exr").string()),
+                            report.reference.has_variance ? &ref_var : nullptr);
+            row.error = compare_images(img, ref, &var);
+            write_error_image((out / "errors" / (row.id + ".png")).string(), img, ref);
+        }
+        report.rows.push_back(row);
+    }
 
     summarize(report, a.target_rel_mse, a.equal_time);
     write_report(out.string(), report);

@@ -53,6 +53,8 @@ struct CompareRow {
     Spread render_seconds, wall_seconds, cpu_seconds;
     double peak_rss_mib = 0;
     ImageError error;
+    int rank = 0;     // of a distributed run (mpirun); 0 otherwise
+    std::string host; // where it ran
 };
 
 struct ReferenceInfo {
@@ -75,10 +77,15 @@ struct CompareReport {
     bool interrupted = false;
 };
 
+class Cluster;
+
 // Returns the process exit code: 0 when the report was written (even when some configurations
-// failed; they are rows of the report), 130 when interrupted.
+// failed; they are rows of the report), 130 when interrupted, 1 when the set-up failed (after
+// printing why). Under mpirun the ranks share the rows out (row i on rank i mod N), rank 0
+// renders the reference once, and the rows' images come back to rank 0, which writes the
+// report: the folder needs to be on rank 0's host only.
 int run_compare(const CompareArgs& args, const std::string& command_line,
-                const std::atomic<bool>& cancel);
+                const std::atomic<bool>& cancel, Cluster& cluster);
 
 // The cache key of a rendered reference: FNV-1a over the content of every scene file, the
 // defines and the reference's integrator, time, and gilab's version.

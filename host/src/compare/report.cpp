@@ -75,7 +75,7 @@ std::string csv(const CompareReport& r) {
     std::ostringstream o;
     o << "id,family,integrator,label,time_budget_s,status,failure,spp,rays,render_s_median,"
          "render_s_min,render_s_max,wall_s_median,cpu_s_median,peak_rss_mib,rmse,rel_mse,bias,"
-         "ssim,z_fail,nonfinite\n";
+         "ssim,z_fail,nonfinite,rank,host\n";
     for (const CompareRow& x : r.rows) {
         o << x.id << ',' << x.family << ',' << csv_field(x.spec) << ',' << csv_field(x.label) << ','
           << x.time_budget << ',' << (x.ok ? "ok" : "failed") << ',' << csv_field(x.failure) << ',';
@@ -87,7 +87,7 @@ std::string csv(const CompareReport& r) {
               << x.error.z_fail << ',' << x.error.nonfinite;
         else
             o << ",,,,,,,,,,,,,";
-        o << '\n';
+        o << ',' << x.rank << ',' << csv_field(x.host) << '\n';
     }
     return o.str();
 }
@@ -114,7 +114,9 @@ std::string json(const CompareReport& r) {
                               {"integrator", x.spec},
                               {"label", x.label},
                               {"time_budget_s", x.time_budget},
-                              {"status", x.ok ? "ok" : "failed"}};
+                              {"status", x.ok ? "ok" : "failed"},
+                              {"rank", x.rank},
+                              {"host", x.host}};
         if (!x.ok) {
             row["failure"] = x.failure;
         } else {
@@ -137,12 +139,17 @@ std::string json(const CompareReport& r) {
     return j.dump(2) + "\n";
 }
 
+// "rank 1 on node-a": where a row ran (rank 0 in a run without mpirun).
+std::string ran_on(const CompareRow& x) {
+    return "<td>rank " + std::to_string(x.rank) + " on " + html_escape(x.host) + "</td>";
+}
+
 std::string row_html(const CompareRow& x) {
     std::ostringstream o;
     o << "<tr><td>" << html_escape(x.label) << "</td>";
     if (!x.ok) {
-        o << "<td colspan=\"10\" class=\"failed\">failed: " << html_escape(x.failure)
-          << "</td></tr>\n";
+        o << "<td colspan=\"10\" class=\"failed\">failed: " << html_escape(x.failure) << "</td>"
+          << ran_on(x) << "</tr>\n";
         return o.str();
     }
     o << "<td>" << x.spp << "</td><td>" << fmt("%.3f", x.render_seconds.median) << " ("
@@ -152,7 +159,7 @@ std::string row_html(const CompareRow& x) {
       << "</td><td>" << g3(x.error.rmse) << "</td><td>" << g3(x.error.rel_mse) << "</td><td>"
       << fmt("%+.2f%%", 100 * x.error.bias) << "</td><td>" << fmt("%.3f", x.error.ssim)
       << "</td><td>" << (x.error.z_fail < 0 ? std::string("&#8211;") : g3(x.error.z_fail))
-      << "</td></tr>\n";
+      << "</td>" << ran_on(x) << "</tr>\n";
     return o.str();
 }
 
@@ -312,7 +319,7 @@ void write_report(const std::string& dir, const CompareReport& r) {
          "faster and more accurate. The dashed line is the equal-error level.</p>\n"
          "<h2>Results</h2>\n<table>\n<tr><th>configuration</th><th>spp</th><th>render s "
          "(min&#8211;max)</th><th>CPU s</th><th>Mrays</th><th>peak MiB</th><th>RMSE</th>"
-         "<th>relMSE</th><th>bias</th><th>SSIM</th><th>z-fail</th></tr>\n";
+         "<th>relMSE</th><th>bias</th><th>SSIM</th><th>z-fail</th><th>ran on</th></tr>\n";
     for (const CompareRow& x : r.rows)
         h << row_html(x);
     h << "</table>\n<h2>Images</h2>\n<p>Top: the display image; bottom: relative squared error, "

@@ -1,5 +1,6 @@
 #include "film.hpp"
 
+#include "dist/cluster.hpp"
 #include "util/error.hpp"
 #include "util/parallel.hpp"
 
@@ -14,8 +15,9 @@ std::atomic<uint64_t> g_film_ids{1};
 } // namespace
 
 struct Film::Block {
-    int x0, y0, w, h; // covers the tile plus the filter margin, clipped to the film
-    std::vector<float> data;
+    int x0, y0, w, h;         // covers the tile plus the filter margin, clipped to the film
+    std::vector<float> data;  // this pass
+    std::vector<double> sums; // the passes before
 };
 
 float FilterDesc::eval(float dx, float dy) const {
@@ -38,8 +40,9 @@ float FilterDesc::eval(float dx, float dy) const {
 
 double Film::bytes_needed(const FilmDesc& d) {
     double pixels = double(d.width) * double(d.height);
-    // accumulation, blocks with margins, splats (this pass and total), batch sums
-    return pixels * (kStride * 8.0 + kStride * 4.0 * 1.5 + 3 * 4.0 + 3 * 8.0 + 6 * 8.0);
+    // blocks with margins (pass and sums), splats (this pass and total), batch sums, and the
+    // pixel sums while developing
+    return pixels * (kStride * 12.0 * 1.5 + kStride * 8.0 + 3 * 4.0 + 3 * 8.0 + 6 * 8.0);
 }
 
 Film::Film(const FilmDesc& desc, size_t thread_splat_budget)
@@ -50,7 +53,6 @@ Film::Film(const FilmDesc& desc, size_t thread_splat_budget)
     radius_px_ = desc.filter.kind == FilterDesc::Kind::Box ? 0 : int(std::ceil(desc.filter.radius));
     for (auto& s : splat_)
         s.store(0.f, std::memory_order_relaxed);
-    accum_.assign(size_t(desc.width) * desc.height * kStride, 0.0);
     for (int y = 0; y < desc.height; y += kTileSize)
         for (int x = 0; x < desc.width; x += kTileSize) {
             auto* b = new Block;
@@ -61,6 +63,7 @@ Film::Film(const FilmDesc& desc, size_t thread_splat_budget)
             b->w = x1 - b->x0;
             b->h = y1 - b->y0;
             b->data.assign(size_t(b->w) * b->h * kStride, 0.f);
+            b->sums.assign(b->data.size(), 0.0);
             blocks_.push_back(b);
             tiles_.push_back({x, y, std::min(desc.width, x + kTileSize),
                               std::min(desc.height, y + kTileSize), b});
@@ -169,9 +172,21 @@ Film::ThreadSplats* Film::thread_splats() {
     return buffer;
 }
 
-void Film::end_pass(uint32_t pass_spp) {
-    // Row by row in parallel: a film row gathers its pixels from every block that covers it,
-    // in tile order, so no two threads write one pixel and the sums do not depend on them.
+void Film::end_pass(uint32_t pass_spp, Cluster* cluster) {
+    bool distributed = cluster && cluster->size() > 1;
+    // A distributed render keeps the batch statistics at rank 0 from the first pass any rank
+    // splatted in; before that no pixel's estimate needs another rank's splats.
+    if (distributed)
+        splats_used_.store(cluster->max_all(splats_used_.load() ? 1 : 0) > 0,
+                           std::memory_order_relaxed);
+    bool splats = splats_used_.load(std::memory_order_relaxed);
+    bool shared = shared_splats_used_.load(std::memory_order_relaxed);
+    // Per pixel of the whole film when the ranks' pass estimates must be summed: w, wr, wg, wb
+    // of this pass, then the splats' r, g, b.
+    constexpr int kPass = 7;
+    std::vector<double> reduced;
+    if (distributed && splats) reduced.assign(size_t(desc_.width) * desc_.height * kPass, 0.0);
+
     double nk = pass_spp;
     std::vector<float*> per_thread; // the pass's threads have finished: none is being added
     {
@@ -181,50 +196,118 @@ void Film::end_pass(uint32_t pass_spp) {
             per_thread.push_back(b->data.get());
         }
     }
+    // The pass's estimate of a pixel: its samples of this pass (from every block that covers
+    // it, in tile order) normalized by their weights, plus this pass's splats.
+    auto record = [&](size_t i, const double* pw, const double* sp) {
+        double inv_w = pw[0] > 0 ? 1.0 / pw[0] : 0.0;
+        for (int c = 0; c < 3; ++c) {
+            double p = pw[1 + c] * inv_w;
+            if (splats) {
+                splat_total_[i * 3 + c] += sp[c];
+                if (nk > 0) p += sp[c] / nk;
+            }
+            batch_[i * 6 + c] += nk * p;
+            batch_[i * 6 + 3 + c] += nk * p * p;
+        }
+    };
+    // Row by row in parallel: a film row gathers its pixels from every block that covers it, in
+    // tile order, so no two threads write one pixel and the sums do not depend on them.
     parallel_for_chunks(size_t(desc_.height), 0, [&](size_t y_begin, size_t y_end) {
-        std::vector<double> pass(size_t(desc_.width) * 4); // w, wr, wg, wb of this pass
+        std::vector<double> pass(size_t(desc_.width) * kPass);
         for (int y = int(y_begin); y < int(y_end); ++y) {
-            std::fill(pass.begin(), pass.end(), 0.0);
+            double* row = reduced.empty() ? pass.data() : &reduced[size_t(y) * desc_.width * kPass];
+            if (reduced.empty()) std::fill(pass.begin(), pass.end(), 0.0);
             for (Block* b : blocks_) {
                 if (y < b->y0 || y >= b->y0 + b->h) continue;
-                for (int x = 0; x < b->w; ++x) {
-                    float* s = &b->data[(size_t(y - b->y0) * b->w + x) * kStride];
-                    size_t i = size_t(y) * desc_.width + (x + b->x0);
-                    double* d = &accum_[i * kStride];
-                    for (int k = 0; k < kStride; ++k)
-                        d[k] += s[k];
+                size_t at = size_t(y - b->y0) * b->w * kStride;
+                float* s = &b->data[at];
+                double* d = &b->sums[at];
+                for (int x = 0; x < b->w * kStride; ++x)
+                    d[x] += s[x];
+                for (int x = 0; x < b->w; ++x)
                     for (int k = 0; k < 4; ++k)
-                        pass[(x + b->x0) * 4 + k] += s[k];
-                    std::fill(s, s + kStride, 0.f);
-                }
+                        row[(x + b->x0) * kPass + k] += s[x * kStride + k];
+                std::fill(s, s + b->w * kStride, 0.f);
             }
-            bool splats = splats_used_.load(std::memory_order_relaxed);
-            bool shared = shared_splats_used_.load(std::memory_order_relaxed);
-            for (int x = 0; x < desc_.width; ++x) {
+            for (int x = 0; x < desc_.width && splats; ++x) {
                 size_t i = size_t(y) * desc_.width + x;
-                const double* pw = &pass[size_t(x) * 4];
-                double inv_w = pw[0] > 0 ? 1.0 / pw[0] : 0.0;
                 for (int c = 0; c < 3; ++c) {
-                    double p = pw[1 + c] * inv_w;
-                    if (splats) { // the exchange is a locked instruction: only where needed
-                        double sp = shared
-                                        ? splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed)
-                                        : 0.0;
-                        for (float* b : per_thread) {
-                            sp += b[i * 3 + c];
-                            b[i * 3 + c] = 0.f;
-                        }
-                        splat_total_[i * 3 + c] += sp;
-                        if (nk > 0) p += sp / nk;
+                    // the exchange is a locked instruction: only where needed
+                    double sp =
+                        shared ? splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed) : 0.0;
+                    for (float* b : per_thread) {
+                        sp += b[i * 3 + c];
+                        b[i * 3 + c] = 0.f;
                     }
-                    batch_[i * 6 + c] += nk * p;
-                    batch_[i * 6 + 3 + c] += nk * p * p;
+                    row[size_t(x) * kPass + 4 + c] = sp;
                 }
             }
+            if (!distributed)
+                for (int x = 0; x < desc_.width; ++x)
+                    record(size_t(y) * desc_.width + x, &row[size_t(x) * kPass],
+                           &row[size_t(x) * kPass + 4]);
         }
     });
-    ++passes_;
-    samples_ += pass_spp;
+    if (!reduced.empty()) {
+        cluster->sum_to_root(reduced.data(), reduced.size());
+        if (cluster->root())
+            parallel_for_chunks(size_t(desc_.width) * desc_.height, 0, [&](size_t b, size_t e) {
+                for (size_t i = b; i < e; ++i)
+                    record(i, &reduced[i * kPass], &reduced[i * kPass + 4]);
+            });
+    }
+    if (!distributed || splats) {
+        ++batch_passes_;
+        batch_samples_ += pass_spp;
+    }
+}
+
+void Film::merge_ranks(Cluster& cluster) {
+    if (cluster.size() < 2) return;
+    // Each block was rendered by one rank, and is zero on the others: the sum is its sums,
+    // bit for bit.
+    std::vector<double> all;
+    for (const Block* b : blocks_)
+        all.insert(all.end(), b->sums.begin(), b->sums.end());
+    cluster.sum_to_root(all.data(), all.size());
+    if (cluster.root()) {
+        size_t at = 0;
+        for (Block* b : blocks_) {
+            std::copy(all.begin() + ptrdiff_t(at), all.begin() + ptrdiff_t(at + b->sums.size()),
+                      b->sums.begin());
+            at += b->sums.size();
+        }
+    }
+    // Auxiliary images (bdpt's strategy images) are named by the integrator alike on every rank.
+    int64_t n = int64_t(aux_.size());
+    if (cluster.max_all(n) != n || cluster.max_all(-n) != -n)
+        throw Error("the ranks' integrators made different numbers of auxiliary images");
+    size_t pixels = size_t(desc_.width) * desc_.height * 3;
+    std::vector<double> aux(pixels);
+    for (Aux& a : aux_) {
+        for (size_t i = 0; i < pixels; ++i)
+            aux[i] = a.data[i].load(std::memory_order_relaxed);
+        cluster.sum_to_root(aux.data(), aux.size());
+        if (cluster.root())
+            for (size_t i = 0; i < pixels; ++i)
+                a.data[i].store(float(aux[i]), std::memory_order_relaxed);
+    }
+    double nonfinite = double(nonfinite_.load());
+    cluster.sum_to_root(&nonfinite, 1);
+    if (cluster.root()) nonfinite_.store(uint64_t(nonfinite));
+}
+
+std::vector<double> Film::pixel_sums() const {
+    std::vector<double> sums(size_t(desc_.width) * desc_.height * kStride, 0.0);
+    for (const Block* b : blocks_) // in tile order
+        for (int y = 0; y < b->h; ++y)
+            for (int x = 0; x < b->w; ++x) {
+                const double* s = &b->sums[(size_t(y) * b->w + x) * kStride];
+                double* d = &sums[(size_t(y + b->y0) * desc_.width + (x + b->x0)) * kStride];
+                for (int k = 0; k < kStride; ++k)
+                    d[k] += s[k];
+            }
+    return sums;
 }
 
 Image Film::develop(double spp) const {
@@ -232,8 +315,9 @@ Image Film::develop(double spp) const {
     img.width = desc_.width;
     img.height = desc_.height;
     img.data.assign(size_t(img.width) * img.height * 3, 0.f);
+    std::vector<double> sums = pixel_sums();
     for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
-        const double* a = &accum_[i * kStride];
+        const double* a = &sums[i * kStride];
         for (int c = 0; c < 3; ++c) {
             double v = a[0] > 0 ? a[1 + c] / a[0] : 0.0;
             if (spp > 0) v += splat_total_[i * 3 + c] / spp;
@@ -248,15 +332,17 @@ Image Film::variance() const {
     img.width = desc_.width;
     img.height = desc_.height;
     img.data.assign(size_t(img.width) * img.height * 3, 0.f);
-    bool batch = splats_used_ && passes_ >= 2;
-    double N = double(samples_);
+    bool batch = splats_used_ && batch_passes_ >= 2;
+    double N = double(batch_samples_);
+    std::vector<double> sums = pixel_sums();
     for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
-        const double* a = &accum_[i * kStride];
+        const double* a = &sums[i * kStride];
         for (int c = 0; c < 3; ++c) {
             double v = 0;
             if (batch) {
                 double mean = batch_[i * 6 + c] / N;
-                v = std::max(0.0, batch_[i * 6 + 3 + c] - N * mean * mean) / ((passes_ - 1) * N);
+                v = std::max(0.0, batch_[i * 6 + 3 + c] - N * mean * mean) /
+                    ((batch_passes_ - 1) * N);
             } else if (a[0] > 0) {
                 double n_eff = a[0] * a[0] / a[7]; // Kish's effective sample count
                 double mean = a[1 + c] / a[0];

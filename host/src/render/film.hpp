@@ -1,8 +1,12 @@
-// Film: filtered sample accumulation in per-tile blocks merged in tile order (so the image is
-// bit-identical for any thread count), a thread-safe splat buffer, and non-finite accounting.
+// Film: filtered sample accumulation in per-tile blocks, each keeping its own sums across passes
+// and merged in tile order when developed (so the image is bit-identical for any thread count,
+// and for any number of ranks that render disjoint tiles), a thread-safe splat buffer, and
+// non-finite accounting.
 #pragma once
 
 #include "render/scene.hpp"
+
+#include <cstdint>
 
 #include <atomic>
 #include <memory>
@@ -11,6 +15,8 @@
 #include <vector>
 
 namespace gilab {
+
+class Cluster;
 
 struct Image {
     int width = 0, height = 0, channels = 3;
@@ -41,9 +47,15 @@ class Film {
 
     void add(Block& block, float fx, float fy, Color value);
     void splat(float fx, float fy, Color value);
-    // Ends a pass of `pass_spp` samples per pixel: adds every tile block into the image in tile
-    // order, clears the blocks, and records the pass's own estimate for the batch variance.
-    void end_pass(uint32_t pass_spp);
+    // Ends a pass of `pass_spp` samples per pixel: adds every tile block's pass into its sums,
+    // clears it, and records the pass's own estimate for the batch variance. In a distributed
+    // render (`cluster`, every rank calling) each rank has rendered its own tiles; once any rank
+    // has splatted, the passes' estimates and splats are summed at rank 0, which alone keeps
+    // the batch variance and the splat total.
+    void end_pass(uint32_t pass_spp, Cluster* cluster = nullptr);
+    // Brings the ranks' tiles, auxiliary images and non-finite counts to rank 0 at the end of
+    // a distributed render (every rank calling): then rank 0 develops the whole image.
+    void merge_ranks(Cluster& cluster);
 
     // Mean per pixel: filtered samples plus splats / samples_per_pixel.
     Image develop(double samples_per_pixel) const;
@@ -87,7 +99,8 @@ class Film {
     int radius_px_;
     std::vector<Tile> tiles_;
     std::vector<Block*> blocks_;
-    std::vector<double> accum_;             // per pixel: w, wr, wg, wb, wr2, wg2, wb2, w2
+    // Per pixel: w, wr, wg, wb, wr2, wg2, wb2, w2, summed from the blocks' sums in tile order.
+    std::vector<double> pixel_sums() const;
     std::vector<std::atomic<float>> splat_; // this pass
     // This pass's splats of each thread that has splatted, while they fit a memory budget: a
     // thread's own buffer takes its splats without a locked instruction each (bdpt 3-4 % faster).
@@ -99,9 +112,10 @@ class Film {
     std::vector<double> splat_total_; // earlier passes
     std::atomic<bool> splats_used_{false};
     std::atomic<bool> shared_splats_used_{false}; // a thread splatted into splat_
-    std::vector<double> batch_; // per pixel and channel: sum n_k P_k, sum n_k P_k^2
-    uint32_t passes_ = 0;
-    uint64_t samples_ = 0;
+    std::vector<double> batch_;  // per pixel and channel: sum n_k P_k, sum n_k P_k^2
+    uint32_t batch_passes_ = 0;  // the passes in batch_: all, or a distributed render's since
+    uint64_t batch_samples_ = 0; // the first splat
+
     struct Aux {
         std::string name;
         std::unique_ptr<std::atomic<float>[]> data;

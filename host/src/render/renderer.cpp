@@ -1,5 +1,6 @@
 #include "renderer.hpp"
 
+#include "dist/cluster.hpp"
 #include "render/accel.hpp"
 #include "render/context.hpp"
 #include "render/ray_kernels.hpp"
@@ -183,7 +184,14 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     RenderResult res;
     res.integrator = d.name;
     res.params = params.describe();
-    Progress progress(opts.progress, spp, film.tile_count(), opts.time_budget);
+    Cluster* cluster = opts.cluster && opts.cluster->size() > 1 ? opts.cluster : nullptr;
+    auto mine = [&](size_t tile) {
+        return !cluster || cluster->tile_owner(tile) == cluster->rank();
+    };
+    size_t my_tiles = 0;
+    for (size_t i = 0; i < film.tile_count(); ++i)
+        my_tiles += mine(i);
+    Progress progress(opts.progress, spp, my_tiles, opts.time_budget);
     // At least 64 passes when spp allows: the batch variance of splatting integrators needs
     // them. At most 16 spp a pass: cancelling (Ctrl-C) waits for the tiles being rendered,
     // which a 1M-spp render's 15,625-spp passes made minutes. A time budget renders 1-spp
@@ -191,15 +199,29 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     bool timed = opts.time_budget > 0;
     uint32_t pass_spp = timed ? 1 : std::clamp<uint32_t>(spp / 64, 1, 16);
     uint32_t done = 0;
-    auto budget_left = [&] {
-        return !timed ||
-               std::chrono::duration<double>(Clock::now() - t0).count() < opts.time_budget;
+    bool cancelled = false;
+    double pass_end_seconds = 0; // the film's pass merges (with a cluster, its reductions too)
+    // Whether to render another pass. Ranks decide together: any rank's cancel stops them all,
+    // and a time budget is rank 0's clock, so that every rank renders the same passes.
+    auto another_pass = [&] {
+        bool more = !timed ? done < spp
+                           : done == 0 || std::chrono::duration<double>(Clock::now() - t0).count() <
+                                              opts.time_budget; // timed: at least one pass
+        bool stop = ctx.api.cancelled(&ctx);
+        if (cluster) {
+            int64_t vote = stop ? 2 : cluster->root() && !more ? 1 : 0;
+            vote = cluster->max_all(vote);
+            stop = vote == 2;
+            more = vote == 0;
+        }
+        cancelled = cancelled || stop;
+        return more && !stop;
     };
-    while ((timed ? done == 0 || budget_left() : done < spp) &&
-           !ctx.api.cancelled(&ctx)) { // timed: at least one pass
+    while (another_pass()) {
         uint32_t count = timed ? pass_spp : std::min(pass_spp, spp - done);
         parallel_for_chunks(film.tile_count(), opts.threads, [&](size_t begin, size_t end) {
             for (size_t i = begin; i < end; ++i) {
+                if (!mine(i)) continue;
                 if (ctx.api.cancelled(&ctx)) return;
                 _mm_setcsr(_mm_getcsr() | 0x8040); // flush denormals to zero on every worker
                 const Film::Tile& t = film.tile(i);
@@ -212,16 +234,33 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
             }
         });
         if (ctx.failed) break;
-        bool interrupted = ctx.api.cancelled(&ctx);
-        film.end_pass(count);
+        auto end_pass_start = Clock::now();
+        film.end_pass(count, cluster);
+        pass_end_seconds += std::chrono::duration<double>(Clock::now() - end_pass_start).count();
         progress.pass_done();
         done += count;
-        if (interrupted) break; // a partial pass: each pixel is still normalized by its own weights
+        // After a partial pass, each pixel is still normalized by its own weights.
+        if (!cluster && ctx.api.cancelled(&ctx)) {
+            cancelled = true;
+            break;
+        }
     }
     progress.finish();
     if (ctx.failed) throw Error("integrator '" + std::string(d.name) + "' failed: " + err.message);
 
-    res.cancelled = opts.cancel && opts.cancel->load();
+    if (cluster) {
+        auto merge_start = Clock::now();
+        film.merge_ranks(*cluster);
+        double rays = double(ctx.rays.load());
+        cluster->sum_to_root(&rays, 1);
+        ctx.rays = uint64_t(rays);
+        // What distribution costs, in the image's metadata (docs/distributed.md).
+        ctx.stats["mpi_ranks"] = cluster->size();
+        ctx.stats["mpi_pass_end_seconds"] = pass_end_seconds;
+        ctx.stats["mpi_final_merge_seconds"] =
+            std::chrono::duration<double>(Clock::now() - merge_start).count();
+    }
+    res.cancelled = cancelled;
     res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     res.spp_done = done;
     res.rays = ctx.rays.load();

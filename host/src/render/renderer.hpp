@@ -15,6 +15,8 @@
 
 namespace gilab {
 
+class Cluster;
+
 struct RenderOptions {
     int threads = 0; // 0: all cores
     bool allow_unused = false;
@@ -22,6 +24,9 @@ struct RenderOptions {
     const std::atomic<bool>* cancel = nullptr;
     double time_budget = 0; // > 0: render passes until this many seconds are spent
     bool debug_nan = false; // print every kept report of a non-finite sample
+    // A distributed render: every rank renders its own tiles of every pass (Cluster::tile_owner)
+    // and the result is whole at rank 0 alone. Null or one rank: this process renders it all.
+    Cluster* cluster = nullptr;
 };
 
 struct RenderResult {
@@ -30,7 +35,7 @@ struct RenderResult {
     double seconds = 0;
     uint64_t rays = 0;
     uint32_t spp_done = 0;
-    bool cancelled = false;
+    bool cancelled = false; // by this process, or in a distributed render by any rank
     uint64_t nonfinite = 0;
     std::string nonfinite_report;
     std::vector<std::string> nonfinite_samples; // the first ones the integrator reported
