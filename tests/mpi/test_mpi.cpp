@@ -70,9 +70,10 @@ std::string read_file(const std::string& path) {
 
 // Renders the box with `args`, once as one process and once under mpirun with `ranks` ranks.
 std::pair<std::string, std::string> render_both(const std::string& args, int ranks,
-                                                const std::string& name) {
+                                                const std::string& name, bool variance = true) {
     std::string one = tmp(name + "-1.exr"), many = tmp(name + "-" + std::to_string(ranks) + ".exr");
-    std::string common = " render " + kBox + " " + args + " -q --no-png --variance -o ";
+    std::string common =
+        " render " + kBox + " " + args + " -q --no-png" + (variance ? " --variance" : "") + " -o ";
     Shell a = shell(kGilab + common + one);
     Shell b = shell(mpirun(ranks) + kGilab + common + many);
     EXPECT_EQ(a.code, 0) << a.output;
@@ -134,17 +135,20 @@ INSTANTIATE_TEST_SUITE_P(Integrators, BitIdentical,
 // differs by at most a few units in the last place of float per pass: relative 1e-5 over these
 // passes. A rank that rendered other samples would differ by the noise, 1e-1 here.
 TEST(Splatting, BdptAndPtracerEqualOneProcessToFloatRounding) {
-    for (std::string integrator : {"bdpt", "ptracer"}) {
-        auto [one, many] =
-            render_both("-D res=72 -D rfilter=gaussian --spp 16 --integrator " + integrator, 3,
-                        "splat-" + integrator);
-        Image a = read_image(one), b = read_image(many);
-        double d = max_relative_difference(a, b);
-        EXPECT_LE(d, 1e-5) << integrator;
-        // The variance comes from the passes' spread: rank 0 sums the ranks' pass estimates.
-        Image va = read_image(variance_of(one)), vb = read_image(variance_of(many));
-        EXPECT_LE(max_relative_difference(va, vb), 1e-4) << integrator;
-    }
+    for (std::string integrator : {"bdpt", "ptracer"})
+        for (bool variance : {true, false}) {
+            // With --variance rank 0 sums every pass's estimates and splats; without, each rank
+            // keeps its own splat total until the end.
+            auto [one, many] =
+                render_both("-D res=72 -D rfilter=gaussian --spp 16 --integrator " + integrator, 3,
+                            "splat-" + integrator, variance);
+            Image a = read_image(one), b = read_image(many);
+            EXPECT_LE(max_relative_difference(a, b), 1e-5) << integrator << " " << variance;
+            if (!variance) continue;
+            // The variance comes from the passes' spread: rank 0 sums the ranks' estimates.
+            Image va = read_image(variance_of(one)), vb = read_image(variance_of(many));
+            EXPECT_LE(max_relative_difference(va, vb), 1e-4) << integrator;
+        }
 }
 
 // --time: rank 0's clock decides when the passes stop, so every rank renders the same passes;

@@ -169,6 +169,7 @@ int cmd_render(const RenderArgs& a, Cluster& cluster, const std::vector<std::str
     ro.time_budget = a.time_budget;
     ro.debug_nan = a.debug_nan;
     ro.cluster = &cluster;
+    ro.variance = a.variance || a.time_budget > 0; // written only then
     RenderResult r = render(scene, plugins, ro);
     int interrupted = 128 + (g_signal ? g_signal.load() : SIGINT);
     if (!root) return r.cancelled ? interrupted : 0;
@@ -225,6 +226,7 @@ int cmd_animate(const RenderArgs& a, int frames, Cluster& cluster,
     ro.allow_unused = a.allow_unused;
     ro.cancel = &g_cancel;
     ro.cluster = &cluster;
+    ro.variance = false; // animate writes none
     RenderSession session(plugins, ro);
     std::optional<Scene> previous;
     for (int f = 0; f < frames; ++f) {

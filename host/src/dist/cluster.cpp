@@ -21,6 +21,8 @@ class SingleProcess final : public Cluster {
     void sum_to_root(double*, size_t) override {}
     int64_t max_all(int64_t v) override { return v; }
     void broadcast(std::string&) override {}
+    void send_to_root(const void*, size_t) override {}
+    void receive_from(int, void*, size_t) override {}
     std::vector<std::string> gather(const std::string& mine) override { return {mine}; }
     [[noreturn]] void abort(int exit_code) override { _exit(exit_code); }
 

@@ -31,6 +31,10 @@ class Cluster {
     virtual int64_t max_all(int64_t v) = 0;
     // Rank 0's bytes, on every rank.
     virtual void broadcast(std::string& bytes) = 0;
+    // Point to point, to rank 0 and at rank 0 from one rank: what one rank sends arrives in the
+    // order sent. For large data that already has a home on both sides (the film's tiles).
+    virtual void send_to_root(const void* data, size_t bytes) = 0;
+    virtual void receive_from(int rank, void* data, size_t bytes) = 0;
     // Every rank's bytes, in rank order, at rank 0; empty elsewhere.
     virtual std::vector<std::string> gather(const std::string& mine) = 0;
     // Ends every rank of the run at once (after a failure that the others cannot know of).

@@ -62,6 +62,18 @@ class MpiCluster final : public Cluster {
                       MPI_COMM_WORLD);
     }
 
+    void send_to_root(const void* data, size_t bytes) override {
+        const char* p = static_cast<const char*>(data);
+        for (size_t at = 0; at < bytes; at += kChunk)
+            MPI_Send(p + at, int(std::min(kChunk, bytes - at)), MPI_CHAR, 0, 2, MPI_COMM_WORLD);
+    }
+    void receive_from(int rank, void* data, size_t bytes) override {
+        char* p = static_cast<char*>(data);
+        for (size_t at = 0; at < bytes; at += kChunk)
+            MPI_Recv(p + at, int(std::min(kChunk, bytes - at)), MPI_CHAR, rank, 2, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE);
+    }
+
     // Rank by rank: the pieces can be large (a compare run's images), and rank 0 takes them
     // one after the other instead of holding a second copy of all of them in flight.
     std::vector<std::string> gather(const std::string& mine) override {

@@ -172,11 +172,15 @@ Film::ThreadSplats* Film::thread_splats() {
     return buffer;
 }
 
-void Film::end_pass(uint32_t pass_spp, Cluster* cluster) {
+void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
     bool distributed = cluster && cluster->size() > 1;
-    // A distributed render keeps the batch statistics at rank 0 from the first pass any rank
-    // splatted in; before that no pixel's estimate needs another rank's splats.
-    if (distributed)
+    // Without the batch variance, a distributed render's ranks keep their own splat totals,
+    // summed once at the end (merge_ranks); with it, rank 0 keeps the batch statistics from the
+    // first pass any rank splatted in (before that no pixel's estimate needs another rank's
+    // splats), and each pass's estimates are summed there.
+    bool reduce = distributed && batch_variance;
+    if (distributed && !batch_variance) splat_totals_per_rank_ = true;
+    if (reduce)
         splats_used_.store(cluster->max_all(splats_used_.load() ? 1 : 0) > 0,
                            std::memory_order_relaxed);
     bool splats = splats_used_.load(std::memory_order_relaxed);
@@ -184,8 +188,9 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster) {
     // Per pixel of the whole film when the ranks' pass estimates must be summed: w, wr, wg, wb
     // of this pass, then the splats' r, g, b.
     constexpr int kPass = 7;
-    std::vector<double> reduced;
-    if (distributed && splats) reduced.assign(size_t(desc_.width) * desc_.height * kPass, 0.0);
+    bool summed = reduce && splats;
+    std::vector<double>& reduced = pass_estimates_; // kept: a fresh one would fault every pass
+    if (summed) reduced.assign(size_t(desc_.width) * desc_.height * kPass, 0.0);
 
     double nk = pass_spp;
     std::vector<float*> per_thread; // the pass's threads have finished: none is being added
@@ -215,8 +220,8 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster) {
     parallel_for_chunks(size_t(desc_.height), 0, [&](size_t y_begin, size_t y_end) {
         std::vector<double> pass(size_t(desc_.width) * kPass);
         for (int y = int(y_begin); y < int(y_end); ++y) {
-            double* row = reduced.empty() ? pass.data() : &reduced[size_t(y) * desc_.width * kPass];
-            if (reduced.empty()) std::fill(pass.begin(), pass.end(), 0.0);
+            double* row = summed ? &reduced[size_t(y) * desc_.width * kPass] : pass.data();
+            if (!summed) std::fill(pass.begin(), pass.end(), 0.0);
             for (Block* b : blocks_) {
                 if (y < b->y0 || y >= b->y0 + b->h) continue;
                 size_t at = size_t(y - b->y0) * b->w * kStride;
@@ -242,13 +247,13 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster) {
                     row[size_t(x) * kPass + 4 + c] = sp;
                 }
             }
-            if (!distributed)
+            if (!reduce)
                 for (int x = 0; x < desc_.width; ++x)
                     record(size_t(y) * desc_.width + x, &row[size_t(x) * kPass],
                            &row[size_t(x) * kPass + 4]);
         }
     });
-    if (!reduced.empty()) {
+    if (summed) {
         cluster->sum_to_root(reduced.data(), reduced.size());
         if (cluster->root())
             parallel_for_chunks(size_t(desc_.width) * desc_.height, 0, [&](size_t b, size_t e) {
@@ -256,7 +261,7 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster) {
                     record(i, &reduced[i * kPass], &reduced[i * kPass + 4]);
             });
     }
-    if (!distributed || splats) {
+    if (!reduce || splats) {
         ++batch_passes_;
         batch_samples_ += pass_spp;
     }
@@ -264,19 +269,21 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster) {
 
 void Film::merge_ranks(Cluster& cluster) {
     if (cluster.size() < 2) return;
-    // Each block was rendered by one rank, and is zero on the others: the sum is its sums,
-    // bit for bit.
-    std::vector<double> all;
-    for (const Block* b : blocks_)
-        all.insert(all.end(), b->sums.begin(), b->sums.end());
-    cluster.sum_to_root(all.data(), all.size());
-    if (cluster.root()) {
-        size_t at = 0;
-        for (Block* b : blocks_) {
-            std::copy(all.begin() + ptrdiff_t(at), all.begin() + ptrdiff_t(at + b->sums.size()),
-                      b->sums.begin());
-            at += b->sums.size();
-        }
+    // Each block was rendered by one rank: rank 0 takes the other ranks' blocks as they are,
+    // straight into its own (fresh buffers would cost a page fault per 4 KiB).
+    for (size_t t = 0; t < blocks_.size(); ++t) {
+        int owner = cluster.tile_owner(t);
+        std::vector<double>& sums = blocks_[t]->sums;
+        if (owner == 0) continue;
+        if (cluster.root())
+            cluster.receive_from(owner, sums.data(), sums.size() * sizeof(double));
+        else if (owner == cluster.rank())
+            cluster.send_to_root(sums.data(), sums.size() * sizeof(double));
+    }
+    // The splat totals each rank kept (no batch variance): summed, in rank order.
+    if (cluster.max_all(splat_totals_per_rank_ && splats_used_.load() ? 1 : 0) > 0) {
+        cluster.sum_to_root(splat_total_.data(), splat_total_.size());
+        splats_used_.store(true);
     }
     // Auxiliary images (bdpt's strategy images) are named by the integrator alike on every rank.
     int64_t n = int64_t(aux_.size());

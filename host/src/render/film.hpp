@@ -49,10 +49,11 @@ class Film {
     void splat(float fx, float fy, Color value);
     // Ends a pass of `pass_spp` samples per pixel: adds every tile block's pass into its sums,
     // clears it, and records the pass's own estimate for the batch variance. In a distributed
-    // render (`cluster`, every rank calling) each rank has rendered its own tiles; once any rank
-    // has splatted, the passes' estimates and splats are summed at rank 0, which alone keeps
-    // the batch variance and the splat total.
-    void end_pass(uint32_t pass_spp, Cluster* cluster = nullptr);
+    // render (`cluster`, every rank calling) each rank has rendered its own tiles; there, with
+    // `batch_variance`, once any rank has splatted, the passes' estimates and splats are summed
+    // at rank 0, which alone keeps the batch variance and the splat total; without it each rank
+    // keeps its own splat total until merge_ranks.
+    void end_pass(uint32_t pass_spp, Cluster* cluster = nullptr, bool batch_variance = true);
     // Brings the ranks' tiles, auxiliary images and non-finite counts to rank 0 at the end of
     // a distributed render (every rank calling): then rank 0 develops the whole image.
     void merge_ranks(Cluster& cluster);
@@ -112,7 +113,9 @@ class Film {
     std::vector<double> splat_total_; // earlier passes
     std::atomic<bool> splats_used_{false};
     std::atomic<bool> shared_splats_used_{false}; // a thread splatted into splat_
-    std::vector<double> batch_;  // per pixel and channel: sum n_k P_k, sum n_k P_k^2
+    bool splat_totals_per_rank_ = false;          // a distributed render without batch variance
+    std::vector<double> batch_;          // per pixel and channel: sum n_k P_k, sum n_k P_k^2
+    std::vector<double> pass_estimates_; // a distributed pass's, summed at rank 0
     uint32_t batch_passes_ = 0;  // the passes in batch_: all, or a distributed render's since
     uint64_t batch_samples_ = 0; // the first splat
 

@@ -201,6 +201,7 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     uint32_t done = 0;
     bool cancelled = false;
     double pass_end_seconds = 0; // the film's pass merges (with a cluster, its reductions too)
+    double wait_seconds = 0;     // waiting for the other ranks to finish their tiles
     // Whether to render another pass. Ranks decide together: any rank's cancel stops them all,
     // and a time budget is rank 0's clock, so that every rank renders the same passes.
     auto another_pass = [&] {
@@ -234,8 +235,13 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
             }
         });
         if (ctx.failed) break;
+        if (cluster) { // the ranks meet: the time rank 0 waits is the others' extra work
+            auto wait_start = Clock::now();
+            cluster->max_all(0);
+            wait_seconds += std::chrono::duration<double>(Clock::now() - wait_start).count();
+        }
         auto end_pass_start = Clock::now();
-        film.end_pass(count, cluster);
+        film.end_pass(count, cluster, opts.variance);
         pass_end_seconds += std::chrono::duration<double>(Clock::now() - end_pass_start).count();
         progress.pass_done();
         done += count;
@@ -249,6 +255,9 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     if (ctx.failed) throw Error("integrator '" + std::string(d.name) + "' failed: " + err.message);
 
     if (cluster) {
+        auto wait_start = Clock::now();
+        cluster->max_all(0);
+        wait_seconds += std::chrono::duration<double>(Clock::now() - wait_start).count();
         auto merge_start = Clock::now();
         film.merge_ranks(*cluster);
         double rays = double(ctx.rays.load());
@@ -257,6 +266,7 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
         // What distribution costs, in the image's metadata (docs/distributed.md).
         ctx.stats["mpi_ranks"] = cluster->size();
         ctx.stats["mpi_pass_end_seconds"] = pass_end_seconds;
+        ctx.stats["mpi_wait_seconds"] = wait_seconds;
         ctx.stats["mpi_final_merge_seconds"] =
             std::chrono::duration<double>(Clock::now() - merge_start).count();
     }

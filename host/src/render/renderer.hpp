@@ -27,6 +27,9 @@ struct RenderOptions {
     // A distributed render: every rank renders its own tiles of every pass (Cluster::tile_owner)
     // and the result is whole at rank 0 alone. Null or one rank: this process renders it all.
     Cluster* cluster = nullptr;
+    // Whether RenderResult::variance is used. Only a distributed render with splats heeds it:
+    // their batch variance costs a reduction at rank 0 after every pass.
+    bool variance = true;
 };
 
 struct RenderResult {
