@@ -222,8 +222,12 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
         for (int y = int(y_begin); y < int(y_end); ++y) {
             double* row = summed ? &reduced[size_t(y) * desc_.width * kPass] : pass.data();
             if (!summed) std::fill(pass.begin(), pass.end(), 0.0);
-            for (Block* b : blocks_) {
+            for (size_t t = 0; t < blocks_.size(); ++t) {
+                Block* b = blocks_[t];
                 if (y < b->y0 || y >= b->y0 + b->h) continue;
+                // Another rank's tile is all zeros here: folding it would cost every rank the
+                // whole film each pass.
+                if (distributed && cluster->tile_owner(t) != cluster->rank()) continue;
                 size_t at = size_t(y - b->y0) * b->w * kStride;
                 float* s = &b->data[at];
                 double* d = &b->sums[at];
