@@ -174,81 +174,92 @@ TEST(TimeBudget, EveryRankRendersThePassesRankZeroCounts) {
 }
 
 // Frames of an animation: incremental IR keeps its VPLs from frame to frame, on every rank alike.
-TEST(Animate, FramesEqualOneProcessOnThreeRanks) {
-    std::string one = tmp("frames1"), many = tmp("frames3");
-    fs::create_directories(one);
-    fs::create_directories(many);
+TEST(Animate, FramesEqualOneProcessOnTwoAndThreeRanks) {
     std::string common = " animate " + kBox +
                          " --frames 3 -D res=48 -D light_x=-0.4:0.4 --spp 4 --integrator "
                          "iir:vpl_count=32 -q --no-png -o ";
+    std::string one = tmp("frames1");
+    fs::create_directories(one);
     Shell a = shell(kGilab + common + one + "/f_####.exr");
-    Shell b = shell(mpirun(3) + kGilab + common + many + "/f_####.exr");
     ASSERT_EQ(a.code, 0) << a.output;
-    ASSERT_EQ(b.code, 0) << b.output;
-    for (int f = 0; f < 3; ++f) {
-        char name[32];
-        std::snprintf(name, sizeof name, "/f_%04d.exr", f);
-        EXPECT_EQ(max_relative_difference(read_image(one + name), read_image(many + name)), 0.0)
-            << "frame " << f;
+    for (int ranks : {2, 3}) {
+        std::string many = tmp("frames" + std::to_string(ranks));
+        fs::create_directories(many);
+        Shell b = shell(mpirun(ranks) + kGilab + common + many + "/f_####.exr");
+        ASSERT_EQ(b.code, 0) << b.output;
+        for (int f = 0; f < 3; ++f) {
+            char name[32];
+            std::snprintf(name, sizeof name, "/f_%04d.exr", f);
+            EXPECT_EQ(max_relative_difference(read_image(one + name), read_image(many + name)), 0.0)
+                << "frame " << f << " on " << ranks << " ranks";
+        }
     }
 }
 
 // compare: the rows are shared out over the ranks; the report equals a single process's but
-// for the timings, and says where each row ran.
+// for the timings, and says where each row ran (2 ranks: rows 0 and 2 on rank 0; 3 ranks: one
+// row each and the fourth on rank 0).
+// The rows of a report's results.csv, split at the commas outside quotes.
+std::vector<std::vector<std::string>> csv_rows(const std::string& dir) {
+    std::ifstream in(dir + "/results.csv");
+    std::vector<std::vector<std::string>> out;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        bool quoted = false;
+        std::string cell;
+        for (char c : line) {
+            if (c == '"')
+                quoted = !quoted;
+            else if (c == ',' && !quoted) {
+                cells.push_back(cell);
+                cell.clear();
+            } else
+                cell += c;
+        }
+        cells.push_back(cell);
+        out.push_back(cells);
+    }
+    return out;
+}
+
 TEST(Compare, ReportEqualsOneProcessButForTimingsAndSaysWhereEachRowRan) {
-    std::string cache = tmp("cache"), one = tmp("report1"), many = tmp("report3");
+    std::string cache = tmp("cache"), one = tmp("report1");
     std::string common = " compare " + kBox +
                          " -D res=40 --spp 8 --reference-time 2 --reference-integrator path "
                          "--integrator clamped_ir:vpl_count=8,64 --integrator path "
                          "--integrator bdpt:max_depth=6 -q -o ";
     Shell a = shell("XDG_CACHE_HOME=" + cache + " " + kGilab + common + one);
     ASSERT_EQ(a.code, 0) << a.output;
-    Shell b = shell("XDG_CACHE_HOME=" + cache + " " + mpirun(3) + kGilab + common + many);
-    ASSERT_EQ(b.code, 0) << b.output;
-    auto rows = [](const std::string& dir) {
-        std::ifstream in(dir + "/results.csv");
-        std::vector<std::vector<std::string>> out;
-        std::string line;
-        std::getline(in, line);
-        while (std::getline(in, line)) {
-            std::vector<std::string> cells;
-            bool quoted = false;
-            std::string cell;
-            for (char c : line) {
-                if (c == '"')
-                    quoted = !quoted;
-                else if (c == ',' && !quoted) {
-                    cells.push_back(cell);
-                    cell.clear();
-                } else
-                    cell += c;
-            }
-            cells.push_back(cell);
-            out.push_back(cells);
-        }
-        return out;
-    };
-    auto r1 = rows(one), r3 = rows(many);
+    auto r1 = csv_rows(one);
     ASSERT_EQ(r1.size(), 4u);
-    ASSERT_EQ(r3.size(), 4u);
-    std::set<std::string> ranks;
-    for (size_t i = 0; i < r1.size(); ++i) {
-        ASSERT_EQ(r1[i].size(), r3[i].size());
-        for (size_t c : {0, 1, 2, 5, 7}) // id, family, integrator, status, spp
-            EXPECT_EQ(r1[i][c], r3[i][c]) << "row " << i;
-        // the errors against the same cached reference: equal, bdpt to float rounding
-        for (size_t c : {15, 16}) { // rmse, rel_mse
-            double x = std::stod(r1[i][c]), y = std::stod(r3[i][c]);
-            EXPECT_NEAR(x, y, r1[i][1] == "bdpt" ? 1e-5 * x : 1e-12 * x) << "row " << i;
+    for (int n : {2, 3}) {
+        std::string many = tmp("report" + std::to_string(n));
+        Shell b = shell("XDG_CACHE_HOME=" + cache + " " + mpirun(n) + kGilab + common + many);
+        ASSERT_EQ(b.code, 0) << b.output;
+        auto rn = csv_rows(many);
+        ASSERT_EQ(rn.size(), 4u);
+        std::set<std::string> ranks;
+        for (size_t i = 0; i < r1.size(); ++i) {
+            ASSERT_EQ(r1[i].size(), rn[i].size());
+            for (size_t c : {0, 1, 2, 5, 7}) // id, family, integrator, status, spp
+                EXPECT_EQ(r1[i][c], rn[i][c]) << "row " << i << ", " << n << " ranks";
+            // the errors against the same cached reference: equal, bdpt to float rounding
+            for (size_t c : {15, 16}) { // rmse, rel_mse
+                double x = std::stod(r1[i][c]), y = std::stod(rn[i][c]);
+                EXPECT_NEAR(x, y, r1[i][1] == "bdpt" ? 1e-5 * x : 1e-12 * x) << "row " << i;
+            }
+            EXPECT_EQ(rn[i][21], std::to_string(i % size_t(n)))
+                << "row " << i << " on rank i mod n";
+            EXPECT_FALSE(rn[i][22].empty()) << "the host of row " << i;
+            ranks.insert(rn[i][21]);
+            EXPECT_TRUE(fs::exists(many + "/images/" + rn[i][0] + ".png")) << rn[i][0];
         }
-        EXPECT_EQ(r3[i][21], std::to_string(i % 3)) << "row " << i << " ran on rank i mod 3";
-        EXPECT_FALSE(r3[i][22].empty()) << "the host of row " << i;
-        ranks.insert(r3[i][21]);
-        EXPECT_TRUE(fs::exists(many + "/images/" + r3[i][0] + ".png")) << r3[i][0];
+        EXPECT_EQ(ranks.size(), size_t(n));
+        std::string html = read_file(many + "/report.html");
+        EXPECT_NE(html.find("rank " + std::to_string(n - 1) + " on "), std::string::npos);
     }
-    EXPECT_EQ(ranks.size(), 3u);
-    std::string html = read_file(many + "/report.html");
-    EXPECT_NE(html.find("rank 2 on "), std::string::npos);
 }
 
 // The PID of the given rank of the gilab run whose command line contains `marker`.
