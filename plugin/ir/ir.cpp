@@ -300,15 +300,21 @@ class InstantRadiosity final : public Integrator {
                                tally, toward) *
                    float(tally.subsets);
         // the tree holds VPLs of every bounce: a point behind a specular chain, which takes only
-        // the lower ones, gathers them all
-        if (!lightcuts_ || tree_.empty() || !r.lambert || r.max_bounce < tree_.max_bounce()) {
+        // the lower ones, gathers them all; so does one whose BSDF the host cannot bound
+        bool bounded = r.lambert || (lightcuts_ && host_.bsdf_bound(hit, wo, r.ns, -1.f) >= 0.f);
+        if (!lightcuts_ || tree_.empty() || !bounded || r.max_bounce < tree_.max_bounce()) {
             if (lightcuts_) ++tally.full;
             return gather_each(all_vpls(), r, point_of(hit), tally, toward);
         }
         Color L = gather_each(tree_.singles(), r, point_of(hit), tally, toward);
         CutReceiver cr;
         cr.x = r.x;
-        cr.ns = r.ns;
+        cr.frame = Frame(r.ns);
+        if (!r.lambert) {
+            cr.host = &host_;
+            cr.glossy = &hit;
+            cr.wo = wo;
+        }
         cr.fr_max = max_component(r.fr);
         cr.clamp = flavor_ == Flavor::Ir ? 0.f : clamp_;
         cr.min_dist2 = flavor_ == Flavor::Ir || clamp_ > 0.f ? 0.f : dmin2_;

@@ -64,7 +64,7 @@ namespace {
          0,                                                                                        \
          1,                                                                                        \
          "gather=lightcuts: a cut node's error bound, relative to the point's total, at most."},   \
-        {"max_cut", GL_PARAM_INT, "1000", 1, 1e8, "gather=lightcuts: most nodes in one cut."},     \
+        {"max_cut", GL_PARAM_INT, "4000", 1, 1e8, "gather=lightcuts: most nodes in one cut."},     \
         GILAB_ISM_PARAMS, GILAB_SHADOW_MAP_PARAMS, {                                               \
         "hide_emitters", GL_PARAM_BOOL, "false", 0, 1,                                             \
             "Hide emitters that the camera sees directly."                                         \

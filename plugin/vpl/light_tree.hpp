@@ -266,54 +266,81 @@ class LightTree {
     uint32_t depth_ = 0;
 };
 
-// What a Lambertian receiver needs for the bound on a cluster's light: position, shading normal
-// (on the viewer's side), the largest channel of fr, and the clamp in force.
+// The largest cosine between the axis z and the direction to any point of a box, the box given
+// by its centre and half-extents in a frame whose third axis is z (Walter et al. 2005): cos =
+// z / |p| grows with z and falls with |x| and |y|, so it is largest at the box's highest z and
+// its x and y nearest the axis. 0 when the box lies wholly below the plane (the bound needs no
+// less).
+inline float box_cos_max(Vec3 c, Vec3 h) {
+    float z = c.z + h.z;
+    if (z <= 0.f) return 0.f;
+    auto nearest = [](float m, float e) { return std::max(0.f, std::abs(m) - e); };
+    float x = nearest(c.x, h.x), y = nearest(c.y, h.y);
+    return z / std::sqrt(x * x + y * y + z * z);
+}
+
+// A box (centre, half-extents) in the frame f, as the box about it that its rotated copy fits in.
+inline void box_to_local(const Frame& f, Vec3 c, Vec3 h, Vec3& lc, Vec3& lh) {
+    lc = f.to_local(c);
+    auto extent = [&](Vec3 a) {
+        return std::abs(a.x) * h.x + std::abs(a.y) * h.y + std::abs(a.z) * h.z;
+    };
+    lh = Vec3(extent(f.s), extent(f.t), extent(f.n));
+}
+
+// What a receiver needs for the bound on a cluster's light: position, shading normal (on the
+// viewer's side) and its frame, the largest channel of a Lambertian fr, and the clamp in force.
+// Any other BSDF is bounded by the host (`glossy`: the hit and wo, for Host::bsdf_bound).
 struct CutReceiver {
-    Vec3 x{0.f}, ns{0.f};
+    Vec3 x{0.f};
+    Frame frame{Vec3(0.f, 0.f, 1.f)}; // about the shading normal
     float fr_max = 0.f;
+    const Host* host = nullptr;
+    const gl_hit* glossy = nullptr; // set for a receiver the host bounds
+    Vec3 wo{0.f};
     float clamp = 0.f;     // absolute bound on G fr (0: none)
     float min_dist2 = 0.f; // distance clamping: nearer counts as this far (0: none)
 };
 
-// max(0, cos(max(0, theta - beta))) for theta, beta in [0, pi], from their cosines and sines
-// (no inverse trigonometry: the bound is evaluated for every node a cut looks at).
-inline float cos_bound(float cos_theta, float sin_theta, float cos_beta, float sin_beta) {
-    if (cos_theta >= cos_beta) return 1.f; // theta <= beta
-    return std::max(0.f, cos_theta * cos_beta + sin_theta * sin_beta);
-}
-
 // An upper bound on the luminance of the light node n's cluster sends to r (visibility 1):
 // lum * fr * cos_x * cos_y / d^2 with each factor at its largest over the cluster's box and cone.
-// The box is seen from x within the cone of half-angle alpha (sin alpha = radius / distance)
-// about `toward`; cos_x is bounded by the shading normal's angle to that cone, cos_y by the
-// angle between the cone of normals and the directions back to x.
+// cos_x: the box in the receiver's frame (exact for a box aligned with it, as a wall's VPLs are
+// to a floor point); at a glossy receiver, fr cos_x is the host's bound over the cone from x
+// that holds the box's bounding sphere. cos_y: the smallest angle theta between the cone's axis and
+// the directions from the box to x, less the cone's half-angle, cos(max(0, theta - half)).
 inline float cluster_bound(const LightNode& n, const CutReceiver& r) {
     Vec3 nearest = glm::clamp(r.x, n.lo, n.hi);
     float d2 = glm::dot(nearest - r.x, nearest - r.x);
-    Vec3 c = 0.5f * (n.lo + n.hi);
-    Vec3 half = 0.5f * (n.hi - n.lo);
-    float radius2 = glm::dot(half, half);
-    Vec3 toward = c - r.x;
-    float dist2 = glm::dot(toward, toward);
-    float cos_x = 1.f, cos_y = 1.f;
-    if (dist2 > radius2) {
-        float inv_dist = 1.f / std::sqrt(dist2);
-        Vec3 a = toward * inv_dist;
-        float sin_a = std::sqrt(radius2) * inv_dist, cos_a = std::sqrt(1.f - sin_a * sin_a);
-        auto sin_of = [](float cos_v) { return std::sqrt(std::max(0.f, 1.f - cos_v * cos_v)); };
-        float cx = std::clamp(glm::dot(r.ns, a), -1.f, 1.f);
-        cos_x = cos_bound(cx, sin_of(cx), cos_a, sin_a);
-        // beta = alpha + the cone's half-angle; past pi every direction is possible
-        float cos_b = cos_a * n.cos_half - sin_a * n.sin_half;
-        float sin_b = sin_a * n.cos_half + cos_a * n.sin_half;
-        if (sin_b >= 0.f && n.half_angle < kPi) {
-            float cy = std::clamp(-glm::dot(n.axis, a), -1.f, 1.f);
-            cos_y = cos_bound(cy, sin_of(cy), cos_b, sin_b);
+    Vec3 c = 0.5f * (n.lo + n.hi) - r.x, half = 0.5f * (n.hi - n.lo);
+    Vec3 lc, lh;
+    float fr_cos_x;
+    if (r.glossy) {
+        float dist2 = glm::dot(c, c), radius2 = glm::dot(half, half);
+        float cos_a = -1.f; // x inside the sphere: every direction
+        Vec3 axis = r.frame.n;
+        if (dist2 > radius2) {
+            axis = c / std::sqrt(dist2);
+            cos_a = std::sqrt(1.f - radius2 / dist2);
+        }
+        fr_cos_x = std::max(0.f, r.host->bsdf_bound(*r.glossy, r.wo, axis, cos_a));
+    } else {
+        box_to_local(r.frame, c, half, lc, lh);
+        fr_cos_x = r.fr_max * box_cos_max(lc, lh);
+    }
+    if (fr_cos_x == 0.f) return 0.f;
+    float cos_y = 1.f;
+    // past a half-angle of pi/2 the box's bound (theta >= pi/2 at best) leaves cos_y at 1
+    if (n.half_angle < 0.5f * kPi) {
+        box_to_local(Frame(n.axis), -c, half, lc, lh);
+        float cos_t = box_cos_max(lc, lh);
+        if (cos_t < n.cos_half) {
+            float sin_t = std::sqrt(std::max(0.f, 1.f - cos_t * cos_t));
+            cos_y = std::max(0.f, cos_t * n.cos_half + sin_t * n.sin_half);
         }
     }
-    if (cos_x == 0.f || cos_y == 0.f) return 0.f;
+    if (cos_y == 0.f) return 0.f;
     d2 = std::max(d2, r.min_dist2);
-    float g_fr = d2 > 0.f ? r.fr_max * cos_x * cos_y / d2 : kInfinity;
+    float g_fr = d2 > 0.f ? fr_cos_x * cos_y / d2 : kInfinity;
     if (r.clamp > 0.f) g_fr = std::min(g_fr, r.clamp);
     return n.lum * g_fr;
 }

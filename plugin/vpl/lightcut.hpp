@@ -1,7 +1,7 @@
 // A lightcut at one receiver (Walter et al. 2005): from the root, every node of the cut whose
-// error bound exceeds `error` times the cut's total estimate is replaced by its children, until
-// none is or the cut has `max_cut` nodes. A round refines all such nodes at once, so that the
-// shadow rays of the new representatives go to the host in one batch; a child whose
+// error bound exceeds a third of `error` times the cut's total estimate is replaced by its
+// children, until none is or the cut has `max_cut` nodes. A round refines all such nodes at once,
+// so that the shadow rays of the new representatives go to the host in one batch; a child whose
 // representative is its parent's reuses the parent's term and visibility.
 #pragma once
 
@@ -12,6 +12,12 @@
 #include <vector>
 
 namespace gilab::vpl {
+
+// The share of `error` each node's bound may take. Walter's test bounds each node's error, but a
+// point's error is the sum of its nodes' (zero-mean) errors: with the whole of `error` per node,
+// 83-87 % of the box's pixels came within `error` of the full gather; with a half, 97 %; with a
+// third, 99.4-99.8 % on the box and peer-cbox (docs/benchmarks.md), for 1.6-2.2x the nodes.
+inline constexpr float kNodeErrorShare = 1.f / 3.f;
 
 // A VPL's light at the receiver before visibility, as the integrator weighs it (clamped,
 // compensated), with the luminance before and after the clamp for its energy statistics.
@@ -110,9 +116,9 @@ CutResult lightcut(const Host& host, const LightTree& tree, const CutReceiver& r
             }
         }
         sc.fresh.clear();
-        // this round refines every node whose bound exceeds error * total, the largest first,
-        // as long as the cut stays within max_cut
-        float threshold = error * std::max(total, 0.f);
+        // this round refines every node whose bound exceeds its share of error * total, the
+        // largest first, as long as the cut stays within max_cut
+        float threshold = kNodeErrorShare * error * std::max(total, 0.f);
         bool refined = false;
         while (!sc.heap.empty() && sc.heap.front().bound > threshold) {
             if (live + 1 > max_cut) {

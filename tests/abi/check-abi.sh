@@ -45,8 +45,9 @@ against_baseline() { # abi file
             next
         }
         /enumerator (change|deletion)/ { bad = 1 } # new enumerators are compatible
+        # "no data member change (N filtered)": a member points to a table that grew
         /data member change|data member deletion|offset changed|type of |name of |changed from/ {
-            if ($0 !~ /type size changed from/) bad = 1
+            if ($0 !~ /type size changed from/ && $0 !~ /no data member change/) bad = 1
         }
         { inserting = 0 }
         END { exit bad }' "$WORK/report"

@@ -30,10 +30,11 @@ CutError cut_error(const Image& cut, const Image& full, double tol) {
 
 } // namespace
 
-// The same light paths (seed, sampler) gathered both ways, one sample per pixel. Walter's
-// criterion bounds each node's error, not their sum over the cut: on the box at error 0.02 the
-// mean relative error is about 1 % and 88-91 % of the pixels are within 2 %, all but 0.1-0.2 %
-// within 5 %; at error 0.005, 98-99.5 % are within 2 %.
+// The same light paths (seed, sampler) gathered both ways, one sample per pixel, on the box and
+// on the glossy box, whose rough conductors and plastics are cut by the host's BSDF bounds. Each
+// node's bound is held to a third of `error` of the point's total, so that their sum stays
+// within it: at the default 0.02 at least 99 % of the pixels are within 2 % (Walter's whole
+// `error` per node gave 83-87 %); at 0.005, at least 99.5 %.
 TEST(Lightcuts, StayWithinTheirErrorOfTheFullGather) {
     struct Case {
         const char* scene;
@@ -49,16 +50,16 @@ TEST(Lightcuts, StayWithinTheirErrorOfTheFullGather) {
             RenderResult cut =
                 box(ir + ",gather=lightcuts,error=" + std::to_string(error), c.res, 1, 0, c.scene);
             CutError e2 = cut_error(cut.image, full.image, 0.02);
-            CutError e5 = cut_error(cut.image, full.image, 0.05);
             double size = cut.stats.at("lightcuts_mean_cut_size");
             std::printf("%s, %.0f VPLs, error %.3f: mean cut %.0f; %.2f %% of pixels within 2 %%, "
-                        "%.2f %% within 5 %%, mean relative error %.4f (%.2f s against %.2f s)\n",
-                        c.scene, vpls, error, size, 100 * e2.within, 100 * e5.within, e2.mean,
-                        cut.seconds, full.seconds);
+                        "mean relative error %.4f (%.2f s against %.2f s)\n",
+                        c.scene, vpls, error, size, 100 * e2.within, e2.mean, cut.seconds,
+                        full.seconds);
             bool tight = error < 0.01;
-            EXPECT_LT(e2.mean, tight ? 0.01 : 0.02) << c.scene << " " << vpls;
-            EXPECT_GE(tight ? e2.within : e5.within, tight ? 0.97 : 0.99) << c.scene << " " << vpls;
-            EXPECT_LT(size, 0.12 * vpls) << c.scene;
+            EXPECT_LT(e2.mean, tight ? 0.004 : 0.01) << c.scene << " " << vpls;
+            EXPECT_GE(e2.within, tight ? 0.995 : 0.99) << c.scene << " " << vpls;
+            if (!tight) EXPECT_LT(size, 0.12 * vpls) << c.scene;
+            EXPECT_EQ(cut.stats.at("lightcuts_full_gathers"), 0.0) << c.scene; // glossy too
         }
     }
 }

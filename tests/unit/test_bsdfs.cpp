@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <functional>
 #include <random>
 
@@ -319,4 +320,67 @@ TEST(BsdfProperties, DielectricFresnelMatchesTheClosedForm) {
     Color f = fresnel_conductor(1.f, Color(0.2f), Color(3.f));
     float expect = (0.8f * 0.8f + 9.f) / (1.2f * 1.2f + 9.f); // ((n-1)^2 + k^2) / ((n+1)^2 + k^2)
     EXPECT_NEAR(f.x, expect, 1e-5f);
+}
+
+// BsdfNode::bound, which lightcuts use at glossy receivers: over cones of directions of every
+// width, at normal, oblique and grazing wo (and from the back for twosided), no eval inside the
+// cone exceeds it (random directions in the cone, its axis, and the mirror direction when it is
+// inside). It must also be worth having: a narrow cone away from a rough conductor's lobe is
+// bounded far below the lobe's peak. BSDFs without a bound say so (negative).
+TEST(BsdfProperties, BoundHoldsOverEveryConeAndIsTight) {
+    std::mt19937_64 rng(31);
+    const std::vector<std::string> bounded = {
+        "diffuse", "roughconductor", "plastic", "roughplastic", "mask", "blend", "twosided"};
+    int checked = 0;
+    for (const Case& c : cases()) {
+        ShadingPoint sp = point(GL_MODE_RADIANCE);
+        float whole = c.bsdf->bound(sp, direction(0.8f), Vec3(0, 0, 1), -1.f, 0.f);
+        bool expect = false;
+        for (const std::string& b : bounded)
+            expect |= c.name.rfind(b, 0) == 0;
+        EXPECT_EQ(whole >= 0.f, expect) << c.name;
+        if (whole < 0.f) continue;
+        for (float cos_o : {1.f, 0.5f, 0.08f, -0.6f}) {
+            Vec3 wo = direction(cos_o, 0.3f);
+            for (int cone = 0; cone < 40; ++cone) {
+                Vec3 axis = direction(uni(rng) * 2.f - 1.f, uni(rng) * 2 * kPi);
+                float half = std::array<float, 5>{0.002f, 0.05f, 0.3f, 1.2f, 3.1f}[cone % 5];
+                float cb = std::cos(half), sb = std::sin(half);
+                float bound = c.bsdf->bound(sp, wo, axis, cb, sb);
+                ASSERT_GE(bound, 0.f) << c.name;
+                Frame f(axis);
+                Vec3 mirror(-wo.x, -wo.y, wo.z);
+                for (int i = 0; i < 2000; ++i) {
+                    Vec3 wi; // uniform in the cone; then its axis and the mirror direction
+                    if (i == 0) {
+                        wi = axis;
+                    } else if (i == 1) {
+                        if (glm::dot(mirror, axis) < cb) continue;
+                        wi = mirror;
+                    } else {
+                        float ct = 1.f - uni(rng) * (1.f - cb), phi = uni(rng) * 2 * kPi;
+                        wi = f.to_world(direction(ct, phi));
+                    }
+                    float e = max_component(c.bsdf->eval(sp, wo, wi));
+                    ASSERT_LE(e, bound * 1.0001f + 1e-6f)
+                        << c.name << ": cos_o " << cos_o << ", half-angle " << half;
+                    ++checked;
+                }
+            }
+        }
+    }
+    EXPECT_GT(checked, 100000);
+    // A rough conductor seen from above: a 3-degree cone 60 degrees off its mirror direction
+    // is bounded by less than a tenth of what a cone on the mirror direction is.
+    Color eta(0.2f), k(3.9f);
+    auto mf = make_conductor(Texture::constant(eta), Texture::constant(k), value(1.f),
+                             rough(Microfacet::Type::GGX, 0.1f));
+    ShadingPoint sp = point(GL_MODE_RADIANCE);
+    float cb = std::cos(0.05f), sb = std::sin(0.05f);
+    float on = mf->bound(sp, Vec3(0, 0, 1), Vec3(0, 0, 1), cb, sb);
+    float off = mf->bound(sp, Vec3(0, 0, 1), direction(0.5f), cb, sb);
+    float peak = max_component(mf->eval(sp, Vec3(0, 0, 1), Vec3(0, 0, 1)));
+    EXPECT_GE(on, peak);
+    EXPECT_LT(off, 0.1f * on);
+    EXPECT_LT(on, 1.5f * peak); // the cone is narrow: the bound is near the peak
 }

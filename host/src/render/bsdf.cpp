@@ -236,6 +236,20 @@ Color bsdf_albedo(const Scene& sc, const gl_hit& h) {
 
 uint32_t bsdf_flags(const Scene& sc, const gl_hit& h) { return node_of(sc, h).flags(); }
 
+float bsdf_bound(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 axis, float cos_beta) {
+    cos_beta = std::clamp(cos_beta, -1.f, 1.f);
+    float sin_beta = sin_of(cos_beta);
+    if (const Texture* t = node_of(sc, h).lambert) {
+        Lambert l(*t, h);
+        if (!l.above(wo)) return 0.f;
+        return max_component(t->eval(h.u, h.v)) * kInvPi *
+               cone_cos_max(l.ns, axis, cos_beta, sin_beta);
+    }
+    Query q(sc, h, wo, GL_MODE_RADIANCE);
+    if (!q.valid) return 0.f;
+    return q.b.bound(q.sp, q.wo_local, q.sp.frame.to_local(axis), cos_beta, sin_beta);
+}
+
 bool bsdf_is_diffuse(const Scene& sc, int32_t bsdf) {
     // a normal or bump map moves the shading normal away from the hit's: not Lambertian about it
     return bsdf < 0 ||

@@ -117,6 +117,9 @@ gl_color eval_pdf_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi, int m
 gl_color albedo(void* ctx, const gl_hit* h) { return to_gl_color(bsdf_albedo(C(ctx).scene, *h)); }
 int is_diffuse(void* ctx, int32_t b) { return bsdf_is_diffuse(C(ctx).scene, b); }
 uint32_t flags_bsdf(void* ctx, const gl_hit* h) { return bsdf_flags(C(ctx).scene, *h); }
+float bound_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 axis, float cos_half) {
+    return bsdf_bound(C(ctx).scene, *h, to_vec(wo), to_vec(axis), cos_half);
+}
 
 int camera_ray(void* ctx, float fx, float fy, float u1, float u2, gl_ray* ray, gl_color* weight) {
     Vec3 org, dir;
@@ -270,6 +273,7 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.sensor_position = sensor_position;
     h.sensor_flags = sensor_flags;
     h.sensor_pdf_at = sensor_pdf_at;
+    h.bsdf_bound = bound_bsdf;
     h.film_add = film_add;
     h.film_splat = film_splat;
     h.sampler_start = sampler_start;

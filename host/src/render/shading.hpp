@@ -19,6 +19,9 @@ Color bsdf_albedo(const Scene& sc, const gl_hit& h);
 bool bsdf_is_diffuse(const Scene& sc, int32_t bsdf);
 // gl_bsdf_flags of every lobe of the hit's BSDF.
 uint32_t bsdf_flags(const Scene& sc, const gl_hit& h);
+// An upper bound on the largest channel of bsdf_eval(wo, wi) over wi within acos(cos_beta) of
+// `axis` (world); negative when the hit's BSDF gives none.
+float bsdf_bound(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 axis, float cos_beta);
 
 bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, Vec2 u,
                            gl_emitter_sample& out);

@@ -40,6 +40,13 @@ class BsdfNode {
     virtual float pdf(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const = 0;
     virtual bool sample(const ShadingPoint& sp, Vec3 wo, float u_lobe, Vec2 u,
                         BsdfSample& out) const = 0;
+    // An upper bound on the largest channel of eval(wo, wi) over the directions wi of the cone
+    // about `axis` (local, unit) with half-angle beta; negative when the BSDF has none to give
+    // (a light tree's bounds then do without it). Delta lobes are not in eval and not here.
+    virtual float bound(const ShadingPoint&, Vec3 /*wo*/, Vec3 /*axis*/, float /*cos_beta*/,
+                        float /*sin_beta*/) const {
+        return -1.f;
+    }
     // A diffuse-equivalent reflectance, for integrators that need one (rsm's senders).
     virtual Color albedo(const ShadingPoint& sp) const = 0;
     // The reflectance texture of a diffuse BSDF (null for others): what a scene asked for.

@@ -79,6 +79,37 @@ float Microfacet::D(Vec3 m) const {
     return 1.f / (kPi * alpha_u * alpha_v * d * d);
 }
 
+float Microfacet::D_max(float cos_min) const {
+    // D is at most (a_max / a_min) times the isotropic D of roughness a_max (each slope
+    // divided by the larger alpha is smaller), a function of the angle alone: GGX's falls with
+    // it for a < 1 and rises for a > 1; Beckmann's, of t = tan^2, peaks at t = 2 a^2 - 1.
+    float lo = std::min(alpha_u, alpha_v), a = std::max(alpha_u, alpha_v), a2 = a * a;
+    float c2 = std::clamp(cos_min, 0.f, 1.f);
+    c2 *= c2;
+    float t_min = c2 > 0.f ? (1.f - c2) / c2 : kInfinity;
+    float d;
+    if (type == Type::GGX) {
+        if (a >= 1.f) return (a / lo) * a2 * kInvPi; // at the horizon: 1 / (pi a^2 (1/a^2)^2)
+        float k = 1.f + t_min / a2;
+        d = c2 > 0.f ? 1.f / (kPi * a2 * c2 * c2 * k * k) : 0.f;
+    } else {
+        float t = std::max(t_min, 2.f * a2 - 1.f);
+        d = std::isfinite(t) ? std::exp(-t / a2) * (1.f + t) * (1.f + t) / (kPi * a2) : 0.f;
+    }
+    return (a / lo) * d;
+}
+
+float Microfacet::reflection_bound(Vec3 wo, Vec3 axis, float cos_beta, float sin_beta) const {
+    if (wo.z <= 0.f || cone_cos_max(Vec3(0.f, 0.f, 1.f), axis, cos_beta, sin_beta) <= 0.f)
+        return 0.f;
+    // wi is wo mirrored about m, and r = reflect_z(wo) wo mirrored about z: the two mirrorings
+    // differ by a rotation of twice the angle between m and z, so wi is at most that far from
+    // r, and m at least half wi's smallest angle to r from z (a right angle at most: fewer).
+    Vec3 r(-wo.x, -wo.y, wo.z);
+    float cos_phi = cone_cos_max(r, axis, cos_beta, sin_beta);
+    return D_max(std::sqrt(0.5f * (1.f + cos_phi))) / (4.f * wo.z);
+}
+
 float Microfacet::G1(Vec3 v, Vec3 m) const {
     if (glm::dot(v, m) * v.z <= 0.f) return 0.f;
     float xy_alpha_2 = (alpha_u * v.x) * (alpha_u * v.x) + (alpha_v * v.y) * (alpha_v * v.y);

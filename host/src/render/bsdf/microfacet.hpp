@@ -21,6 +21,11 @@ struct Microfacet {
     Vec3 sample_visible(Vec3 v, Vec2 u) const;
     // D_v(m) = G1(v, m) max(0, v.m) D(m) / v.z.
     float pdf_visible(Vec3 v, Vec3 m) const;
+    // An upper bound on D(m) over the micro-normals at most acos(cos_min) from z.
+    float D_max(float cos_min) const;
+    // An upper bound on D(m) / (4 wo.z) over wi in the cone (axis, beta), m = wi + wo
+    // normalised: a reflection lobe's f |cos wi| / (F G), for bounds on a cluster of lights.
+    float reflection_bound(Vec3 wo, Vec3 axis, float cos_beta, float sin_beta) const;
 };
 
 // Fresnel reflectance of a dielectric interface seen under cos_i from the side it points to

@@ -142,6 +142,15 @@ class Plastic final : public BsdfNode {
         return true;
     }
 
+    float bound(const ShadingPoint& sp, Vec3 wo, Vec3 axis, float cb, float sb) const override {
+        if (wo.z <= 0.f) return 0.f;
+        // the coat's Fresnel, G and transmittance at wi are at most 1
+        float spec =
+            r_.rough ? max_component(specular(sp)) * r_.at(sp).reflection_bound(wo, axis, cb, sb)
+                     : 0.f;
+        float cos_max = cone_cos_max(Vec3(0.f, 0.f, 1.f), axis, cb, sb);
+        return spec + max_component(base(sp)) * kInvPi * cos_max * coat_in(wo.z) / (eta_ * eta_);
+    }
     Color albedo(const ShadingPoint& sp) const override { return diffuse_->eval(sp); }
 
   private:

@@ -29,6 +29,10 @@ class Diffuse final : public BsdfNode {
         out.flags = GL_BSDF_DIFFUSE;
         return true;
     }
+    float bound(const ShadingPoint& sp, Vec3 wo, Vec3 axis, float cb, float sb) const override {
+        if (wo.z <= 0.f) return 0.f;
+        return max_component(r_->eval(sp)) * kInvPi * cone_cos_max(Vec3(0, 0, 1), axis, cb, sb);
+    }
     Color albedo(const ShadingPoint& sp) const override { return r_->eval(sp); }
     const Texture* diffuse_reflectance() const override { return r_.get(); }
 
@@ -77,6 +81,11 @@ class Conductor final : public BsdfNode {
         out.weight = fresnel(sp, dot_wm) * mf.G1(wi, m); // D and G1(wo) cancel with the pdf
         out.flags = GL_BSDF_GLOSSY;
         return true;
+    }
+    float bound(const ShadingPoint& sp, Vec3 wo, Vec3 axis, float cb, float sb) const override {
+        if (!r_.rough) return 0.f; // the delta lobe is not in eval
+        // a conductor's Fresnel reflectance is at most 1, Smith's G at most 1
+        return max_component(spec_->eval(sp)) * r_.at(sp).reflection_bound(wo, axis, cb, sb);
     }
     Color albedo(const ShadingPoint& sp) const override { return fresnel(sp, 1.f); }
 

@@ -31,6 +31,10 @@ class TwoSided final : public BsdfNode {
         out.wi = flip_z(out.wi);
         return true;
     }
+    float bound(const ShadingPoint& sp, Vec3 wo, Vec3 axis, float cb, float sb) const override {
+        if (wo.z >= 0.f) return front_->bound(sp, wo, axis, cb, sb);
+        return back_->bound(sp, flip_z(wo), flip_z(axis), cb, sb);
+    }
     Color albedo(const ShadingPoint& sp) const override { return front_->albedo(sp); }
 
   private:
@@ -42,6 +46,7 @@ class Null final : public BsdfNode {
   public:
     uint32_t flags() const override { return GL_BSDF_DELTA; }
     Color eval(const ShadingPoint&, Vec3, Vec3) const override { return Color(0.f); }
+    float bound(const ShadingPoint&, Vec3, Vec3, float, float) const override { return 0.f; }
     float pdf(const ShadingPoint&, Vec3, Vec3) const override { return 0.f; }
     bool sample(const ShadingPoint&, Vec3 wo, float, Vec2, BsdfSample& out) const override {
         out.wi = -wo;
@@ -85,6 +90,12 @@ class Blend final : public BsdfNode {
         if (!(out.pdf > 0.f)) return false;
         out.weight = eval(sp, wo, out.wi) / out.pdf;
         return true;
+    }
+    float bound(const ShadingPoint& sp, Vec3 wo, Vec3 axis, float cb, float sb) const override {
+        float ba = a_->bound(sp, wo, axis, cb, sb), bb = b_->bound(sp, wo, axis, cb, sb);
+        if (ba < 0.f || bb < 0.f) return -1.f;
+        float w = weight(sp);
+        return (1.f - w) * ba + w * bb;
     }
     Color albedo(const ShadingPoint& sp) const override {
         float w = weight(sp);

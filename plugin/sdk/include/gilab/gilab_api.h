@@ -43,6 +43,9 @@
  *      a camera ray from a given origin on the lens or film plane (sensor_pdf answers for rays
  *      from the lens centre). camera_ray reads the lens sample. Hosts refuse plugins built
  *      before 8 on a scene whose sensor is not a pinhole.
+ *   9  bsdf_bound: an upper bound on f |cos| over a cone of directions, for the light tree of
+ *      lightcuts at glossy receivers (diffuse, rough conductors and plastics; blends, masks
+ *      and twosided of them). Hosts before 9 offer none: Host::bsdf_bound returns -1.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -56,7 +59,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 8u
+#define GILAB_API_VERSION 9u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -285,6 +288,10 @@ typedef struct gl_host_api {
     uint32_t (*sensor_flags)(void* ctx);
     void (*sensor_pdf_at)(void* ctx, const gl_point* origin, gl_vec3 dir, float* pdf_pos,
                           float* pdf_dir);
+    /* v9: an upper bound on the largest channel of bsdf_eval(hit, wo, wi) (radiance mode) over
+     * every wi within acos(cos_half) of the unit `axis`, e.g. the directions toward a cluster
+     * of lights; negative when the hit's BSDF offers none (a normal map, a dielectric...). */
+    float (*bsdf_bound)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 axis, float cos_half);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

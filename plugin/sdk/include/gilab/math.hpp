@@ -37,6 +37,21 @@ inline bool is_finite(Color c) {
     return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z);
 }
 
+// max(0, cos(max(0, theta - beta))) for theta, beta in [0, pi], from their cosines and sines
+// (no inverse trigonometry: bounds over cones are evaluated per light-tree node).
+inline float cos_bound(float cos_theta, float sin_theta, float cos_beta, float sin_beta) {
+    if (cos_theta >= cos_beta) return 1.f; // theta <= beta
+    return std::max(0.f, cos_theta * cos_beta + sin_theta * sin_beta);
+}
+inline float sin_of(float cos_v) { return std::sqrt(std::max(0.f, 1.f - cos_v * cos_v)); }
+
+// The largest cosine between unit vector v and the directions of the cone about unit `axis`
+// with half-angle beta (0 when none is within pi/2 of v).
+inline float cone_cos_max(Vec3 v, Vec3 axis, float cos_beta, float sin_beta) {
+    float c = std::clamp(glm::dot(v, axis), -1.f, 1.f);
+    return cos_bound(c, sin_of(c), cos_beta, sin_beta);
+}
+
 // Orthonormal basis around a unit normal (Duff et al. 2017, branchless).
 struct Frame {
     Vec3 s, t, n;

@@ -107,6 +107,13 @@ class Host {
         return f;
     }
 
+    // An upper bound on max_component(bsdf_eval(h, wo, wi)) over wi within acos(cos_half) of
+    // axis; negative when the host or the BSDF has none.
+    float bsdf_bound(const gl_hit& h, Vec3 wo, Vec3 axis, float cos_half) const {
+        if (api_->version < 9 || !api_->bsdf_bound) return -1.f;
+        return api_->bsdf_bound(ctx_, &h, to_gl(wo), to_gl(axis), cos_half);
+    }
+
     uint32_t width() const { return api_->film_width; }
     uint32_t height() const { return api_->film_height; }
     uint32_t spp() const { return api_->samples_per_pixel; }
