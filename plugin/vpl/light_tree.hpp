@@ -22,8 +22,9 @@
 namespace gilab::vpl {
 
 struct LightNode {
-    Vec3 lo{0.f}, hi{0.f}; // bounds of the cluster's positions
-    Vec3 axis{0.f};        // every normal is within `half_angle` of axis
+    Vec3 lo{0.f}, hi{0.f};         // bounds of the cluster's positions
+    Vec3 axis{0.f};                // every normal is within `half_angle` of axis
+    Vec3 axis_s{0.f}, axis_t{0.f}; // a frame about it, kept for the bound
     float half_angle = 0.f;
     float cos_half = 1.f, sin_half = 0.f; // of half_angle, for the bound
     float lum = 0.f;                      // summed luminance of the intensities
@@ -222,6 +223,7 @@ class LightTree {
             LightNode& n = nodes_[r.node];
             n.lo = n.hi = it.p;
             n.axis = it.n;
+            set_frame(n);
             n.half_angle = 0.f;
             n.cos_half = 1.f;
             n.sin_half = 0.f;
@@ -239,6 +241,12 @@ class LightTree {
         return d;
     }
 
+    static void set_frame(LightNode& n) {
+        Frame f(n.axis);
+        n.axis_s = f.s;
+        n.axis_t = f.t;
+    }
+
     // A node from its two children: bounds, cone, luminance, and the representative drawn from
     // theirs in proportion to luminance.
     void join(uint32_t i) {
@@ -248,6 +256,7 @@ class LightTree {
         n.lo = glm::min(a.lo, b.lo);
         n.hi = glm::max(a.hi, b.hi);
         merge_cones(a, b, n);
+        set_frame(n);
         n.cos_half = std::cos(n.half_angle);
         n.sin_half = std::sin(n.half_angle);
         n.lum = a.lum + b.lum;
@@ -331,7 +340,7 @@ inline float cluster_bound(const LightNode& n, const CutReceiver& r) {
     float cos_y = 1.f;
     // past a half-angle of pi/2 the box's bound (theta >= pi/2 at best) leaves cos_y at 1
     if (n.half_angle < 0.5f * kPi) {
-        box_to_local(Frame(n.axis), -c, half, lc, lh);
+        box_to_local(Frame(n.axis_s, n.axis_t, n.axis), -c, half, lc, lh);
         float cos_t = box_cos_max(lc, lh);
         if (cos_t < n.cos_half) {
             float sin_t = std::sqrt(std::max(0.f, 1.f - cos_t * cos_t));
