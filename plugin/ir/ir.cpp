@@ -119,7 +119,8 @@ class InstantRadiosity final : public Integrator {
             build_light_cubes();
         }
         if (lightcuts_) {
-            tree_ = LightTree(host_, vpls_, 2.f * radius, seed_);
+            tree_ = LightTree(host_, vpls_, 2.f * radius, seed_, find_tree_lights());
+            host_.report_stat("lightcuts_lights_in_tree", double(tree_lights_.size()));
             host_.report_stat("lightcuts_tree_nodes", double(tree_.size()));
             host_.report_stat("lightcuts_tree_bytes", double(tree_.bytes()));
             host_.report_stat("lightcuts_tree_depth", double(tree_.depth()));
@@ -228,8 +229,10 @@ class InstantRadiosity final : public Integrator {
         if (direct_vpl_) {
             L += direct_rest(hit, wo, smp, toward);
         } else {
-            Vec3 wl;
-            Color d = direct_light(host_, hit, wo, smp, shadow_maps_ ? &cubes_ : nullptr, &wl);
+            Vec3 wl; // the point-like emitters in the light tree are gathered with the VPLs
+            uint32_t skip = tree_lights_.empty() ? 0u : uint32_t(GL_EMITTER_DELTA_POSITION);
+            Color d =
+                direct_light(host_, hit, wo, smp, shadow_maps_ ? &cubes_ : nullptr, &wl, 0, skip);
             if (!is_black(d)) L += d * weight(toward, wl);
         }
         if (deferred && !toward) {
@@ -304,7 +307,13 @@ class InstantRadiosity final : public Integrator {
         bool bounded = r.lambert || (lightcuts_ && host_.bsdf_bound(hit, wo, r.ns, -1.f) >= 0.f);
         if (!lightcuts_ || tree_.empty() || !bounded || r.max_bounce < tree_.max_bounce()) {
             if (lightcuts_) ++tally.full;
-            return gather_each(all_vpls(), r, point_of(hit), tally, toward);
+            Color lights(0.f);
+            for (const auto& light : tree_lights_) {
+                CutTerm t;
+                if (light_term(light, hit, wo, toward, t) && !host_.occluded(point_of(hit), t.to))
+                    lights += t.t;
+            }
+            return lights + gather_each(all_vpls(), r, point_of(hit), tally, toward);
         }
         Color L = gather_each(tree_.singles(), r, point_of(hit), tally, toward);
         CutReceiver cr;
@@ -319,6 +328,8 @@ class InstantRadiosity final : public Integrator {
         cr.clamp = flavor_ == Flavor::Ir ? 0.f : clamp_;
         cr.min_dist2 = flavor_ == Flavor::Ir || clamp_ > 0.f ? 0.f : dmin2_;
         auto cut_term = [&](uint32_t k, CutTerm& out) {
+            if (k >= vpls_.size())
+                return light_term(tree_lights_[k - vpls_.size()], hit, wo, toward, out);
             Energy e;
             Color t;
             Vec3 wi;
@@ -523,12 +534,58 @@ class InstantRadiosity final : public Integrator {
         return emitted + w * Lr;
     }
 
+    // A point-like emitter's light at the hit, unclamped (exact: its sample is deterministic),
+    // weighed for a compensation's receiver, for the light tree.
+    bool light_term(const std::pair<int32_t, float>& light, const gl_hit& hit, Vec3 wo,
+                    const Toward* toward, CutTerm& out) const {
+        gl_emitter_sample ls;
+        if (!host_.sample_emitter(point_of(hit), light.second, Vec2(0.5f), ls) ||
+            ls.emitter != light.first || !(ls.pdf > 0.f))
+            return false;
+        Vec3 wl = to_vec(ls.wi);
+        Color t = host_.bsdf_eval(hit, wo, wl) * to_color(ls.weight) * ls.pdf * weight(toward, wl);
+        if (is_black(t) || !is_finite(t)) return false;
+        out = {t, ls.at, 0.f, 0.f};
+        return true;
+    }
+
+    // gather=lightcuts: the point-like emitters join the VPLs in the tree. The bound needs the
+    // largest intensity: a point light's is its intensity; a spot's or a projector's, the
+    // largest of 256 stratified directions (its peak, unless the profile is finer than that).
+    std::vector<TreeLight> find_tree_lights() {
+        std::vector<TreeLight> lights;
+        std::vector<float> cdf = emitter_cdf();
+        for (uint32_t i = 0; i < host_.emitter_count(); ++i) {
+            if (!(host_.emitter_flags(int32_t(i)) & GL_EMITTER_DELTA_POSITION) ||
+                !(cdf[i + 1] > cdf[i]))
+                continue;
+            float u_pick = 0.5f * (cdf[i] + cdf[i + 1]);
+            TreeLight tl;
+            bool found = false;
+            for (int s = 0; s < 256; ++s) {
+                gl_emitter_ray er;
+                Vec2 u((s % 16 + 0.5f) / 16.f, (s / 16 + 0.5f) / 16.f);
+                if (!host_.sample_emitter_ray(u_pick, Vec2(0.5f), u, er) ||
+                    er.emitter != int32_t(i))
+                    continue;
+                found = true;
+                tl.p = to_vec(er.origin.p);
+                tl.lum = std::max(tl.lum, luminance(to_color(er.le)));
+            }
+            if (!found || !(tl.lum > 0.f)) continue;
+            lights.push_back(tl);
+            tree_lights_.push_back({int32_t(i), u_pick});
+        }
+        return lights;
+    }
+
     // direct=vpl: the light of the emitters that the VPLs do not carry. A point-like emitter's
     // sample is deterministic, so each is taken exactly (picked at the middle of its interval of
     // the host's pick, its pmf taken out again); the infinite ones by one sample.
     Color direct_rest(const gl_hit& hit, Vec3 wo, gl_sampler& smp, const Toward* toward) const {
         Color L(0.f);
-        for (const auto& [emitter, u_pick] : point_emitters_) {
+        // with lightcuts the point-like emitters are in the tree
+        for (const auto& [emitter, u_pick] : tree_lights_.empty() ? point_emitters_ : kNone) {
             gl_emitter_sample ls;
             if (!host_.sample_emitter(point_of(hit), u_pick, Vec2(0.5f), ls) ||
                 ls.emitter != emitter || !(ls.pdf > 0.f))
@@ -622,6 +679,8 @@ class InstantRadiosity final : public Integrator {
     bool lightcuts_ = false, direct_vpl_ = false, per_vpl_clamp_ = false,
          infinite_emitters_ = false;
     std::vector<std::pair<int32_t, float>> point_emitters_; // direct=vpl: (emitter, its pick)
+    std::vector<std::pair<int32_t, float>> tree_lights_;    // lightcuts: the same, in the tree
+    inline static const std::vector<std::pair<int32_t, float>> kNone{};
     float cut_error_ = 0.02f;
     uint32_t max_cut_ = 1000;
     LightTree tree_;

@@ -14,15 +14,16 @@ namespace gilab::vpl {
 // Light from the real emitters at hit toward wo: one emitter sample and its shadow ray, or,
 // where `cubes` has a depth cube for the sampled point-like emitter, a lookup in it. `wl`
 // receives the direction the light comes from. `only`: emitter flags a sampled emitter must
-// have to count (0: any); dropping the others' samples leaves an unbiased estimate of theirs.
+// have to count (0: any), `skip` flags it must not have (emitters gathered elsewhere); dropping
+// the others' samples leaves an unbiased estimate of theirs.
 inline Color direct_light(const Host& host, const gl_hit& hit, Vec3 wo, gl_sampler& smp,
                           const std::vector<std::unique_ptr<DepthCube>>* cubes = nullptr,
-                          Vec3* wl = nullptr, uint32_t only = 0) {
+                          Vec3* wl = nullptr, uint32_t only = 0, uint32_t skip = 0) {
     float u_pick = host.next_1d(smp);
     Vec2 u = host.next_2d(smp);
     gl_emitter_sample ls;
     if (host.emitter_count() == 0 || !host.sample_emitter(point_of(hit), u_pick, u, ls) ||
-        !(ls.pdf > 0.f) || (only && !(ls.flags & only)))
+        !(ls.pdf > 0.f) || (only && !(ls.flags & only)) || (ls.flags & skip))
         return Color(0.f);
     Color f = host.bsdf_eval(hit, wo, to_vec(ls.wi));
     if (is_black(f)) return Color(0.f);

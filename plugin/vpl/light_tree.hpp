@@ -31,6 +31,7 @@ struct LightNode {
     float rep_lum = 0.f;                  // the representative's luminance
     uint32_t rep = 0;                     // representative: an index into the VPL array
     uint32_t right = 0;                   // the left child is the next node; 0: a leaf
+    uint32_t lights = 0; // 1: a real point-like emitter below (no clamp, light on every side)
     bool leaf() const { return right == 0; }
 };
 
@@ -65,14 +66,27 @@ inline float hash_unit(uint64_t x) { // splitmix64's finaliser, to [0, 1)
     return float(x >> 40) * (1.f / 16777216.f);
 }
 
+// A point-like real emitter (point, spot, projector) in the tree: its position and the
+// luminance of its largest intensity. Its index in the tree is the VPL count plus its own.
+struct TreeLight {
+    Vec3 p{0.f};
+    float lum = 0.f;
+};
+
 class LightTree {
   public:
     LightTree() = default;
 
     // Over the Lambertian VPLs of `vpls`; `extent` (the scene's diagonal) weighs normals against
     // positions when a cluster is split, as Walter's metric does. Deterministic for `seed`.
-    LightTree(const Host& host, const std::vector<Vpl>& vpls, float extent, uint32_t seed)
+    // `lights` join the VPLs as leaves whose light goes every way (half-angle pi).
+    LightTree(const Host& host, const std::vector<Vpl>& vpls, float extent, uint32_t seed,
+              const std::vector<TreeLight>& lights = {})
         : seed_(seed), extent_(extent) {
+        for (uint32_t j = 0; j < lights.size(); ++j)
+            if (lights[j].lum > 0.f)
+                items_.push_back({lights[j].p, Vec3(0.f, 0.f, 1.f), lights[j].lum,
+                                  uint32_t(vpls.size()) + j, true});
         for (uint32_t i = 0; i < vpls.size(); ++i) {
             if (!vpls[i].lambert()) {
                 singles_.push_back(i);
@@ -120,6 +134,7 @@ class LightTree {
         Vec3 p{0.f}, n{0.f};
         float lum = 0.f;
         uint32_t vpl = 0;
+        bool light = false; // a TreeLight, not a VPL
     };
     struct Range {
         uint32_t begin, end, node, depth = 0;
@@ -224,9 +239,10 @@ class LightTree {
             n.lo = n.hi = it.p;
             n.axis = it.n;
             set_frame(n);
-            n.half_angle = 0.f;
-            n.cos_half = 1.f;
+            n.half_angle = it.light ? kPi : 0.f;
+            n.cos_half = it.light ? -1.f : 1.f;
             n.sin_half = 0.f;
+            n.lights = it.light;
             n.lum = n.rep_lum = it.lum;
             n.rep = it.vpl;
             n.right = 0;
@@ -257,6 +273,7 @@ class LightTree {
         n.hi = glm::max(a.hi, b.hi);
         merge_cones(a, b, n);
         set_frame(n);
+        n.lights = a.lights | b.lights;
         n.cos_half = std::cos(n.half_angle);
         n.sin_half = std::sin(n.half_angle);
         n.lum = a.lum + b.lum;
@@ -348,9 +365,9 @@ inline float cluster_bound(const LightNode& n, const CutReceiver& r) {
         }
     }
     if (cos_y == 0.f) return 0.f;
-    d2 = std::max(d2, r.min_dist2);
+    if (!n.lights) d2 = std::max(d2, r.min_dist2); // real lights are not clamped
     float g_fr = d2 > 0.f ? fr_cos_x * cos_y / d2 : kInfinity;
-    if (r.clamp > 0.f) g_fr = std::min(g_fr, r.clamp);
+    if (r.clamp > 0.f && !n.lights) g_fr = std::min(g_fr, r.clamp);
     return n.lum * g_fr;
 }
 

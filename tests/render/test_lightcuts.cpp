@@ -114,3 +114,62 @@ TEST(Lightcuts, ClampedCutsWithCompensationStayUnbiased) {
     EXPECT_LT(std::abs(z_comp), 3.5); // t with 11 degrees of freedom: 0.5 % two-sided
     EXPECT_LT(z_clamped, -3.5);
 }
+
+// Point-like real emitters join the VPLs in the tree: a closed diffuse room lit by 48 point
+// lights of different colours and one spot, no area light. The cut (with the emitters' light
+// taken from the tree, direct=sample or direct=vpl) against the full gather (every emitter
+// exact, direct=vpl) over the same VPLs: 99 % of pixels within 2 %, and the emitters' light is
+// in the cut (the room is lit from the tree alone with direct=sample: no emitter is sampled).
+TEST(Lightcuts, PointLightsJoinTheTree) {
+    std::string lights;
+    for (int i = 0; i < 48; ++i) {
+        float x = -0.8f + 1.6f * float(i % 8) / 7.f, z = -0.8f + 1.6f * float(i / 8) / 5.f;
+        float y = 0.5f + 0.4f * float((i * 5) % 7) / 6.f;
+        lights += "<emitter type=\"point\"><point name=\"position\" x=\"" + std::to_string(x) +
+                  "\" y=\"" + std::to_string(y) + "\" z=\"" + std::to_string(z) +
+                  "\"/><rgb name=\"intensity\" value=\"" + std::to_string(0.02f + 0.01f * (i % 3)) +
+                  ", " + std::to_string(0.02f + 0.01f * (i % 5)) + ", 0.03\"/></emitter>";
+    }
+    lights += R"(<emitter type="spot"><transform name="to_world"><lookat origin="0, 0.9, 0"
+        target="0, -1, 0" up="0, 0, 1"/></transform><rgb name="intensity" value="1"/>
+        <float name="cutoff_angle" value="40"/></emitter>)";
+    auto wall = [](const char* transform, const char* rgb) {
+        return std::string("<shape type=\"rectangle\"><transform name=\"to_world\">") + transform +
+               "</transform><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"" + rgb +
+               "\"/></bsdf></shape>";
+    };
+    std::string room =
+        wall(R"(<rotate x="1" angle="-90"/><translate y="-1"/>)", "0.7, 0.7, 0.7") +
+        wall(R"(<rotate x="1" angle="90"/><translate y="1"/>)", "0.7, 0.7, 0.7") +
+        wall(R"(<translate z="-1"/>)", "0.7, 0.7, 0.7") +
+        wall(R"(<rotate x="1" angle="180"/><translate z="1"/>)", "0.7, 0.7, 0.7") +
+        wall(R"(<rotate y="1" angle="90"/><translate x="-1"/>)", "0.6, 0.1, 0.1") +
+        wall(R"(<rotate y="1" angle="-90"/><translate x="1"/>)", "0.1, 0.5, 0.1");
+    auto render = [&](const std::string& params) {
+        std::string xml = R"(<scene version="3.0.0"><integrator type="ir">)" + params +
+                          R"(</integrator><sensor type="perspective"><float name="fov" value="80"/>
+            <transform name="to_world"><lookat origin="0, 0, 0.95" target="0, 0, 0" up="0, 1, 0"/></transform>
+            <film type="hdrfilm"><integer name="width" value="48"/><integer name="height" value="48"/></film>
+            <sampler type="independent"><integer name="sample_count" value="1"/></sampler></sensor>)" +
+                          room + lights + "</scene>";
+        return render_xml(xml);
+    };
+    const std::string common = R"(<integer name="max_depth" value="5"/>
+        <integer name="vpl_count" value="2000"/>)";
+    RenderResult full = render(common + R"(<string name="direct" value="vpl"/>)");
+    for (const char* direct : {"sample", "vpl"}) {
+        RenderResult cut = render(common + R"(<string name="gather" value="lightcuts"/>
+            <string name="direct" value=")" + direct + "\"/>");
+        CutError e = cut_error(cut.image, full.image, 0.02);
+        std::printf("49 point-like emitters in the tree (direct=%s): mean cut %.0f of %.0f VPLs "
+                    "and lights; %.2f %% of pixels within 2 %%, mean relative error %.4f\n",
+                    direct, cut.stats.at("lightcuts_mean_cut_size"),
+                    cut.stats.at("vpl_count") + cut.stats.at("lightcuts_lights_in_tree"),
+                    100 * e.within, e.mean);
+        EXPECT_EQ(cut.stats.at("lightcuts_lights_in_tree"), 49.0);
+        EXPECT_GE(e.within, 0.99) << direct;
+        EXPECT_LT(e.mean, 0.01) << direct;
+        EXPECT_GT(mean(cut.image), 0.5 * mean(full.image)); // not lit by the VPLs alone
+        EXPECT_EQ(cut.nonfinite, 0u);
+    }
+}
