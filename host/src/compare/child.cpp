@@ -41,9 +41,12 @@ ChildResult run_self(const std::vector<std::string>& args, const std::string& lo
 
     // A render of its own, also when this process is a rank of an MPI run: the environment
     // mpirun gave this process would make the child try to join that run.
-    std::vector<std::string> env_strings = {"GILAB_NO_MPI=1"};
+    // Its image module is loaded before it renders, so that its render time is the integrator's.
+    std::vector<std::string> env_strings = {"GILAB_NO_MPI=1", "GILAB_RENDER_TIME_ALONE=1"};
     for (char** e = environ; *e; ++e)
-        if (std::strncmp(*e, "GILAB_NO_MPI=", 13) != 0) env_strings.push_back(*e);
+        if (std::strncmp(*e, "GILAB_NO_MPI=", 13) != 0 &&
+            std::strncmp(*e, "GILAB_RENDER_TIME_ALONE=", 24) != 0)
+            env_strings.push_back(*e);
     std::vector<char*> env;
     for (std::string& e : env_strings)
         env.push_back(e.data());

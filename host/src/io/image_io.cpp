@@ -82,6 +82,8 @@ void start_loading_image_io() {
                    [] { g_module = std::async(std::launch::async, load_module).share(); });
 }
 
+void wait_for_image_io() { io(); }
+
 Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& loc) {
     TexturePixels px = io().read_texture(path, loc);
     Texture t;

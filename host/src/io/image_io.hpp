@@ -14,6 +14,8 @@ namespace gilab {
 // dynamic loader for a while (it holds the loader's lock for about 0.3 s): gilab render calls
 // it after loading its plugin and starting TBB.
 void start_loading_image_io();
+// Waits until the module is loaded (throws its loading error).
+void wait_for_image_io();
 
 // Texture from an image file; 8-bit data is sRGB-decoded unless raw.
 Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& loc);
