@@ -58,7 +58,9 @@ TEST(Lightcuts, StayWithinTheirErrorOfTheFullGather) {
             bool tight = error < 0.01;
             EXPECT_LT(e2.mean, tight ? 0.004 : 0.01) << c.scene << " " << vpls;
             EXPECT_GE(e2.within, tight ? 0.995 : 0.99) << c.scene << " " << vpls;
-            if (!tight) EXPECT_LT(size, 0.12 * vpls) << c.scene;
+            if (!tight) {
+                EXPECT_LT(size, 0.12 * vpls) << c.scene;
+            }
             EXPECT_EQ(cut.stats.at("lightcuts_full_gathers"), 0.0) << c.scene; // glossy too
         }
     }

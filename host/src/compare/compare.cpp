@@ -5,6 +5,7 @@
 #include "compare/sweep.hpp"
 #include "dist/agreement.hpp"
 #include "scene/loader.hpp"
+#include "util/digest.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -24,14 +25,6 @@ namespace fs = std::filesystem;
 namespace gilab {
 
 namespace {
-
-uint64_t fnv1a(uint64_t h, const std::string& bytes) {
-    for (unsigned char c : bytes) {
-        h ^= c;
-        h *= 1099511628211ull;
-    }
-    return h;
-}
 
 std::string default_cache_dir() {
     if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
@@ -171,19 +164,13 @@ std::string row_id(int index, const std::string& family) {
 std::string reference_cache_key(const std::vector<std::string>& files,
                                 const std::map<std::string, std::string>& defines,
                                 const std::string& integrator, double seconds) {
-    uint64_t h = 14695981039346656037ull;
-    h = fnv1a(h, std::string(GILAB_VERSION) + "\n" + integrator + "\n" + std::to_string(seconds));
+    Digest d;
+    d.add(std::string(GILAB_VERSION) + "\n" + integrator + "\n" + std::to_string(seconds));
     for (const auto& [k, v] : defines)
-        h = fnv1a(h, "\n-D" + k + "=" + v);
-    for (const std::string& f : files) {
-        std::ifstream in(f, std::ios::binary);
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        h = fnv1a(h, "\nfile " + fs::path(f).filename().string() + "\n" + ss.str());
-    }
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    return buf;
+        d.add("\n-D" + k + "=" + v);
+    for (const std::string& f : files)
+        d.add("\nfile " + fs::path(f).filename().string() + "\n").add_file(f);
+    return d.hex();
 }
 
 namespace {
@@ -348,7 +335,7 @@ int run_compare(const CompareArgs& a, const std::string& command_line,
             row.spec = c.spec;
             row.label = c.label + (b > 0 ? " @ " + format_seconds(b) : "");
             row.time_budget = b;
-            row.rank = cluster.tile_owner(runs.size());
+            row.rank = cluster.share_owner(runs.size());
             runs.push_back(run);
         }
 

@@ -1,11 +1,10 @@
 #include "dist/agreement.hpp"
 
+#include "util/digest.hpp"
 #include "util/error.hpp"
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 namespace gilab {
 
@@ -16,27 +15,13 @@ std::string error_line(const std::exception& e) {
 
 std::string inputs_digest(const std::vector<std::string>& args,
                           const std::vector<std::string>& files) {
-    uint64_t h = 14695981039346656037ull; // FNV-1a
-    auto mix = [&](const std::string& bytes) {
-        for (unsigned char c : bytes) {
-            h ^= c;
-            h *= 1099511628211ull;
-        }
-        h ^= 0xff;
-        h *= 1099511628211ull;
-    };
+    Digest d;
+    const std::string end(1, '\xff'); // no argument or path holds it: ends each string
     for (const std::string& a : args)
-        mix(a);
-    for (const std::string& f : files) {
-        std::ifstream in(f, std::ios::binary);
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        mix(f);
-        mix(ss.str());
-    }
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    return buf;
+        d.add(a).add(end);
+    for (const std::string& f : files)
+        d.add(f).add(end).add_file(f).add(end);
+    return d.hex();
 }
 
 bool agree_on_setup(Cluster& cluster, const std::function<std::string()>& setup) {

@@ -20,9 +20,9 @@ class Cluster {
     virtual const std::string& host() const = 0; // this rank's host name
 
     bool root() const { return rank() == 0; }
-    // The rank that renders tile `i` of every pass: interleaved, so that each rank gets tiles
-    // from all over the image.
-    int tile_owner(size_t i) const { return int(i % size_t(size())); }
+    // The rank that takes share `i` of work dealt out round-robin: tile i of every pass
+    // (interleaved, so that each rank gets tiles from all over the image), compare's row i.
+    int share_owner(size_t i) const { return int(i % size_t(size())); }
 
     // The element-wise sum over the ranks, into rank 0's `data` (the others' stay as they are).
     // Where exactly one rank holds a non-zero value the sum is that value, bit for bit.

@@ -218,7 +218,7 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
     // Row by row in parallel: a film row gathers its pixels from every block that covers it, in
     // tile order, so no two threads write one pixel and the sums do not depend on them.
     parallel_for_chunks(size_t(desc_.height), 0, [&](size_t y_begin, size_t y_end) {
-        std::vector<double> pass(size_t(desc_.width) * kPass);
+        std::vector<double> pass(summed ? 0 : size_t(desc_.width) * kPass); // else `reduced`
         for (int y = int(y_begin); y < int(y_end); ++y) {
             double* row = summed ? &reduced[size_t(y) * desc_.width * kPass] : pass.data();
             if (!summed) std::fill(pass.begin(), pass.end(), 0.0);
@@ -227,7 +227,7 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
                 if (y < b->y0 || y >= b->y0 + b->h) continue;
                 // Another rank's tile is all zeros here: folding it would cost every rank the
                 // whole film each pass.
-                if (distributed && cluster->tile_owner(t) != cluster->rank()) continue;
+                if (distributed && cluster->share_owner(t) != cluster->rank()) continue;
                 size_t at = size_t(y - b->y0) * b->w * kStride;
                 float* s = &b->data[at];
                 double* d = &b->sums[at];
@@ -276,7 +276,7 @@ void Film::merge_ranks(Cluster& cluster) {
     // Each block was rendered by one rank: rank 0 takes the other ranks' blocks as they are,
     // straight into its own (fresh buffers would cost a page fault per 4 KiB).
     for (size_t t = 0; t < blocks_.size(); ++t) {
-        int owner = cluster.tile_owner(t);
+        int owner = cluster.share_owner(t);
         std::vector<double>& sums = blocks_[t]->sums;
         if (owner == 0) continue;
         if (cluster.root())

@@ -186,7 +186,7 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     res.params = params.describe();
     Cluster* cluster = opts.cluster && opts.cluster->size() > 1 ? opts.cluster : nullptr;
     auto mine = [&](size_t tile) {
-        return !cluster || cluster->tile_owner(tile) == cluster->rank();
+        return !cluster || cluster->share_owner(tile) == cluster->rank();
     };
     size_t my_tiles = 0;
     for (size_t i = 0; i < film.tile_count(); ++i)

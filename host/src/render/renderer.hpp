@@ -24,7 +24,7 @@ struct RenderOptions {
     const std::atomic<bool>* cancel = nullptr;
     double time_budget = 0; // > 0: render passes until this many seconds are spent
     bool debug_nan = false; // print every kept report of a non-finite sample
-    // A distributed render: every rank renders its own tiles of every pass (Cluster::tile_owner)
+    // A distributed render: every rank renders its own tiles of every pass (Cluster::share_owner)
     // and the result is whole at rank 0 alone. Null or one rank: this process renders it all.
     Cluster* cluster = nullptr;
     // Whether RenderResult::variance is used. Only a distributed render with splats heeds it:
