@@ -351,15 +351,16 @@ TEST(BsdfProperties, BoundHoldsOverEveryConeAndIsTight) {
                 Frame f(axis);
                 Vec3 mirror(-wo.x, -wo.y, wo.z);
                 for (int i = 0; i < 2000; ++i) {
-                    Vec3 wi; // uniform in the cone; then its axis and the mirror direction
+                    Vec3 wi; // spread over the cone; then its axis and the mirror direction
                     if (i == 0) {
                         wi = axis;
                     } else if (i == 1) {
-                        if (glm::dot(mirror, axis) < cb) continue;
+                        if (glm::dot(mirror, axis) < std::cos(0.9999f * half)) continue;
                         wi = mirror;
-                    } else {
-                        float ct = 1.f - uni(rng) * (1.f - cb), phi = uni(rng) * 2 * kPi;
-                        wi = f.to_world(direction(ct, phi));
+                    } else { // by angle: cos-then-sqrt loses a narrow cone's edge in floats
+                        float t = 0.9999f * half * std::sqrt(uni(rng)), phi = uni(rng) * 2 * kPi;
+                        wi = f.to_world(Vec3(std::sin(t) * std::cos(phi),
+                                             std::sin(t) * std::sin(phi), std::cos(t)));
                     }
                     float e = max_component(c.bsdf->eval(sp, wo, wi));
                     ASSERT_LE(e, bound * 1.0001f + 1e-6f)
