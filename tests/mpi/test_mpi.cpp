@@ -281,6 +281,25 @@ pid_t find_rank(int rank, const std::string& marker, double wait_s) {
     return 0;
 }
 
+// Waits until process `pid` has used `cpu_s` seconds of CPU (its setup done, under a sanitizer
+// or on a busy machine too); false after `wait_s` of waiting or once it is gone.
+bool wait_for_cpu(pid_t pid, double cpu_s, double wait_s) {
+    auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < wait_s) {
+        std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
+        size_t close = stat.rfind(')');
+        if (close == std::string::npos) return false;
+        std::istringstream in(stat.substr(close + 2));
+        std::string field;
+        double ticks = 0;
+        for (int i = 3; i <= 15 && in >> field; ++i) // utime and stime are fields 14 and 15
+            if (i >= 14) ticks += std::stod(field);
+        if (ticks / double(sysconf(_SC_CLK_TCK)) >= cpu_s) return true;
+        usleep(50000);
+    }
+    return false;
+}
+
 // Starts `cmd` in the background with its output into `log`; returns the shell's PID.
 pid_t start(const std::string& cmd, const std::string& log) {
     pid_t pid = fork();
@@ -381,7 +400,12 @@ TEST(Faults, InterruptingMpirunWritesThePartialImageAsOneProcessDoes) {
     LongRender r("interrupted");
     pid_t mpi = start(r.command(2), r.log);
     ASSERT_GT(find_rank(1, r.marker, 30), 0) << read_file(r.log);
-    usleep(1500000);
+    pid_t root = find_rank(0, r.marker, 30);
+    ASSERT_GT(root, 0) << read_file(r.log);
+    // rendering: a set-up interrupted writes no partial image (an ASan build on a busy machine
+    // took longer than the 1.5 s this test used to wait)
+    ASSERT_TRUE(wait_for_cpu(root, 3.0, 60)) << read_file(r.log);
+    usleep(500000);
     kill(mpi, SIGINT); // Ctrl-C: mpirun sends SIGTERM to every rank
     double seconds = 0;
     int code = wait_exit(mpi, seconds);
