@@ -121,6 +121,8 @@ class InstantRadiosity final : public Integrator {
         if (lightcuts_) {
             tree_ = LightTree(host_, vpls_, 2.f * radius, seed_, find_tree_lights());
             host_.report_stat("lightcuts_lights_in_tree", double(tree_lights_.size()));
+            // their light is the cut's now, not direct_rest's
+            if (!tree_lights_.empty()) point_emitters_.clear();
             host_.report_stat("lightcuts_tree_nodes", double(tree_.size()));
             host_.report_stat("lightcuts_tree_bytes", double(tree_.bytes()));
             host_.report_stat("lightcuts_tree_depth", double(tree_.depth()));
@@ -584,8 +586,7 @@ class InstantRadiosity final : public Integrator {
     // the host's pick, its pmf taken out again); the infinite ones by one sample.
     Color direct_rest(const gl_hit& hit, Vec3 wo, gl_sampler& smp, const Toward* toward) const {
         Color L(0.f);
-        // with lightcuts the point-like emitters are in the tree
-        for (const auto& [emitter, u_pick] : tree_lights_.empty() ? point_emitters_ : kNone) {
+        for (const auto& [emitter, u_pick] : point_emitters_) {
             gl_emitter_sample ls;
             if (!host_.sample_emitter(point_of(hit), u_pick, Vec2(0.5f), ls) ||
                 ls.emitter != emitter || !(ls.pdf > 0.f))
@@ -680,7 +681,6 @@ class InstantRadiosity final : public Integrator {
          infinite_emitters_ = false;
     std::vector<std::pair<int32_t, float>> point_emitters_; // direct=vpl: (emitter, its pick)
     std::vector<std::pair<int32_t, float>> tree_lights_;    // lightcuts: the same, in the tree
-    inline static const std::vector<std::pair<int32_t, float>> kNone{};
     float cut_error_ = 0.02f;
     uint32_t max_cut_ = 1000;
     LightTree tree_;

@@ -63,7 +63,8 @@ namespace {
          "0.02",                                                                                   \
          0,                                                                                        \
          10,                                                                                       \
-         "gather=lightcuts: the error a point's cut keeps to, relative to the point's light (each " \
+         "gather=lightcuts: the error a point's cut keeps to, relative to the point's light "      \
+         "(each "                                                                                  \
          "node's bound at most a third of it); above 1, a cruder cut for speed."},                 \
         {"max_cut", GL_PARAM_INT, "4000", 1, 1e8, "gather=lightcuts: most nodes in one cut."},     \
         GILAB_ISM_PARAMS, GILAB_SHADOW_MAP_PARAMS, {                                               \

@@ -2,8 +2,9 @@
 // Lambertian VPLs (positions in a box, normals in a cone, summed luminance) and name one of them
 // as its representative; a receiver sums a cut through the tree, each node standing in for its
 // cluster by its representative's light, and refines the nodes whose error bound is above a
-// fraction of the total. VPLs on other BSDFs have no cheap bound on the light they send and are
-// gathered one by one beside the cut.
+// fraction of the total. Point-like real emitters are leaves too (light on every side). VPLs on
+// other BSDFs have no cheap bound on the light they send and are gathered one by one beside the
+// cut.
 //
 // The representative of a node is drawn at build time from its children's with probability
 // proportional to luminance, and the node's estimate is its representative's term scaled by
@@ -359,10 +360,7 @@ inline float cluster_bound(const LightNode& n, const CutReceiver& r) {
     if (n.half_angle < 0.5f * kPi) {
         box_to_local(Frame(n.axis_s, n.axis_t, n.axis), -c, half, lc, lh);
         float cos_t = box_cos_max(lc, lh);
-        if (cos_t < n.cos_half) {
-            float sin_t = std::sqrt(std::max(0.f, 1.f - cos_t * cos_t));
-            cos_y = std::max(0.f, cos_t * n.cos_half + sin_t * n.sin_half);
-        }
+        cos_y = cos_bound(cos_t, sin_of(cos_t), n.cos_half, n.sin_half);
     }
     if (cos_y == 0.f) return 0.f;
     if (!n.lights) d2 = std::max(d2, r.min_dist2); // real lights are not clamped

@@ -140,13 +140,12 @@ TEST(Lightcuts, PointLightsJoinTheTree) {
                "</transform><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"" + rgb +
                "\"/></bsdf></shape>";
     };
-    std::string room =
-        wall(R"(<rotate x="1" angle="-90"/><translate y="-1"/>)", "0.7, 0.7, 0.7") +
-        wall(R"(<rotate x="1" angle="90"/><translate y="1"/>)", "0.7, 0.7, 0.7") +
-        wall(R"(<translate z="-1"/>)", "0.7, 0.7, 0.7") +
-        wall(R"(<rotate x="1" angle="180"/><translate z="1"/>)", "0.7, 0.7, 0.7") +
-        wall(R"(<rotate y="1" angle="90"/><translate x="-1"/>)", "0.6, 0.1, 0.1") +
-        wall(R"(<rotate y="1" angle="-90"/><translate x="1"/>)", "0.1, 0.5, 0.1");
+    std::string room = wall(R"(<rotate x="1" angle="-90"/><translate y="-1"/>)", "0.7, 0.7, 0.7") +
+                       wall(R"(<rotate x="1" angle="90"/><translate y="1"/>)", "0.7, 0.7, 0.7") +
+                       wall(R"(<translate z="-1"/>)", "0.7, 0.7, 0.7") +
+                       wall(R"(<rotate x="1" angle="180"/><translate z="1"/>)", "0.7, 0.7, 0.7") +
+                       wall(R"(<rotate y="1" angle="90"/><translate x="-1"/>)", "0.6, 0.1, 0.1") +
+                       wall(R"(<rotate y="1" angle="-90"/><translate x="1"/>)", "0.1, 0.5, 0.1");
     auto render = [&](const std::string& params) {
         std::string xml = R"(<scene version="3.0.0"><integrator type="ir">)" + params +
                           R"(</integrator><sensor type="perspective"><float name="fov" value="80"/>
@@ -161,7 +160,8 @@ TEST(Lightcuts, PointLightsJoinTheTree) {
     RenderResult full = render(common + R"(<string name="direct" value="vpl"/>)");
     for (const char* direct : {"sample", "vpl"}) {
         RenderResult cut = render(common + R"(<string name="gather" value="lightcuts"/>
-            <string name="direct" value=")" + direct + "\"/>");
+            <string name="direct" value=")" +
+                                  direct + "\"/>");
         CutError e = cut_error(cut.image, full.image, 0.02);
         std::printf("49 point-like emitters in the tree (direct=%s): mean cut %.0f of %.0f VPLs "
                     "and lights; %.2f %% of pixels within 2 %%, mean relative error %.4f\n",
