@@ -67,6 +67,7 @@ class InstantRadiosity final : public Integrator {
             trace_.min_vpls = uint32_t(n > 0 ? n : host_.spp());
             trace_.prune = p.get_bool("prune");
             trace_.roulette_first = true;
+            trace_.halton = p.get_bool("quasi_random");
             clamping_ = float(p.get_float("clamping"));
             per_vpl_clamp_ = true;
             gather_once_ = true;
@@ -173,10 +174,19 @@ class InstantRadiosity final : public Integrator {
             host_.sampler_start(smp, x, y, s);
             return px + host_.next_2d(smp);
         }
-        host_.sampler_start(smp, x, y, k);
         tally.subset = k;
         tally.subsets = pixel_samples_;
-        return px + (pixel_samples_ == 1 ? Vec2(0.5f) : host_.next_2d(smp));
+        if (pixel_samples_ == 1) {
+            host_.sampler_start(smp, x, y, k);
+            return px + Vec2(0.5f);
+        }
+        // the pixel's samples stratified, as a scrambled (0,2)-sequence whose keys come from
+        // the host's sampler: edges see an even spread of sub-pixel positions, not clumps
+        host_.sampler_start(smp, x, y, pixel_samples_);
+        Vec2 a = host_.next_2d(smp), b = host_.next_2d(smp);
+        uint32_t key_x = scramble_key(a.x, a.y), key_y = scramble_key(b.x, b.y);
+        host_.sampler_start(smp, x, y, k);
+        return px + scrambled_sobol_2d(k, key_x, key_y);
     }
 
     // Receivers whose VPL sums the tile-wide shadow-map gather adds later, with the path

@@ -43,7 +43,7 @@ namespace {
          "false",                                                                                  \
          0,                                                                                        \
          1,                                                                                        \
-         "Halton light paths (as Keller used) instead of independent ones."},                      \
+         "Scrambled Halton light paths (Keller used Halton points) instead of independent ones."}, \
         {"visibility",                                                                             \
          GL_PARAM_STRING,                                                                          \
          "ray",                                                                                    \
@@ -102,8 +102,8 @@ const gl_param_def kClampedParams[] = {
     GILAB_DIRECT_PARAM("sample"),
 };
 
-// Mitsuba 0.6's `vpl`: its sample count is the number of VPLs (emitter VPLs included, pruned
-// as Mitsuba prunes), each VPL is clamped at its own distance, each pixel is gathered once.
+// Mitsuba 0.6's `vpl`: its sample count is the number of VPLs (emitter VPLs included), each
+// VPL is clamped at its own distance, each pixel is gathered once.
 const gl_param_def kMitsubaParams[] = {
     {"max_depth", GL_PARAM_INT, "5", -1, 1e9,
      "Longest path, in segments, as Mitsuba 0.6's maxDepth."},
@@ -116,12 +116,17 @@ const gl_param_def kMitsubaParams[] = {
      "VPLs: light paths are traced until they leave this many; 0: the scene's sample count, as "
      "Mitsuba 0.6 does."},
     GILAB_DIRECT_PARAM("vpl"),
-    {"prune", GL_PARAM_BOOL, "true", 0, 1,
-     "Mitsuba 0.6's pruning: keep a VPL with probability (k + 1) / 51, k of 50 random camera "
-     "points seeing it, its intensity divided by that."},
+    {"prune", GL_PARAM_BOOL, "false", 0, 1,
+     "Mitsuba 0.6's pruning (which it always does): keep a VPL with probability (k + 1) / 51, k "
+     "of 50 random camera points seeing it, its intensity divided by that. Off by default: its "
+     "heavy VPLs cost more error than its budget saves where the camera sees most of the scene."},
+    {"quasi_random", GL_PARAM_BOOL, "true", 0, 1,
+     "Light paths from a scrambled Halton sequence (Mitsuba 0.6 takes them from an unscrambled "
+     "one); false: independent paths."},
     {"pixel_samples", GL_PARAM_INT, "16", 1, 4096,
-     "Camera samples per pixel, which divide the VPLs between them (each VPL is gathered once "
-     "per pixel, by one of them): antialiasing, as Mitsuba 0.6 jitters the camera per VPL."},
+     "Camera samples per pixel, stratified, which divide the VPLs between them (each VPL is "
+     "gathered once per pixel, by one of them): antialiasing, as Mitsuba 0.6 jitters the camera "
+     "per VPL."},
     {"visibility", GL_PARAM_STRING, "ray", 0, 0, "ray, shadowmap or ism."},
     GILAB_ISM_PARAMS,
     {"shadow_bias", GL_PARAM_FLOAT, "0.01", 0, 1,

@@ -8,20 +8,13 @@
 
 #include "vpl.hpp"
 
+#include <gilab/low_discrepancy.hpp>
 #include <gilab/sampling.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 namespace gilab::vpl {
-
-// The second dimension of the Sobol sequence (the first is the base-2 radical inverse).
-inline float sobol2(uint32_t n) {
-    uint32_t r = 0;
-    for (uint32_t v = 1u << 31; n != 0; n >>= 1, v ^= v >> 1)
-        if (n & 1) r ^= v;
-    return float(r) * 0x1p-32f;
-}
 
 // Squared clamping distance of every VPL, for relative clamping `clamping` (0: none).
 inline void set_clamp_distances(const Host& host, std::vector<Vpl>& vpls, float clamping,

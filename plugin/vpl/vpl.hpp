@@ -8,6 +8,7 @@
 // in importance mode (gather.hpp).
 #pragma once
 
+#include <gilab/low_discrepancy.hpp>
 #include <gilab/plugin.hpp>
 
 #include <memory>
@@ -73,30 +74,19 @@ inline void add_vpls(const Host& host, const gl_hit& hit, Vec3 wl, Color flux, i
     }
 }
 
-// Radical inverse in base b, for Halton light paths.
-inline float radical_inverse(uint32_t base, uint64_t i) {
-    double inv = 1.0 / base, f = inv, r = 0.0;
-    while (i > 0) {
-        r += f * double(i % base);
-        i /= base;
-        f *= inv;
-    }
-    return float(std::min(r, 0.99999994));
-}
-
-// Dimension d of light path i: independent (host sampler) or Halton with a per-dimension
-// Cranley-Patterson rotation from the host sampler, so different seeds give different sets.
+// Dimension d of light path i: independent (host sampler), or scrambled Halton for the first
+// kHaltonDimensions dimensions (its key from the seeds, so a seed is one point set) and
+// independent after them.
 class PathSampler {
   public:
-    PathSampler(const Host& host, uint32_t path, uint32_t seed, bool halton)
-        : host_(host), path_(path), halton_(halton) {
+    // halton_key: 0 for independent paths
+    PathSampler(const Host& host, uint32_t path, uint32_t seed, uint32_t halton_key)
+        : host_(host), path_(path), key_(halton_key) {
         host_.sampler_start(smp_, path, 0xffffffffu - seed, 0); // a row no pixel uses
     }
     float next() {
-        float r = host_.next_1d(smp_);
-        if (!halton_ || dim_ >= kPrimes) return r;
-        float h = radical_inverse(kPrime[dim_++], path_ + 1) + r;
-        return h >= 1.f ? h - 1.f : h;
+        if (key_ == 0 || dim_ >= kHaltonDimensions) return host_.next_1d(smp_);
+        return scrambled_halton(dim_++, path_, key_);
     }
     Vec2 next_2d() {
         float a = next();
@@ -104,13 +94,9 @@ class PathSampler {
     }
 
   private:
-    static constexpr int kPrimes = 16;
-    static constexpr uint32_t kPrime[kPrimes] = {2,  3,  5,  7,  11, 13, 17, 19,
-                                                 23, 29, 31, 37, 41, 43, 47, 53};
     const Host& host_;
     gl_sampler smp_;
-    uint32_t path_;
-    bool halton_;
+    uint32_t path_, key_;
     int dim_ = 0;
 };
 
@@ -135,15 +121,17 @@ struct TraceParams {
 };
 
 // The VPLs of light path i, their flux that of one path (the caller divides by the count).
-inline void trace_path(const Host& host, const TraceParams& tp, uint32_t i, std::vector<Vpl>& out) {
-    PathSampler ps(host, i, tp.seed, tp.halton);
+// halton_key: the scrambled Halton point set (0: independent paths).
+inline void trace_path(const Host& host, const TraceParams& tp, uint32_t halton_key, uint32_t i,
+                       std::vector<Vpl>& out) {
+    PathSampler ps(host, i, tp.seed, halton_key);
     gl_emitter_ray er;
     float u_pick = ps.next();
     Vec2 u_pos = ps.next_2d(), u_dir = ps.next_2d();
     if (!host.sample_emitter_ray(u_pick, u_pos, u_dir, er)) return;
     // pruning draws from a stream of its own (as Mitsuba's does), so the path's dimensions stay
     // those of its (quasi-random) sequence
-    PathSampler pr(host, i, tp.seed + 0x9e3779b9u, false);
+    PathSampler pr(host, i, tp.seed + 0x9e3779b9u, 0);
     auto keep = [&](size_t first) { // pruning, for the VPLs from `first` on
         if (!tp.prune) return;
         size_t kept = first;
@@ -230,6 +218,13 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp,
     if (tp.max_depth >= 0 && tp.max_depth < (tp.emitter_vpls ? 2 : 3))
         return {}; // no VPL is needed: direct light only, or not even that
     if (tp.min_vpls == 0 && tp.paths == 0) return {};
+    uint32_t halton_key = 0;
+    if (tp.halton) { // one point set per seed pair: a key from the host's sampler
+        gl_sampler s;
+        host.sampler_start(s, 0xfffffffeu, 0xffffffffu - tp.seed, 0);
+        float a = host.next_1d(s), b = host.next_1d(s);
+        halton_key = scramble_key(a, b) | 1u; // 0 means independent paths
+    }
     std::vector<std::vector<Vpl>> per_path;
     uint32_t paths = 0;
     size_t count = 0;
@@ -239,7 +234,7 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp,
         per_path.resize(size_t(begin) + n);
         host.parallel_for(n, [&](uint64_t b, uint64_t e) {
             for (uint64_t i = b; i < e; ++i)
-                trace_path(host, tp, uint32_t(begin + i), per_path[begin + i]);
+                trace_path(host, tp, halton_key, uint32_t(begin + i), per_path[begin + i]);
         });
         if (tp.min_vpls == 0) {
             paths = n;

@@ -86,12 +86,16 @@ TEST(Vpl, SampleCountIsTheNumberOfVpls) {
     }
 }
 
-// Without clamping, `vpl` (pruned or not, camera jittered over the VPLs) and `ir` with
-// direct=vpl are both unbiased estimates of the same max_depth-5 transport: their means over
-// independent renders agree.
+// Without clamping, `vpl` (its default: scrambled Halton light paths, no pruning; pruned as
+// Mitsuba prunes; independent paths) and `ir` with direct=vpl are all unbiased estimates of the
+// same max_depth-5 transport: their means over independent renders agree.
 TEST(Vpl, AgreesWithIrInEnergyWithoutClamping) {
     const int seeds = 10;
-    std::vector<double> ir, vpl, pruned;
+    const std::pair<const char*, const char*> variants[] = {
+        {"vpl", "vpl:max_depth=5,clamping=0"},
+        {"vpl, pruned", "vpl:max_depth=5,clamping=0,prune=true"},
+        {"vpl, independent paths", "vpl:max_depth=5,clamping=0,quasi_random=false"}};
+    std::vector<double> ir, v[3];
     for (int s = 0; s < seeds; ++s) {
         ir.push_back(
             mean(box("ir:max_depth=5,vpl_count=400,direct=vpl,seed=" + std::to_string(s), 16, 16, s)
@@ -99,24 +103,25 @@ TEST(Vpl, AgreesWithIrInEnergyWithoutClamping) {
         LoadOptions lo;
         lo.defines = {{"res", "16"}, {"spp", "1024"}};
         lo.seed = uint64_t(s);
-        lo.integrator = "vpl:max_depth=5,clamping=0,prune=false";
-        vpl.push_back(mean(render_file(scene_file("cornell-box.xml"), lo).image));
-        lo.integrator = "vpl:max_depth=5,clamping=0";
-        pruned.push_back(mean(render_file(scene_file("cornell-box.xml"), lo).image));
+        for (int k = 0; k < 3; ++k) {
+            lo.integrator = variants[k].second;
+            v[k].push_back(mean(render_file(scene_file("cornell-box.xml"), lo).image));
+        }
     }
     Spread a = spread(ir);
-    for (const auto& [name, v] : {std::pair{"vpl", vpl}, std::pair{"vpl, pruned", pruned}}) {
-        Spread b = spread(v);
+    for (int k = 0; k < 3; ++k) {
+        Spread b = spread(v[k]);
         double z = (b.mean - a.mean) / std::sqrt(a.var_of_mean + b.var_of_mean);
-        std::printf("%s, unclamped: mean %.5f against ir %.5f (z %.2f)\n", name, b.mean, a.mean, z);
-        EXPECT_LT(std::abs(z), 3.6) << name; // Welch's t, ~18 degrees of freedom: 0.2 %
+        std::printf("%s, unclamped: mean %.5f against ir %.5f (z %.2f)\n", variants[k].first,
+                    b.mean, a.mean, z);
+        EXPECT_LT(std::abs(z), 3.6) << variants[k].first; // Welch's t, ~18 d.o.f.: 0.2 %
     }
 }
 
 // peer-cbox at Mitsuba 0.6's parameters (1024 VPLs, clamping 0.1): the clamp removes what
 // Mitsuba's removes (5.1 % of the light outside the emitter's pixels, measured from its own
 // clamped and unclamped renders), and the error against the path reference is Mitsuba's
-// (relMSE 3.4e-3, measured; 2.6-4.0e-3 over four seeds here).
+// (relMSE 3.4e-3, measured; here 3.1e-3 at seed 0, 2.7-4.2e-3 over eight seeds, mean 3.3e-3).
 TEST(Vpl, PeerCboxAtMitsubasParametersHasMitsubasError) {
     std::string dir = shared_dir() + "/scenes/peer-cbox/";
     if (!std::filesystem::exists(dir + "cbox.xml")) GTEST_SKIP() << "../shared/scenes is absent";

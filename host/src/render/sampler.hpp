@@ -5,6 +5,7 @@
 #include "render/scene.hpp"
 
 #include <gilab/gilab_api.h>
+#include <gilab/hash.hpp>
 
 namespace gilab {
 
@@ -23,14 +24,6 @@ class Sampler {
     uint64_t seed_;
 };
 
-inline uint64_t mix64(uint64_t x) { // splitmix64 finalizer
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ull;
-    x ^= x >> 27;
-    x *= 0x94d049bb133111ebull;
-    x ^= x >> 31;
-    return x;
-}
 // Permutation of [0, n) keyed by `key` (Kensler 2013, "Correlated Multi-Jittered Sampling").
 uint32_t permute(uint32_t i, uint32_t n, uint32_t key);
 
