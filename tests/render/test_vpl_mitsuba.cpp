@@ -87,19 +87,20 @@ TEST(Vpl, SampleCountIsTheNumberOfVpls) {
 }
 
 // Without clamping, `vpl` (its default: scrambled Halton light paths, no pruning; pruned as
-// Mitsuba prunes; independent paths) and `ir` with direct=vpl are all unbiased estimates of the
-// same max_depth-5 transport: their means over independent renders agree.
+// Mitsuba prunes; independent paths) and `ir` with direct=vpl (independent or scrambled Halton
+// paths) are all unbiased estimates of the same max_depth-5 transport: their means over
+// independent renders agree.
 TEST(Vpl, AgreesWithIrInEnergyWithoutClamping) {
     const int seeds = 10;
     const std::pair<const char*, const char*> variants[] = {
         {"vpl", "vpl:max_depth=5,clamping=0"},
         {"vpl, pruned", "vpl:max_depth=5,clamping=0,prune=true"},
         {"vpl, independent paths", "vpl:max_depth=5,clamping=0,quasi_random=false"}};
-    std::vector<double> ir, v[3];
+    std::vector<double> ir, ir_quasi, v[3];
     for (int s = 0; s < seeds; ++s) {
-        ir.push_back(
-            mean(box("ir:max_depth=5,vpl_count=400,direct=vpl,seed=" + std::to_string(s), 16, 16, s)
-                     .image));
+        std::string ir_config = "ir:max_depth=5,vpl_count=400,direct=vpl,seed=" + std::to_string(s);
+        ir.push_back(mean(box(ir_config, 16, 16, s).image));
+        ir_quasi.push_back(mean(box(ir_config + ",quasi_random=true", 16, 16, s).image));
         LoadOptions lo;
         lo.defines = {{"res", "16"}, {"spp", "1024"}};
         lo.seed = uint64_t(s);
@@ -109,13 +110,15 @@ TEST(Vpl, AgreesWithIrInEnergyWithoutClamping) {
         }
     }
     Spread a = spread(ir);
-    for (int k = 0; k < 3; ++k) {
-        Spread b = spread(v[k]);
+    auto agree = [&](const char* name, const std::vector<double>& other) {
+        Spread b = spread(other);
         double z = (b.mean - a.mean) / std::sqrt(a.var_of_mean + b.var_of_mean);
-        std::printf("%s, unclamped: mean %.5f against ir %.5f (z %.2f)\n", variants[k].first,
-                    b.mean, a.mean, z);
-        EXPECT_LT(std::abs(z), 3.6) << variants[k].first; // Welch's t, ~18 d.o.f.: 0.2 %
-    }
+        std::printf("%s, unclamped: mean %.5f against ir %.5f (z %.2f)\n", name, b.mean, a.mean, z);
+        EXPECT_LT(std::abs(z), 3.6) << name; // Welch's t, ~18 d.o.f.: 0.2 %
+    };
+    for (int k = 0; k < 3; ++k)
+        agree(variants[k].first, v[k]);
+    agree("ir, scrambled Halton paths", ir_quasi);
 }
 
 // peer-cbox at Mitsuba 0.6's parameters (1024 VPLs, clamping 0.1): the clamp removes what
