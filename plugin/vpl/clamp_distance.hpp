@@ -28,7 +28,7 @@ inline void set_clamp_distances(const Host& host, std::vector<Vpl>& vpls, float 
             Frame frame(v.n);
             float near = kInfinity, far = -kInfinity;
             for (uint32_t i = 0; i < 250; ++i) {
-                Vec2 u(radical_inverse(2, i), sobol2(i));
+                Vec2 u = scrambled_sobol_2d(i, 0, 0); // unscrambled
                 Vec3 dir = frame.to_world(square_to_cosine_hemisphere(u));
                 Ray ray{offset_ray_origin(v.p, v.p_error, v.n, dir), dir, 0.f, kInfinity};
                 float travelled = 0.f;

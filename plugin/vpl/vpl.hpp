@@ -12,6 +12,7 @@
 #include <gilab/plugin.hpp>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace gilab::vpl {
@@ -79,14 +80,14 @@ inline void add_vpls(const Host& host, const gl_hit& hit, Vec3 wl, Color flux, i
 // independent after them.
 class PathSampler {
   public:
-    // halton_key: 0 for independent paths
-    PathSampler(const Host& host, uint32_t path, uint32_t seed, uint32_t halton_key)
-        : host_(host), path_(path), key_(halton_key) {
+    // halton: null for independent paths
+    PathSampler(const Host& host, uint32_t path, uint32_t seed, const ScrambledHalton* halton)
+        : host_(host), path_(path), halton_(halton) {
         host_.sampler_start(smp_, path, 0xffffffffu - seed, 0); // a row no pixel uses
     }
     float next() {
-        if (key_ == 0 || dim_ >= kHaltonDimensions) return host_.next_1d(smp_);
-        return scrambled_halton(dim_++, path_, key_);
+        if (!halton_ || dim_ >= kHaltonDimensions) return host_.next_1d(smp_);
+        return (*halton_)(dim_++, path_);
     }
     Vec2 next_2d() {
         float a = next();
@@ -96,7 +97,8 @@ class PathSampler {
   private:
     const Host& host_;
     gl_sampler smp_;
-    uint32_t path_, key_;
+    uint32_t path_;
+    const ScrambledHalton* halton_;
     int dim_ = 0;
 };
 
@@ -121,17 +123,17 @@ struct TraceParams {
 };
 
 // The VPLs of light path i, their flux that of one path (the caller divides by the count).
-// halton_key: the scrambled Halton point set (0: independent paths).
-inline void trace_path(const Host& host, const TraceParams& tp, uint32_t halton_key, uint32_t i,
-                       std::vector<Vpl>& out) {
-    PathSampler ps(host, i, tp.seed, halton_key);
+// halton: the scrambled Halton point set (null: independent paths).
+inline void trace_path(const Host& host, const TraceParams& tp, const ScrambledHalton* halton,
+                       uint32_t i, std::vector<Vpl>& out) {
+    PathSampler ps(host, i, tp.seed, halton);
     gl_emitter_ray er;
     float u_pick = ps.next();
     Vec2 u_pos = ps.next_2d(), u_dir = ps.next_2d();
     if (!host.sample_emitter_ray(u_pick, u_pos, u_dir, er)) return;
     // pruning draws from a stream of its own (as Mitsuba's does), so the path's dimensions stay
     // those of its (quasi-random) sequence
-    PathSampler pr(host, i, tp.seed + 0x9e3779b9u, 0);
+    PathSampler pr(host, i, tp.seed + 0x9e3779b9u, nullptr);
     auto keep = [&](size_t first) { // pruning, for the VPLs from `first` on
         if (!tp.prune) return;
         size_t kept = first;
@@ -218,12 +220,12 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp,
     if (tp.max_depth >= 0 && tp.max_depth < (tp.emitter_vpls ? 2 : 3))
         return {}; // no VPL is needed: direct light only, or not even that
     if (tp.min_vpls == 0 && tp.paths == 0) return {};
-    uint32_t halton_key = 0;
+    std::optional<ScrambledHalton> halton;
     if (tp.halton) { // one point set per seed pair: a key from the host's sampler
         gl_sampler s;
         host.sampler_start(s, 0xfffffffeu, 0xffffffffu - tp.seed, 0);
         float a = host.next_1d(s), b = host.next_1d(s);
-        halton_key = scramble_key(a, b) | 1u; // 0 means independent paths
+        halton.emplace(scramble_key(a, b));
     }
     std::vector<std::vector<Vpl>> per_path;
     uint32_t paths = 0;
@@ -234,7 +236,8 @@ inline std::vector<Vpl> trace_vpls(const Host& host, const TraceParams& tp,
         per_path.resize(size_t(begin) + n);
         host.parallel_for(n, [&](uint64_t b, uint64_t e) {
             for (uint64_t i = b; i < e; ++i)
-                trace_path(host, tp, halton_key, uint32_t(begin + i), per_path[begin + i]);
+                trace_path(host, tp, halton ? &*halton : nullptr, uint32_t(begin + i),
+                           per_path[begin + i]);
         });
         if (tp.min_vpls == 0) {
             paths = n;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
 #include <vector>
 
 using namespace gilab;
@@ -19,17 +20,19 @@ constexpr uint32_t kKeys[] = {1u, 0x9e3779b9u, 0xdeadbeefu, 0x12345678u, 0xfffff
 // interval of width b^-k (a digit permutation is a bijection of each digit); the float is the
 // point rounded down.
 TEST(LowDiscrepancy, ScrambledHaltonKeepsItsStrata) {
-    for (uint32_t key : kKeys)
+    for (uint32_t key : kKeys) {
+        ScrambledHalton halton(key);
         for (int dim = 0; dim < kHaltonDimensions; ++dim) {
             uint32_t b = kHaltonPrimes[dim];
             uint32_t n = b;
-            while (n * b <= 4096) n *= b;
+            while (n * b <= 4096)
+                n *= b;
             for (uint32_t block = 0; block < 2; ++block) {
                 std::vector<int> seen(n, 0);
                 for (uint32_t i = 0; i < n; ++i) {
                     uint64_t index = uint64_t(block) * n + i;
-                    double u = scrambled_halton_exact(dim, index, key);
-                    float f = scrambled_halton(dim, index, key);
+                    double u = halton.exact(dim, index);
+                    float f = halton(dim, index);
                     ASSERT_TRUE(u >= 0.0 && u < 1.0) << u;
                     ASSERT_TRUE(f >= 0.f && f < 1.f && double(f) <= u && u - double(f) < 1e-7);
                     // + 1e-9: a point on a boundary (its later digits all permuted to 0) may be
@@ -41,22 +44,30 @@ TEST(LowDiscrepancy, ScrambledHaltonKeepsItsStrata) {
                                           << " of " << n << ", block " << block;
             }
         }
+    }
 }
 
 // Over keys, one point of a dimension is uniform, and two dimensions' points are jointly
 // uniform: the scrambles of different dimensions are independent (chi-square, 1 %).
 TEST(LowDiscrepancy, ScrambledHaltonKeysGiveIndependentSets) {
     constexpr int kBins = 16, kDraws = 40000;
-    for (auto [d0, d1, i] : {std::tuple{0, 1, 0u}, std::tuple{3, 4, 7u}, std::tuple{0, 15, 100u}}) {
-        std::vector<double> joint(kBins * kBins, 0.0);
-        for (uint32_t k = 0; k < kDraws; ++k) {
-            uint32_t key = hash_u32(k * 2654435761u + 17u) | 1u;
-            float a = scrambled_halton(d0, i, key), b = scrambled_halton(d1, i, key);
-            joint[size_t(a * kBins) * kBins + size_t(b * kBins)] += 1;
+    const std::tuple<int, int, uint32_t> cases[] = {{0, 1, 0u}, {3, 4, 7u}, {0, 15, 100u}};
+    std::vector<double> joint[3];
+    for (auto& j : joint)
+        j.assign(kBins * kBins, 0.0);
+    for (uint32_t k = 0; k < kDraws; ++k) {
+        ScrambledHalton halton(hash_u32(k * 2654435761u + 17u));
+        for (int c = 0; c < 3; ++c) {
+            auto [d0, d1, i] = cases[c];
+            float a = halton(d0, i), b = halton(d1, i);
+            joint[c][size_t(a * kBins) * kBins + size_t(b * kBins)] += 1;
         }
-        std::vector<double> expected(joint.size(), double(kDraws) / double(joint.size()));
-        Chi2Result r = chi2_test(joint, expected);
-        EXPECT_GT(r.p_value, 0.01) << "dims " << d0 << ", " << d1 << ": " << r.summary();
+    }
+    std::vector<double> expected(kBins * kBins, double(kDraws) / double(kBins * kBins));
+    for (int c = 0; c < 3; ++c) {
+        Chi2Result r = chi2_test(joint[c], expected);
+        EXPECT_GT(r.p_value, 0.01) << "dims " << std::get<0>(cases[c]) << ", "
+                                   << std::get<1>(cases[c]) << ": " << r.summary();
     }
 }
 

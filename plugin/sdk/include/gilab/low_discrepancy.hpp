@@ -1,5 +1,5 @@
 // Low-discrepancy sequences for plugins that choose their own sample points (light paths, rays
-// from a VPL): the radical inverse, the second Sobol dimension, and Halton points whose digits
+// from a VPL, sub-pixel positions): a scrambled (0,2)-sequence, and Halton points whose digits
 // are randomly permuted per seed, so that independent seeds give independent point sets that
 // keep the sequence's stratification.
 #pragma once
@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace gilab {
 
@@ -20,17 +21,6 @@ inline constexpr int kHaltonDimensions = int(sizeof kHaltonPrimes / sizeof kHalt
 // A scrambling key from two uniform draws (of a sampler the caller seeds).
 inline uint32_t scramble_key(float a, float b) {
     return hash_u32(uint32_t(a * 0x1p24f) ^ hash_u32(uint32_t(b * 0x1p24f) + 0x2545f491u));
-}
-
-// Radical inverse of i in base b: i's base-b digits mirrored about the point.
-inline float radical_inverse(uint32_t base, uint64_t i) {
-    double inv = 1.0 / base, f = inv, r = 0.0;
-    while (i > 0) {
-        r += f * double(i % base);
-        i /= base;
-        f *= inv;
-    }
-    return float(std::min(r, 0.99999994));
 }
 
 // The first two dimensions of the Sobol sequence as 32-bit fractions: the base-2 radical
@@ -48,10 +38,7 @@ inline uint32_t sobol2_bits(uint32_t n) {
         if (n & 1) r ^= v;
     return r;
 }
-inline float bits_to_unit(uint32_t bits) {
-    return std::min(float(bits >> 8) * 0x1p-24f, 0.99999994f);
-}
-inline float sobol2(uint32_t n) { return bits_to_unit(sobol2_bits(n)); }
+inline float bits_to_unit(uint32_t bits) { return float(bits >> 8) * 0x1p-24f; } // < 1
 
 // Point k of the (0,2)-sequence (Sobol's first two dimensions), each coordinate's bits XORed
 // with a key (Kollig and Keller's random digit scrambling): the first 2^m points of any keys
@@ -60,34 +47,58 @@ inline Vec2 scrambled_sobol_2d(uint32_t k, uint32_t key_x, uint32_t key_y) {
     return {bits_to_unit(sobol1_bits(k) ^ key_x), bits_to_unit(sobol2_bits(k) ^ key_y)};
 }
 
-// Point i of Halton dimension `dim` (0 <= dim < kHaltonDimensions) with each digit position's
-// values permuted by a permutation drawn from (key, dim, position). Any b^k consecutive points
-// from a multiple of b^k still fall one in each interval of width b^-k, and digits beyond i's
-// own are permuted zeros, which fill each interval at random. A fixed key is one point set;
-// the cost is a shuffle of b values per digit, for 25 bits of digits. In double, so that the
-// strata hold exactly; scrambled_halton rounds it down to a float.
-inline double scrambled_halton_exact(int dim, uint64_t i, uint32_t key) {
-    const uint32_t b = kHaltonPrimes[dim];
-    uint8_t perm[96];
-    double inv = 1.0 / b, f = inv, r = 0.0;
-    uint32_t dim_key = hash_u32(key ^ hash_u32(uint32_t(dim) + 0x9e3779b9u));
-    for (int digit = 0; f > 0x1p-25; ++digit, f *= inv) {
-        for (uint32_t k = 0; k < b; ++k) perm[k] = uint8_t(k);
-        uint32_t h = hash_u32(dim_key + uint32_t(digit) * 0x632be5abu);
-        for (uint32_t k = b - 1; k > 0; --k) { // Fisher-Yates, one hash per step
-            h = hash_u32(h + k);
-            std::swap(perm[k], perm[h % (k + 1)]);
+// Halton points whose digits are permuted, one permutation per digit position and dimension,
+// all drawn from a key: any b^k consecutive points from a multiple of b^k still fall one in
+// each interval of width b^-k, and the digits beyond i's own are permuted zeros, which fill each
+// interval at random. A key is one point set. The permutations (25 bits of digits in each of
+// the kHaltonDimensions dimensions, about 6 KB) are drawn once, at construction.
+class ScrambledHalton {
+  public:
+    explicit ScrambledHalton(uint32_t key) {
+        for (int dim = 0; dim < kHaltonDimensions; ++dim) {
+            const uint32_t b = kHaltonPrimes[dim];
+            first_[dim] = uint32_t(perms_.size());
+            uint32_t dim_key = hash_u32(key ^ hash_u32(uint32_t(dim) + 0x9e3779b9u));
+            int digits = 0;
+            for (double f = 1.0 / b; f > 0x1p-25; f /= b)
+                ++digits;
+            digits_[dim] = uint8_t(digits);
+            for (int digit = 0; digit < digits; ++digit) {
+                size_t at = perms_.size();
+                for (uint32_t k = 0; k < b; ++k)
+                    perms_.push_back(uint8_t(k));
+                uint32_t h = hash_u32(dim_key + uint32_t(digit) * 0x632be5abu);
+                for (uint32_t k = b - 1; k > 0; --k) { // Fisher-Yates, one hash per step
+                    h = hash_u32(h + k);
+                    std::swap(perms_[at + k], perms_[at + h % (k + 1)]);
+                }
+            }
         }
-        r += f * double(perm[i % b]);
-        i /= b;
     }
-    return r;
-}
-inline float scrambled_halton(int dim, uint64_t i, uint32_t key) {
-    double r = scrambled_halton_exact(dim, i, key);
-    float u = float(r);
-    if (double(u) > r) u = std::nextafter(u, 0.f); // rounded down: within the point's stratum
-    return std::min(u, 0.99999994f);
-}
+    // Point i of dimension `dim` (0 <= dim < kHaltonDimensions), in double, so that the strata
+    // hold exactly.
+    double exact(int dim, uint64_t i) const {
+        const uint32_t b = kHaltonPrimes[dim];
+        const uint8_t* perm = &perms_[first_[dim]];
+        double inv = 1.0 / b, f = inv, r = 0.0;
+        for (int digit = 0; digit < digits_[dim]; ++digit, f *= inv, perm += b) {
+            r += f * double(perm[i % b]);
+            i /= b;
+        }
+        return r;
+    }
+    // The point rounded down to a float, so that it stays within its stratum.
+    float operator()(int dim, uint64_t i) const {
+        double r = exact(dim, i);
+        float u = float(r);
+        if (double(u) > r) u = std::nextafter(u, 0.f);
+        return std::min(u, 0.99999994f);
+    }
+
+  private:
+    std::vector<uint8_t> perms_;
+    uint32_t first_[kHaltonDimensions] = {};
+    uint8_t digits_[kHaltonDimensions] = {};
+};
 
 } // namespace gilab
