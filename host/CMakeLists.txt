@@ -19,6 +19,11 @@ set_target_properties(gilab_image_io PROPERTIES OUTPUT_NAME gilab-image-io
 if(NOT GILAB_SANITIZE AND NOT GILAB_FUZZ) # sanitizer runtimes come from the executable
   target_link_options(gilab_image_io PRIVATE -Wl,--no-undefined)
 endif()
+# The module's libraries, dependencies before their users, for the loader to open one by one
+# (io/image_io.cpp says why).
+add_custom_command(TARGET gilab_image_io POST_BUILD
+  COMMAND sh ${CMAKE_SOURCE_DIR}/tools/load-order.sh $<TARGET_FILE:gilab_image_io>
+  VERBATIM)
 
 # Everything but the CLI, so that tests and benchmarks use the very same host.
 add_library(gilab_host STATIC ${GILAB_HOST_SOURCES})
@@ -52,4 +57,5 @@ set_target_properties(gilab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_D
 configure_file(ocio/config.ocio ${CMAKE_BINARY_DIR}/ocio/config.ocio COPYONLY)
 install(TARGETS gilab RUNTIME DESTINATION bin)
 install(TARGETS gilab_image_io LIBRARY DESTINATION lib/gilab)
+install(FILES $<TARGET_FILE:gilab_image_io>.load-order DESTINATION lib/gilab)
 install(FILES ocio/config.ocio DESTINATION share/gilab/ocio)

@@ -185,7 +185,9 @@ bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, V
             out.weight = to_gl_color(le / out.pdf);
             return true;
         }
-        gl_point at = sample_shape_point(s, u, u_rest, &uv);
+        // The point's texture coordinates only for a textured emitter.
+        uv = {0.f, 0.f};
+        gl_point at = sample_shape_point(s, u, u_rest, e.radiance_texture ? &uv : nullptr);
         Vec3 d = to_vec(at.p) - p_ref;
         float dist2 = glm::dot(d, d);
         if (!(dist2 > 0.f)) return false;

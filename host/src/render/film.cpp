@@ -92,11 +92,15 @@ void Film::add(Block& b, float fx, float fy, Color v) {
         return;
     }
     const FilterDesc& f = desc_.filter;
-    int px0 = int(std::ceil(fx - 0.5f - f.radius)), px1 = int(std::floor(fx - 0.5f + f.radius));
-    int py0 = int(std::ceil(fy - 0.5f - f.radius)), py1 = int(std::floor(fy - 0.5f + f.radius));
+    int px0, px1, py0, py1;
     if (f.kind == FilterDesc::Kind::Box) { // exactly the pixel that contains the sample
         px0 = px1 = std::min(int(fx), desc_.width - 1);
         py0 = py1 = std::min(int(fy), desc_.height - 1);
+    } else {
+        px0 = int(std::ceil(fx - 0.5f - f.radius));
+        px1 = int(std::floor(fx - 0.5f + f.radius));
+        py0 = int(std::ceil(fy - 0.5f - f.radius));
+        py1 = int(std::floor(fy - 0.5f + f.radius));
     }
     px0 = std::max(px0, b.x0);
     py0 = std::max(py0, b.y0);

@@ -37,6 +37,7 @@ class Film {
     int height() const { return desc_.height; }
     const FilmDesc& desc() const { return desc_; }
     size_t tile_count() const { return tiles_.size(); }
+    bool splats_used() const { return splats_used_.load(std::memory_order_relaxed); }
 
     struct Block; // accumulation for one tile plus its filter margin
     struct Tile {

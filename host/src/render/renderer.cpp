@@ -193,11 +193,15 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
         my_tiles += mine(i);
     Progress progress(opts.progress, spp, my_tiles, opts.time_budget);
     // At least 64 passes when spp allows: the batch variance of splatting integrators needs
-    // them. At most 16 spp a pass: cancelling (Ctrl-C) waits for the tiles being rendered,
-    // which a 1M-spp render's 15,625-spp passes made minutes. A time budget renders 1-spp
-    // passes until spent.
+    // them, and their float splat buffers are summed into double after each. At most 16 spp a
+    // pass: cancelling (Ctrl-C) waits for the tiles being rendered, which a 1M-spp render's
+    // 15,625-spp passes made minutes. A time budget renders 1-spp passes until spent.
     bool timed = opts.time_budget > 0;
     uint32_t pass_spp = timed ? 1 : std::clamp<uint32_t>(spp / 64, 1, 16);
+    // An integrator that did not splat in its first pass, when no variance is wanted, takes
+    // 16-spp passes from then on: each pass ends at a barrier where a core idles, and merges the
+    // film (64 1-spp passes cost 5 % of a 64-spp path render on peer-cbox).
+    bool may_lengthen = !timed && !opts.variance && pass_spp < 16;
     uint32_t done = 0;
     bool cancelled = false;
     double pass_end_seconds = 0; // the film's pass merges (with a cluster, its reductions too)
@@ -245,6 +249,12 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
         pass_end_seconds += std::chrono::duration<double>(Clock::now() - end_pass_start).count();
         progress.pass_done();
         done += count;
+        if (may_lengthen) {
+            may_lengthen = false;
+            bool splats = film.splats_used();
+            if (cluster) splats = cluster->max_all(splats ? 1 : 0) > 0; // every rank alike
+            if (!splats) pass_spp = 16;
+        }
         // After a partial pass, each pixel is still normalized by its own weights.
         if (!cluster && ctx.api.cancelled(&ctx)) {
             cancelled = true;

@@ -27,8 +27,9 @@ struct RenderOptions {
     // A distributed render: every rank renders its own tiles of every pass (Cluster::share_owner)
     // and the result is whole at rank 0 alone. Null or one rank: this process renders it all.
     Cluster* cluster = nullptr;
-    // Whether RenderResult::variance is used. Only a distributed render with splats heeds it:
-    // their batch variance costs a reduction at rank 0 after every pass.
+    // Whether RenderResult::variance is used. Without it, an integrator that does not splat
+    // renders in fewer, longer passes (the splats' batch variance needs 64), and a distributed
+    // render with splats skips the reduction at rank 0 after every pass.
     bool variance = true;
 };
 
