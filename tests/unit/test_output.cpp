@@ -116,3 +116,29 @@ TEST(Output, ShippedConfigHasTheRequiredSpaces) {
     EXPECT_NEAR(px[0], 1.705f, 0.01f);
     EXPECT_LT(px[1], 0.f);
 }
+
+// Without the variance, an integrator that does not splat renders in 16-spp passes instead of
+// 1-spp ones (render/renderer.cpp): the same samples, summed in another grouping, so the image
+// differs by float rounding alone. A pass that rendered other sample indices (repeated or
+// skipped ones) would differ by the noise, about 1e-1 here. ptracer splats and keeps its passes.
+TEST(Output, PassLengthChangesOnlyTheRounding) {
+    for (const char* integrator : {"path", "ptracer"}) {
+        Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml",
+                             LoadOptions{{{"res", "32"}, {"spp", "40"}},
+                                         false,
+                                         std::string(integrator),
+                                         std::nullopt,
+                                         std::nullopt});
+        RenderOptions with, without;
+        with.variance = true;
+        without.variance = false;
+        RenderResult a = render(s, plugins(), with), b = render(s, plugins(), without);
+        ASSERT_EQ(a.spp_done, 40u);
+        ASSERT_EQ(b.spp_done, 40u);
+        double worst = 0;
+        for (size_t i = 0; i < a.image.data.size(); ++i)
+            worst = std::max(worst, std::abs(double(a.image.data[i]) - b.image.data[i]) /
+                                        std::max(1e-3, std::abs(double(a.image.data[i]))));
+        EXPECT_LE(worst, 1e-5) << integrator;
+    }
+}
