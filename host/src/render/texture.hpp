@@ -45,7 +45,10 @@ struct Texture {
     // Mitsuba's coordinates: v = 0 is the top row.
     Color eval_uv(Vec2 uv) const;
     // gilab's hit coordinates (bottom-up v, as OBJ and PLY store them).
-    Color eval(float u, float v) const { return eval_uv({u, 1.f - v}); }
+    // (Constants answer inline: every diffuse bounce asks.)
+    Color eval(float u, float v) const {
+        return kind == Kind::Constant ? value : eval_uv({u, 1.f - v});
+    }
     Color eval_top_down(float u, float v) const { return eval_uv({u, v}); }
     // The texture read as a number (roughness, opacity, weights, heights): the luminance.
     float eval_1(Vec2 uv) const;
