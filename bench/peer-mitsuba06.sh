@@ -124,10 +124,12 @@ done
 [ -n "${ONLY:-}" ] && exit 0
 echo
 echo "thread scaling (peer-cbox, $SPP spp; render seconds as each renderer reports them, without"
-echo "start-up). $THREADS processes: $THREADS independent 1-thread gilab renders at once, their combined"
-echo "throughput against one alone (what this machine's cores give gilab's code when all are busy)."
+echo "start-up; gilab's image module loaded before its render, not on a core beside it, so that"
+echo "the 1-thread render does not get the loading free on the idle core).  $THREADS processes:"
+echo "$THREADS independent 1-thread gilab renders at once, their combined throughput against one"
+echo "alone (what this machine's cores give gilab's code when all are busy)."
 render_seconds() { # integrator threads output
-    "$GILAB" render "$CBOX" -D integrator="$1" -D spp="$SPP" --allow-unused --threads "$2" \
+    GILAB_RENDER_TIME_ALONE=1 "$GILAB" render "$CBOX" -D integrator="$1" -D spp="$SPP" --allow-unused --threads "$2" \
         --no-png -o "$3" 2>&1 | sed -n 's/.* spp in \([0-9.]*\) s.*/\1/p'
 }
 mitsuba_seconds() { # integrator threads
