@@ -16,10 +16,10 @@ namespace {
 constexpr uint32_t kRays = 1024; // per timed pass: 16 batches
 constexpr int kPasses = 10;      // per kernel, alternating with the other; the fastest counts
 
-// Every timed pass traces rays of its own: the same rays again would teach the branch
-// predictor their traversal, which favours single rays (camera rays on the box: streams at
-// 1.6x single rays when 1,024 rays were traced over and over, 2.3x on fresh ones).
-constexpr size_t kRaysPerKind = size_t(kRays) * 2 * kPasses;
+// Every timed pass traces rays of its own (slice i of each kind): the same rays again would
+// teach the branch predictor their traversal, which favours single rays (camera rays on the
+// box: streams at 1.6x single rays when 1,024 rays were traced over and over, 2.3x on fresh
+// ones).
 
 RTCRay embree_ray(Vec3 o, Vec3 d, float tmax) {
     RTCRay r{};
@@ -51,17 +51,50 @@ float gain(Load&& load, Single&& single, Stream&& stream) {
     return float(t_single / t_stream);
 }
 
-// Closest-hit queries; `rays` holds kRaysPerKind rays.
-float hit_gain(RTCScene scene, const std::vector<RTCRay>& rays, bool coherent) {
+// Rays like the integrators': camera rays, 16 samples per pixel of consecutive pixels from the
+// middle row on (as render_pixels_from_hits batches them), random rays inside the scene's
+// bounds, and shadow rays between random points in them. Ray i of a kind is a hash of (kind,
+// i): the same rays on every run, made where they are traced. (Held in arrays, the 61,440
+// rays cost 13 ms of page faults on a virtual machine, every time they were made.)
+enum class Probe { Camera, Random, Shadow };
+
+RTCRay probe_ray(const Scene& sc, Probe kind, size_t i) {
+    uint64_t key = mix64(0x243f6a8885a308d3ull ^ (uint64_t(kind) << 56) ^ uint64_t(i));
+    auto u = [&] {
+        key = mix64(key + 0x9e3779b97f4a7c15ull);
+        return float(key >> 40) * 0x1p-24f;
+    };
+    Vec3 lo = sc.bounds_lo, ext = sc.bounds_hi - sc.bounds_lo;
+    if (kind == Probe::Camera) {
+        const uint32_t w = uint32_t(std::max(1, sc.film.width)),
+                       h = uint32_t(std::max(1, sc.film.height));
+        uint32_t pixel = uint32_t(i / 16) + (h / 2) * w;
+        float fx = float(pixel % w) + u(), fy = float((pixel / w) % h) + u();
+        Vec3 o, d;
+        float t0, t1;
+        sc.camera.ray(fx, fy, Vec2(u(), u()), o, d, t0, t1);
+        RTCRay r = embree_ray(o, d, t1);
+        r.tnear = t0;
+        return r;
+    }
+    Vec3 a = lo + ext * Vec3(u(), u(), u());
+    if (kind == Probe::Random)
+        return embree_ray(a, square_to_uniform_sphere(Vec2(u(), u())), kInfinity);
+    Vec3 b = lo + ext * Vec3(u(), u(), u());
+    return embree_ray(a, b - a, 1.f);
+}
+
+// Closest-hit queries on camera or random probe rays.
+float hit_gain(RTCScene scene, const Scene& sc, Probe kind) {
     std::vector<RTCRayHit> rh(kRays);
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    ctx.flags =
-        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    ctx.flags = kind == Probe::Camera ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                      : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     return gain(
         [&](size_t slice) {
             for (size_t i = 0; i < kRays; ++i) {
-                rh[i].ray = rays[slice * kRays + i];
+                rh[i].ray = probe_ray(sc, kind, slice * kRays + i);
                 rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
                 rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
             }
@@ -76,14 +109,15 @@ float hit_gain(RTCScene scene, const std::vector<RTCRay>& rays, bool coherent) {
         });
 }
 
-float occlusion_gain(RTCScene scene, const std::vector<RTCRay>& rays) {
+float occlusion_gain(RTCScene scene, const Scene& sc) {
     std::vector<RTCRay> r(kRays);
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     return gain(
         [&](size_t slice) {
-            std::copy_n(rays.begin() + std::ptrdiff_t(slice * kRays), kRays, r.begin());
+            for (size_t i = 0; i < kRays; ++i)
+                r[i] = probe_ray(sc, Probe::Shadow, slice * kRays + i);
         },
         [&] {
             for (RTCRay& x : r)
@@ -115,49 +149,12 @@ std::string RayKernels::describe() const {
            one("shadow rays", stream_occlusion, occlusion_gain) + tree;
 }
 
-namespace {
-struct ProbeRays {
-    std::vector<RTCRay> camera, random, shadow; // kRaysPerKind each
-};
-
-// Rays like the integrators': camera rays, 16 samples per pixel of consecutive pixels from the
-// middle row on (as render_pixels_from_hits batches them), random rays inside the scene's
-// bounds, and shadow rays between random points in them. The same rays on every run.
-ProbeRays probe_rays(const Scene& sc) {
-    ProbeRays p;
-    Vec3 lo = sc.bounds_lo, hi = sc.bounds_hi, ext = hi - lo;
-    uint64_t state = 0x243f6a8885a308d3ull;
-    auto u = [&] {
-        state = mix64(state + 0x9e3779b97f4a7c15ull);
-        return float(state >> 40) * 0x1p-24f;
-    };
-    const uint32_t w = uint32_t(std::max(1, sc.film.width)),
-                   h = uint32_t(std::max(1, sc.film.height));
-    for (size_t i = 0; i < kRaysPerKind; ++i) {
-        uint32_t pixel = uint32_t(i / 16) + (h / 2) * w;
-        float fx = float(pixel % w) + u(), fy = float((pixel / w) % h) + u();
-        Vec3 o, d;
-        float t0, t1;
-        sc.camera.ray(fx, fy, Vec2(u(), u()), o, d, t0, t1);
-        RTCRay r = embree_ray(o, d, t1);
-        r.tnear = t0;
-        p.camera.push_back(r);
-        Vec3 a = lo + ext * Vec3(u(), u(), u());
-        p.random.push_back(embree_ray(a, square_to_uniform_sphere(Vec2(u(), u())), kInfinity));
-        Vec3 b = lo + ext * Vec3(u(), u(), u());
-        p.shadow.push_back(embree_ray(a, b - a, 1.f));
-    }
-    return p;
-}
-} // namespace
-
 RayKernels measure_ray_kernels(RTCScene scene, const Scene& sc) {
     RayKernels k;
     if (sc.shapes.empty()) return k;
-    ProbeRays p = probe_rays(sc);
-    k.coherent_gain = hit_gain(scene, p.camera, true);
-    k.incoherent_gain = hit_gain(scene, p.random, false);
-    k.occlusion_gain = occlusion_gain(scene, p.shadow);
+    k.coherent_gain = hit_gain(scene, sc, Probe::Camera);
+    k.incoherent_gain = hit_gain(scene, sc, Probe::Random);
+    k.occlusion_gain = occlusion_gain(scene, sc);
     k.stream_coherent = k.coherent_gain > 1.05f;
     k.stream_incoherent = k.incoherent_gain > 1.05f;
     k.stream_occlusion = k.occlusion_gain > 1.05f;
@@ -166,7 +163,6 @@ RayKernels measure_ray_kernels(RTCScene scene, const Scene& sc) {
 
 float morton_gain(RTCScene morton, RTCScene sah, const Scene& sc) {
     if (sc.shapes.empty()) return 1.f;
-    ProbeRays p = probe_rays(sc);
     std::vector<RTCRayHit> rh(kRays);
     std::vector<RTCRay> occ(kRays);
     RTCIntersectContext ctx;
@@ -174,9 +170,9 @@ float morton_gain(RTCScene morton, RTCScene sah, const Scene& sc) {
     // One pass: kRays of each kind through `scene`, from slice `slice` of the probe rays.
     auto pass = [&](RTCScene scene, size_t slice) {
         double t = 0;
-        for (const std::vector<RTCRay>* rays : {&p.camera, &p.random}) {
+        for (Probe kind : {Probe::Camera, Probe::Random}) {
             for (size_t i = 0; i < kRays; ++i) {
-                rh[i].ray = (*rays)[slice * kRays + i];
+                rh[i].ray = probe_ray(sc, kind, slice * kRays + i);
                 rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
                 rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
             }
@@ -185,7 +181,8 @@ float morton_gain(RTCScene morton, RTCScene sah, const Scene& sc) {
                     rtcIntersect1(scene, &ctx, &r);
             });
         }
-        std::copy_n(p.shadow.begin() + std::ptrdiff_t(slice * kRays), kRays, occ.begin());
+        for (size_t i = 0; i < kRays; ++i)
+            occ[i] = probe_ray(sc, Probe::Shadow, slice * kRays + i);
         t += seconds([&] {
             for (RTCRay& r : occ)
                 rtcOccluded1(scene, &ctx, &r);
