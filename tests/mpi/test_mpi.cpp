@@ -165,12 +165,15 @@ TEST(TimeBudget, EveryRankRendersThePassesRankZeroCounts) {
     ASSERT_GE(spp, 2);
     EXPECT_TRUE(fs::exists(variance_of(out))) << "--time writes the variance";
     std::string ref = tmp("timed-ref.exr");
-    // One process, the same samples: its passes group them differently (up to 16 a pass where
-    // --time renders passes of 1), which changes the float sums' rounding alone.
+    // One process, the same samples: its passes group them differently (16 a pass where --time
+    // renders passes of 1), which changes the float sums' rounding alone. The box's film is
+    // half-float (Mitsuba's hdrfilm default), so a rounding difference can move a value by one
+    // half-float step: 2^-10 relative at most (seen: 7e-4 to 8.4e-4 in a few pixels). A rank
+    // that rendered other passes would differ by the noise, 1e-1 here.
     Shell s = shell(kGilab + " render " + kBox + " -D res=64 --spp " + std::to_string(spp) +
                     " -q --no-png -o " + ref);
     ASSERT_EQ(s.code, 0) << s.output;
-    EXPECT_LE(max_relative_difference(read_image(ref), timed), 1e-5) << spp << " spp";
+    EXPECT_LE(max_relative_difference(read_image(ref), timed), 0x1p-10) << spp << " spp";
 }
 
 // Frames of an animation: incremental IR keeps its VPLs from frame to frame, on every rank alike.

@@ -285,7 +285,7 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     res.spp_done = done;
     res.rays = ctx.rays.load();
     res.image = film.develop(std::max<uint32_t>(done, 1));
-    res.variance = film.variance();
+    if (opts.variance) res.variance = film.variance(); // 4 MB of sums at 256²: only when wanted
     res.nonfinite = film.nonfinite_count();
     res.nonfinite_samples = ctx.nonfinite_samples;
     if (opts.debug_nan)

@@ -27,15 +27,15 @@ struct RenderOptions {
     // A distributed render: every rank renders its own tiles of every pass (Cluster::share_owner)
     // and the result is whole at rank 0 alone. Null or one rank: this process renders it all.
     Cluster* cluster = nullptr;
-    // Whether RenderResult::variance is used. Without it, an integrator that does not splat
-    // renders in fewer, longer passes (the splats' batch variance needs 64), and a distributed
-    // render with splats skips the reduction at rank 0 after every pass.
+    // Whether RenderResult::variance is wanted; without it, it is left empty, an integrator
+    // that does not splat renders in fewer, longer passes (the splats' batch variance needs
+    // 64), and a distributed render with splats skips the reduction at rank 0 after every pass.
     bool variance = true;
 };
 
 struct RenderResult {
     Image image;
-    Image variance; // per-pixel variance of the mean
+    Image variance; // per-pixel variance of the mean (RenderOptions::variance)
     double seconds = 0;
     uint64_t rays = 0;
     uint32_t spp_done = 0;
