@@ -135,6 +135,9 @@ TEST(Output, PassLengthChangesOnlyTheRounding) {
         RenderResult a = render(s, plugins(), with), b = render(s, plugins(), without);
         ASSERT_EQ(a.spp_done, 40u);
         ASSERT_EQ(b.spp_done, 40u);
+        EXPECT_EQ(a.passes, 40u) << integrator; // 1 spp each: the batch variance needs them
+        // path: one pass of 1 spp, then 16 a pass (1 + 16 + 16 + 7); ptracer splats: 40 of 1
+        EXPECT_EQ(b.passes, std::string(integrator) == "path" ? 4u : 40u) << integrator;
         double worst = 0;
         for (size_t i = 0; i < a.image.data.size(); ++i)
             worst = std::max(worst, std::abs(double(a.image.data[i]) - b.image.data[i]) /

@@ -14,12 +14,11 @@ namespace gilab {
 namespace {
 
 constexpr uint32_t kRays = 1024; // per timed pass: 16 batches
-constexpr int kPasses = 10;      // per kernel, alternating with the other; the fastest counts
-
-// Every timed pass traces rays of its own (slice i of each kind): the same rays again would
-// teach the branch predictor their traversal, which favours single rays (camera rays on the
-// box: streams at 1.6x single rays when 1,024 rays were traced over and over, 2.3x on fresh
-// ones).
+// Per kernel, alternating with the other; the fastest counts. Every timed pass traces rays of
+// its own (slice i of each kind, probe_ray): the same rays again would teach the branch
+// predictor their traversal, which favours single rays (camera rays on the box: streams at
+// 1.6x single rays when 1,024 rays were traced over and over, 2.3x on fresh ones).
+constexpr int kPasses = 10;
 
 RTCRay embree_ray(Vec3 o, Vec3 d, float tmax) {
     RTCRay r{};

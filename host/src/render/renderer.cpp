@@ -249,6 +249,7 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
         pass_end_seconds += std::chrono::duration<double>(Clock::now() - end_pass_start).count();
         progress.pass_done();
         done += count;
+        ++res.passes;
         if (may_lengthen) {
             may_lengthen = false;
             bool splats = film.splats_used();

@@ -39,6 +39,7 @@ struct RenderResult {
     double seconds = 0;
     uint64_t rays = 0;
     uint32_t spp_done = 0;
+    uint32_t passes = 0;    // film passes rendered (RenderOptions::variance decides their length)
     bool cancelled = false; // by this process, or in a distributed render by any rank
     uint64_t nonfinite = 0;
     std::string nonfinite_report;
