@@ -163,6 +163,43 @@ TEST(Queries, ErrorBoundCoversTheExactPoint) {
 }
 
 // Rays from inside a closed, rotated cube aimed exactly at its triangles' edges (diagonals
+
+// The spawned origin is the offset point moved one float step (std::nextafter) in the
+// offset's direction on each axis, bit for bit: zeros of either sign, infinities, values near
+// zero and large ones, offsets of both signs and none.
+TEST(Queries, OffsetOriginStepsOneFloatAway) {
+    auto reference = [](Vec3 p, Vec3 err, Vec3 n, Vec3 w) {
+        float d = glm::dot(glm::abs(n), err);
+        Vec3 offset = glm::dot(w, n) < 0.f ? -(d * n) : d * n, po = p + offset;
+        for (int i = 0; i < 3; ++i)
+            if (offset[i] != 0.f)
+                po[i] = std::nextafter(po[i], offset[i] > 0.f ? kInfinity : -kInfinity);
+        return po;
+    };
+    const float specials[] = {0.f,   -0.f,   1e-45f, -1e-45f, 1e-30f, -3.5f, 7.25e4f,
+                              1e30f, -1e30f, kInfinity, -kInfinity};
+    std::mt19937 rng(9);
+    std::uniform_int_distribution<int> pick(0, 10);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    for (int i = 0; i < 200000; ++i) {
+        auto coordinate = [&] {
+            return i % 2 ? specials[pick(rng)] : u(rng) * std::exp2(float(pick(rng) * 6 - 30));
+        };
+        Vec3 p(coordinate(), coordinate(), coordinate());
+        Vec3 n = glm::normalize(Vec3(u(rng), u(rng), u(rng)));
+        if (i % 3 == 0) n[pick(rng) % 3] = 0.f; // an axis with no offset
+        Vec3 err = glm::abs(Vec3(u(rng), u(rng), u(rng))) * (i % 5 ? 1e-6f : 0.f);
+        Vec3 w(u(rng), u(rng), u(rng));
+        Vec3 got = offset_ray_origin(p, err, n, w), want = reference(p, err, n, w);
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a, b;
+            std::memcpy(&a, &got[k], 4);
+            std::memcpy(&b, &want[k], 4);
+            if (std::isnan(want[k])) continue; // inf - inf: nothing to step
+            ASSERT_EQ(a, b) << "axis " << k << " of p " << p[k] << ", offset along n " << n[k];
+        }
+    }
+}
 // included): Embree's default traversal lets some pass between the two triangles of an edge,
 // its robust mode (Mitsuba 3's embree_use_robust_intersections) none. Random directions do not
 // find the gap (none in 2e7 when this was written), which is why robust mode is not gilab's
