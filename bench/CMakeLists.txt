@@ -9,3 +9,8 @@ foreach(t gilab_bench gilab_bench_integrators gilab_bench_vpl gilab_bench_lightc
     GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${t} gilab_path gilab_bdpt gilab_ir gilab_rsm)
 endforeach()
+# What vectorized shading would save (issue 16). sqrt without errno, so that its loops vectorize.
+add_executable(gilab_bench_shading bench_shading.cpp)
+target_link_libraries(gilab_bench_shading PRIVATE gilab_host)
+target_compile_definitions(gilab_bench_shading PRIVATE GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(bench_shading.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
