@@ -14,3 +14,10 @@ add_executable(gilab_bench_shading bench_shading.cpp)
 target_link_libraries(gilab_bench_shading PRIVATE gilab_host)
 target_compile_definitions(gilab_bench_shading PRIVATE GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_source_files_properties(bench_shading.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# A prototype of the whole-vertex wavefront, against path (issue 16).
+add_executable(gilab_bench_wavefront bench_wavefront.cpp)
+target_link_libraries(gilab_bench_wavefront PRIVATE gilab_host)
+target_compile_definitions(gilab_bench_wavefront PRIVATE GILAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
+  GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(gilab_bench_wavefront gilab_path)
+set_source_files_properties(bench_wavefront.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

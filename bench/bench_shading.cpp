@@ -125,17 +125,6 @@ Tables make_tables(const Scene& sc) {
     return t;
 }
 
-// sin and cos on [-pi/4, pi/4] by their Taylor polynomials (error below 2e-9): the loops
-// vectorize, where libm's sincosf is a call per lane.
-inline float sin_q(float a) {
-    float a2 = a * a;
-    return a * (1.f + a2 * (-1.f / 6 + a2 * (1.f / 120 + a2 * (-1.f / 5040 + a2 * (1.f / 362880)))));
-}
-inline float cos_q(float a) {
-    float a2 = a * a;
-    return 1.f + a2 * (-0.5f + a2 * (1.f / 24 + a2 * (-1.f / 720 + a2 * (1.f / 40320))));
-}
-
 struct Block { // structure of arrays: one vertex per lane
     alignas(64) float px[kBlock], py[kBlock], pz[kBlock], nsx[kBlock], nsy[kBlock], nsz[kBlock],
         ngx[kBlock], ngy[kBlock], ngz[kBlock], wox[kBlock], woy[kBlock], woz[kBlock];
@@ -199,7 +188,7 @@ shade_block(const Tables& t, Block& __restrict b, const float* __restrict u_pick
         bool wide = std::abs(x) > std::abs(y);
         float r = wide ? x : y, ratio = wide ? y / x : x / y;
         ratio = x == 0.f && y == 0.f ? 0.f : ratio;
-        float a = (kPi / 4.f) * ratio, s = sin_q(a), c = cos_q(a);
+        float a = (kPi / 4.f) * ratio, s = sin_quarter(a), c = cos_quarter(a);
         float lx2 = r * (wide ? c : s), ly2 = r * (wide ? s : c);
         float lz2 = std::sqrt(std::max(0.f, 1.f - lx2 * lx2 - ly2 * ly2));
         float nx = b.nsx[i], ny = b.nsy[i], nz = b.nsz[i];
@@ -252,13 +241,6 @@ template <class F> double best_seconds(int repeats, F&& f) {
     return best;
 }
 
-const char* isa() {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx512f") ? "AVX-512"
-           : __builtin_cpu_supports("avx2")  ? "AVX2"
-                                             : "SSE2";
-}
-
 } // namespace
 
 int main(int argc, char** argv) {
@@ -298,7 +280,7 @@ int main(int argc, char** argv) {
         differ += !same;
     }
     std::printf("gilab_bench_shading: %zu diffuse hits on the box, one thread; lanes: %s\n", n,
-                isa());
+                lanes_isa());
     std::printf("  the two agree: %zu of %zu vertices differ in what they keep; largest relative "
                 "difference %.2g, mean %.2g\n",
                 differ, n, double(worst), mean);

@@ -15,6 +15,17 @@ inline uint64_t mix64(uint64_t x) { // splitmix64 finalizer
     return x;
 }
 
+// lowbias32 (Wellons): a 32-bit finalizer, for code vectorized over 32-bit lanes (AVX2 has no
+// 64-bit multiply).
+inline uint32_t mix32(uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
 // 32 well-mixed bits of x.
 inline uint32_t hash_u32(uint32_t x) { return uint32_t(mix64(x) >> 32); }
 
