@@ -81,19 +81,29 @@ inline float next_float_down(float v) { return -next_float_up(-v); }
 
 // Ray origin offset past the error bound of p, on the side of n that w points to
 // (pbr-book 4th ed., 6.8.6). Works at any scene scale because the bound scales with p.
+// p + offset moved one float step further in the offset's direction (std::nextafter), by
+// selects on the bits rather than branches, so that loops over lanes vectorize; unchanged where
+// the offset is 0 or the value infinite.
+inline float step_past(float po, float offset) {
+    uint32_t u;
+    std::memcpy(&u, &po, 4);
+    uint32_t down = offset < 0.f ? 1u : 0u;
+    uint32_t zero = (u << 1) == 0 ? 1u : 0u;               // either zero: to the smallest step
+    uint32_t grows = zero | ((u >> 31) == down ? 1u : 0u); // away from zero
+    uint32_t v = u + (grows + grows - 1u); // one step: +1 or -1 on the bits
+    v = zero ? (down << 31) | 1u : v;
+    uint32_t keep = (offset == 0.f ? 1u : 0u) | (grows & ((u << 1) == 0xff000000u ? 1u : 0u));
+    v = keep ? u : v;
+    std::memcpy(&po, &v, 4);
+    return po;
+}
+
 inline Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 n, Vec3 w) {
     float d = glm::dot(glm::abs(n), p_error);
-    Vec3 offset = d * n;
-    if (glm::dot(w, n) < 0.f) offset = -offset;
-    Vec3 po = p + offset;
-    // Round away from p so the offset point is never rounded back onto the surface.
-    for (int i = 0; i < 3; ++i) {
-        if (offset[i] > 0.f)
-            po[i] = next_float_up(po[i]);
-        else if (offset[i] < 0.f)
-            po[i] = next_float_down(po[i]);
-    }
-    return po;
+    d = glm::dot(w, n) < 0.f ? -d : d;
+    // Rounded away from p, so that the offset point is never rounded back onto the surface.
+    float ox = d * n.x, oy = d * n.y, oz = d * n.z;
+    return {step_past(p.x + ox, ox), step_past(p.y + oy, oy), step_past(p.z + oz, oz)};
 }
 
 } // namespace gilab
