@@ -59,3 +59,5 @@ install(TARGETS gilab RUNTIME DESTINATION bin)
 install(TARGETS gilab_image_io LIBRARY DESTINATION lib/gilab)
 install(FILES $<TARGET_FILE:gilab_image_io>.load-order DESTINATION lib/gilab)
 install(FILES ocio/config.ocio DESTINATION share/gilab/ocio)
+# The lanes kernels: sqrt without errno, so that their loops vectorize.
+set_source_files_properties(src/render/lane_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

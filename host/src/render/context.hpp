@@ -3,6 +3,7 @@
 
 #include "render/accel.hpp"
 #include "render/film.hpp"
+#include "render/lanes.hpp"
 #include "render/sampler.hpp"
 #include "render/scene.hpp"
 
@@ -28,6 +29,7 @@ struct RenderContext {
     std::atomic<uint64_t> rays{0}; // folded in by the scheduler from thread_ray_count()
     int max_threads = 0;           // --threads (0: all cores)
     gl_host_api api{};
+    LaneTables lanes; // what the vectorized lanes queries read
 
     std::mutex stats_mutex;
     std::map<std::string, double> stats;

@@ -1,6 +1,7 @@
 // gl_host_api entries: thin adapters from the C ABI to the host's scene, film and sampler.
 // Nothing here may throw across the boundary.
 #include "render/context.hpp"
+#include "render/lanes.hpp"
 #include "render/shading.hpp"
 
 #include "util/log.hpp"
@@ -23,15 +24,6 @@ namespace {
 
 RenderContext& C(void* ctx) { return *static_cast<RenderContext*>(ctx); }
 
-// Shadow ray between two points, both ends moved past their error bounds toward each other.
-gl_ray segment(const gl_point& a, const gl_point& b) {
-    Vec3 pa = to_vec(a.p), pb = to_vec(b.p);
-    Vec3 na = to_vec(a.n), nb = to_vec(b.n);
-    Vec3 oa = glm::dot(na, na) > 0.f ? offset_ray_origin(pa, to_vec(a.p_error), na, pb - pa) : pa;
-    Vec3 ob = glm::dot(nb, nb) > 0.f ? offset_ray_origin(pb, to_vec(b.p_error), nb, oa - pb) : pb;
-    return {to_gl(oa), to_gl(ob - oa), 0.f, 1.f - 1e-4f};
-}
-
 int intersect(void* ctx, const gl_ray* ray, gl_hit* hit) {
     ++thread_ray_count();
     return C(ctx).accel.intersect(*ray, *hit);
@@ -39,7 +31,7 @@ int intersect(void* ctx, const gl_ray* ray, gl_hit* hit) {
 
 int occluded(void* ctx, const gl_point* a, const gl_point* b) {
     ++thread_ray_count();
-    gl_ray r = segment(*a, *b);
+    gl_ray r = shadow_segment(*a, *b);
     return C(ctx).accel.occluded(to_vec(r.org), to_vec(r.dir), r.tmax);
 }
 
@@ -61,7 +53,7 @@ void occluded_n(void* ctx, const gl_point* a, const gl_point* b, int32_t* occ, u
     for (uint32_t base = 0; base < n; base += kChunk) {
         uint32_t m = std::min(kChunk, n - base);
         for (uint32_t i = 0; i < m; ++i)
-            rays[i] = segment(a[base + i], b[base + i]);
+            rays[i] = shadow_segment(a[base + i], b[base + i]);
         C(ctx).accel.occluded_n(rays, occ + base, m);
     }
 }
@@ -235,9 +227,19 @@ void aux_splat(void* ctx, int32_t image, float fx, float fy, gl_color v) {
 
 } // namespace
 
+// Shadow ray between two points, both ends moved past their error bounds toward each other.
+gl_ray shadow_segment(const gl_point& a, const gl_point& b) {
+    Vec3 pa = to_vec(a.p), pb = to_vec(b.p);
+    Vec3 na = to_vec(a.n), nb = to_vec(b.n);
+    Vec3 oa = glm::dot(na, na) > 0.f ? offset_ray_origin(pa, to_vec(a.p_error), na, pb - pa) : pa;
+    Vec3 ob = glm::dot(nb, nb) > 0.f ? offset_ray_origin(pb, to_vec(b.p_error), nb, oa - pb) : pb;
+    return {to_gl(oa), to_gl(ob - oa), 0.f, 1.f - 1e-4f};
+}
+
 RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Sampler& smp,
                              uint32_t spp, const std::atomic<bool>* cancel)
-    : scene(s), accel(a), film(f), sampler(smp), cancel_flag(cancel) {
+    : scene(s), accel(a), film(f), sampler(smp), cancel_flag(cancel),
+      lanes(make_lane_tables(s, smp.independent())) {
     gl_host_api& h = api;
     h.version = GILAB_API_VERSION;
     h.struct_size = sizeof(gl_host_api);
@@ -287,6 +289,7 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.aux_splat = aux_splat;
     h.report_nonfinite = report_nonfinite;
     h.surface_sample = surface_sample;
+    install_lanes_queries(h);
 }
 
 } // namespace gilab

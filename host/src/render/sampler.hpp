@@ -17,6 +17,7 @@ class Sampler {
     void start(gl_sampler& s, uint32_t px, uint32_t py, uint32_t index) const;
     float next_1d(gl_sampler& s) const;
     void next_2d(gl_sampler& s, float& u1, float& u2) const;
+    bool independent() const { return kind_ == Kind::Independent; } // lanes kernels: one mix
 
   private:
     Kind kind_;

@@ -46,6 +46,11 @@
  *   9  bsdf_bound: an upper bound on f |cos| over a cone of directions, for the light tree of
  *      lightcuts at glossy receivers (diffuse, rough conductors and plastics; blends, masks
  *      and twosided of them). Hosts before 9 offer none: Host::bsdf_bound returns -1.
+ *  10  lanes: the queries of a path vertex over structure-of-arrays batches (gl_lanes), so that
+ *      an integrator can run up to GL_LANES paths in lockstep and the host answer each query
+ *      with code vectorized over them: trace_lanes, sampler_next_lanes, emitter_sample_lanes,
+ *      emitter_hit_lanes, bsdf_eval_pdf_lanes, bsdf_sample_lanes, occluded_lanes. Each answers
+ *      lane i as the per-path query would; NULL when the host does not offer them.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -59,7 +64,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 9u
+#define GILAB_API_VERSION 10u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -176,6 +181,41 @@ enum gl_log_level { GL_LOG_DEBUG = 0, GL_LOG_INFO = 1, GL_LOG_WARN = 2, GL_LOG_E
 typedef void (*gl_range_fn)(void* user, uint64_t begin, uint64_t end);
 
 /* Everything an integrator can ask of the host. `ctx` is passed back to every function. */
+/* v10: up to GL_LANES paths as structure of arrays: lane i of every array is one path. */
+#define GL_LANES 256
+typedef struct gl_lanes {
+    uint32_t n;                /* lanes in use */
+    int32_t active[GL_LANES];  /* in: nonzero where the lane is to be traced or queried */
+    /* the ray: in for trace_lanes; the other queries take wo = -dir */
+    float ox[GL_LANES], oy[GL_LANES], oz[GL_LANES], dx[GL_LANES], dy[GL_LANES], dz[GL_LANES];
+    float tmin[GL_LANES], tmax[GL_LANES];
+    /* the hit record (out of trace_lanes), as in gl_hit; found: nonzero where the ray hit */
+    int32_t found[GL_LANES];
+    float px[GL_LANES], py[GL_LANES], pz[GL_LANES], ex[GL_LANES], ey[GL_LANES], ez[GL_LANES];
+    float ngx[GL_LANES], ngy[GL_LANES], ngz[GL_LANES], nsx[GL_LANES], nsy[GL_LANES],
+        nsz[GL_LANES];
+    float u[GL_LANES], v[GL_LANES], t[GL_LANES];
+    int32_t bsdf[GL_LANES], emitter[GL_LANES];
+    uint32_t shape[GL_LANES], prim[GL_LANES];
+} gl_lanes;
+
+/* v10: per lane, what gl_emitter_sample holds (ok: nonzero where the sample exists; the point
+ * on the emitter as p, n, p_error) or gl_bsdf_sample (wi, weight, pdf, flags; ok). */
+typedef struct gl_light_lanes {
+    int32_t ok[GL_LANES];
+    float wix[GL_LANES], wiy[GL_LANES], wiz[GL_LANES], dist[GL_LANES], pdf[GL_LANES];
+    float wr[GL_LANES], wg[GL_LANES], wb[GL_LANES]; /* weight: radiance / pdf */
+    uint32_t flags[GL_LANES];
+    float px[GL_LANES], py[GL_LANES], pz[GL_LANES], nx[GL_LANES], ny[GL_LANES], nz[GL_LANES];
+    float ex[GL_LANES], ey[GL_LANES], ez[GL_LANES];
+} gl_light_lanes;
+typedef struct gl_bsdf_lanes {
+    int32_t ok[GL_LANES];
+    float wix[GL_LANES], wiy[GL_LANES], wiz[GL_LANES], pdf[GL_LANES];
+    float wr[GL_LANES], wg[GL_LANES], wb[GL_LANES];
+    uint32_t flags[GL_LANES];
+} gl_bsdf_lanes;
+
 typedef struct gl_host_api {
     uint32_t version; /* GILAB_API_VERSION of the host */
     uint32_t struct_size;
@@ -292,6 +332,31 @@ typedef struct gl_host_api {
      * every wi within acos(cos_half) of the unit `axis`, e.g. the directions toward a cluster
      * of lights; negative when the hit's BSDF offers none (a normal map, a dielectric...). */
     float (*bsdf_bound)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 axis, float cos_half);
+    /* v10: the lanes queries. Each answers the active lanes of its arguments; it may write
+     * any lane below n, and only the active lanes' values mean anything.
+     * trace_lanes: closest hits of the lanes' rays (coherent: camera rays and the like).
+     * sampler_next_lanes: next_1d of samplers[i] into u1[i]; with u2, next_2d into both.
+     * emitter_sample_lanes: sample_direct from the lanes' hit points (p, ng, p_error).
+     * emitter_hit_lanes: for lanes whose hit is on an emitter, its radiance toward wo into
+     *   le_rgb[3 * i] and emitter_pdf_direct from (prev_x, prev_y, prev_z) into pdf[i].
+     * bsdf_eval_pdf_lanes: bsdf_eval_pdf(hit, wo, wi) into f_rgb[3 * i], pdf[i].
+     * bsdf_sample_lanes: bsdf_sample(hit, wo, u_lobe, u1, u2).
+     * occluded_lanes: occluded from the hit point to the emitter point of `to`, into occ[i]. */
+    void (*trace_lanes)(void* ctx, gl_lanes* lanes, int coherent);
+    void (*sampler_next_lanes)(void* ctx, gl_sampler* samplers, const int32_t* active,
+                               uint32_t n, float* u1, float* u2);
+    void (*emitter_sample_lanes)(void* ctx, const gl_lanes* at, const float* u_pick,
+                                 const float* u1, const float* u2, gl_light_lanes* out);
+    void (*emitter_hit_lanes)(void* ctx, const gl_lanes* at, const float* prev_x,
+                              const float* prev_y, const float* prev_z, float* le_rgb,
+                              float* pdf);
+    void (*bsdf_eval_pdf_lanes)(void* ctx, const gl_lanes* at, const float* wix,
+                                const float* wiy, const float* wiz, int mode, float* f_rgb,
+                                float* pdf);
+    void (*bsdf_sample_lanes)(void* ctx, const gl_lanes* at, const float* u_lobe,
+                              const float* u1, const float* u2, int mode, gl_bsdf_lanes* out);
+    void (*occluded_lanes)(void* ctx, const gl_lanes* from, const gl_light_lanes* to,
+                           int32_t* occ);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 namespace gilab {
 
@@ -13,6 +14,14 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
     if (std::isinf(pdf_a)) return 1.f; // a delta strategy wins outright
     double a = mis_power(pdf_a), b = mis_power(pdf_b);
     return (a + b) > 0.0 ? float(a / (a + b)) : 0.f;
+}
+
+// The same weight in float without branches, for loops vectorized over lanes: with
+// r = pdf_b / pdf_a, a^2 / (a^2 + b^2) = 1 / (1 + r^2), in float's range for any r.
+inline float power_heuristic_lanes(float pdf_a, float pdf_b) {
+    float r = pdf_b / pdf_a;
+    float w = pdf_a > 0.f ? 1.f / (1.f + r * r) : 0.f;
+    return pdf_a == std::numeric_limits<float>::infinity() ? 1.f : w;
 }
 
 // Power heuristic for n_a samples of strategy a against n_b samples of strategy b.

@@ -183,6 +183,10 @@ class Host {
         return api_->surface_sample &&
                api_->surface_sample(ctx_, u_pick, u.x, u.y, &out, total_area) != 0;
     }
+    // v10: the lanes queries (gl_host_api documents them); has_lanes() false: none offered.
+    bool has_lanes() const { return api_->version >= 10 && api_->trace_lanes; }
+    void* ctx() const { return ctx_; }
+
     // A contribution on its way to the film: reported with its depth and term when it is not
     // finite (for --debug-nan), and returned as it is.
     Color checked(Color c, Vec2 film, int depth, const char* term) const {

@@ -28,6 +28,35 @@ inline Vec3 square_to_cosine_hemisphere(Vec2 u) {
 }
 inline float cosine_hemisphere_pdf(Vec3 local) { return local.z > 0.f ? local.z * kInvPi : 0.f; }
 
+// For loops vectorized over lanes: sin and cos on [-pi/4, pi/4] by their Taylor polynomials
+// (error below 2e-9), square_to_cosine_hemisphere with selects for its branches, and
+// Frame(n).to_world, all on plain floats. They agree with the scalar forms to float rounding.
+inline float sin_quarter(float a) {
+    float a2 = a * a;
+    return a * (1.f + a2 * (-1.f / 6 + a2 * (1.f / 120 + a2 * (-1.f / 5040 + a2 * (1.f / 362880)))));
+}
+inline float cos_quarter(float a) {
+    float a2 = a * a;
+    return 1.f + a2 * (-0.5f + a2 * (1.f / 24 + a2 * (-1.f / 720 + a2 * (1.f / 40320))));
+}
+inline void cosine_hemisphere_lanes(float u1, float u2, float& x, float& y, float& z) {
+    float dx = 2.f * u1 - 1.f, dy = 2.f * u2 - 1.f;
+    bool wide = std::abs(dx) > std::abs(dy);
+    float r = wide ? dx : dy, ratio = wide ? dy / dx : dx / dy;
+    ratio = std::max(std::abs(dx), std::abs(dy)) == 0.f ? 0.f : ratio;
+    float a = (kPi / 4.f) * ratio, sn = sin_quarter(a), cs = cos_quarter(a);
+    x = r * (wide ? cs : sn), y = r * (wide ? sn : cs);
+    z = std::sqrt(std::max(0.f, 1.f - x * x - y * y));
+}
+inline void frame_to_world_lanes(float nx, float ny, float nz, float lx, float ly, float lz,
+                                 float& wx, float& wy, float& wz) {
+    float sign = std::copysign(1.f, nz), fa = -1.f / (sign + nz), fb = nx * ny * fa;
+    float sx = 1.f + sign * nx * nx * fa, sy = sign * fb, sz = -sign * nx;
+    float tx = fb, ty = sign + ny * ny * fa, tz = -ny;
+    wx = sx * lx + tx * ly + nx * lz, wy = sy * lx + ty * ly + ny * lz;
+    wz = sz * lx + tz * ly + nz * lz;
+}
+
 inline Vec3 square_to_uniform_sphere(Vec2 u) {
     float z = 1.f - 2.f * u.x;
     float r = std::sqrt(std::max(0.f, 1.f - z * z));

@@ -1,0 +1,58 @@
+// The lanes queries of interface v10 for plugins: up to GL_LANES paths in lockstep, their state
+// as structure of arrays, each query answered over all active lanes at once.
+#pragma once
+
+#include "plugin.hpp"
+
+namespace gilab {
+
+class LaneQueries {
+  public:
+    explicit LaneQueries(const Host& host) : a_(*host.api()), ctx_(host.ctx()) {}
+
+    void trace(gl_lanes& l, bool coherent) const { a_.trace_lanes(ctx_, &l, coherent ? 1 : 0); }
+    void next_1d(gl_sampler* s, const int32_t* active, uint32_t n, float* u) const {
+        a_.sampler_next_lanes(ctx_, s, active, n, u, nullptr);
+    }
+    void next_2d(gl_sampler* s, const int32_t* active, uint32_t n, float* u1, float* u2) const {
+        a_.sampler_next_lanes(ctx_, s, active, n, u1, u2);
+    }
+    void sample_emitter(const gl_lanes& at, const float* u_pick, const float* u1, const float* u2,
+                        gl_light_lanes& out) const {
+        a_.emitter_sample_lanes(ctx_, &at, u_pick, u1, u2, &out);
+    }
+    void emitter_hit(const gl_lanes& at, const float* px, const float* py, const float* pz,
+                     float* le_rgb, float* pdf) const {
+        a_.emitter_hit_lanes(ctx_, &at, px, py, pz, le_rgb, pdf);
+    }
+    void bsdf_eval_pdf(const gl_lanes& at, const float* wix, const float* wiy, const float* wiz,
+                       int mode, float* f_rgb, float* pdf) const {
+        a_.bsdf_eval_pdf_lanes(ctx_, &at, wix, wiy, wiz, mode, f_rgb, pdf);
+    }
+    void bsdf_sample(const gl_lanes& at, const float* u_lobe, const float* u1, const float* u2,
+                     int mode, gl_bsdf_lanes& out) const {
+        a_.bsdf_sample_lanes(ctx_, &at, u_lobe, u1, u2, mode, &out);
+    }
+    void occluded(const gl_lanes& from, const gl_light_lanes& to, int32_t* occ) const {
+        a_.occluded_lanes(ctx_, &from, &to, occ);
+    }
+
+  private:
+    const gl_host_api& a_;
+    void* ctx_;
+};
+
+// Lane i's hit record as gl_hit, and its point (for the per-path queries a lane falls back to).
+inline gl_hit lane_hit(const gl_lanes& l, uint32_t i) {
+    gl_hit h;
+    h.p = {l.px[i], l.py[i], l.pz[i]};
+    h.p_error = {l.ex[i], l.ey[i], l.ez[i]};
+    h.ng = {l.ngx[i], l.ngy[i], l.ngz[i]};
+    h.ns = {l.nsx[i], l.nsy[i], l.nsz[i]};
+    h.u = l.u[i], h.v = l.v[i], h.t = l.t[i];
+    h.bsdf = l.bsdf[i], h.emitter = l.emitter[i];
+    h.shape = l.shape[i], h.prim = l.prim[i];
+    return h;
+}
+
+} // namespace gilab
