@@ -4,6 +4,8 @@
 #include "render/scene.hpp"
 #include "scene/loader.hpp"
 
+#include <gilab/sampling.hpp>
+
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
 
@@ -99,17 +101,6 @@ inline double raw_occluded_rate(RTCScene scene, const RaySet& rs) {
         }
         sink = sink + occ;
     });
-}
-
-// sin and cos on [-pi/4, pi/4] by their Taylor polynomials (error below 2e-9): loops over
-// lanes vectorize with them, where libm's sincosf is a call per lane.
-inline float sin_quarter(float a) {
-    float a2 = a * a;
-    return a * (1.f + a2 * (-1.f / 6 + a2 * (1.f / 120 + a2 * (-1.f / 5040 + a2 * (1.f / 362880)))));
-}
-inline float cos_quarter(float a) {
-    float a2 = a * a;
-    return 1.f + a2 * (-0.5f + a2 * (1.f / 24 + a2 * (-1.f / 720 + a2 * (1.f / 40320))));
 }
 
 // The instruction set of the target_clones the loader picks on this CPU.

@@ -184,19 +184,10 @@ shade_block(const Tables& t, Block& __restrict b, const float* __restrict u_pick
         b.nee_g[i] = ag[m] * le.y * w;
         b.nee_b[i] = ab[m] * le.z * w;
         // the next direction: cosine-weighted about the shading normal (concentric disk)
-        float x = 2.f * u3[i] - 1.f, y = 2.f * u4[i] - 1.f;
-        bool wide = std::abs(x) > std::abs(y);
-        float r = wide ? x : y, ratio = wide ? y / x : x / y;
-        ratio = x == 0.f && y == 0.f ? 0.f : ratio;
-        float a = (kPi / 4.f) * ratio, s = sin_quarter(a), c = cos_quarter(a);
-        float lx2 = r * (wide ? c : s), ly2 = r * (wide ? s : c);
-        float lz2 = std::sqrt(std::max(0.f, 1.f - lx2 * lx2 - ly2 * ly2));
         float nx = b.nsx[i], ny = b.nsy[i], nz = b.nsz[i];
-        float sign = std::copysign(1.f, nz), fa = -1.f / (sign + nz), fb = nx * ny * fa;
-        float sx = 1.f + sign * nx * nx * fa, sy = sign * fb, sz = -sign * nx;
-        float tx = fb, ty = sign + ny * ny * fa, tz = -ny;
-        float wx = sx * lx2 + tx * ly2 + nx * lz2, wy = sy * lx2 + ty * ly2 + ny * lz2,
-              wz = sz * lx2 + tz * ly2 + nz * lz2;
+        float lx2, ly2, lz2, wx, wy, wz;
+        cosine_hemisphere_lanes(u3[i], u4[i], lx2, ly2, lz2);
+        frame_to_world_lanes(nx, ny, nz, lx2, ly2, lz2, wx, wy, wz);
         float g_side = wx * b.ngx[i] + wy * b.ngy[i] + wz * b.ngz[i];
         float s_side = wx * nx + wy * ny + wz * nz;
         bool next = std::min(std::min(above_o, lz2), std::min(g_side, s_side)) > 0.f;

@@ -195,18 +195,9 @@ shade(const Arrays& a, Paths& __restrict s, int q, int depth, int max_depth) {
         o.dir_x[j] = lx - o.org_x[j], o.dir_y[j] = ly - o.org_y[j], o.dir_z[j] = lz - o.org_z[j];
         o.tnear[j] = 0.f, o.tfar[j] = 1.f - 1e-3f, o.mask[j] = ~0u, o.flags[j] = 0, o.time[j] = 0;
         // the BSDF sample: cosine-weighted about the normal (concentric disk)
-        float ux = 2.f * rnd(key, dim + 3) - 1.f, uy = 2.f * rnd(key, dim + 4) - 1.f;
-        bool wide = std::abs(ux) > std::abs(uy);
-        float rad = wide ? ux : uy, ratio = wide ? uy / ux : ux / uy;
-        ratio = std::max(std::abs(ux), std::abs(uy)) == 0.f ? 0.f : ratio;
-        float ang = (kPi / 4.f) * ratio, sn = sin_quarter(ang), cs = cos_quarter(ang);
-        float ax = rad * (wide ? cs : sn), ay = rad * (wide ? sn : cs);
-        float az = std::sqrt(std::max(0.f, 1.f - ax * ax - ay * ay));
-        float sign = std::copysign(1.f, gz), fa = -1.f / (sign + gz), fb = gx * gy * fa;
-        float tx = 1.f + sign * gx * gx * fa, ty = sign * fb, tz = -sign * gx;
-        float bx = fb, by = sign + gy * gy * fa, bz = -gy;
-        float nxw = tx * ax + bx * ay + gx * az, nyw = ty * ax + by * ay + gy * az,
-              nzw = tz * ax + bz * ay + gz * az;
+        float ax, ay, az, nxw, nyw, nzw;
+        cosine_hemisphere_lanes(rnd(key, dim + 3), rnd(key, dim + 4), ax, ay, az);
+        frame_to_world_lanes(gx, gy, gz, ax, ay, az, nxw, nyw, nzw);
         bool next = std::min(std::min(front, more), az) > 0.f;
         s.tr[i] *= arr, s.tg[i] *= agg, s.tb[i] *= abb;
         s.prev_pdf[i] = az * kInvPi;

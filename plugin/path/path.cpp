@@ -1,5 +1,7 @@
 // `path`: unidirectional path tracing with next-event estimation and MIS (power heuristic).
 // max_depth counts path segments as Mitsuba does: 1 = emitters seen directly, 2 = direct light.
+#include "path_lanes.hpp"
+
 #include <gilab/mis.hpp>
 #include <gilab/plugin.hpp>
 
@@ -13,15 +15,24 @@ const gl_param_def kParams[] = {
      "Path depth at which Russian roulette starts to terminate paths."},
     {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1,
      "Hide emitters that the camera sees directly (their light still reaches the scene)."},
+    {"lanes", GL_PARAM_BOOL, "true", 0, 1,
+     "Trace a tile's samples in batches of 256 paths in lockstep, through the host's lanes "
+     "queries (interface 10, vectorized), where the host offers them; false: path by path. "
+     "The image is the same to float rounding."},
 };
 
 class PathTracer final : public Integrator {
   public:
     PathTracer(Host host, Params p)
         : host_(host), max_depth_(int(p.get_int("max_depth"))),
-          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {}
+          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")),
+          lanes_(p.get_bool("lanes") && host_.has_lanes()) {}
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
+        if (lanes_) {
+            PathLanes(host_, {max_depth_, rr_depth_, hide_emitters_}).render_tile(tile, first, count);
+            return;
+        }
         render_pixels_from_hits(
             host_, tile, first, count,
             [&](const Ray& ray, Color weight, const gl_hit& hit, bool found, gl_sampler& smp,
@@ -103,7 +114,7 @@ class PathTracer final : public Integrator {
 
     Host host_;
     int max_depth_, rr_depth_;
-    bool hide_emitters_;
+    bool hide_emitters_, lanes_;
 };
 
 } // namespace

@@ -145,3 +145,34 @@ TEST(Output, PassLengthChangesOnlyTheRounding) {
         EXPECT_LE(worst, 1e-5) << integrator;
     }
 }
+
+// path over lanes (interface v10: batches of 256 paths in lockstep, the host's vectorized
+// kernels where they apply) renders the per-path image, pixel for pixel, to float rounding:
+// the lanes draw the same random numbers in the same order and add to the film in the same
+// order. Scenes for both the kernels (constant Lambert, a mesh light) and the per-hit code the
+// other lanes take (glass, rough conductor, glossy plastic, a point light, a sphere).
+TEST(Output, LanesRenderThePerPathImage) {
+    const char* scenes[] = {"cornell-box.xml", "cornell-box-glass.xml", "cornell-box-glossy.xml",
+                            "cornell-box-point.xml", "peer/cbox-glass-sphere.xml",
+                            "peer/cbox-rough-conductor.xml"};
+    for (const char* name : scenes) {
+        Image img[2];
+        for (int lanes = 0; lanes < 2; ++lanes) {
+            LoadOptions lo;
+            lo.defines = {{"res", "48"}, {"spp", "6"}};
+            lo.allow_unused = true;
+            lo.integrator = std::string("path:max_depth=6,rr_depth=3,lanes=") +
+                            (lanes ? "true" : "false");
+            Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/" + name, lo);
+            img[lanes] = render(s, plugins(), RenderOptions{}).image;
+        }
+        double worst = 0, sum = 0;
+        for (size_t i = 0; i < img[0].data.size(); ++i) {
+            worst = std::max(worst, std::abs(double(img[0].data[i]) - img[1].data[i]) /
+                                        std::max(1e-3, std::abs(double(img[0].data[i]))));
+            sum += img[0].data[i];
+        }
+        EXPECT_GT(sum, 0.0) << name; // the scene rendered something
+        EXPECT_LE(worst, 1e-4) << name;
+    }
+}
