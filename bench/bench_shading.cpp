@@ -27,7 +27,7 @@ using namespace gilab::bench;
 namespace {
 
 constexpr size_t kBlock = 256; // lanes per block: the block's arrays stay in L1
-constexpr int kMaxTris = 4;     // the light's triangles: a fixed count, compared lane by lane
+constexpr int kMaxTris = 4;    // the light's triangles: a fixed count, compared lane by lane
 
 struct Inputs { // one path vertex per entry
     std::vector<gl_hit> hits;
@@ -57,8 +57,7 @@ Inputs make_inputs(const Scene& sc, const Accel& accel, size_t n) {
     std::uniform_real_distribution<float> u(0.f, 0x1.fffffep-1f);
     for (size_t i = 0; i < rs.rays.size() && in.hits.size() < n; ++i) {
         gl_hit h;
-        if (!accel.intersect(rs.rays[i], h) || !bsdf_is_diffuse(sc, h.bsdf) || h.bsdf < 0)
-            continue;
+        if (!accel.intersect(rs.rays[i], h) || !bsdf_is_diffuse(sc, h.bsdf) || h.bsdf < 0) continue;
         in.hits.push_back(h);
         in.wo.push_back(-to_vec(rs.rays[i].dir));
         for (auto* v : {&in.u_pick, &in.u1, &in.u2, &in.u3, &in.u4})
@@ -76,8 +75,8 @@ void shade_scalar(const Scene& sc, const Inputs& in, Outputs& out) {
         if (emitter_sample_direct(sc, here, in.u_pick[i], {in.u1[i], in.u2[i]}, ls) &&
             ls.pdf > 0.f) {
             float bsdf_pdf;
-            Color f = bsdf_eval_pdf(sc, h, in.wo[i], to_vec(ls.wi), GL_MODE_RADIANCE, bsdf_pdf,
-                                    nullptr);
+            Color f =
+                bsdf_eval_pdf(sc, h, in.wo[i], to_vec(ls.wi), GL_MODE_RADIANCE, bsdf_pdf, nullptr);
             out.nee[i] = f * to_color(ls.weight) * power_heuristic(ls.pdf, bsdf_pdf);
             out.nee_ok[i] = !is_black(f);
         }
@@ -211,7 +210,7 @@ void shade_lanes(const Tables& t, const Inputs& in, Outputs& out, Block& b, bool
         }
         if (shade)
             shade_block(t, b, &in.u_pick[base], &in.u1[base], &in.u2[base], &in.u3[base],
-                    &in.u4[base], n);
+                        &in.u4[base], n);
         for (size_t i = 0; i < n; ++i) { // and back, as a wavefront's path state
             out.nee[base + i] = Color(b.nee_r[i], b.nee_g[i], b.nee_b[i]);
             out.nee_ok[base + i] = !is_black(out.nee[base + i]);
@@ -284,8 +283,8 @@ int main(int argc, char** argv) {
     std::printf("  scalar (the host's functions, hit by hit)  %6.1f ns per vertex\n",
                 t_scalar / double(n) * 1e9);
     double t_moves = best_seconds(repeats, [&] { shade_lanes(tables, in, lanes, *block, false); });
-    std::printf("  lanes  (blocks of %zu, gather included)   %6.1f ns per vertex   %.2fx\n",
-                kBlock, t_lanes / double(n) * 1e9, t_scalar / t_lanes);
+    std::printf("  lanes  (blocks of %zu, gather included)   %6.1f ns per vertex   %.2fx\n", kBlock,
+                t_lanes / double(n) * 1e9, t_scalar / t_lanes);
     std::printf("    of which the moves into and out of the blocks  %4.1f ns\n",
                 t_moves / double(n) * 1e9);
     return 0;

@@ -102,11 +102,11 @@ void build(const Scene& sc, Arrays& a) {
     a.scene = rtcNewScene(a.device);
     RTCGeometry g = rtcNewGeometry(a.device, RTC_GEOMETRY_TYPE_TRIANGLE);
     size_t n = a.p0x.size();
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                           RTC_FORMAT_FLOAT3, 12, 3 * n));
+    auto* vb = static_cast<float*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, 3 * n));
     std::memcpy(vb, verts.data(), verts.size() * sizeof(float));
-    auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0,
-                                                              RTC_FORMAT_UINT3, 12, n));
+    auto* ib = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, n));
     for (uint32_t i = 0; i < 3 * n; ++i)
         ib[i] = i;
     rtcCommitGeometry(g);
@@ -152,7 +152,7 @@ shade(const Arrays& a, Paths& __restrict s, int q, int depth, int max_depth) {
     for (int j = 0; j < 16; ++j) {
         int i = q * 16 + j;
         int miss = int(h.hit.geomID[j]) >> 31; // -1 for RTC_INVALID_GEOMETRY_ID (one geometry)
-        int found = s.alive[i] & ~miss;         // -1 or 0
+        int found = s.alive[i] & ~miss;        // -1 or 0
         int k = int(h.hit.primID[j]) & found;
         float u = h.hit.u[j], v = h.hit.v[j];
         float x = p0x[k] + u * e1x[k] + v * e2x[k], y = p0y[k] + u * e1y[k] + v * e2y[k],
@@ -177,7 +177,8 @@ shade(const Arrays& a, Paths& __restrict s, int q, int depth, int max_depth) {
         int t = (c1 <= up ? 1 : 0) + (c2 <= up ? 1 : 0) + (c3 <= up ? 1 : 0);
         int lt = lights[t]; // a load, not a chain of selects (which if-conversion refuses)
         float su = std::sqrt(u1), b1 = 1.f - su, b2 = u2 * su;
-        float lx = p0x[lt] + b1 * e1x[lt] + b2 * e2x[lt], ly = p0y[lt] + b1 * e1y[lt] + b2 * e2y[lt],
+        float lx = p0x[lt] + b1 * e1x[lt] + b2 * e2x[lt],
+              ly = p0y[lt] + b1 * e1y[lt] + b2 * e2y[lt],
               lz = p0z[lt] + b1 * e1z[lt] + b2 * e2z[lt];
         float sx = lx - x, sy = ly - y, sz = lz - z;
         float s2 = sx * sx + sy * sy + sz * sz, inv = 1.f / std::sqrt(s2);
@@ -210,8 +211,8 @@ shade(const Arrays& a, Paths& __restrict s, int q, int depth, int max_depth) {
     }
 }
 
-void render_tile(const Scene& sc, const Arrays& a, Paths& s, int x0, int y0, int spp,
-                 int max_depth, Image& img) {
+void render_tile(const Scene& sc, const Arrays& a, Paths& s, int x0, int y0, int spp, int max_depth,
+                 Image& img) {
     const int w = sc.film.width, hgt = sc.film.height;
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -222,11 +223,11 @@ void render_tile(const Scene& sc, const Arrays& a, Paths& s, int x0, int y0, int
             int j = i % 16;
             s.alive[i] = x < w && y < hgt ? -1 : 0;
             s.key[i] = mix32(uint32_t(y * w + x) * 0x9e3779b1u + uint32_t(smp) * 0x85ebca6bu +
-                              uint32_t(sc.sampler.seed));
+                             uint32_t(sc.sampler.seed));
             Vec3 org, dir;
             float t0, t1;
-            sc.camera.ray(float(x) + rnd(s.key[i], 0), float(y) + rnd(s.key[i], 1), Vec2(0.5f),
-                          org, dir, t0, t1);
+            sc.camera.ray(float(x) + rnd(s.key[i], 0), float(y) + rnd(s.key[i], 1), Vec2(0.5f), org,
+                          dir, t0, t1);
             h.ray.org_x[j] = org.x, h.ray.org_y[j] = org.y, h.ray.org_z[j] = org.z;
             h.ray.dir_x[j] = dir.x, h.ray.dir_y[j] = dir.y, h.ray.dir_z[j] = dir.z;
             h.ray.tnear[j] = t0, h.ray.tfar[j] = t1, h.ray.mask[j] = ~0u, h.ray.flags[j] = 0;
@@ -257,7 +258,8 @@ void render_tile(const Scene& sc, const Arrays& a, Paths& s, int x0, int y0, int
             int x = x0 + i % 16, y = y0 + i / 16;
             if (x >= w || y >= hgt) continue;
             float* p = img.at(x, y);
-            p[0] += s.lr[i] / float(spp), p[1] += s.lg[i] / float(spp), p[2] += s.lb[i] / float(spp);
+            p[0] += s.lr[i] / float(spp), p[1] += s.lg[i] / float(spp),
+                p[2] += s.lb[i] / float(spp);
         }
     }
 }

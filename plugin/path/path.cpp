@@ -30,7 +30,8 @@ class PathTracer final : public Integrator {
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
         if (lanes_) {
-            PathLanes(host_, {max_depth_, rr_depth_, hide_emitters_}).render_tile(tile, first, count);
+            PathLanes(host_, {max_depth_, rr_depth_, hide_emitters_})
+                .render_tile(tile, first, count);
             return;
         }
         render_pixels_from_hits(

@@ -45,10 +45,10 @@ class PathLanes {
         gl_sampler smp[GL_LANES];
         uint32_t px[GL_LANES], py[GL_LANES], index[GL_LANES];
         float film_x[GL_LANES], film_y[GL_LANES];
-        float wr[GL_LANES], wg[GL_LANES], wb[GL_LANES];  // the camera ray's weight
-        float rr[GL_LANES], rg[GL_LANES], rb[GL_LANES];  // the radiance so far
-        float tr[GL_LANES], tg[GL_LANES], tb[GL_LANES];  // the throughput
-        float cr[GL_LANES], cg[GL_LANES], cb[GL_LANES];  // this step's contribution
+        float wr[GL_LANES], wg[GL_LANES], wb[GL_LANES]; // the camera ray's weight
+        float rr[GL_LANES], rg[GL_LANES], rb[GL_LANES]; // the radiance so far
+        float tr[GL_LANES], tg[GL_LANES], tb[GL_LANES]; // the throughput
+        float cr[GL_LANES], cg[GL_LANES], cb[GL_LANES]; // this step's contribution
         float prev_pdf[GL_LANES], prev_x[GL_LANES], prev_y[GL_LANES], prev_z[GL_LANES];
         int32_t prev_delta[GL_LANES], occ[GL_LANES], query[GL_LANES];
         float u0[GL_LANES], u1[GL_LANES], u2[GL_LANES], pdf[GL_LANES], f[3 * GL_LANES];
@@ -91,8 +91,7 @@ class PathLanes {
                     s.query[i] = (l.active[i] != 0 ? 1 : 0) & (s.ls.ok[i] != 0 ? 1 : 0) &
                                  (s.ls.pdf[i] > 0.f ? 1 : 0);
                 with_active(l, s.query, n, [&] {
-                    q_.bsdf_eval_pdf(l, s.ls.wix, s.ls.wiy, s.ls.wiz, GL_MODE_RADIANCE, s.f,
-                                     s.pdf);
+                    q_.bsdf_eval_pdf(l, s.ls.wix, s.ls.wiy, s.ls.wiz, GL_MODE_RADIANCE, s.f, s.pdf);
                 });
                 for (uint32_t i = 0; i < n; ++i)
                     s.query[i] &= not_black(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
@@ -144,9 +143,9 @@ class PathLanes {
             Vec3 prev(s.prev_x[i], s.prev_y[i], s.prev_z[i]);
             gl_point from{to_gl(prev), {0, 0, 0}, {0, 0, 0}};
             gl_point far{to_gl(prev + dir), {0, 0, 0}, {0, 0, 0}};
-            float w = s.prev_delta[i] ? 1.f
-                                      : power_heuristic(s.prev_pdf[i],
-                                                        host_.emitter_pdf(env, from, far));
+            float w = s.prev_delta[i]
+                          ? 1.f
+                          : power_heuristic(s.prev_pdf[i], host_.emitter_pdf(env, from, far));
             Color c = host_.checked(Color(s.tr[i], s.tg[i], s.tb[i]) * le * w,
                                     Vec2(s.film_x[i], s.film_y[i]), depth, "environment");
             s.rr[i] += c.x, s.rg[i] += c.y, s.rb[i] += c.z;
@@ -171,7 +170,8 @@ class PathLanes {
     __attribute__((target_clones("avx512f", "avx2", "default"))) static void
     light_samples(State& __restrict s, uint32_t n) {
         for (uint32_t i = 0; i < n; ++i) {
-            bool delta = (s.ls.flags[i] & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION)) != 0;
+            bool delta =
+                (s.ls.flags[i] & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION)) != 0;
             float w = delta ? 1.f : power_heuristic_lanes(s.ls.pdf[i], s.pdf[i]);
             s.cr[i] = s.tr[i] * s.f[3 * i] * s.ls.wr[i] * w;
             s.cg[i] = s.tg[i] * s.f[3 * i + 1] * s.ls.wg[i] * w;
@@ -213,10 +213,9 @@ class PathLanes {
             s.prev_pdf[i] = b.pdf[i];
             s.prev_delta[i] = (b.flags[i] & GL_BSDF_DELTA) != 0;
             s.prev_x[i] = l.px[i], s.prev_y[i] = l.py[i], s.prev_z[i] = l.pz[i];
-            Vec3 o = offset_ray_origin(Vec3(l.px[i], l.py[i], l.pz[i]),
-                                       Vec3(l.ex[i], l.ey[i], l.ez[i]),
-                                       Vec3(l.ngx[i], l.ngy[i], l.ngz[i]),
-                                       Vec3(b.wix[i], b.wiy[i], b.wiz[i]));
+            Vec3 o = offset_ray_origin(
+                Vec3(l.px[i], l.py[i], l.pz[i]), Vec3(l.ex[i], l.ey[i], l.ez[i]),
+                Vec3(l.ngx[i], l.ngy[i], l.ngz[i]), Vec3(b.wix[i], b.wiy[i], b.wiz[i]));
             l.ox[i] = o.x, l.oy[i] = o.y, l.oz[i] = o.z;
             l.dx[i] = b.wix[i], l.dy[i] = b.wiy[i], l.dz[i] = b.wiz[i];
             l.tmin[i] = 0.f, l.tmax[i] = kInfinity;

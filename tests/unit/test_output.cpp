@@ -152,17 +152,17 @@ TEST(Output, PassLengthChangesOnlyTheRounding) {
 // order. Scenes for both the kernels (constant Lambert, a mesh light) and the per-hit code the
 // other lanes take (glass, rough conductor, glossy plastic, a point light, a sphere).
 TEST(Output, LanesRenderThePerPathImage) {
-    const char* scenes[] = {"cornell-box.xml", "cornell-box-glass.xml", "cornell-box-glossy.xml",
-                            "cornell-box-point.xml", "peer/cbox-glass-sphere.xml",
-                            "peer/cbox-rough-conductor.xml"};
+    const char* scenes[] = {
+        "cornell-box.xml",       "cornell-box-glass.xml",      "cornell-box-glossy.xml",
+        "cornell-box-point.xml", "peer/cbox-glass-sphere.xml", "peer/cbox-rough-conductor.xml"};
     for (const char* name : scenes) {
         Image img[2];
         for (int lanes = 0; lanes < 2; ++lanes) {
             LoadOptions lo;
             lo.defines = {{"res", "48"}, {"spp", "6"}};
             lo.allow_unused = true;
-            lo.integrator = std::string("path:max_depth=6,rr_depth=3,lanes=") +
-                            (lanes ? "true" : "false");
+            lo.integrator =
+                std::string("path:max_depth=6,rr_depth=3,lanes=") + (lanes ? "true" : "false");
             Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/" + name, lo);
             img[lanes] = render(s, plugins(), RenderOptions{}).image;
         }

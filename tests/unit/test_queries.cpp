@@ -176,8 +176,8 @@ TEST(Queries, OffsetOriginStepsOneFloatAway) {
                 po[i] = std::nextafter(po[i], offset[i] > 0.f ? kInfinity : -kInfinity);
         return po;
     };
-    const float specials[] = {0.f,   -0.f,   1e-45f, -1e-45f, 1e-30f, -3.5f, 7.25e4f,
-                              1e30f, -1e30f, kInfinity, -kInfinity};
+    const float specials[] = {0.f,     -0.f,  1e-45f, -1e-45f,   1e-30f,    -3.5f,
+                              7.25e4f, 1e30f, -1e30f, kInfinity, -kInfinity};
     std::mt19937 rng(9);
     std::uniform_int_distribution<int> pick(0, 10);
     std::uniform_real_distribution<float> u(-1.f, 1.f);

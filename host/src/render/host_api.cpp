@@ -227,15 +227,6 @@ void aux_splat(void* ctx, int32_t image, float fx, float fy, gl_color v) {
 
 } // namespace
 
-// Shadow ray between two points, both ends moved past their error bounds toward each other.
-gl_ray shadow_segment(const gl_point& a, const gl_point& b) {
-    Vec3 pa = to_vec(a.p), pb = to_vec(b.p);
-    Vec3 na = to_vec(a.n), nb = to_vec(b.n);
-    Vec3 oa = glm::dot(na, na) > 0.f ? offset_ray_origin(pa, to_vec(a.p_error), na, pb - pa) : pa;
-    Vec3 ob = glm::dot(nb, nb) > 0.f ? offset_ray_origin(pb, to_vec(b.p_error), nb, oa - pb) : pb;
-    return {to_gl(oa), to_gl(ob - oa), 0.f, 1.f - 1e-4f};
-}
-
 RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Sampler& smp,
                              uint32_t spp, const std::atomic<bool>* cancel)
     : scene(s), accel(a), film(f), sampler(smp), cancel_flag(cancel),

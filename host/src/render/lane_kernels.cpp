@@ -17,7 +17,6 @@
 
 namespace gilab {
 
-
 #define GILAB_LANES_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 
 // Sampler::next_1d and next_2d of the independent kind: one mix per draw (two 24-bit fields of
@@ -71,8 +70,7 @@ GILAB_LANES_CLONES void lambert_eval_pdf_lanes(const LaneTables& t, const gl_lan
 }
 
 GILAB_LANES_CLONES void lambert_sample_lanes(const LaneTables& t, const gl_lanes& __restrict l,
-                                             const float* __restrict u1,
-                                             const float* __restrict u2,
+                                             const float* __restrict u1, const float* __restrict u2,
                                              gl_bsdf_lanes& __restrict out,
                                              int32_t* __restrict other) {
     const float *__restrict ar = t.lambert_r.data(), *__restrict ag = t.lambert_g.data(),
@@ -100,9 +98,8 @@ GILAB_LANES_CLONES void lambert_sample_lanes(const LaneTables& t, const gl_lanes
 }
 
 GILAB_LANES_CLONES void mesh_light_lanes(const LaneTables& t, const gl_lanes& __restrict l,
-                                         const float* __restrict u_pick,
-                                         const float* __restrict u1, const float* __restrict u2,
-                                         gl_light_lanes& __restrict out,
+                                         const float* __restrict u_pick, const float* __restrict u1,
+                                         const float* __restrict u2, gl_light_lanes& __restrict out,
                                          int32_t* __restrict other) {
     const LaneTables::Light& L = t.light;
     const float *__restrict p0x = L.p0x.data(), *__restrict p0y = L.p0y.data(),
@@ -134,8 +131,8 @@ GILAB_LANES_CLONES void mesh_light_lanes(const LaneTables& t, const gl_lanes& __
         float pdf = num / den, inv_pdf = den / num;
         // the per-hit code's range checks; what fails them (or needs its double) goes there
         int seen = std::min(dist2, cos_l) > 0.f ? 1 : 0;
-        int in_range = (std::min(pdf, inv_pdf) > 0.f ? 1 : 0) &
-                       (std::max(pdf, inv_pdf) < kInfinity ? 1 : 0);
+        int in_range =
+            (std::min(pdf, inv_pdf) > 0.f ? 1 : 0) & (std::max(pdf, inv_pdf) < kInfinity ? 1 : 0);
         other[i] = seen & (1 - in_range) & (l.active[i] != 0 ? 1 : 0);
         out.ok[i] = seen & in_range;
         out.wix[i] = wx, out.wiy[i] = wy, out.wiz[i] = wz;
@@ -150,8 +147,8 @@ GILAB_LANES_CLONES void mesh_light_lanes(const LaneTables& t, const gl_lanes& __
 
 namespace {
 
-// One end of shadow_segment on one lane: p moved past its error bound toward `to` (the
-// normal's side), unchanged for a point without a normal. Plain floats, so that it vectorizes.
+// One end of a shadow segment: p moved past its error bound toward `to` (offset_ray_origin),
+// unchanged for a point without a normal. Plain floats, so that loops over lanes vectorize.
 inline void moved_end(float px, float py, float pz, float ex, float ey, float ez, float nx,
                       float ny, float nz, float tx, float ty, float tz, float& ox, float& oy,
                       float& oz) {
@@ -167,6 +164,17 @@ inline void moved_end(float px, float py, float pz, float ex, float ey, float ez
 
 } // namespace
 
+// Both ends moved past their error bounds toward each other; the per-path occluded and
+// occluded_n trace it, and occluded_lanes the same segments lane by lane.
+gl_ray shadow_segment(const gl_point& a, const gl_point& b) {
+    float ax, ay, az, bx, by, bz;
+    moved_end(a.p.x, a.p.y, a.p.z, a.p_error.x, a.p_error.y, a.p_error.z, a.n.x, a.n.y, a.n.z,
+              b.p.x, b.p.y, b.p.z, ax, ay, az);
+    moved_end(b.p.x, b.p.y, b.p.z, b.p_error.x, b.p_error.y, b.p_error.z, b.n.x, b.n.y, b.n.z, ax,
+              ay, az, bx, by, bz);
+    return {{ax, ay, az}, {bx - ax, by - ay, bz - az}, 0.f, 1.f - 1e-4f};
+}
+
 GILAB_LANES_CLONES void shadow_segment_lanes(const gl_lanes& __restrict a,
                                              const gl_light_lanes& __restrict b,
                                              gl_ray* __restrict rays) {
@@ -176,14 +184,12 @@ GILAB_LANES_CLONES void shadow_segment_lanes(const gl_lanes& __restrict a,
     for (uint32_t i = 0; i < n; ++i) {
         moved_end(a.px[i], a.py[i], a.pz[i], a.ex[i], a.ey[i], a.ez[i], a.ngx[i], a.ngy[i],
                   a.ngz[i], b.px[i], b.py[i], b.pz[i], ax[i], ay[i], az[i]);
-        moved_end(b.px[i], b.py[i], b.pz[i], b.ex[i], b.ey[i], b.ez[i], b.nx[i], b.ny[i],
-                  b.nz[i], ax[i], ay[i], az[i], bx[i], by[i], bz[i]);
+        moved_end(b.px[i], b.py[i], b.pz[i], b.ex[i], b.ey[i], b.ez[i], b.nx[i], b.ny[i], b.nz[i],
+                  ax[i], ay[i], az[i], bx[i], by[i], bz[i]);
     }
     for (uint32_t i = 0; i < n; ++i)
-        rays[i] = {{ax[i], ay[i], az[i]},
-                   {bx[i] - ax[i], by[i] - ay[i], bz[i] - az[i]},
-                   0.f,
-                   1.f - 1e-4f};
+        rays[i] = {
+            {ax[i], ay[i], az[i]}, {bx[i] - ax[i], by[i] - ay[i], bz[i] - az[i]}, 0.f, 1.f - 1e-4f};
 }
 
 } // namespace gilab

@@ -4,8 +4,8 @@
 // runs in loops vectorized over the lanes, every other lane through the per-hit code.
 #include "render/lanes.hpp"
 
-#include "render/context.hpp"
 #include "render/bsdf/bsdf_node.hpp"
+#include "render/context.hpp"
 #include "render/shading.hpp"
 
 #include <gilab/lanes.hpp>
@@ -37,10 +37,8 @@ void trace_lanes(void* ctx, gl_lanes* l, int coherent) {
         l->found[i] = 0;
         l->bsdf[i] = -1; // what the kernels read for a lane without a hit
         if (!l->active[i]) continue;
-        rays[m] = {{l->ox[i], l->oy[i], l->oz[i]},
-                   {l->dx[i], l->dy[i], l->dz[i]},
-                   l->tmin[i],
-                   l->tmax[i]};
+        rays[m] = {
+            {l->ox[i], l->oy[i], l->oz[i]}, {l->dx[i], l->dy[i], l->dz[i]}, l->tmin[i], l->tmax[i]};
         index[m++] = i;
     }
     thread_ray_count() += m;
@@ -74,13 +72,13 @@ void emitter_sample_lanes(void* ctx, const gl_lanes* at, const float* u_pick, co
                           const float* u2, gl_light_lanes* out) {
     const Scene& sc = C(ctx).scene;
     int32_t other[GL_LANES];
-    const int32_t* todo = at->active;
+    const int32_t* per_hit = at->active; // the lanes the per-hit code answers
     if (C(ctx).lanes.light.usable) {
         mesh_light_lanes(C(ctx).lanes, *at, u_pick, u1, u2, *out, other);
-        todo = other;
+        per_hit = other;
     }
     for (uint32_t i = 0; i < at->n; ++i) {
-        if (!todo[i]) continue;
+        if (!per_hit[i]) continue;
         out->ok[i] = 0;
         gl_point ref{{at->px[i], at->py[i], at->pz[i]},
                      {at->ngx[i], at->ngy[i], at->ngz[i]},
@@ -116,13 +114,13 @@ void bsdf_eval_pdf_lanes(void* ctx, const gl_lanes* at, const float* wix, const 
                          const float* wiz, int mode, float* f, float* pdf) {
     const Scene& sc = C(ctx).scene;
     int32_t other[GL_LANES];
-    const int32_t* todo = at->active;
+    const int32_t* per_hit = at->active; // the lanes the per-hit code answers
     if (mode == GL_MODE_RADIANCE) {
         lambert_eval_pdf_lanes(C(ctx).lanes, *at, wix, wiy, wiz, f, pdf, other);
-        todo = other;
+        per_hit = other;
     }
     for (uint32_t i = 0; i < at->n; ++i) {
-        if (!todo[i]) continue;
+        if (!per_hit[i]) continue;
         float p = 0.f;
         Color c = bsdf_eval_pdf(sc, lane_hit(*at, i), wo_of(*at, i), Vec3(wix[i], wiy[i], wiz[i]),
                                 mode, p, nullptr);
@@ -135,13 +133,13 @@ void bsdf_sample_lanes(void* ctx, const gl_lanes* at, const float* u_lobe, const
                        const float* u2, int mode, gl_bsdf_lanes* out) {
     const Scene& sc = C(ctx).scene;
     int32_t other[GL_LANES];
-    const int32_t* todo = at->active;
+    const int32_t* per_hit = at->active; // the lanes the per-hit code answers
     if (mode == GL_MODE_RADIANCE) {
         lambert_sample_lanes(C(ctx).lanes, *at, u1, u2, *out, other);
-        todo = other;
+        per_hit = other;
     }
     for (uint32_t i = 0; i < at->n; ++i) {
-        if (!todo[i]) continue;
+        if (!per_hit[i]) continue;
         out->ok[i] = 0;
         gl_bsdf_sample s;
         if (!bsdf_sample(sc, lane_hit(*at, i), wo_of(*at, i), u_lobe[i], {u1[i], u2[i]}, mode, s))

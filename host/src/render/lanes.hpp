@@ -31,7 +31,7 @@ LaneTables make_lane_tables(const Scene& scene, bool independent_sampler);
 void install_lanes_queries(gl_host_api& h);
 
 // The shadow ray between two points, both ends moved past their error bounds toward each
-// other (the per-path occluded and occluded_lanes both trace it).
+// other (lane_kernels.cpp: the per-path occluded and occluded_lanes trace the same one).
 gl_ray shadow_segment(const gl_point& a, const gl_point& b);
 
 // The kernels (lane_kernels.cpp). Each writes every lane below n (only the active lanes'
@@ -42,11 +42,11 @@ void independent_next_2d_lanes(gl_sampler* s, const int32_t* active, uint32_t n,
 void lambert_eval_pdf_lanes(const LaneTables& t, const gl_lanes& l, const float* wix,
                             const float* wiy, const float* wiz, float* f, float* pdf,
                             int32_t* other);
-void lambert_sample_lanes(const LaneTables& t, const gl_lanes& l, const float* u1,
-                          const float* u2, gl_bsdf_lanes& out, int32_t* other);
+void lambert_sample_lanes(const LaneTables& t, const gl_lanes& l, const float* u1, const float* u2,
+                          gl_bsdf_lanes& out, int32_t* other);
 // shadow_segment from every lane's hit point to its emitter point, into rays[i].
 void shadow_segment_lanes(const gl_lanes& from, const gl_light_lanes& to, gl_ray* rays);
-void mesh_light_lanes(const LaneTables& t, const gl_lanes& l, const float* u_pick,
-                      const float* u1, const float* u2, gl_light_lanes& out, int32_t* other);
+void mesh_light_lanes(const LaneTables& t, const gl_lanes& l, const float* u_pick, const float* u1,
+                      const float* u2, gl_light_lanes& out, int32_t* other);
 
 } // namespace gilab

@@ -184,16 +184,15 @@ typedef void (*gl_range_fn)(void* user, uint64_t begin, uint64_t end);
 /* v10: up to GL_LANES paths as structure of arrays: lane i of every array is one path. */
 #define GL_LANES 256
 typedef struct gl_lanes {
-    uint32_t n;                /* lanes in use */
-    int32_t active[GL_LANES];  /* in: nonzero where the lane is to be traced or queried */
+    uint32_t n;               /* lanes in use */
+    int32_t active[GL_LANES]; /* in: nonzero where the lane is to be traced or queried */
     /* the ray: in for trace_lanes; the other queries take wo = -dir */
     float ox[GL_LANES], oy[GL_LANES], oz[GL_LANES], dx[GL_LANES], dy[GL_LANES], dz[GL_LANES];
     float tmin[GL_LANES], tmax[GL_LANES];
     /* the hit record (out of trace_lanes), as in gl_hit; found: nonzero where the ray hit */
     int32_t found[GL_LANES];
     float px[GL_LANES], py[GL_LANES], pz[GL_LANES], ex[GL_LANES], ey[GL_LANES], ez[GL_LANES];
-    float ngx[GL_LANES], ngy[GL_LANES], ngz[GL_LANES], nsx[GL_LANES], nsy[GL_LANES],
-        nsz[GL_LANES];
+    float ngx[GL_LANES], ngy[GL_LANES], ngz[GL_LANES], nsx[GL_LANES], nsy[GL_LANES], nsz[GL_LANES];
     float u[GL_LANES], v[GL_LANES], t[GL_LANES];
     int32_t bsdf[GL_LANES], emitter[GL_LANES];
     uint32_t shape[GL_LANES], prim[GL_LANES];
@@ -343,20 +342,17 @@ typedef struct gl_host_api {
      * bsdf_sample_lanes: bsdf_sample(hit, wo, u_lobe, u1, u2).
      * occluded_lanes: occluded from the hit point to the emitter point of `to`, into occ[i]. */
     void (*trace_lanes)(void* ctx, gl_lanes* lanes, int coherent);
-    void (*sampler_next_lanes)(void* ctx, gl_sampler* samplers, const int32_t* active,
-                               uint32_t n, float* u1, float* u2);
+    void (*sampler_next_lanes)(void* ctx, gl_sampler* samplers, const int32_t* active, uint32_t n,
+                               float* u1, float* u2);
     void (*emitter_sample_lanes)(void* ctx, const gl_lanes* at, const float* u_pick,
                                  const float* u1, const float* u2, gl_light_lanes* out);
     void (*emitter_hit_lanes)(void* ctx, const gl_lanes* at, const float* prev_x,
-                              const float* prev_y, const float* prev_z, float* le_rgb,
-                              float* pdf);
-    void (*bsdf_eval_pdf_lanes)(void* ctx, const gl_lanes* at, const float* wix,
-                                const float* wiy, const float* wiz, int mode, float* f_rgb,
-                                float* pdf);
-    void (*bsdf_sample_lanes)(void* ctx, const gl_lanes* at, const float* u_lobe,
-                              const float* u1, const float* u2, int mode, gl_bsdf_lanes* out);
-    void (*occluded_lanes)(void* ctx, const gl_lanes* from, const gl_light_lanes* to,
-                           int32_t* occ);
+                              const float* prev_y, const float* prev_z, float* le_rgb, float* pdf);
+    void (*bsdf_eval_pdf_lanes)(void* ctx, const gl_lanes* at, const float* wix, const float* wiy,
+                                const float* wiz, int mode, float* f_rgb, float* pdf);
+    void (*bsdf_sample_lanes)(void* ctx, const gl_lanes* at, const float* u_lobe, const float* u1,
+                              const float* u2, int mode, gl_bsdf_lanes* out);
+    void (*occluded_lanes)(void* ctx, const gl_lanes* from, const gl_light_lanes* to, int32_t* occ);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

@@ -90,7 +90,7 @@ inline float step_past(float po, float offset) {
     uint32_t down = offset < 0.f ? 1u : 0u;
     uint32_t zero = (u << 1) == 0 ? 1u : 0u;               // either zero: to the smallest step
     uint32_t grows = zero | ((u >> 31) == down ? 1u : 0u); // away from zero
-    uint32_t v = u + (grows + grows - 1u); // one step: +1 or -1 on the bits
+    uint32_t v = u + (grows + grows - 1u);                 // one step: +1 or -1 on the bits
     v = zero ? (down << 31) | 1u : v;
     uint32_t keep = (offset == 0.f ? 1u : 0u) | (grows & ((u << 1) == 0xff000000u ? 1u : 0u));
     v = keep ? u : v;

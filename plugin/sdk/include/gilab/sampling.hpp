@@ -33,7 +33,8 @@ inline float cosine_hemisphere_pdf(Vec3 local) { return local.z > 0.f ? local.z 
 // Frame(n).to_world, all on plain floats. They agree with the scalar forms to float rounding.
 inline float sin_quarter(float a) {
     float a2 = a * a;
-    return a * (1.f + a2 * (-1.f / 6 + a2 * (1.f / 120 + a2 * (-1.f / 5040 + a2 * (1.f / 362880)))));
+    return a *
+           (1.f + a2 * (-1.f / 6 + a2 * (1.f / 120 + a2 * (-1.f / 5040 + a2 * (1.f / 362880)))));
 }
 inline float cos_quarter(float a) {
     float a2 = a * a;
