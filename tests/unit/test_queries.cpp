@@ -6,6 +6,10 @@
 #include "render/ray_kernels.hpp"
 #include "scene_helpers.hpp"
 
+#include <gilab/lanes.hpp>
+
+#include <cstring>
+#include <memory>
 #include <random>
 
 using namespace gilab;
@@ -97,6 +101,103 @@ TEST(Queries, BatchedOcclusionAgreesWithSingle) {
         }
         EXPECT_GT(blocked, 30);  // the two boxes stand between many pairs of points
         EXPECT_LT(blocked, 270); // and not between all
+    }
+}
+
+// Accel's lanes forms (trace_lanes, occluded_lanes) answer every lane as the per-ray queries
+// do, bit for bit: meshes with and without vertex normals and uv, flipped normals, spheres,
+// and instances of a group (turned and scaled) of a cube, a sphere and a smooth mesh; and a
+// scene of spheres alone, which has no triangle records. Inactive lanes are not traced.
+TEST(Queries, LanesAnswerAsSingleRays) {
+    const std::string mesh = std::string(GILAB_SOURCE_DIR) + "/scenes/meshes/icosphere.ply";
+    const std::string mixed = R"(
+      <shape type="rectangle"><transform name="to_world"><scale value="3"/>
+        <translate z="-2"/></transform></shape>
+      <shape type="ply"><string name="filename" value=")" +
+                              mesh + R"("/>
+        <transform name="to_world"><translate x="-1"/></transform></shape>
+      <shape type="cube"><boolean name="flip_normals" value="true"/>
+        <transform name="to_world"><scale value="4"/></transform></shape>
+      <shape type="sphere"><point name="center" x="1" y="1" z="0"/>
+        <float name="radius" value="0.5"/></shape>
+      <shape type="shapegroup" id="g">
+        <shape type="cube"><transform name="to_world"><scale value="0.3"/></transform></shape>
+        <shape type="sphere"><point name="center" x="0" y="0.6" z="0"/>
+          <float name="radius" value="0.2"/></shape>
+        <shape type="ply"><string name="filename" value=")" +
+                              mesh + R"("/>
+          <transform name="to_world"><translate x="0.7"/><scale value="0.4"/></transform></shape>
+      </shape>
+      <shape type="instance"><ref id="g"/><transform name="to_world">
+        <translate x="1" y="-1.5"/></transform></shape>
+      <shape type="instance"><ref id="g"/><transform name="to_world"><scale x="1" y="2" z="1"/>
+        <rotate y="1" angle="40"/><translate x="-1.5" y="1.5" z="1"/></transform></shape>)";
+    const std::string spheres = R"(<shape type="sphere"><float name="radius" value="2"/></shape>)";
+    for (const std::string& body : {mixed, spheres}) {
+        Scene s = load_str(scene3(body));
+        Accel accel(s);
+        std::mt19937 rng(8);
+        std::uniform_real_distribution<float> u(-1.f, 1.f);
+        auto lanes = std::make_unique<gl_lanes>();
+        gl_lanes& l = *lanes;
+        l.n = GL_LANES;
+        for (uint32_t i = 0; i < l.n; ++i) {
+            Vec3 o = 1.9f * Vec3(u(rng), u(rng), u(rng)),
+                 d = glm::normalize(Vec3(u(rng), u(rng), u(rng)));
+            l.active[i] = i % 5 != 3;
+            l.ox[i] = o.x, l.oy[i] = o.y, l.oz[i] = o.z, l.dx[i] = d.x, l.dy[i] = d.y,
+            l.dz[i] = d.z;
+            l.tmin[i] = 0.f, l.tmax[i] = kInfinity;
+        }
+        int kinds[3] = {0, 0, 0}; // hits on own meshes, spheres, instances
+        for (bool coherent : {false, true}) {
+            accel.intersect_lanes(l, coherent);
+            for (uint32_t i = 0; i < l.n; ++i) {
+                if (!l.active[i]) {
+                    EXPECT_FALSE(l.found[i]) << i;
+                    continue;
+                }
+                gl_hit single;
+                gl_ray r{{l.ox[i], l.oy[i], l.oz[i]}, {l.dx[i], l.dy[i], l.dz[i]}, 0.f, kInfinity};
+                ASSERT_EQ(accel.intersect(r, single), bool(l.found[i])) << i;
+                if (!l.found[i]) {
+                    EXPECT_EQ(l.bsdf[i], -1);
+                    continue;
+                }
+                gl_hit h = lane_hit(l, i);
+                EXPECT_EQ(std::memcmp(&h, &single, sizeof(gl_hit)), 0) << "lane " << i;
+                const Shape& sh = s.shapes[h.shape];
+                kinds[sh.kind == Shape::Kind::Instance ? 2
+                      : sh.kind == Shape::Kind::Sphere ? 1
+                                                       : 0]++;
+            }
+        }
+        if (body == mixed) {
+            EXPECT_TRUE(kinds[0] > 50 && kinds[1] > 5 && kinds[2] > 5)
+                << kinds[0] << " " << kinds[1] << " " << kinds[2];
+        } else {
+            EXPECT_GT(kinds[1], 200);
+        }
+
+        // Shadow segments between the hit points and random points.
+        auto seg = std::make_unique<SegmentLanes>();
+        int32_t occ[GL_LANES];
+        for (uint32_t i = 0; i < l.n; ++i) {
+            seg->ox[i] = l.ox[i], seg->oy[i] = l.oy[i], seg->oz[i] = l.oz[i];
+            seg->dx[i] = 2 * u(rng), seg->dy[i] = 2 * u(rng), seg->dz[i] = 2 * u(rng);
+        }
+        accel.occluded_lanes(*seg, l.active, l.n, occ);
+        int blocked = 0;
+        for (uint32_t i = 0; i < l.n; ++i) {
+            bool single = l.active[i] &&
+                          accel.occluded(Vec3(seg->ox[i], seg->oy[i], seg->oz[i]),
+                                         Vec3(seg->dx[i], seg->dy[i], seg->dz[i]), kSegmentEnd);
+            EXPECT_EQ(single, bool(occ[i])) << i;
+            blocked += single;
+        }
+        if (body == mixed) {
+            EXPECT_TRUE(blocked > 10 && blocked < 190) << blocked;
+        }
     }
 }
 

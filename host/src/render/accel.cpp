@@ -1,12 +1,12 @@
 #include "accel.hpp"
 
+#include "render/accel_impl.hpp"
 #include "render/geometry.hpp"
 #include "render/ray_kernels.hpp"
 
 #include "util/error.hpp"
 
 #include <embree3/rtcore.h>
-#include <sys/mman.h>
 
 #include <atomic>
 #include <cmath>
@@ -15,59 +15,6 @@
 #include <vector>
 
 namespace gilab {
-
-// The triangle records of all shapes in one allocation. Large tables are mapped on 2 MiB
-// pages where the kernel allows it: a hit on a large mesh touches a random record, and with
-// 4 KiB pages most of those accesses would also miss the TLB.
-class TriangleTable {
-  public:
-    TriangleTable() = default;
-    TriangleTable(const TriangleTable&) = delete;
-    TriangleTable& operator=(const TriangleTable&) = delete;
-    ~TriangleTable() {
-        if (data_) munmap(data_, bytes_);
-    }
-    void allocate(size_t n) {
-        constexpr size_t kHuge = size_t(2) << 20;
-        if (n == 0) return;
-        bytes_ = (n * sizeof(TriangleRecord) + kHuge - 1) / kHuge * kHuge;
-        void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-        if (p == MAP_FAILED) throw Error("out of memory for " + std::to_string(n) + " triangles");
-        madvise(p, bytes_, MADV_HUGEPAGE); // advice only: without it the table still works
-        data_ = static_cast<TriangleRecord*>(p);
-    }
-    TriangleRecord* data() const { return data_; }
-
-  private:
-    TriangleRecord* data_ = nullptr;
-    size_t bytes_ = 0;
-};
-
-struct Accel::Impl {
-    std::atomic<int64_t> embree_bytes{0}; // what Embree holds, from its memory monitor
-    RTCDevice device = nullptr;
-    RTCScene scene = nullptr;
-    std::vector<uint32_t> geom_to_shape; // an instance's geometry: its first member's shape
-    std::vector<RTCScene> group_scenes;  // one per <shapegroup>, shared by its instances
-    std::vector<std::vector<uint32_t>> group_geom_to_member;
-    TriangleTable triangles;
-    std::vector<size_t> first_triangle;       // per shape: its records' offset in `triangles`
-    std::vector<size_t> proto_first_triangle; // per prototype: the same
-    RayKernels kernels;                       // measured on this scene once it is built
-
-    // The records of the triangles a hit on `s` refers to: its own, or its prototype's.
-    const TriangleRecord* records(const Scene& sc, uint32_t shape) const {
-        const Shape& s = sc.shapes[shape];
-        if (s.kind == Shape::Kind::Instance)
-            return triangles.data() + proto_first_triangle[size_t(s.prototype)];
-        return triangles.data() + first_triangle[shape];
-    }
-    uint32_t shape_of(const Scene& sc, const RTCHit& h) const {
-        if (h.instID[0] == RTC_INVALID_GEOMETRY_ID) return geom_to_shape[h.geomID];
-        uint32_t first = geom_to_shape[h.instID[0]];
-        return first + group_geom_to_member[size_t(sc.shapes[first].group)][h.geomID];
-    }
-};
 
 namespace {
 // Spheres are Embree user geometry with an analytic test in double precision: on a room with
@@ -210,6 +157,8 @@ Accel::Accel(const Scene& scene, BvhChoice choice)
         impl_->proto_first_triangle.push_back(total);
         total += triangle_count(s);
     }
+    if (total > std::numeric_limits<uint32_t>::max()) // intersect_lanes indexes them in 32 bits
+        throw Error("the scene has " + std::to_string(total) + " triangles; at most 2^32 - 1 fit");
     impl_->triangles.allocate(total);
     // Each group's geometry is built once, in its own space.
     for (const std::vector<int>& members : scene.groups) {
@@ -306,6 +255,21 @@ size_t Accel::memory_bytes() const {
            records * sizeof(TriangleRecord);
 }
 
+void triangle_shading(const Shape& s, const TriangleRecord& r, float b1, float b2, gl_vec3& ns,
+                      float& u, float& v) {
+    float b0 = 1.f - b1 - b2;
+    if (!s.mesh.n.empty()) {
+        Vec3 n = b0 * s.mesh.n[r.v.x] + b1 * s.mesh.n[r.v.y] + b2 * s.mesh.n[r.v.z];
+        float len = glm::length(n);
+        if (len > 0.f) ns = to_gl((s.flip_normals ? -n : n) / len);
+    }
+    if (!s.mesh.uv.empty()) {
+        Vec2 uv = b0 * s.mesh.uv[r.v.x] + b1 * s.mesh.uv[r.v.y] + b2 * s.mesh.uv[r.v.z];
+        u = uv.x;
+        v = uv.y;
+    }
+}
+
 namespace {
 // The hit on shape `s` (never an instance) whose triangle records start at `recs`, in s's space.
 void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float b1, float b2,
@@ -326,21 +290,10 @@ void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float
     hit.p = pt.p;
     hit.p_error = pt.p_error;
     hit.ng = pt.n;
-    float b0 = 1.f - b1 - b2;
     hit.ns = pt.n;
-    if (!s.mesh.n.empty()) {
-        Vec3 n = b0 * s.mesh.n[r.v.x] + b1 * s.mesh.n[r.v.y] + b2 * s.mesh.n[r.v.z];
-        float len = glm::length(n);
-        if (len > 0.f) hit.ns = to_gl((s.flip_normals ? -n : n) / len);
-    }
-    if (!s.mesh.uv.empty()) {
-        Vec2 uv = b0 * s.mesh.uv[r.v.x] + b1 * s.mesh.uv[r.v.y] + b2 * s.mesh.uv[r.v.z];
-        hit.u = uv.x;
-        hit.v = uv.y;
-    } else {
-        hit.u = b1;
-        hit.v = b2;
-    }
+    hit.u = b1;
+    hit.v = b2;
+    triangle_shading(s, r, b1, b2, hit.ns, hit.u, hit.v);
 }
 } // namespace
 
@@ -420,26 +373,49 @@ bool Accel::occluded(Vec3 org, Vec3 dir, float tmax) const {
     return r.tfar < 0.f;
 }
 
+void Accel::Impl::trace(RTCRayHit* rh, uint32_t m, bool coherent) const {
+    constexpr uint32_t kChunk = RayKernels::kChunk;
+    const bool stream = coherent ? kernels.stream_coherent : kernels.stream_incoherent;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags =
+        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    for (uint32_t base = 0; base < m; base += kChunk) {
+        uint32_t c = std::min(kChunk, m - base);
+        if (!stream || c < RayKernels::kMinStream) {
+            for (uint32_t i = 0; i < c; ++i)
+                rtcIntersect1(scene, &ctx, &rh[base + i]);
+        } else {
+            rtcIntersect1M(scene, &ctx, rh + base, c, sizeof(RTCRayHit));
+        }
+    }
+}
+
+void Accel::Impl::occlude(RTCRay* r, uint32_t m) const {
+    constexpr uint32_t kChunk = RayKernels::kChunk;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    for (uint32_t base = 0; base < m; base += kChunk) {
+        uint32_t c = std::min(kChunk, m - base);
+        if (!kernels.stream_occlusion || c < RayKernels::kMinStream) {
+            for (uint32_t i = 0; i < c; ++i)
+                rtcOccluded1(scene, &ctx, &r[base + i]);
+        } else {
+            rtcOccluded1M(scene, &ctx, r + base, c, sizeof(RTCRay));
+        }
+    }
+}
+
 void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n,
                         bool coherent) const {
     constexpr uint32_t kChunk = RayKernels::kChunk;
-    const bool stream =
-        coherent ? impl_->kernels.stream_coherent : impl_->kernels.stream_incoherent;
     RTCRayHit rh[kChunk];
     for (uint32_t base = 0; base < n; base += kChunk) {
         uint32_t m = std::min(kChunk, n - base);
         for (uint32_t i = 0; i < m; ++i)
             to_rayhit(rays[base + i], rh[i]);
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        ctx.flags =
-            coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        if (!stream || m < RayKernels::kMinStream) {
-            for (uint32_t i = 0; i < m; ++i)
-                rtcIntersect1(impl_->scene, &ctx, &rh[i]);
-        } else {
-            rtcIntersect1M(impl_->scene, &ctx, rh, m, sizeof(RTCRayHit));
-        }
+        impl_->trace(rh, m, coherent);
         // Ask for every hit's record before building any: the misses overlap. (Spheres have
         // no record, and a scene of spheres alone no table.)
         for (uint32_t i = 0; i < m; ++i)
@@ -470,15 +446,7 @@ void Accel::occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const 
             to_rayhit(rays[base + i], tmp);
             r[i] = tmp.ray;
         }
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        if (!impl_->kernels.stream_occlusion || m < RayKernels::kMinStream) {
-            for (uint32_t i = 0; i < m; ++i)
-                rtcOccluded1(impl_->scene, &ctx, &r[i]);
-        } else {
-            rtcOccluded1M(impl_->scene, &ctx, r, m, sizeof(RTCRay));
-        }
+        impl_->occlude(r, m);
         for (uint32_t i = 0; i < m; ++i)
             occluded[base + i] = r[i].tfar < 0.f;
     }

@@ -17,6 +17,14 @@ struct RayKernels;
 // large ones take SAH); tests force either.
 enum class BvhChoice { Measure, Sah, Morton };
 
+// A shadow segment's rays run from one end (t = 0) to just short of the other: t in
+// [0, kSegmentEnd] of the unnormalized direction.
+constexpr float kSegmentEnd = 1.f - 1e-4f;
+// Shadow segments over lanes: origins and unnormalized directions.
+struct SegmentLanes {
+    float ox[GL_LANES], oy[GL_LANES], oz[GL_LANES], dx[GL_LANES], dy[GL_LANES], dz[GL_LANES];
+};
+
 class Accel {
   public:
     explicit Accel(const Scene& scene, BvhChoice choice = BvhChoice::Measure);
@@ -30,6 +38,12 @@ class Accel {
     void intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n,
                      bool coherent = false) const;
     void occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const;
+    // The same over structure-of-arrays lanes (accel_lanes.cpp), for trace_lanes and
+    // occluded_lanes: no gl_ray or gl_hit between the lanes and Embree. Lanes without a hit
+    // get found = 0 and bsdf = -1; inactive lanes are not traced.
+    void intersect_lanes(gl_lanes& l, bool coherent) const;
+    void occluded_lanes(const SegmentLanes& s, const int32_t* active, uint32_t n,
+                        int32_t* occluded) const;
     // Builds the hit record for a primitive of a shape at barycentrics (b1, b2) or, for
     // spheres, at ray parameter t.
     void fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl_ray& ray, float t,

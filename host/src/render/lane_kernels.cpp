@@ -6,6 +6,7 @@
 // per-hit code's (bsdf.cpp, emitter.cpp, sampler.cpp) in the same order, but for sin and cos
 // (polynomials) and the selects that replace its branches: every test is a minimum of floats
 // or an integer mask, compared once, because chains of bools keep GCC from vectorizing.
+#include "render/accel.hpp"
 #include "render/lanes.hpp"
 
 #include <gilab/hash.hpp>
@@ -172,24 +173,22 @@ gl_ray shadow_segment(const gl_point& a, const gl_point& b) {
               b.p.x, b.p.y, b.p.z, ax, ay, az);
     moved_end(b.p.x, b.p.y, b.p.z, b.p_error.x, b.p_error.y, b.p_error.z, b.n.x, b.n.y, b.n.z, ax,
               ay, az, bx, by, bz);
-    return {{ax, ay, az}, {bx - ax, by - ay, bz - az}, 0.f, 1.f - 1e-4f};
+    return {{ax, ay, az}, {bx - ax, by - ay, bz - az}, 0.f, kSegmentEnd};
 }
 
 GILAB_LANES_CLONES void shadow_segment_lanes(const gl_lanes& __restrict a,
                                              const gl_light_lanes& __restrict b,
-                                             gl_ray* __restrict rays) {
-    alignas(64) float ax[GL_LANES], ay[GL_LANES], az[GL_LANES], bx[GL_LANES], by[GL_LANES],
-        bz[GL_LANES];
+                                             SegmentLanes& __restrict s) {
     const uint32_t n = a.n;
     for (uint32_t i = 0; i < n; ++i) {
+        float ax, ay, az, bx, by, bz;
         moved_end(a.px[i], a.py[i], a.pz[i], a.ex[i], a.ey[i], a.ez[i], a.ngx[i], a.ngy[i],
-                  a.ngz[i], b.px[i], b.py[i], b.pz[i], ax[i], ay[i], az[i]);
+                  a.ngz[i], b.px[i], b.py[i], b.pz[i], ax, ay, az);
         moved_end(b.px[i], b.py[i], b.pz[i], b.ex[i], b.ey[i], b.ez[i], b.nx[i], b.ny[i], b.nz[i],
-                  ax[i], ay[i], az[i], bx[i], by[i], bz[i]);
+                  ax, ay, az, bx, by, bz);
+        s.ox[i] = ax, s.oy[i] = ay, s.oz[i] = az;
+        s.dx[i] = bx - ax, s.dy[i] = by - ay, s.dz[i] = bz - az;
     }
-    for (uint32_t i = 0; i < n; ++i)
-        rays[i] = {
-            {ax[i], ay[i], az[i]}, {bx[i] - ax[i], by[i] - ay[i], bz[i] - az[i]}, 0.f, 1.f - 1e-4f};
 }
 
 } // namespace gilab

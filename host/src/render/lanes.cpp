@@ -16,37 +16,14 @@ namespace {
 
 RenderContext& C(void* ctx) { return *static_cast<RenderContext*>(ctx); }
 
-void put_hit(gl_lanes& l, uint32_t i, const gl_hit& h) {
-    l.px[i] = h.p.x, l.py[i] = h.p.y, l.pz[i] = h.p.z;
-    l.ex[i] = h.p_error.x, l.ey[i] = h.p_error.y, l.ez[i] = h.p_error.z;
-    l.ngx[i] = h.ng.x, l.ngy[i] = h.ng.y, l.ngz[i] = h.ng.z;
-    l.nsx[i] = h.ns.x, l.nsy[i] = h.ns.y, l.nsz[i] = h.ns.z;
-    l.u[i] = h.u, l.v[i] = h.v, l.t[i] = h.t;
-    l.bsdf[i] = h.bsdf, l.emitter[i] = h.emitter;
-    l.shape[i] = h.shape, l.prim[i] = h.prim;
-}
-
 Vec3 wo_of(const gl_lanes& l, uint32_t i) { return -Vec3(l.dx[i], l.dy[i], l.dz[i]); }
 
 void trace_lanes(void* ctx, gl_lanes* l, int coherent) {
-    gl_ray rays[GL_LANES];
-    gl_hit hits[GL_LANES];
-    int32_t did[GL_LANES];
-    uint32_t index[GL_LANES], m = 0;
-    for (uint32_t i = 0; i < l->n; ++i) {
-        l->found[i] = 0;
-        l->bsdf[i] = -1; // what the kernels read for a lane without a hit
-        if (!l->active[i]) continue;
-        rays[m] = {
-            {l->ox[i], l->oy[i], l->oz[i]}, {l->dx[i], l->dy[i], l->dz[i]}, l->tmin[i], l->tmax[i]};
-        index[m++] = i;
-    }
+    uint32_t m = 0;
+    for (uint32_t i = 0; i < l->n; ++i)
+        m += l->active[i] != 0 ? 1 : 0;
     thread_ray_count() += m;
-    C(ctx).accel.intersect_n(rays, hits, did, m, coherent != 0);
-    for (uint32_t k = 0; k < m; ++k) {
-        l->found[index[k]] = did[k];
-        if (did[k]) put_hit(*l, index[k], hits[k]);
-    }
+    C(ctx).accel.intersect_lanes(*l, coherent != 0);
 }
 
 void sampler_next_lanes(void* ctx, gl_sampler* s, const int32_t* active, uint32_t n, float* u1,
@@ -153,18 +130,13 @@ void bsdf_sample_lanes(void* ctx, const gl_lanes* at, const float* u_lobe, const
 }
 
 void occluded_lanes(void* ctx, const gl_lanes* from, const gl_light_lanes* to, int32_t* occ) {
-    gl_ray rays[GL_LANES];
-    int32_t o[GL_LANES];
-    uint32_t index[GL_LANES], m = 0;
-    shadow_segment_lanes(*from, *to, rays);
-    for (uint32_t i = 0; i < from->n; ++i) {
-        occ[i] = 0;
-        if (from->active[i]) rays[m] = rays[i], index[m++] = i;
-    }
+    SegmentLanes seg;
+    shadow_segment_lanes(*from, *to, seg);
+    uint32_t m = 0;
+    for (uint32_t i = 0; i < from->n; ++i)
+        m += from->active[i] != 0 ? 1 : 0;
     thread_ray_count() += m;
-    C(ctx).accel.occluded_n(rays, o, m);
-    for (uint32_t k = 0; k < m; ++k)
-        occ[index[k]] = o[k];
+    C(ctx).accel.occluded_lanes(seg, from->active, from->n, occ);
 }
 
 } // namespace

@@ -10,6 +10,7 @@
 namespace gilab {
 
 class Sampler;
+struct SegmentLanes;
 
 // What the vectorized kernels read, built once per render from the scene.
 struct LaneTables {
@@ -44,8 +45,8 @@ void lambert_eval_pdf_lanes(const LaneTables& t, const gl_lanes& l, const float*
                             int32_t* other);
 void lambert_sample_lanes(const LaneTables& t, const gl_lanes& l, const float* u1, const float* u2,
                           gl_bsdf_lanes& out, int32_t* other);
-// shadow_segment from every lane's hit point to its emitter point, into rays[i].
-void shadow_segment_lanes(const gl_lanes& from, const gl_light_lanes& to, gl_ray* rays);
+// shadow_segment from every lane's hit point to its emitter point.
+void shadow_segment_lanes(const gl_lanes& from, const gl_light_lanes& to, SegmentLanes& s);
 void mesh_light_lanes(const LaneTables& t, const gl_lanes& l, const float* u_pick, const float* u1,
                       const float* u2, gl_light_lanes& out, int32_t* other);
 

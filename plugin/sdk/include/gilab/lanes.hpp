@@ -55,4 +55,15 @@ inline gl_hit lane_hit(const gl_lanes& l, uint32_t i) {
     return h;
 }
 
+// A hit record into lane i (what trace_lanes writes where it falls back to the per-hit code).
+inline void put_lane_hit(gl_lanes& l, uint32_t i, const gl_hit& h) {
+    l.px[i] = h.p.x, l.py[i] = h.p.y, l.pz[i] = h.p.z;
+    l.ex[i] = h.p_error.x, l.ey[i] = h.p_error.y, l.ez[i] = h.p_error.z;
+    l.ngx[i] = h.ng.x, l.ngy[i] = h.ng.y, l.ngz[i] = h.ng.z;
+    l.nsx[i] = h.ns.x, l.nsy[i] = h.ns.y, l.nsz[i] = h.ns.z;
+    l.u[i] = h.u, l.v[i] = h.v, l.t[i] = h.t;
+    l.bsdf[i] = h.bsdf, l.emitter[i] = h.emitter;
+    l.shape[i] = h.shape, l.prim[i] = h.prim;
+}
+
 } // namespace gilab

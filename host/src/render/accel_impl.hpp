@@ -1,0 +1,81 @@
+// Accel's state, shared by its per-ray queries (accel.cpp) and its lanes forms
+// (accel_lanes.cpp).
+#pragma once
+
+#include "render/accel.hpp"
+#include "render/ray_kernels.hpp"
+
+#include "util/error.hpp"
+
+#include <embree3/rtcore.h>
+#include <sys/mman.h>
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace gilab {
+
+// The triangle records of all shapes in one allocation. Large tables are mapped on 2 MiB
+// pages where the kernel allows it: a hit on a large mesh touches a random record, and with
+// 4 KiB pages most of those accesses would also miss the TLB.
+class TriangleTable {
+  public:
+    TriangleTable() = default;
+    TriangleTable(const TriangleTable&) = delete;
+    TriangleTable& operator=(const TriangleTable&) = delete;
+    ~TriangleTable() {
+        if (data_) munmap(data_, bytes_);
+    }
+    void allocate(size_t n) {
+        constexpr size_t kHuge = size_t(2) << 20;
+        if (n == 0) return;
+        bytes_ = (n * sizeof(TriangleRecord) + kHuge - 1) / kHuge * kHuge;
+        void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (p == MAP_FAILED) throw Error("out of memory for " + std::to_string(n) + " triangles");
+        madvise(p, bytes_, MADV_HUGEPAGE); // advice only: without it the table still works
+        data_ = static_cast<TriangleRecord*>(p);
+    }
+    TriangleRecord* data() const { return data_; }
+
+  private:
+    TriangleRecord* data_ = nullptr;
+    size_t bytes_ = 0;
+};
+
+// A triangle hit's shading normal and texture coordinates, where the mesh has them at its
+// vertices (ns, u and v are left as they are where it has not).
+void triangle_shading(const Shape& s, const TriangleRecord& r, float b1, float b2, gl_vec3& ns,
+                      float& u, float& v);
+
+struct Accel::Impl {
+    std::atomic<int64_t> embree_bytes{0}; // what Embree holds, from its memory monitor
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    std::vector<uint32_t> geom_to_shape; // an instance's geometry: its first member's shape
+    std::vector<RTCScene> group_scenes;  // one per <shapegroup>, shared by its instances
+    std::vector<std::vector<uint32_t>> group_geom_to_member;
+    TriangleTable triangles;
+    std::vector<size_t> first_triangle;       // per shape: its records' offset in `triangles`
+    std::vector<size_t> proto_first_triangle; // per prototype: the same
+    RayKernels kernels;                       // measured on this scene once it is built
+
+    // The records of the triangles a hit on `s` refers to: its own, or its prototype's.
+    const TriangleRecord* records(const Scene& sc, uint32_t shape) const {
+        const Shape& s = sc.shapes[shape];
+        if (s.kind == Shape::Kind::Instance)
+            return triangles.data() + proto_first_triangle[size_t(s.prototype)];
+        return triangles.data() + first_triangle[shape];
+    }
+    // Closest hits or occlusion of m rays, with the kernel measured for their kind (streams
+    // in chunks of RayKernels::kChunk, or one by one).
+    void trace(RTCRayHit* rh, uint32_t m, bool coherent) const;
+    void occlude(RTCRay* r, uint32_t m) const;
+    uint32_t shape_of(const Scene& sc, const RTCHit& h) const {
+        if (h.instID[0] == RTC_INVALID_GEOMETRY_ID) return geom_to_shape[h.geomID];
+        uint32_t first = geom_to_shape[h.instID[0]];
+        return first + group_geom_to_member[size_t(sc.shapes[first].group)][h.geomID];
+    }
+};
+
+} // namespace gilab
