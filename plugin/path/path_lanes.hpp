@@ -28,7 +28,7 @@ class PathLanes {
         for (uint32_t y = tile.y0; y < tile.y1; ++y)
             for (uint32_t x = tile.x0; x < tile.x1; ++x)
                 for (uint32_t k = first; k < first + count; ++k) {
-                    s.px[n] = x, s.py[n] = y, s.index[n] = k;
+                    s.pix.x[n] = x, s.pix.y[n] = y, s.pix.index[n] = k;
                     if (++n == GL_LANES) {
                         batch(s, tile, n);
                         n = 0;
@@ -43,9 +43,7 @@ class PathLanes {
         gl_light_lanes ls;
         gl_bsdf_lanes bs;
         gl_sampler smp[GL_LANES];
-        uint32_t px[GL_LANES], py[GL_LANES], index[GL_LANES];
-        float film_x[GL_LANES], film_y[GL_LANES];
-        float wr[GL_LANES], wg[GL_LANES], wb[GL_LANES]; // the camera ray's weight
+        gl_pixel_lanes pix; // the pixels, film positions and camera rays' weights
         float rr[GL_LANES], rg[GL_LANES], rb[GL_LANES]; // the radiance so far
         float tr[GL_LANES], tg[GL_LANES], tb[GL_LANES]; // the throughput
         float cr[GL_LANES], cg[GL_LANES], cb[GL_LANES]; // this step's contribution
@@ -57,18 +55,10 @@ class PathLanes {
     void batch(State& s, const gl_tile& tile, uint32_t n) {
         gl_lanes& l = s.l;
         l.n = n;
-        for (uint32_t i = 0; i < n; ++i) { // the camera rays, as render_pixels draws them
-            host_.sampler_start(s.smp[i], s.px[i], s.py[i], s.index[i]);
-            Vec2 film = Vec2(float(s.px[i]), float(s.py[i])) + host_.next_2d(s.smp[i]);
-            Vec2 lens = host_.next_2d(s.smp[i]);
-            Ray ray;
-            Color weight(0.f);
-            l.active[i] = host_.camera_ray(film, lens, ray, weight);
-            if (!l.active[i]) weight = Color(0.f);
-            s.film_x[i] = film.x, s.film_y[i] = film.y;
-            s.wr[i] = weight.x, s.wg[i] = weight.y, s.wb[i] = weight.z;
-            set_ray(l, i, ray);
-        }
+        if (q_.has_camera())
+            q_.camera(s.pix, s.smp, l);
+        else
+            camera_rays(s, n);
         start(s, n);
         for (int depth = 1;; ++depth) {
             bool visible_emitter = !(depth == 1 && p_.hide_emitters);
@@ -113,9 +103,27 @@ class PathLanes {
             }
             if (!any(l.active, n)) break;
         }
+        const gl_pixel_lanes& p = s.pix;
         for (uint32_t i = 0; i < n; ++i) // the film, in render_pixels' order
-            host_.film_add(tile, Vec2(s.film_x[i], s.film_y[i]),
-                           Color(s.wr[i], s.wg[i], s.wb[i]) * Color(s.rr[i], s.rg[i], s.rb[i]));
+            host_.film_add(tile, Vec2(p.film_x[i], p.film_y[i]),
+                           Color(p.wr[i], p.wg[i], p.wb[i]) * Color(s.rr[i], s.rg[i], s.rb[i]));
+    }
+
+    // The camera rays lane by lane, as render_pixels draws them (a host before 11).
+    void camera_rays(State& s, uint32_t n) const {
+        gl_pixel_lanes& p = s.pix;
+        for (uint32_t i = 0; i < n; ++i) {
+            host_.sampler_start(s.smp[i], p.x[i], p.y[i], p.index[i]);
+            Vec2 film = Vec2(float(p.x[i]), float(p.y[i])) + host_.next_2d(s.smp[i]);
+            Vec2 lens = host_.next_2d(s.smp[i]);
+            Ray ray;
+            Color weight(0.f);
+            s.l.active[i] = host_.camera_ray(film, lens, ray, weight);
+            if (!s.l.active[i]) weight = Color(0.f);
+            p.film_x[i] = film.x, p.film_y[i] = film.y;
+            p.wr[i] = weight.x, p.wg[i] = weight.y, p.wb[i] = weight.z;
+            set_ray(s.l, i, ray);
+        }
     }
 
     // The steps over the lanes, one loop each, written for GCC's vectorizer: arrays of floats,
@@ -133,9 +141,15 @@ class PathLanes {
     // Lanes whose ray escaped: the environment, as radiance() weights it (per lane: rare).
     void escaped(State& s, uint32_t n, int depth, bool visible_emitter) const {
         gl_lanes& l = s.l;
+        uint32_t out[GL_LANES], m = 0; // without a branch per lane: which ones escape varies
         for (uint32_t i = 0; i < n; ++i) {
-            if (!l.active[i] || l.found[i]) continue;
-            l.active[i] = 0;
+            int escapes = (l.active[i] != 0 ? 1 : 0) & (l.found[i] == 0 ? 1 : 0);
+            out[m] = i;
+            m += escapes;
+            l.active[i] = escapes ? 0 : l.active[i];
+        }
+        for (uint32_t k = 0; k < m; ++k) {
+            uint32_t i = out[k];
             int32_t env = -1;
             Vec3 dir(l.dx[i], l.dy[i], l.dz[i]);
             Color le = host_.environment(dir, &env);
@@ -147,7 +161,7 @@ class PathLanes {
                           ? 1.f
                           : power_heuristic(s.prev_pdf[i], host_.emitter_pdf(env, from, far));
             Color c = host_.checked(Color(s.tr[i], s.tg[i], s.tb[i]) * le * w,
-                                    Vec2(s.film_x[i], s.film_y[i]), depth, "environment");
+                                    Vec2(s.pix.film_x[i], s.pix.film_y[i]), depth, "environment");
             s.rr[i] += c.x, s.rg[i] += c.y, s.rb[i] += c.z;
         }
     }
@@ -194,8 +208,8 @@ class PathLanes {
         if (!bad) return;
         for (uint32_t i = 0; i < n; ++i)
             if (on[i])
-                host_.checked(Color(s.cr[i], s.cg[i], s.cb[i]), Vec2(s.film_x[i], s.film_y[i]),
-                              depth, term);
+                host_.checked(Color(s.cr[i], s.cg[i], s.cb[i]),
+                              Vec2(s.pix.film_x[i], s.pix.film_y[i]), depth, term);
     }
 
     // The BSDF samples: the throughput, what MIS needs of this vertex, and the next rays

@@ -6,6 +6,8 @@
 #include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imageio.h>
 
+#include <fstream>
+
 using namespace gilab;
 using namespace gilab::test;
 
@@ -152,9 +154,27 @@ TEST(Output, PassLengthChangesOnlyTheRounding) {
 // order. Scenes for both the kernels (constant Lambert, a mesh light) and the per-hit code the
 // other lanes take (glass, rough conductor, glossy plastic, a point light, a sphere).
 TEST(Output, LanesRenderThePerPathImage) {
-    const char* scenes[] = {
-        "cornell-box.xml",       "cornell-box-glass.xml",      "cornell-box-glossy.xml",
-        "cornell-box-point.xml", "peer/cbox-glass-sphere.xml", "peer/cbox-rough-conductor.xml"};
+    // The bundled scenes, and the box as seen by a thin lens with a stratified sampler, whose
+    // camera rays the host makes lane by lane (its kernel covers a pinhole and the independent
+    // sampler).
+    std::ifstream in(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml");
+    std::string box((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto replace = [&](const std::string& a, const std::string& b) {
+        size_t at = box.find(a);
+        ASSERT_NE(at, std::string::npos) << a;
+        box.replace(at, a.size(), b);
+    };
+    replace("<sensor type=\"perspective\">",
+            "<sensor type=\"thinlens\"><float name=\"aperture_radius\" value=\"0.05\"/>"
+            "<float name=\"focus_distance\" value=\"3\"/>");
+    replace("<sampler type=\"independent\">", "<sampler type=\"stratified\">");
+    const char* scenes[] = {"cornell-box.xml",
+                            "cornell-box-glass.xml",
+                            "cornell-box-glossy.xml",
+                            "cornell-box-point.xml",
+                            "peer/cbox-glass-sphere.xml",
+                            "peer/cbox-rough-conductor.xml",
+                            nullptr};
     for (const char* name : scenes) {
         Image img[2];
         for (int lanes = 0; lanes < 2; ++lanes) {
@@ -163,9 +183,16 @@ TEST(Output, LanesRenderThePerPathImage) {
             lo.allow_unused = true;
             lo.integrator =
                 std::string("path:max_depth=6,rr_depth=3,lanes=") + (lanes ? "true" : "false");
-            Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/" + name, lo);
+            Scene s =
+                name ? load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/" + name, lo)
+                     : load_scene_string(
+                           box, std::string(GILAB_SOURCE_DIR) + "/scenes/thinlens-box.xml", lo);
+            if (!name) {
+                EXPECT_EQ(s.camera.kind, Camera::Kind::ThinLens);
+            }
             img[lanes] = render(s, plugins(), RenderOptions{}).image;
         }
+        if (!name) name = "the thin-lens, stratified box";
         double worst = 0, sum = 0;
         for (size_t i = 0; i < img[0].data.size(); ++i) {
             worst = std::max(worst, std::abs(double(img[0].data[i]) - img[1].data[i]) /

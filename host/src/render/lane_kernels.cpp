@@ -7,7 +7,9 @@
 // (polynomials) and the selects that replace its branches: every test is a minimum of floats
 // or an integer mask, compared once, because chains of bools keep GCC from vectorizing.
 #include "render/accel.hpp"
+#include "render/camera.hpp"
 #include "render/lanes.hpp"
+#include "render/sampler.hpp"
 
 #include <gilab/hash.hpp>
 #include <gilab/math.hpp>
@@ -32,15 +34,50 @@ GILAB_LANES_CLONES void independent_next_1d_lanes(gl_sampler* __restrict s,
         u1[i] = float(int32_t(h >> 40)) * 0x1p-24f; // 24 bits: a signed conversion vectorizes
     }
 }
+// Sampler::next_2d's independent draw at dimension dim of a sample whose first word is w0.
+inline void independent_2d(uint64_t w0, uint64_t dim, float& u1, float& u2) {
+    uint64_t h = mix64(w0 + (dim + 1) * 0x9e3779b97f4a7c15ull);
+    u1 = float(int32_t(h >> 40)) * 0x1p-24f;
+    u2 = float(int32_t((h >> 16) & 0xffffffu)) * 0x1p-24f;
+}
 GILAB_LANES_CLONES void independent_next_2d_lanes(gl_sampler* __restrict s,
                                                   const int32_t* __restrict active, uint32_t n,
                                                   float* __restrict u1, float* __restrict u2) {
     for (uint32_t i = 0; i < n; ++i) {
         uint64_t dim = s[i].words[2];
-        uint64_t h = mix64(s[i].words[0] + (dim + 1) * 0x9e3779b97f4a7c15ull);
+        independent_2d(s[i].words[0], dim, u1[i], u2[i]);
         s[i].words[2] = active[i] ? dim + 2 : dim;
-        u1[i] = float(int32_t(h >> 40)) * 0x1p-24f;
-        u2[i] = float(int32_t((h >> 16) & 0xffffffu)) * 0x1p-24f;
+    }
+}
+
+// The pinhole's camera rays with the independent sampler: Sampler::start, the film position's
+// next_2d, the lens sample's (a pinhole has no use for it, but the sample's dimensions stay
+// the per-path ones), Camera::direction and the clip range of Camera::ray.
+GILAB_LANES_CLONES void pinhole_camera_lanes(const Camera& c, uint64_t seed,
+                                             gl_pixel_lanes& __restrict p, gl_sampler* __restrict s,
+                                             gl_lanes& __restrict l) {
+    const float w = float(c.width), h = float(c.height), tx = c.tan_half_x, ty = c.tan_half_y;
+    const float lx = c.left.x, ly = c.left.y, lz = c.left.z, ux = c.up.x, uy = c.up.y, uz = c.up.z,
+                fx = c.forward.x, fy = c.forward.y, fz = c.forward.z;
+    const float near = c.near_clip, far = c.far_clip;
+    const uint32_t n = l.n;
+    for (uint32_t i = 0; i < n; ++i) {
+        start_words(seed, s[i], p.x[i], p.y[i], p.index[i]);
+        float u1, u2;
+        independent_2d(s[i].words[0], 0, u1, u2);
+        s[i].words[2] = 4;
+        float film_x = float(int32_t(p.x[i])) + u1, film_y = float(int32_t(p.y[i])) + u2;
+        p.film_x[i] = film_x, p.film_y[i] = film_y;
+        float x = (1.f - 2.f * film_x / w) * tx, y = (1.f - 2.f * film_y / h) * ty;
+        float dx = lx * x + ux * y + fx, dy = ly * x + uy * y + fy, dz = lz * x + uz * y + fz;
+        float inv = 1.f / std::sqrt(dx * dx + dy * dy + dz * dz); // glm::normalize
+        dx *= inv, dy *= inv, dz *= inv;
+        float cos_f = dx * fx + dy * fy + dz * fz;
+        l.ox[i] = c.origin.x, l.oy[i] = c.origin.y, l.oz[i] = c.origin.z;
+        l.dx[i] = dx, l.dy[i] = dy, l.dz[i] = dz;
+        l.tmin[i] = near / cos_f, l.tmax[i] = far / cos_f;
+        l.active[i] = 1;
+        p.wr[i] = p.wg[i] = p.wb[i] = 1.f;
     }
 }
 
@@ -143,6 +180,31 @@ GILAB_LANES_CLONES void mesh_light_lanes(const LaneTables& t, const gl_lanes& __
         out.px[i] = px, out.py[i] = py, out.pz[i] = pz;
         out.nx[i] = nx[k], out.ny[i] = ny[k], out.nz[i] = nz[k];
         out.ex[i] = err[k], out.ey[i] = err[k], out.ez[i] = err[k];
+    }
+}
+
+// emitter_eval and emitter_pdf_direct of the lanes that hit the mesh light (the scene's only
+// emitter: its pick's pmf is 1), from the previous vertex; 0 in the lanes that did not.
+GILAB_LANES_CLONES void mesh_light_hit_lanes(const LaneTables& t, const gl_lanes& __restrict l,
+                                             const float* __restrict prev_x,
+                                             const float* __restrict prev_y,
+                                             const float* __restrict prev_z, float* __restrict le,
+                                             float* __restrict pdf) {
+    const LaneTables::Light& L = t.light;
+    const float area = L.area, ler = L.radiance.x, leg = L.radiance.y, leb = L.radiance.z;
+    const uint32_t n = l.n;
+    for (uint32_t i = 0; i < n; ++i) {
+        int on = (l.active[i] != 0 ? 1 : 0) & (l.emitter[i] >= 0 ? 1 : 0);
+        float gx = l.ngx[i], gy = l.ngy[i], gz = l.ngz[i];
+        // the side the ray arrived from: wo = -dir
+        bool front = -(gx * l.dx[i] + gy * l.dy[i] + gz * l.dz[i]) > 0.f;
+        float c = on && front ? 1.f : 0.f;
+        le[3 * i] = c * ler, le[3 * i + 1] = c * leg, le[3 * i + 2] = c * leb;
+        float dx = l.px[i] - prev_x[i], dy = l.py[i] - prev_y[i], dz = l.pz[i] - prev_z[i];
+        float dist2 = dx * dx + dy * dy + dz * dz;
+        float cos_l = -(gx * dx + gy * dy + gz * dz) / std::sqrt(dist2);
+        bool seen = on && std::min(cos_l, dist2) > 0.f;
+        pdf[i] = seen ? dist2 / (area * cos_l) : 0.f;
     }
 }
 

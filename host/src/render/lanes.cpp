@@ -45,6 +45,30 @@ void sampler_next_lanes(void* ctx, gl_sampler* s, const int32_t* active, uint32_
     }
 }
 
+void camera_lanes(void* ctx, gl_pixel_lanes* p, gl_sampler* s, gl_lanes* l) {
+    const Camera& cam = C(ctx).scene.camera;
+    if (C(ctx).lanes.independent_sampler && cam.kind == Camera::Kind::Perspective) {
+        pinhole_camera_lanes(cam, C(ctx).sampler.seed(), *p, s, *l);
+        return;
+    }
+    const gl_host_api& h = C(ctx).api; // the per-path queries, lane by lane
+    for (uint32_t i = 0; i < l->n; ++i) {
+        h.sampler_start(ctx, &s[i], p->x[i], p->y[i], p->index[i]);
+        float u1, u2, v1, v2;
+        h.sampler_next_2d(ctx, &s[i], &u1, &u2);
+        h.sampler_next_2d(ctx, &s[i], &v1, &v2);
+        p->film_x[i] = float(p->x[i]) + u1, p->film_y[i] = float(p->y[i]) + u2;
+        gl_ray r;
+        gl_color w{0.f, 0.f, 0.f};
+        l->active[i] = h.camera_ray(ctx, p->film_x[i], p->film_y[i], v1, v2, &r, &w) ? 1 : 0;
+        if (!l->active[i]) w = {0.f, 0.f, 0.f};
+        l->ox[i] = r.org.x, l->oy[i] = r.org.y, l->oz[i] = r.org.z;
+        l->dx[i] = r.dir.x, l->dy[i] = r.dir.y, l->dz[i] = r.dir.z;
+        l->tmin[i] = r.tmin, l->tmax[i] = r.tmax;
+        p->wr[i] = w.r, p->wg[i] = w.g, p->wb[i] = w.b;
+    }
+}
+
 void emitter_sample_lanes(void* ctx, const gl_lanes* at, const float* u_pick, const float* u1,
                           const float* u2, gl_light_lanes* out) {
     const Scene& sc = C(ctx).scene;
@@ -76,6 +100,10 @@ void emitter_sample_lanes(void* ctx, const gl_lanes* at, const float* u_pick, co
 
 void emitter_hit_lanes(void* ctx, const gl_lanes* at, const float* prev_x, const float* prev_y,
                        const float* prev_z, float* le, float* pdf) {
+    if (C(ctx).lanes.light.usable) { // every emitter hit is on that light
+        mesh_light_hit_lanes(C(ctx).lanes, *at, prev_x, prev_y, prev_z, le, pdf);
+        return;
+    }
     const Scene& sc = C(ctx).scene;
     for (uint32_t i = 0; i < at->n; ++i) {
         if (!at->active[i] || at->emitter[i] < 0) continue;
@@ -183,6 +211,7 @@ void install_lanes_queries(gl_host_api& h) {
     h.bsdf_eval_pdf_lanes = bsdf_eval_pdf_lanes;
     h.bsdf_sample_lanes = bsdf_sample_lanes;
     h.occluded_lanes = occluded_lanes;
+    h.camera_lanes = camera_lanes;
 }
 
 } // namespace gilab

@@ -10,6 +10,7 @@
 namespace gilab {
 
 class Sampler;
+struct Camera;
 struct SegmentLanes;
 
 // What the vectorized kernels read, built once per render from the scene.
@@ -40,6 +41,8 @@ gl_ray shadow_segment(const gl_point& a, const gl_point& b);
 void independent_next_1d_lanes(gl_sampler* s, const int32_t* active, uint32_t n, float* u1);
 void independent_next_2d_lanes(gl_sampler* s, const int32_t* active, uint32_t n, float* u1,
                                float* u2);
+void pinhole_camera_lanes(const Camera& c, uint64_t seed, gl_pixel_lanes& p, gl_sampler* s,
+                          gl_lanes& l);
 void lambert_eval_pdf_lanes(const LaneTables& t, const gl_lanes& l, const float* wix,
                             const float* wiy, const float* wiz, float* f, float* pdf,
                             int32_t* other);
@@ -47,6 +50,8 @@ void lambert_sample_lanes(const LaneTables& t, const gl_lanes& l, const float* u
                           gl_bsdf_lanes& out, int32_t* other);
 // shadow_segment from every lane's hit point to its emitter point.
 void shadow_segment_lanes(const gl_lanes& from, const gl_light_lanes& to, SegmentLanes& s);
+void mesh_light_hit_lanes(const LaneTables& t, const gl_lanes& l, const float* prev_x,
+                          const float* prev_y, const float* prev_z, float* le, float* pdf);
 void mesh_light_lanes(const LaneTables& t, const gl_lanes& l, const float* u_pick, const float* u1,
                       const float* u2, gl_light_lanes& out, int32_t* other);
 

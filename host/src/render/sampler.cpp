@@ -54,10 +54,7 @@ Sampler::Sampler(const SamplerDesc& d)
 // words: [0] stream key of (seed, pixel, sample), [1] sample index, [2] dimension,
 // [3] key of (seed, pixel) alone, shared by a pixel's samples for stratification.
 void Sampler::start(gl_sampler& s, uint32_t px, uint32_t py, uint32_t index) const {
-    s.words[3] = mix64(seed_ * 0x9e3779b97f4a7c15ull ^ mix64((uint64_t(py) << 32) | px));
-    s.words[0] = mix64(s.words[3] ^ (uint64_t(index) * 0xd1b54a32d192ed03ull));
-    s.words[1] = index;
-    s.words[2] = 0;
+    start_words(seed_, s, px, py, index);
 }
 
 float Sampler::next_1d(gl_sampler& s) const {

@@ -51,6 +51,8 @@
  *      with code vectorized over them: trace_lanes, sampler_next_lanes, emitter_sample_lanes,
  *      emitter_hit_lanes, bsdf_eval_pdf_lanes, bsdf_sample_lanes, occluded_lanes. Each answers
  *      lane i as the per-path query would; NULL when the host does not offer them.
+ *  11  camera_lanes: the first vertex of up to GL_LANES samples (gl_pixel_lanes), as the
+ *      per-path sampler_start, sampler_next_2d and camera_ray make it. NULL when not offered.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -64,7 +66,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 10u
+#define GILAB_API_VERSION 11u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -215,6 +217,14 @@ typedef struct gl_bsdf_lanes {
     uint32_t flags[GL_LANES];
 } gl_bsdf_lanes;
 
+/* v11: the pixels and sample indices of up to GL_LANES samples, and what camera_lanes draws
+ * for them: the film position (the pixel plus a next_2d) and camera_ray's weight. */
+typedef struct gl_pixel_lanes {
+    uint32_t x[GL_LANES], y[GL_LANES], index[GL_LANES]; /* in */
+    float film_x[GL_LANES], film_y[GL_LANES];           /* out */
+    float wr[GL_LANES], wg[GL_LANES], wb[GL_LANES];     /* out: 0 where no ray leaves */
+} gl_pixel_lanes;
+
 typedef struct gl_host_api {
     uint32_t version; /* GILAB_API_VERSION of the host */
     uint32_t struct_size;
@@ -353,6 +363,11 @@ typedef struct gl_host_api {
     void (*bsdf_sample_lanes)(void* ctx, const gl_lanes* at, const float* u_lobe, const float* u1,
                               const float* u2, int mode, gl_bsdf_lanes* out);
     void (*occluded_lanes)(void* ctx, const gl_lanes* from, const gl_light_lanes* to, int32_t* occ);
+
+    /* v11: for lanes i < l->n: sampler_start(s[i], x[i], y[i], index[i]); the film position
+     * (x[i], y[i]) + next_2d; a lens sample next_2d; camera_ray's ray through them into the
+     * lanes' ray, whether it exists into active[i], its weight into wr, wg, wb. */
+    void (*camera_lanes)(void* ctx, gl_pixel_lanes* px, gl_sampler* s, gl_lanes* l);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

@@ -8,7 +8,16 @@ namespace gilab {
 
 class LaneQueries {
   public:
-    explicit LaneQueries(const Host& host) : a_(*host.api()), ctx_(host.ctx()) {}
+    explicit LaneQueries(const Host& host)
+        : a_(*host.api()), ctx_(host.ctx()),
+          camera_(host.api()->version >= 11 && host.api()->camera_lanes) {}
+
+    // v11: the camera rays of a batch; a host before 11 has none (has_camera false), and the
+    // integrator makes them lane by lane with the per-path queries.
+    bool has_camera() const { return camera_; }
+    void camera(gl_pixel_lanes& px, gl_sampler* s, gl_lanes& l) const {
+        a_.camera_lanes(ctx_, &px, s, &l);
+    }
 
     void trace(gl_lanes& l, bool coherent) const { a_.trace_lanes(ctx_, &l, coherent ? 1 : 0); }
     void next_1d(gl_sampler* s, const int32_t* active, uint32_t n, float* u) const {
@@ -40,6 +49,7 @@ class LaneQueries {
   private:
     const gl_host_api& a_;
     void* ctx_;
+    bool camera_;
 };
 
 // Lane i's hit record as gl_hit, and its point (for the per-path queries a lane falls back to).
