@@ -141,12 +141,18 @@ class PathLanes {
     // Lanes whose ray escaped: the environment, as radiance() weights it (per lane: rare).
     void escaped(State& s, uint32_t n, int depth, bool visible_emitter) const {
         gl_lanes& l = s.l;
-        uint32_t out[GL_LANES], m = 0; // without a branch per lane: which ones escape varies
+        // Without a branch per lane (which lanes escape is unpredictable): a vectorized loop
+        // for the masks, then the escaped lanes' indices.
+        int32_t escapes[GL_LANES];
         for (uint32_t i = 0; i < n; ++i) {
-            int escapes = (l.active[i] != 0 ? 1 : 0) & (l.found[i] == 0 ? 1 : 0);
+            int on = l.active[i] != 0 ? 1 : 0, hit = l.found[i] != 0 ? 1 : 0;
+            escapes[i] = on & (1 - hit);
+            l.active[i] = on & hit;
+        }
+        uint32_t out[GL_LANES], m = 0;
+        for (uint32_t i = 0; i < n; ++i) {
             out[m] = i;
-            m += escapes;
-            l.active[i] = escapes ? 0 : l.active[i];
+            m += uint32_t(escapes[i]);
         }
         for (uint32_t k = 0; k < m; ++k) {
             uint32_t i = out[k];

@@ -231,6 +231,12 @@ Accel::Accel(const Scene& scene, BvhChoice choice)
     }
     impl_->kernels = measure_ray_kernels(impl_->scene, scene);
     impl_->kernels.bvh = bvh;
+    for (uint32_t shape : impl_->geom_to_shape) {
+        const Shape& s = scene.shapes[shape];
+        impl_->geom_lanes.push_back({shape, uint32_t(impl_->first_triangle[shape]), s.bsdf,
+                                     s.emitter, uint8_t(s.kind == Shape::Kind::Triangles),
+                                     uint8_t(!s.mesh.n.empty() || !s.mesh.uv.empty())});
+    }
 }
 
 const RayKernels& Accel::kernels() const { return impl_->kernels; }

@@ -59,6 +59,16 @@ struct Accel::Impl {
     std::vector<size_t> first_triangle;       // per shape: its records' offset in `triangles`
     std::vector<size_t> proto_first_triangle; // per prototype: the same
     RayKernels kernels;                       // measured on this scene once it is built
+    // Per top-level geometry, what intersect_lanes reads of a hit on it, in one small table
+    // rather than from the shapes (a chain of dependent loads per hit).
+    struct GeomLanes {
+        uint32_t shape;
+        uint32_t first_triangle; // its records' offset in `triangles`
+        int32_t bsdf, emitter;
+        uint8_t own_mesh; // a triangle mesh of the scene's own, not a sphere or an instance
+        uint8_t shaded;   // with vertex normals or uv, which triangle_shading interpolates
+    };
+    std::vector<GeomLanes> geom_lanes;
 
     // The records of the triangles a hit on `s` refers to: its own, or its prototype's.
     const TriangleRecord* records(const Scene& sc, uint32_t shape) const {

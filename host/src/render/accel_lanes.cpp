@@ -38,25 +38,28 @@ void Accel::intersect_lanes(gl_lanes& l, bool coherent) const {
     alignas(64) uint32_t rid[GL_LANES];
     alignas(64) float b1[GL_LANES], b2[GL_LANES];
     uint32_t tri[GL_LANES], n_tri = 0, other[GL_LANES], n_other = 0, shaded[GL_LANES], n_shaded = 0;
+    const Impl::GeomLanes* geoms = impl_->geom_lanes.data();
     for (uint32_t k = 0; k < m; ++k) {
         const RTCHit& h = rh[k].hit;
         if (h.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-        uint32_t i = lane[k], shape = impl_->shape_of(scene_, h);
-        const Shape& s = scene_.shapes[shape];
+        uint32_t i = lane[k];
         l.found[i] = 1;
-        if (s.kind != Shape::Kind::Triangles) {
+        // (an instance's hit names its member by geomID within the group: not in the table)
+        bool own_mesh = h.instID[0] == RTC_INVALID_GEOMETRY_ID && geoms[h.geomID].own_mesh;
+        if (!own_mesh) {
             other[n_other++] = k;
             continue;
         }
+        const Impl::GeomLanes& g = geoms[h.geomID];
         tri[n_tri++] = i;
-        rid[i] = uint32_t(impl_->first_triangle[shape] + h.primID);
+        rid[i] = g.first_triangle + h.primID;
         __builtin_prefetch(table + rid[i]);
         b1[i] = h.u, b2[i] = h.v;
         l.t[i] = rh[k].ray.tfar;
-        l.shape[i] = shape, l.prim[i] = h.primID;
-        l.bsdf[i] = s.bsdf, l.emitter[i] = s.emitter;
+        l.shape[i] = g.shape, l.prim[i] = h.primID;
+        l.bsdf[i] = g.bsdf, l.emitter[i] = g.emitter;
         shaded[n_shaded] = i;
-        n_shaded += s.mesh.n.empty() && s.mesh.uv.empty() ? 0 : 1;
+        n_shaded += g.shaded;
     }
     for (uint32_t j = 0; j < n_tri; ++j) {
         uint32_t i = tri[j];
