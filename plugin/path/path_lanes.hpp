@@ -55,7 +55,7 @@ class PathLanes {
     void batch(State& s, const gl_tile& tile, uint32_t n) {
         gl_lanes& l = s.l;
         l.n = n;
-        if (q_.has_camera())
+        if (q_.has_film_camera())
             q_.camera(s.pix, s.smp, l);
         else
             camera_rays(s, n);
@@ -103,10 +103,20 @@ class PathLanes {
             }
             if (!any(l.active, n)) break;
         }
+        film(s, tile, n);
+    }
+
+    // The samples into the film, in render_pixels' order: the camera weight times the radiance.
+    void film(State& s, const gl_tile& tile, uint32_t n) const {
         const gl_pixel_lanes& p = s.pix;
-        for (uint32_t i = 0; i < n; ++i) // the film, in render_pixels' order
-            host_.film_add(tile, Vec2(p.film_x[i], p.film_y[i]),
-                           Color(p.wr[i], p.wg[i], p.wb[i]) * Color(s.rr[i], s.rg[i], s.rb[i]));
+        for (uint32_t i = 0; i < n; ++i)
+            s.rr[i] *= p.wr[i], s.rg[i] *= p.wg[i], s.rb[i] *= p.wb[i];
+        if (q_.has_film_camera()) {
+            q_.film_add(tile, p, s.rr, s.rg, s.rb, n);
+            return;
+        }
+        for (uint32_t i = 0; i < n; ++i)
+            host_.film_add(tile, Vec2(p.film_x[i], p.film_y[i]), Color(s.rr[i], s.rg[i], s.rb[i]));
     }
 
     // The camera rays lane by lane, as render_pixels draws them (a host before 11).

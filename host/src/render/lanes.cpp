@@ -69,6 +69,14 @@ void camera_lanes(void* ctx, gl_pixel_lanes* p, gl_sampler* s, gl_lanes* l) {
     }
 }
 
+void film_add_lanes(void* ctx, const gl_tile* tile, const gl_pixel_lanes* px, const float* r,
+                    const float* g, const float* b, uint32_t n) {
+    Film& film = C(ctx).film;
+    auto& block = *static_cast<Film::Block*>(tile->block);
+    for (uint32_t i = 0; i < n; ++i)
+        film.add(block, px->film_x[i], px->film_y[i], Color(r[i], g[i], b[i]));
+}
+
 void emitter_sample_lanes(void* ctx, const gl_lanes* at, const float* u_pick, const float* u1,
                           const float* u2, gl_light_lanes* out) {
     const Scene& sc = C(ctx).scene;
@@ -212,6 +220,7 @@ void install_lanes_queries(gl_host_api& h) {
     h.bsdf_sample_lanes = bsdf_sample_lanes;
     h.occluded_lanes = occluded_lanes;
     h.camera_lanes = camera_lanes;
+    h.film_add_lanes = film_add_lanes;
 }
 
 } // namespace gilab

@@ -52,7 +52,8 @@
  *      emitter_hit_lanes, bsdf_eval_pdf_lanes, bsdf_sample_lanes, occluded_lanes. Each answers
  *      lane i as the per-path query would; NULL when the host does not offer them.
  *  11  camera_lanes: the first vertex of up to GL_LANES samples (gl_pixel_lanes), as the
- *      per-path sampler_start, sampler_next_2d and camera_ray make it. NULL when not offered.
+ *      per-path sampler_start, sampler_next_2d and camera_ray make it; film_add_lanes, their
+ *      values into the film in lane order. NULL when not offered.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -368,6 +369,10 @@ typedef struct gl_host_api {
      * (x[i], y[i]) + next_2d; a lens sample next_2d; camera_ray's ray through them into the
      * lanes' ray, whether it exists into active[i], its weight into wr, wg, wb. */
     void (*camera_lanes)(void* ctx, gl_pixel_lanes* px, gl_sampler* s, gl_lanes* l);
+    /* v11: film_add of lanes i < n, in that order: (film_x[i], film_y[i]) of px, the value
+     * (r[i], g[i], b[i]). */
+    void (*film_add_lanes)(void* ctx, const gl_tile* tile, const gl_pixel_lanes* px, const float* r,
+                           const float* g, const float* b, uint32_t n);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

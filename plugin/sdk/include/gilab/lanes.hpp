@@ -10,13 +10,19 @@ class LaneQueries {
   public:
     explicit LaneQueries(const Host& host)
         : a_(*host.api()), ctx_(host.ctx()),
-          camera_(host.api()->version >= 11 && host.api()->camera_lanes) {}
+          film_camera_(host.api()->version >= 11 && host.api()->camera_lanes &&
+                       host.api()->film_add_lanes) {}
 
-    // v11: the camera rays of a batch; a host before 11 has none (has_camera false), and the
-    // integrator makes them lane by lane with the per-path queries.
-    bool has_camera() const { return camera_; }
+    // v11: the camera rays of a batch and their values into the film; a host before 11 has
+    // neither (has_film_camera false), and the integrator does both lane by lane with the
+    // per-path queries.
+    bool has_film_camera() const { return film_camera_; }
     void camera(gl_pixel_lanes& px, gl_sampler* s, gl_lanes& l) const {
         a_.camera_lanes(ctx_, &px, s, &l);
+    }
+    void film_add(const gl_tile& tile, const gl_pixel_lanes& px, const float* r, const float* g,
+                  const float* b, uint32_t n) const {
+        a_.film_add_lanes(ctx_, &tile, &px, r, g, b, n);
     }
 
     void trace(gl_lanes& l, bool coherent) const { a_.trace_lanes(ctx_, &l, coherent ? 1 : 0); }
@@ -49,7 +55,7 @@ class LaneQueries {
   private:
     const gl_host_api& a_;
     void* ctx_;
-    bool camera_;
+    bool film_camera_;
 };
 
 // Lane i's hit record as gl_hit, and its point (for the per-path queries a lane falls back to).
