@@ -261,21 +261,6 @@ size_t Accel::memory_bytes() const {
            records * sizeof(TriangleRecord);
 }
 
-void triangle_shading(const Shape& s, const TriangleRecord& r, float b1, float b2, gl_vec3& ns,
-                      float& u, float& v) {
-    float b0 = 1.f - b1 - b2;
-    if (!s.mesh.n.empty()) {
-        Vec3 n = b0 * s.mesh.n[r.v.x] + b1 * s.mesh.n[r.v.y] + b2 * s.mesh.n[r.v.z];
-        float len = glm::length(n);
-        if (len > 0.f) ns = to_gl((s.flip_normals ? -n : n) / len);
-    }
-    if (!s.mesh.uv.empty()) {
-        Vec2 uv = b0 * s.mesh.uv[r.v.x] + b1 * s.mesh.uv[r.v.y] + b2 * s.mesh.uv[r.v.z];
-        u = uv.x;
-        v = uv.y;
-    }
-}
-
 namespace {
 // The hit on shape `s` (never an instance) whose triangle records start at `recs`, in s's space.
 void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float b1, float b2,

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "render/accel.hpp"
+#include "render/geometry.hpp"
 #include "render/ray_kernels.hpp"
 
 #include "util/error.hpp"
@@ -45,8 +46,20 @@ class TriangleTable {
 
 // A triangle hit's shading normal and texture coordinates, where the mesh has them at its
 // vertices (ns, u and v are left as they are where it has not).
-void triangle_shading(const Shape& s, const TriangleRecord& r, float b1, float b2, gl_vec3& ns,
-                      float& u, float& v);
+inline void triangle_shading(const Shape& s, const TriangleRecord& r, float b1, float b2,
+                             gl_vec3& ns, float& u, float& v) {
+    float b0 = 1.f - b1 - b2;
+    if (!s.mesh.n.empty()) {
+        Vec3 n = b0 * s.mesh.n[r.v.x] + b1 * s.mesh.n[r.v.y] + b2 * s.mesh.n[r.v.z];
+        float len = glm::length(n);
+        if (len > 0.f) ns = to_gl((s.flip_normals ? -n : n) / len);
+    }
+    if (!s.mesh.uv.empty()) {
+        Vec2 uv = b0 * s.mesh.uv[r.v.x] + b1 * s.mesh.uv[r.v.y] + b2 * s.mesh.uv[r.v.z];
+        u = uv.x;
+        v = uv.y;
+    }
+}
 
 struct Accel::Impl {
     std::atomic<int64_t> embree_bytes{0}; // what Embree holds, from its memory monitor
