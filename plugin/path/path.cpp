@@ -17,7 +17,8 @@ const gl_param_def kParams[] = {
      "Hide emitters that the camera sees directly (their light still reaches the scene)."},
     {"lanes", GL_PARAM_BOOL, "true", 0, 1,
      "Trace a tile's samples in batches of 256 paths in lockstep, through the host's lanes "
-     "queries (interface 10, vectorized), where the host offers them; false: path by path. "
+     "queries (interfaces 10 and 11, vectorized), where the host offers them; false: path by "
+     "path. "
      "The image is the same to float rounding."},
 };
 

@@ -55,10 +55,7 @@ class PathLanes {
     void batch(State& s, const gl_tile& tile, uint32_t n) {
         gl_lanes& l = s.l;
         l.n = n;
-        if (q_.has_film_camera())
-            q_.camera(s.pix, s.smp, l);
-        else
-            camera_rays(s, n);
+        q_.camera(s.pix, s.smp, l);
         start(s, n);
         for (int depth = 1;; ++depth) {
             bool visible_emitter = !(depth == 1 && p_.hide_emitters);
@@ -111,29 +108,7 @@ class PathLanes {
         const gl_pixel_lanes& p = s.pix;
         for (uint32_t i = 0; i < n; ++i)
             s.rr[i] *= p.wr[i], s.rg[i] *= p.wg[i], s.rb[i] *= p.wb[i];
-        if (q_.has_film_camera()) {
-            q_.film_add(tile, p, s.rr, s.rg, s.rb, n);
-            return;
-        }
-        for (uint32_t i = 0; i < n; ++i)
-            host_.film_add(tile, Vec2(p.film_x[i], p.film_y[i]), Color(s.rr[i], s.rg[i], s.rb[i]));
-    }
-
-    // The camera rays lane by lane, as render_pixels draws them (a host before 11).
-    void camera_rays(State& s, uint32_t n) const {
-        gl_pixel_lanes& p = s.pix;
-        for (uint32_t i = 0; i < n; ++i) {
-            host_.sampler_start(s.smp[i], p.x[i], p.y[i], p.index[i]);
-            Vec2 film = Vec2(float(p.x[i]), float(p.y[i])) + host_.next_2d(s.smp[i]);
-            Vec2 lens = host_.next_2d(s.smp[i]);
-            Ray ray;
-            Color weight(0.f);
-            s.l.active[i] = host_.camera_ray(film, lens, ray, weight);
-            if (!s.l.active[i]) weight = Color(0.f);
-            p.film_x[i] = film.x, p.film_y[i] = film.y;
-            p.wr[i] = weight.x, p.wg[i] = weight.y, p.wb[i] = weight.z;
-            set_ray(s.l, i, ray);
-        }
+        q_.film_add(tile, p, s.rr, s.rg, s.rb, n);
     }
 
     // The steps over the lanes, one loop each, written for GCC's vectorizer: arrays of floats,
@@ -268,11 +243,6 @@ class PathLanes {
 
     static int not_black(float r, float g, float b) {
         return (r != 0.f ? 1 : 0) | (g != 0.f ? 1 : 0) | (b != 0.f ? 1 : 0);
-    }
-    static void set_ray(gl_lanes& l, uint32_t i, const Ray& r) {
-        l.ox[i] = r.org.x, l.oy[i] = r.org.y, l.oz[i] = r.org.z;
-        l.dx[i] = r.dir.x, l.dy[i] = r.dir.y, l.dz[i] = r.dir.z;
-        l.tmin[i] = r.tmin, l.tmax[i] = r.tmax;
     }
     static bool any(const int32_t* a, uint32_t n) {
         int on = 0;

@@ -149,9 +149,12 @@ TEST(Queries, LanesAnswerAsSingleRays) {
             l.dz[i] = d.z;
             l.tmin[i] = 0.f, l.tmax[i] = kInfinity;
         }
+        uint32_t active = 0;
+        for (uint32_t i = 0; i < l.n; ++i)
+            active += l.active[i] != 0;
         int kinds[3] = {0, 0, 0}; // hits on own meshes, spheres, instances
         for (bool coherent : {false, true}) {
-            accel.intersect_lanes(l, coherent);
+            EXPECT_EQ(accel.intersect_lanes(l, coherent), active); // the rays it traced
             for (uint32_t i = 0; i < l.n; ++i) {
                 if (!l.active[i]) {
                     EXPECT_FALSE(l.found[i]) << i;
@@ -186,7 +189,7 @@ TEST(Queries, LanesAnswerAsSingleRays) {
             seg->ox[i] = l.ox[i], seg->oy[i] = l.oy[i], seg->oz[i] = l.oz[i];
             seg->dx[i] = 2 * u(rng), seg->dy[i] = 2 * u(rng), seg->dz[i] = 2 * u(rng);
         }
-        accel.occluded_lanes(*seg, l.active, l.n, occ);
+        EXPECT_EQ(accel.occluded_lanes(*seg, l.active, l.n, occ), active);
         int blocked = 0;
         for (uint32_t i = 0; i < l.n; ++i) {
             bool single = l.active[i] &&

@@ -40,10 +40,11 @@ class Accel {
     void occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const;
     // The same over structure-of-arrays lanes (accel_lanes.cpp), for trace_lanes and
     // occluded_lanes: no gl_ray or gl_hit between the lanes and Embree. Lanes without a hit
-    // get found = 0 and bsdf = -1; inactive lanes are not traced.
-    void intersect_lanes(gl_lanes& l, bool coherent) const;
-    void occluded_lanes(const SegmentLanes& s, const int32_t* active, uint32_t n,
-                        int32_t* occluded) const;
+    // get found = 0 and bsdf = -1; inactive lanes are not traced. Both return the number of
+    // rays traced.
+    uint32_t intersect_lanes(gl_lanes& l, bool coherent) const;
+    uint32_t occluded_lanes(const SegmentLanes& s, const int32_t* active, uint32_t n,
+                            int32_t* occluded) const;
     // Builds the hit record for a primitive of a shape at barycentrics (b1, b2) or, for
     // spheres, at ray parameter t.
     void fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl_ray& ray, float t,

@@ -10,7 +10,7 @@
 
 namespace gilab {
 
-void Accel::intersect_lanes(gl_lanes& l, bool coherent) const {
+uint32_t Accel::intersect_lanes(gl_lanes& l, bool coherent) const {
     const uint32_t n = l.n;
     uint32_t lane[GL_LANES], m = 0;
     for (uint32_t i = 0; i < n; ++i) {
@@ -85,10 +85,11 @@ void Accel::intersect_lanes(gl_lanes& l, bool coherent) const {
                          l.v[i]);
         l.nsx[i] = ns.x, l.nsy[i] = ns.y, l.nsz[i] = ns.z;
     }
+    return m;
 }
 
-void Accel::occluded_lanes(const SegmentLanes& s, const int32_t* active, uint32_t n,
-                           int32_t* occluded) const {
+uint32_t Accel::occluded_lanes(const SegmentLanes& s, const int32_t* active, uint32_t n,
+                               int32_t* occluded) const {
     uint32_t lane[GL_LANES], m = 0;
     for (uint32_t i = 0; i < n; ++i) {
         occluded[i] = 0;
@@ -106,6 +107,7 @@ void Accel::occluded_lanes(const SegmentLanes& s, const int32_t* active, uint32_
     impl_->occlude(r, m);
     for (uint32_t k = 0; k < m; ++k)
         occluded[lane[k]] = r[k].tfar < 0.f ? 1 : 0;
+    return m;
 }
 
 } // namespace gilab

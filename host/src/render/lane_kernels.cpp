@@ -11,7 +11,6 @@
 #include "render/lanes.hpp"
 #include "render/sampler.hpp"
 
-#include <gilab/hash.hpp>
 #include <gilab/math.hpp>
 #include <gilab/sampling.hpp>
 
@@ -29,23 +28,17 @@ GILAB_LANES_CLONES void independent_next_1d_lanes(gl_sampler* __restrict s,
                                                   float* __restrict u1) {
     for (uint32_t i = 0; i < n; ++i) {
         uint64_t dim = s[i].words[2];
-        uint64_t h = mix64(s[i].words[0] + (dim + 1) * 0x9e3779b97f4a7c15ull);
+        u1[i] = high_unit(draw_hash(s[i], dim));
         s[i].words[2] = active[i] ? dim + 1 : dim;
-        u1[i] = float(int32_t(h >> 40)) * 0x1p-24f; // 24 bits: a signed conversion vectorizes
     }
-}
-// Sampler::next_2d's independent draw at dimension dim of a sample whose first word is w0.
-inline void independent_2d(uint64_t w0, uint64_t dim, float& u1, float& u2) {
-    uint64_t h = mix64(w0 + (dim + 1) * 0x9e3779b97f4a7c15ull);
-    u1 = float(int32_t(h >> 40)) * 0x1p-24f;
-    u2 = float(int32_t((h >> 16) & 0xffffffu)) * 0x1p-24f;
 }
 GILAB_LANES_CLONES void independent_next_2d_lanes(gl_sampler* __restrict s,
                                                   const int32_t* __restrict active, uint32_t n,
                                                   float* __restrict u1, float* __restrict u2) {
     for (uint32_t i = 0; i < n; ++i) {
         uint64_t dim = s[i].words[2];
-        independent_2d(s[i].words[0], dim, u1[i], u2[i]);
+        uint64_t h = draw_hash(s[i], dim);
+        u1[i] = high_unit(h), u2[i] = low_unit(h);
         s[i].words[2] = active[i] ? dim + 2 : dim;
     }
 }
@@ -63,8 +56,8 @@ GILAB_LANES_CLONES void pinhole_camera_lanes(const Camera& c, uint64_t seed,
     const uint32_t n = l.n;
     for (uint32_t i = 0; i < n; ++i) {
         start_words(seed, s[i], p.x[i], p.y[i], p.index[i]);
-        float u1, u2;
-        independent_2d(s[i].words[0], 0, u1, u2);
+        uint64_t film_draw = draw_hash(s[i], 0);
+        float u1 = high_unit(film_draw), u2 = low_unit(film_draw);
         s[i].words[2] = 4;
         float film_x = float(int32_t(p.x[i])) + u1, film_y = float(int32_t(p.y[i])) + u2;
         p.film_x[i] = film_x, p.film_y[i] = film_y;

@@ -1,7 +1,8 @@
-// gl_host_api's lanes queries (interface v10): a path vertex's queries over structure-of-arrays
-// batches. Each lane is answered as the per-path query answers it; the common case (one area
-// light on a triangle mesh, Lambert BSDFs with constant reflectance, the independent sampler)
-// runs in loops vectorized over the lanes, every other lane through the per-hit code.
+// gl_host_api's lanes queries (interfaces v10 and v11): a path vertex's queries over
+// structure-of-arrays batches, and a batch's camera rays and film. Each lane is answered as the
+// per-path query answers it; the common case (one area light on a triangle mesh, Lambert BSDFs with
+// constant reflectance, the independent sampler) runs in loops vectorized over the lanes, every
+// other lane through the per-hit code.
 #include "render/lanes.hpp"
 
 #include "render/bsdf/bsdf_node.hpp"
@@ -19,11 +20,7 @@ RenderContext& C(void* ctx) { return *static_cast<RenderContext*>(ctx); }
 Vec3 wo_of(const gl_lanes& l, uint32_t i) { return -Vec3(l.dx[i], l.dy[i], l.dz[i]); }
 
 void trace_lanes(void* ctx, gl_lanes* l, int coherent) {
-    uint32_t m = 0;
-    for (uint32_t i = 0; i < l->n; ++i)
-        m += l->active[i] != 0 ? 1 : 0;
-    thread_ray_count() += m;
-    C(ctx).accel.intersect_lanes(*l, coherent != 0);
+    thread_ray_count() += C(ctx).accel.intersect_lanes(*l, coherent != 0);
 }
 
 void sampler_next_lanes(void* ctx, gl_sampler* s, const int32_t* active, uint32_t n, float* u1,
@@ -58,7 +55,7 @@ void camera_lanes(void* ctx, gl_pixel_lanes* p, gl_sampler* s, gl_lanes* l) {
         h.sampler_next_2d(ctx, &s[i], &u1, &u2);
         h.sampler_next_2d(ctx, &s[i], &v1, &v2);
         p->film_x[i] = float(p->x[i]) + u1, p->film_y[i] = float(p->y[i]) + u2;
-        gl_ray r;
+        gl_ray r{};
         gl_color w{0.f, 0.f, 0.f};
         l->active[i] = h.camera_ray(ctx, p->film_x[i], p->film_y[i], v1, v2, &r, &w) ? 1 : 0;
         if (!l->active[i]) w = {0.f, 0.f, 0.f};
@@ -168,11 +165,7 @@ void bsdf_sample_lanes(void* ctx, const gl_lanes* at, const float* u_lobe, const
 void occluded_lanes(void* ctx, const gl_lanes* from, const gl_light_lanes* to, int32_t* occ) {
     SegmentLanes seg;
     shadow_segment_lanes(*from, *to, seg);
-    uint32_t m = 0;
-    for (uint32_t i = 0; i < from->n; ++i)
-        m += from->active[i] != 0 ? 1 : 0;
-    thread_ray_count() += m;
-    C(ctx).accel.occluded_lanes(seg, from->active, from->n, occ);
+    thread_ray_count() += C(ctx).accel.occluded_lanes(seg, from->active, from->n, occ);
 }
 
 } // namespace

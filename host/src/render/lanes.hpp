@@ -1,4 +1,5 @@
-// The lanes queries of gl_host_api (interface v10), and what they share with the per-path ones.
+// The lanes queries of gl_host_api (interfaces v10, v11), and what they share with the per-path
+// ones.
 #pragma once
 
 #include "render/scene.hpp"
@@ -9,7 +10,6 @@
 
 namespace gilab {
 
-class Sampler;
 struct Camera;
 struct SegmentLanes;
 

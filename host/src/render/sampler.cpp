@@ -34,10 +34,6 @@ uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {
     return (i + p) % l;
 }
 
-namespace {
-float to_unit(uint64_t h) { return float(h >> 40) * 0x1p-24f; } // 24 bits: never rounds to 1
-} // namespace
-
 Sampler::Sampler(const SamplerDesc& d)
     : spp_(uint32_t(std::max(1, d.sample_count))), seed_(d.seed) {
     if (d.type == "independent")
@@ -59,24 +55,24 @@ void Sampler::start(gl_sampler& s, uint32_t px, uint32_t py, uint32_t index) con
 
 float Sampler::next_1d(gl_sampler& s) const {
     uint64_t dim = s.words[2]++;
-    uint64_t h = mix64(s.words[0] + (dim + 1) * 0x9e3779b97f4a7c15ull); // one mix per number
+    uint64_t h = draw_hash(s, dim);
     if (kind_ == Kind::Stratified && s.words[1] < spp_) {
         // Each dimension is a jittered stratification of the pixel's spp samples.
         uint32_t key = uint32_t(mix64(s.words[3] ^ (dim + 0x51ed27ull)));
         uint32_t stratum = permute(uint32_t(s.words[1]), spp_, key);
-        float u = (float(stratum) + to_unit(h)) / float(spp_);
+        float u = (float(stratum) + high_unit(h)) / float(spp_);
         return std::min(u, 0x1.fffffep-1f);
     }
-    return to_unit(h);
+    return high_unit(h);
 }
 
 void Sampler::next_2d(gl_sampler& s, float& u1, float& u2) const {
     if (kind_ == Kind::Independent) { // one mix, two disjoint 24-bit fields of it
         uint64_t dim = s.words[2];
         s.words[2] += 2;
-        uint64_t h = mix64(s.words[0] + (dim + 1) * 0x9e3779b97f4a7c15ull);
-        u1 = to_unit(h);
-        u2 = float((h >> 16) & 0xffffffu) * 0x1p-24f;
+        uint64_t h = draw_hash(s, dim);
+        u1 = high_unit(h);
+        u2 = low_unit(h);
         return;
     }
     u1 = next_1d(s);

@@ -35,6 +35,16 @@ inline void start_words(uint64_t seed, gl_sampler& s, uint32_t px, uint32_t py, 
     s.words[2] = 0;
 }
 
+// Draw `dim` of a sample: one mix of its stream key, and the floats in [0, 1) that its 24-bit
+// fields give (the high bits; next_2d's second number the 24 below them; 24 bits never round
+// to 1). Inline, with signed
+// conversions, for the lanes kernels, which draw for 256 samples in one vectorized loop.
+inline uint64_t draw_hash(const gl_sampler& s, uint64_t dim) {
+    return mix64(s.words[0] + (dim + 1) * 0x9e3779b97f4a7c15ull);
+}
+inline float high_unit(uint64_t h) { return float(int32_t(h >> 40)) * 0x1p-24f; }
+inline float low_unit(uint64_t h) { return float(int32_t((h >> 16) & 0xffffffu)) * 0x1p-24f; }
+
 // Permutation of [0, n) keyed by `key` (Kensler 2013, "Correlated Multi-Jittered Sampling").
 uint32_t permute(uint32_t i, uint32_t n, uint32_t key);
 

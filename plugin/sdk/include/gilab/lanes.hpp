@@ -8,15 +8,10 @@ namespace gilab {
 
 class LaneQueries {
   public:
-    explicit LaneQueries(const Host& host)
-        : a_(*host.api()), ctx_(host.ctx()),
-          film_camera_(host.api()->version >= 11 && host.api()->camera_lanes &&
-                       host.api()->film_add_lanes) {}
+    // For a host whose has_lanes() is true.
+    explicit LaneQueries(const Host& host) : a_(*host.api()), ctx_(host.ctx()) {}
 
-    // v11: the camera rays of a batch and their values into the film; a host before 11 has
-    // neither (has_film_camera false), and the integrator does both lane by lane with the
-    // per-path queries.
-    bool has_film_camera() const { return film_camera_; }
+    // v11: the camera rays of a batch, and their values into the film.
     void camera(gl_pixel_lanes& px, gl_sampler* s, gl_lanes& l) const {
         a_.camera_lanes(ctx_, &px, s, &l);
     }
@@ -55,7 +50,6 @@ class LaneQueries {
   private:
     const gl_host_api& a_;
     void* ctx_;
-    bool film_camera_;
 };
 
 // Lane i's hit record as gl_hit, and its point (for the per-path queries a lane falls back to).

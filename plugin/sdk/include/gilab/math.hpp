@@ -67,20 +67,6 @@ struct Frame {
     Vec3 to_world(Vec3 v) const { return s * v.x + t * v.y + n * v.z; }
 };
 
-// Next representable float toward +infinity / -infinity (inline: std::nextafter is a libm call).
-inline float next_float_up(float v) {
-    if (std::isinf(v) && v > 0.f) return v;
-    if (v == -0.f) v = 0.f;
-    uint32_t u;
-    std::memcpy(&u, &v, 4);
-    u = v >= 0.f ? u + 1 : u - 1;
-    std::memcpy(&v, &u, 4);
-    return v;
-}
-inline float next_float_down(float v) { return -next_float_up(-v); }
-
-// Ray origin offset past the error bound of p, on the side of n that w points to
-// (pbr-book 4th ed., 6.8.6). Works at any scene scale because the bound scales with p.
 // p + offset moved one float step further in the offset's direction (std::nextafter), by
 // selects on the bits rather than branches, so that loops over lanes vectorize; unchanged where
 // the offset is 0 or the value infinite.
@@ -98,6 +84,8 @@ inline float step_past(float po, float offset) {
     return po;
 }
 
+// Ray origin offset past the error bound of p, on the side of n that w points to
+// (pbr-book 4th ed., 6.8.6). Works at any scene scale because the bound scales with p.
 inline Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 n, Vec3 w) {
     float d = glm::dot(glm::abs(n), p_error);
     d = glm::dot(w, n) < 0.f ? -d : d;

@@ -183,8 +183,12 @@ class Host {
         return api_->surface_sample &&
                api_->surface_sample(ctx_, u_pick, u.x, u.y, &out, total_area) != 0;
     }
-    // v10: the lanes queries (gl_host_api documents them); has_lanes() false: none offered.
-    bool has_lanes() const { return api_->version >= 10 && api_->trace_lanes; }
+    // v10 and v11: the lanes queries (gl_host_api documents them; gilab/lanes.hpp wraps
+    // them). True when the host offers all of them, the camera and film ones of 11 included.
+    bool has_lanes() const {
+        return api_->version >= 11 && api_->trace_lanes && api_->camera_lanes &&
+               api_->film_add_lanes;
+    }
     void* ctx() const { return ctx_; }
 
     // A contribution on its way to the film: reported with its depth and term when it is not
