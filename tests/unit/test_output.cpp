@@ -2,6 +2,7 @@
 #include "io/image_io.hpp"
 #include "render_util.hpp"
 #include "scene_helpers.hpp"
+#include "util/zeroed_array.hpp"
 
 #include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imageio.h>
@@ -26,6 +27,37 @@ int first_byte(const std::string& png) {
     return px[0];
 }
 } // namespace
+
+// The film's buffers: zero without being written, huge-page aligned from 2 MiB, moved not copied.
+TEST(Output, ZeroedArraysStartZeroAndMoveTheirPages) {
+    for (size_t n :
+         {size_t(0), size_t(3), size_t(3) << 18, (size_t(5) << 20) / sizeof(double) + 1}) {
+        ZeroedArray<double> a(n);
+        ASSERT_EQ(a.size(), n);
+        if (n == 0) {
+            EXPECT_EQ(a.data(), nullptr);
+            continue;
+        }
+        if (n * sizeof(double) >= (size_t(2) << 20)) {
+            EXPECT_EQ(reinterpret_cast<uintptr_t>(a.data()) % (uintptr_t(2) << 20), 0u);
+        }
+        size_t nonzero = 0;
+        for (size_t i = 0; i < n; ++i)
+            nonzero += a[i] != 0.0;
+        EXPECT_EQ(nonzero, 0u) << n;
+        a[0] = 1.0, a[n - 1] = 2.0; // both ends are the array's own
+        const double* pages = a.data();
+        ZeroedArray<double> b(std::move(a));
+        EXPECT_EQ(a.data(), nullptr);
+        EXPECT_EQ(a.size(), 0u);
+        EXPECT_EQ(b.data(), pages);
+        EXPECT_EQ(b[0] + b[n - 1], 3.0);
+        ZeroedArray<double> c(1);
+        c = std::move(b);
+        EXPECT_EQ(c.data(), pages);
+        EXPECT_EQ(c.size(), n);
+    }
+}
 
 TEST(Output, StandardViewIsTheSrgbCurve) {
     std::string png = ::testing::TempDir() + "/std.png";

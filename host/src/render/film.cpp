@@ -15,9 +15,10 @@ std::atomic<uint64_t> g_film_ids{1};
 } // namespace
 
 struct Film::Block {
-    int x0, y0, w, h;         // covers the tile plus the filter margin, clipped to the film
-    std::vector<float> data;  // this pass
-    std::vector<double> sums; // the passes before
+    int x0, y0, w, h; // covers the tile plus the filter margin, clipped to the film
+    float* data;      // this pass, in block_pass_
+    double* sums;     // the passes before, in block_sums_
+    size_t size() const { return size_t(w) * h * kStride; }
 };
 
 float FilterDesc::eval(float dx, float dy) const {
@@ -47,33 +48,34 @@ double Film::bytes_needed(const FilmDesc& d) {
 
 Film::Film(const FilmDesc& desc, size_t thread_splat_budget)
     : desc_(desc), splat_(size_t(desc.width) * desc.height * 3), id_(g_film_ids.fetch_add(1)),
-      thread_splat_budget_(thread_splat_budget),
-      splat_total_(size_t(desc.width) * desc.height * 3, 0.0),
-      batch_(size_t(desc.width) * desc.height * 6, 0.0) {
+      thread_splat_budget_(thread_splat_budget), splat_total_(size_t(desc.width) * desc.height * 3),
+      batch_(size_t(desc.width) * desc.height * 6) {
     radius_px_ = desc.filter.kind == FilterDesc::Kind::Box ? 0 : int(std::ceil(desc.filter.radius));
-    for (auto& s : splat_)
-        s.store(0.f, std::memory_order_relaxed);
+    size_t total = 0;
     for (int y = 0; y < desc.height; y += kTileSize)
         for (int x = 0; x < desc.width; x += kTileSize) {
-            auto* b = new Block;
-            b->x0 = std::max(0, x - radius_px_);
-            b->y0 = std::max(0, y - radius_px_);
-            int x1 = std::min(desc.width, x + kTileSize + radius_px_);
-            int y1 = std::min(desc.height, y + kTileSize + radius_px_);
-            b->w = x1 - b->x0;
-            b->h = y1 - b->y0;
-            b->data.assign(size_t(b->w) * b->h * kStride, 0.f);
-            b->sums.assign(b->data.size(), 0.0);
+            Block b{};
+            b.x0 = std::max(0, x - radius_px_);
+            b.y0 = std::max(0, y - radius_px_);
+            b.w = std::min(desc.width, x + kTileSize + radius_px_) - b.x0;
+            b.h = std::min(desc.height, y + kTileSize + radius_px_) - b.y0;
+            total += b.size();
             blocks_.push_back(b);
             tiles_.push_back({x, y, std::min(desc.width, x + kTileSize),
-                              std::min(desc.height, y + kTileSize), b});
+                              std::min(desc.height, y + kTileSize), nullptr});
         }
+    block_pass_ = ZeroedArray<float>(total);
+    block_sums_ = ZeroedArray<double>(total);
+    size_t at = 0;
+    for (size_t t = 0; t < blocks_.size(); ++t) {
+        blocks_[t].data = block_pass_.data() + at;
+        blocks_[t].sums = block_sums_.data() + at;
+        at += blocks_[t].size();
+        tiles_[t].block = &blocks_[t];
+    }
 }
 
-Film::~Film() {
-    for (Block* b : blocks_)
-        delete b;
-}
+Film::~Film() = default;
 
 void Film::record_nonfinite(float fx, float fy, Color v) {
     uint64_t n = nonfinite_.fetch_add(1);
@@ -124,7 +126,8 @@ void Film::add(Block& b, float fx, float fy, Color v) {
 }
 
 namespace {
-void atomic_add(std::atomic<float>& a, float v) {
+void atomic_add(float& value, float v) {
+    std::atomic_ref<float> a(value);
     float old = a.load(std::memory_order_relaxed);
     while (!a.compare_exchange_weak(old, old + v, std::memory_order_relaxed)) {
     }
@@ -169,7 +172,7 @@ Film::ThreadSplats* Film::thread_splats() {
         if ((thread_splats_.size() + 1) * n * sizeof(float) <= thread_splat_budget_) {
             thread_splats_.push_back(std::make_unique<ThreadSplats>());
             buffer = thread_splats_.back().get();
-            buffer->data = std::make_unique<float[]>(n); // zeroed
+            buffer->data = ZeroedArray<float>(n);
         }
     }
     cached = {id_, buffer};
@@ -202,7 +205,7 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
         std::lock_guard<std::mutex> lock(thread_splats_mutex_);
         for (auto& b : thread_splats_) {
             b->add_pending();
-            per_thread.push_back(b->data.get());
+            per_thread.push_back(b->data.data());
         }
     }
     // The pass's estimate of a pixel: its samples of this pass (from every block that covers
@@ -215,6 +218,7 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
                 splat_total_[i * 3 + c] += sp[c];
                 if (nk > 0) p += sp[c] / nk;
             }
+            if (!batch_variance) continue; // its pages stay untouched
             batch_[i * 6 + c] += nk * p;
             batch_[i * 6 + 3 + c] += nk * p * p;
         }
@@ -227,7 +231,7 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
             double* row = summed ? &reduced[size_t(y) * desc_.width * kPass] : pass.data();
             if (!summed) std::fill(pass.begin(), pass.end(), 0.0);
             for (size_t t = 0; t < blocks_.size(); ++t) {
-                Block* b = blocks_[t];
+                Block* b = &blocks_[t];
                 if (y < b->y0 || y >= b->y0 + b->h) continue;
                 // Another rank's tile is all zeros here: folding it would cost every rank the
                 // whole film each pass.
@@ -246,8 +250,9 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
                 size_t i = size_t(y) * desc_.width + x;
                 for (int c = 0; c < 3; ++c) {
                     // the exchange is a locked instruction: only where needed
-                    double sp =
-                        shared ? splat_[i * 3 + c].exchange(0.f, std::memory_order_relaxed) : 0.0;
+                    double sp = shared ? std::atomic_ref<float>(splat_[i * 3 + c])
+                                             .exchange(0.f, std::memory_order_relaxed)
+                                       : 0.0;
                     for (float* b : per_thread) {
                         sp += b[i * 3 + c];
                         b[i * 3 + c] = 0.f;
@@ -255,7 +260,7 @@ void Film::end_pass(uint32_t pass_spp, Cluster* cluster, bool batch_variance) {
                     row[size_t(x) * kPass + 4 + c] = sp;
                 }
             }
-            if (!reduce)
+            if (!reduce && (splats || batch_variance))
                 for (int x = 0; x < desc_.width; ++x)
                     record(size_t(y) * desc_.width + x, &row[size_t(x) * kPass],
                            &row[size_t(x) * kPass + 4]);
@@ -281,12 +286,12 @@ void Film::merge_ranks(Cluster& cluster) {
     // straight into its own (fresh buffers would cost a page fault per 4 KiB).
     for (size_t t = 0; t < blocks_.size(); ++t) {
         int owner = cluster.share_owner(t);
-        std::vector<double>& sums = blocks_[t]->sums;
+        const Block& b = blocks_[t];
         if (owner == 0) continue;
         if (cluster.root())
-            cluster.receive_from(owner, sums.data(), sums.size() * sizeof(double));
+            cluster.receive_from(owner, b.sums, b.size() * sizeof(double));
         else if (owner == cluster.rank())
-            cluster.send_to_root(sums.data(), sums.size() * sizeof(double));
+            cluster.send_to_root(b.sums, b.size() * sizeof(double));
     }
     // The splat totals each rank kept (no batch variance): summed, in rank order.
     if (cluster.max_all(splat_totals_per_rank_ && splats_used_.load() ? 1 : 0) > 0) {
@@ -301,24 +306,24 @@ void Film::merge_ranks(Cluster& cluster) {
     std::vector<double> aux(pixels);
     for (Aux& a : aux_) {
         for (size_t i = 0; i < pixels; ++i)
-            aux[i] = a.data[i].load(std::memory_order_relaxed);
+            aux[i] = std::atomic_ref<float>(a.data[i]).load(std::memory_order_relaxed);
         cluster.sum_to_root(aux.data(), aux.size());
         if (cluster.root())
             for (size_t i = 0; i < pixels; ++i)
-                a.data[i].store(float(aux[i]), std::memory_order_relaxed);
+                std::atomic_ref<float>(a.data[i]).store(float(aux[i]), std::memory_order_relaxed);
     }
     double nonfinite = double(nonfinite_.load());
     cluster.sum_to_root(&nonfinite, 1);
     if (cluster.root()) nonfinite_.store(uint64_t(nonfinite));
 }
 
-std::vector<double> Film::pixel_sums() const {
-    std::vector<double> sums(size_t(desc_.width) * desc_.height * kStride, 0.0);
-    for (const Block* b : blocks_) // in tile order
-        for (int y = 0; y < b->h; ++y)
-            for (int x = 0; x < b->w; ++x) {
-                const double* s = &b->sums[(size_t(y) * b->w + x) * kStride];
-                double* d = &sums[(size_t(y + b->y0) * desc_.width + (x + b->x0)) * kStride];
+ZeroedArray<double> Film::pixel_sums() const {
+    ZeroedArray<double> sums(size_t(desc_.width) * desc_.height * kStride);
+    for (const Block& b : blocks_) // in tile order
+        for (int y = 0; y < b.h; ++y)
+            for (int x = 0; x < b.w; ++x) {
+                const double* s = &b.sums[(size_t(y) * b.w + x) * kStride];
+                double* d = &sums[(size_t(y + b.y0) * desc_.width + (x + b.x0)) * kStride];
                 for (int k = 0; k < kStride; ++k)
                     d[k] += s[k];
             }
@@ -330,7 +335,7 @@ Image Film::develop(double spp) const {
     img.width = desc_.width;
     img.height = desc_.height;
     img.data.assign(size_t(img.width) * img.height * 3, 0.f);
-    std::vector<double> sums = pixel_sums();
+    ZeroedArray<double> sums = pixel_sums();
     for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
         const double* a = &sums[i * kStride];
         for (int c = 0; c < 3; ++c) {
@@ -349,7 +354,7 @@ Image Film::variance() const {
     img.data.assign(size_t(img.width) * img.height * 3, 0.f);
     bool batch = splats_used_ && batch_passes_ >= 2;
     double N = double(batch_samples_);
-    std::vector<double> sums = pixel_sums();
+    ZeroedArray<double> sums = pixel_sums();
     for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
         const double* a = &sums[i * kStride];
         for (int c = 0; c < 3; ++c) {
@@ -375,11 +380,7 @@ int Film::aux_image(const std::string& name) {
     std::lock_guard<std::mutex> lock(aux_mutex_);
     for (size_t i = 0; i < aux_.size(); ++i)
         if (aux_[i].name == name) return int(i);
-    size_t n = size_t(desc_.width) * desc_.height * 3;
-    Aux a{name, std::make_unique<std::atomic<float>[]>(n)};
-    for (size_t i = 0; i < n; ++i)
-        a.data[i].store(0.f, std::memory_order_relaxed);
-    aux_.push_back(std::move(a));
+    aux_.push_back({name, ZeroedArray<float>(size_t(desc_.width) * desc_.height * 3)});
     return int(aux_.size()) - 1;
 }
 
@@ -391,7 +392,7 @@ void Film::aux_splat(int image, float fx, float fy, Color v) {
     }
     int px = int(fx), py = int(fy);
     if (px < 0 || py < 0 || px >= desc_.width || py >= desc_.height) return;
-    std::atomic<float>* s = &aux_[image].data[(size_t(py) * desc_.width + px) * 3];
+    float* s = &aux_[image].data[(size_t(py) * desc_.width + px) * 3];
     for (int c = 0; c < 3; ++c)
         atomic_add(s[c], v[c]);
 }
@@ -404,7 +405,7 @@ std::vector<std::pair<std::string, Image>> Film::develop_aux(double spp) const {
         img.height = desc_.height;
         img.data.resize(size_t(img.width) * img.height * 3);
         for (size_t i = 0; i < img.data.size(); ++i)
-            img.data[i] = spp > 0 ? float(a.data[i].load(std::memory_order_relaxed) / spp) : 0.f;
+            img.data[i] = spp > 0 ? float(a.data[i] / spp) : 0.f; // the passes have ended
         out.emplace_back(a.name, std::move(img));
     }
     return out;

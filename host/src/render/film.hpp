@@ -5,6 +5,7 @@
 #pragma once
 
 #include "render/scene.hpp"
+#include "util/zeroed_array.hpp"
 
 #include <cstdint>
 
@@ -49,8 +50,9 @@ class Film {
     void add(Block& block, float fx, float fy, Color value);
     void splat(float fx, float fy, Color value);
     // Ends a pass of `pass_spp` samples per pixel: adds every tile block's pass into its sums,
-    // clears it, and records the pass's own estimate for the batch variance. In a distributed
-    // render (`cluster`, every rank calling) each rank has rendered its own tiles; there, with
+    // clears it, and, with `batch_variance`, records the pass's own estimate for the batch
+    // variance (without it, variance() does not see the splats' spread). In a distributed render
+    // (`cluster`, every rank calling) each rank has rendered its own tiles; there, with
     // `batch_variance`, once any rank has splatted, the passes' estimates and splats are summed
     // at rank 0, which alone keeps the batch variance and the splat total; without it each rank
     // keeps its own splat total until merge_ranks.
@@ -84,7 +86,7 @@ class Film {
     // asks for its cache line and adds the previous one, whose line has arrived meanwhile (the
     // buffer is larger than the caches, and light tracing splats at random pixels).
     struct ThreadSplats {
-        std::unique_ptr<float[]> data;
+        ZeroedArray<float> data;
         size_t pending = kNone; // index of the splat not yet added
         Color pending_value{0.f};
         static constexpr size_t kNone = ~size_t(0);
@@ -100,10 +102,12 @@ class Film {
     FilmDesc desc_;
     int radius_px_;
     std::vector<Tile> tiles_;
-    std::vector<Block*> blocks_;
+    std::vector<Block> blocks_;
+    ZeroedArray<float> block_pass_;  // the blocks' samples of this pass, block after block
+    ZeroedArray<double> block_sums_; // and of the passes before
     // Per pixel: w, wr, wg, wb, wr2, wg2, wb2, w2, summed from the blocks' sums in tile order.
-    std::vector<double> pixel_sums() const;
-    std::vector<std::atomic<float>> splat_; // this pass
+    ZeroedArray<double> pixel_sums() const;
+    ZeroedArray<float> splat_; // this pass, added to atomically
     // This pass's splats of each thread that has splatted, while they fit a memory budget: a
     // thread's own buffer takes its splats without a locked instruction each (bdpt 3-4 % faster).
     // Threads past the budget splat into splat_ atomically.
@@ -111,18 +115,18 @@ class Film {
     size_t thread_splat_budget_;
     std::mutex thread_splats_mutex_;
     std::vector<std::unique_ptr<ThreadSplats>> thread_splats_;
-    std::vector<double> splat_total_; // earlier passes
+    ZeroedArray<double> splat_total_; // earlier passes
     std::atomic<bool> splats_used_{false};
     std::atomic<bool> shared_splats_used_{false}; // a thread splatted into splat_
     bool splat_totals_per_rank_ = false;          // a distributed render without batch variance
-    std::vector<double> batch_;          // per pixel and channel: sum n_k P_k, sum n_k P_k^2
+    ZeroedArray<double> batch_;          // per pixel and channel: sum n_k P_k, sum n_k P_k^2
     std::vector<double> pass_estimates_; // a distributed pass's, summed at rank 0
     uint32_t batch_passes_ = 0;  // the passes in batch_: all, or a distributed render's since
     uint64_t batch_samples_ = 0; // the first splat
 
     struct Aux {
         std::string name;
-        std::unique_ptr<std::atomic<float>[]> data;
+        ZeroedArray<float> data; // added to atomically
     };
     std::vector<Aux> aux_;
     std::mutex aux_mutex_;
