@@ -6,31 +6,8 @@
 
 namespace gilab {
 
-inline Vec2 square_to_uniform_disk_concentric(Vec2 u) {
-    float x = 2.f * u.x - 1.f, y = 2.f * u.y - 1.f;
-    if (x == 0.f && y == 0.f) return {0.f, 0.f};
-    float r, phi;
-    if (std::abs(x) > std::abs(y)) {
-        r = x;
-        phi = (kPi / 4.f) * (y / x);
-    } else {
-        r = y;
-        phi = (kPi / 2.f) - (kPi / 4.f) * (x / y);
-    }
-    return {r * std::cos(phi), r * std::sin(phi)};
-}
-
-// Cosine-weighted hemisphere around +z: pdf = cos(theta) / pi.
-inline Vec3 square_to_cosine_hemisphere(Vec2 u) {
-    Vec2 d = square_to_uniform_disk_concentric(u);
-    float z = std::sqrt(std::max(0.f, 1.f - d.x * d.x - d.y * d.y));
-    return {d.x, d.y, z};
-}
-inline float cosine_hemisphere_pdf(Vec3 local) { return local.z > 0.f ? local.z * kInvPi : 0.f; }
-
-// For loops vectorized over lanes: sin and cos on [-pi/4, pi/4] by their Taylor polynomials
-// (error below 2e-9), square_to_cosine_hemisphere with selects for its branches, and
-// Frame(n).to_world, all on plain floats. They agree with the scalar forms to float rounding.
+// sin and cos on [-pi/4, pi/4] by their Taylor polynomials (error below 2e-9): cheaper than
+// sincosf, and loops over lanes vectorize them.
 inline float sin_quarter(float a) {
     float a2 = a * a;
     return a *
@@ -40,15 +17,37 @@ inline float cos_quarter(float a) {
     float a2 = a * a;
     return 1.f + a2 * (-0.5f + a2 * (1.f / 24 + a2 * (-1.f / 720 + a2 * (1.f / 40320))));
 }
-inline void cosine_hemisphere_lanes(float u1, float u2, float& x, float& y, float& z) {
+
+// Shirley and Chiu's concentric map from the square to the unit disk, on plain floats with
+// selects for its branches, so that loops over lanes vectorize it. The angle within the
+// wedge is in [-pi/4, pi/4]; the other wedge pair swaps sin and cos.
+inline void concentric_disk(float u1, float u2, float& x, float& y) {
     float dx = 2.f * u1 - 1.f, dy = 2.f * u2 - 1.f;
     bool wide = std::abs(dx) > std::abs(dy);
     float r = wide ? dx : dy, ratio = wide ? dy / dx : dx / dy;
     ratio = std::max(std::abs(dx), std::abs(dy)) == 0.f ? 0.f : ratio;
     float a = (kPi / 4.f) * ratio, sn = sin_quarter(a), cs = cos_quarter(a);
     x = r * (wide ? cs : sn), y = r * (wide ? sn : cs);
+}
+inline Vec2 square_to_uniform_disk_concentric(Vec2 u) {
+    Vec2 d;
+    concentric_disk(u.x, u.y, d.x, d.y);
+    return d;
+}
+
+// Cosine-weighted hemisphere around +z: pdf = cos(theta) / pi.
+inline void cosine_hemisphere_lanes(float u1, float u2, float& x, float& y, float& z) {
+    concentric_disk(u1, u2, x, y);
     z = std::sqrt(std::max(0.f, 1.f - x * x - y * y));
 }
+inline Vec3 square_to_cosine_hemisphere(Vec2 u) {
+    Vec3 w;
+    cosine_hemisphere_lanes(u.x, u.y, w.x, w.y, w.z);
+    return w;
+}
+inline float cosine_hemisphere_pdf(Vec3 local) { return local.z > 0.f ? local.z * kInvPi : 0.f; }
+
+// Frame(n).to_world on plain floats, for loops over lanes.
 inline void frame_to_world_lanes(float nx, float ny, float nz, float lx, float ly, float lz,
                                  float& wx, float& wy, float& wz) {
     float sign = std::copysign(1.f, nz), fa = -1.f / (sign + nz), fb = nx * ny * fa;
