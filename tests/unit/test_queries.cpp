@@ -2,8 +2,11 @@
 // record, batched occlusion agrees with single (in batches large and small), and a hit's error
 // bound covers the exact point at its barycentrics.
 #include "render/accel.hpp"
+#include "render/context.hpp"
+#include "render/film.hpp"
 #include "render/geometry.hpp"
 #include "render/ray_kernels.hpp"
+#include "render/sampler.hpp"
 #include "scene_helpers.hpp"
 
 #include <gilab/lanes.hpp>
@@ -101,6 +104,47 @@ TEST(Queries, BatchedOcclusionAgreesWithSingle) {
         }
         EXPECT_GT(blocked, 30);  // the two boxes stand between many pairs of points
         EXPECT_LT(blocked, 270); // and not between all
+    }
+}
+
+// The host's occluded_n (the shadow rays of bdpt's connections, between points with their
+// normals and error bounds) answers every pair as occluded does: points on the room's surfaces
+// and in its air (no normal), in one call of more pairs than a batch of lanes and in calls of 5.
+TEST(Queries, SegmentsBetweenPointsAgreeWithSingle) {
+    Scene s = box();
+    Accel accel(s);
+    Film film(s.film);
+    Sampler sampler(s.sampler);
+    RenderContext ctx(s, accel, film, sampler, 1, nullptr);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-0.95f, 0.95f);
+    auto point = [&](bool on_surface) {
+        Vec3 o(u(rng), 1 + u(rng), u(rng));
+        if (!on_surface) return gl_point{to_gl(o), {0, 0, 0}, {0, 0, 0}};
+        gl_hit h;
+        while (!accel.intersect(
+            {to_gl(o), to_gl(glm::normalize(Vec3(u(rng), u(rng), u(rng)))), 0.f, kInfinity}, h)) {
+        }
+        return gl_point{h.p, h.ng, h.p_error};
+    };
+    std::vector<gl_point> a, b;
+    for (int i = 0; i < 300; ++i) {
+        a.push_back(point(i % 3 != 0));
+        b.push_back(point(i % 5 != 0));
+    }
+    for (uint32_t batch : {uint32_t(a.size()), 5u}) {
+        std::vector<int32_t> occ(a.size(), -1);
+        for (uint32_t k = 0; k < a.size(); k += batch)
+            ctx.api.occluded_n(&ctx, &a[k], &b[k], &occ[k],
+                               std::min(batch, uint32_t(a.size()) - k));
+        int blocked = 0;
+        for (size_t i = 0; i < a.size(); ++i) {
+            int single = ctx.api.occluded(&ctx, &a[i], &b[i]);
+            ASSERT_EQ(single, occ[i]) << i << " in batches of " << batch;
+            blocked += single;
+        }
+        EXPECT_GT(blocked, 30);  // the boxes stand between many pairs, and surfaces face away
+        EXPECT_LT(blocked, 270); // but not between all
     }
 }
 

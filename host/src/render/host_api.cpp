@@ -46,15 +46,16 @@ void intersect_coherent_n(void* ctx, const gl_ray* rays, gl_hit* hits, int32_t* 
     C(ctx).accel.intersect_n(rays, hits, did_hit, n, true);
 }
 
+// Straight to the lanes' trace, the segments made in a vectorized loop: no gl_ray and no
+// RTCRayHit built in between (bdpt 1-2 % faster).
 void occluded_n(void* ctx, const gl_point* a, const gl_point* b, int32_t* occ, uint32_t n) {
     thread_ray_count() += n;
-    constexpr uint32_t kChunk = 256;
-    gl_ray rays[kChunk];
-    for (uint32_t base = 0; base < n; base += kChunk) {
-        uint32_t m = std::min(kChunk, n - base);
-        for (uint32_t i = 0; i < m; ++i)
-            rays[i] = shadow_segment(a[base + i], b[base + i]);
-        C(ctx).accel.occluded_n(rays, occ + base, m);
+    static const std::vector<int32_t> all(GL_LANES, 1);
+    SegmentLanes s;
+    for (uint32_t base = 0; base < n; base += GL_LANES) {
+        uint32_t m = std::min<uint32_t>(GL_LANES, n - base);
+        shadow_segment_points(a + base, b + base, m, s);
+        C(ctx).accel.occluded_lanes(s, all.data(), m, occ + base);
     }
 }
 

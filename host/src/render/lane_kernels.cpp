@@ -231,6 +231,35 @@ gl_ray shadow_segment(const gl_point& a, const gl_point& b) {
     return {{ax, ay, az}, {bx - ax, by - ay, bz - az}, 0.f, kSegmentEnd};
 }
 
+GILAB_LANES_CLONES void shadow_segment_points(const gl_point* __restrict a,
+                                              const gl_point* __restrict b, uint32_t n,
+                                              SegmentLanes& __restrict s) {
+    // The points' fields into lanes first: GCC vectorizes no loop that reads them in place.
+    struct Points {
+        float px[GL_LANES], py[GL_LANES], pz[GL_LANES], ex[GL_LANES], ey[GL_LANES], ez[GL_LANES],
+            nx[GL_LANES], ny[GL_LANES], nz[GL_LANES];
+        void put(uint32_t i, const gl_point& q) {
+            px[i] = q.p.x, py[i] = q.p.y, pz[i] = q.p.z;
+            ex[i] = q.p_error.x, ey[i] = q.p_error.y, ez[i] = q.p_error.z;
+            nx[i] = q.n.x, ny[i] = q.n.y, nz[i] = q.n.z;
+        }
+    };
+    alignas(64) Points pa, pb;
+    for (uint32_t i = 0; i < n; ++i) {
+        pa.put(i, a[i]);
+        pb.put(i, b[i]);
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+        float ax, ay, az, bx, by, bz;
+        moved_end(pa.px[i], pa.py[i], pa.pz[i], pa.ex[i], pa.ey[i], pa.ez[i], pa.nx[i], pa.ny[i],
+                  pa.nz[i], pb.px[i], pb.py[i], pb.pz[i], ax, ay, az);
+        moved_end(pb.px[i], pb.py[i], pb.pz[i], pb.ex[i], pb.ey[i], pb.ez[i], pb.nx[i], pb.ny[i],
+                  pb.nz[i], ax, ay, az, bx, by, bz);
+        s.ox[i] = ax, s.oy[i] = ay, s.oz[i] = az;
+        s.dx[i] = bx - ax, s.dy[i] = by - ay, s.dz[i] = bz - az;
+    }
+}
+
 GILAB_LANES_CLONES void shadow_segment_lanes(const gl_lanes& __restrict a,
                                              const gl_light_lanes& __restrict b,
                                              SegmentLanes& __restrict s) {

@@ -50,6 +50,8 @@ void lambert_sample_lanes(const LaneTables& t, const gl_lanes& l, const float* u
                           gl_bsdf_lanes& out, int32_t* other);
 // shadow_segment from every lane's hit point to its emitter point.
 void shadow_segment_lanes(const gl_lanes& from, const gl_light_lanes& to, SegmentLanes& s);
+// shadow_segment from a[i] to b[i], i < n <= GL_LANES (the per-path occluded_n's batches).
+void shadow_segment_points(const gl_point* a, const gl_point* b, uint32_t n, SegmentLanes& s);
 void mesh_light_hit_lanes(const LaneTables& t, const gl_lanes& l, const float* prev_x,
                           const float* prev_y, const float* prev_z, float* le, float* pdf);
 void mesh_light_lanes(const LaneTables& t, const gl_lanes& l, const float* u_pick, const float* u1,
