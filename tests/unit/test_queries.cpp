@@ -89,12 +89,22 @@ TEST(Queries, BatchedOcclusionAgreesWithSingle) {
     std::vector<gl_ray> segments; // between points anywhere in the room
     for (int i = 0; i < 300; ++i) {
         Vec3 a(u(rng), 1 + u(rng), u(rng)), b(u(rng), 1 + u(rng), u(rng));
-        segments.push_back({to_gl(a), to_gl(b - a), 0.f, 1.f});
+        segments.push_back({to_gl(a), to_gl(b - a), 0.f, kSegmentEnd});
     }
-    for (uint32_t batch : {uint32_t(segments.size()), 5u}) {
+    // A full batch of lanes (Embree's stream kernels) and batches of 5 (traced one by one).
+    std::vector<int32_t> active(GL_LANES, 1);
+    for (uint32_t batch : {uint32_t(GL_LANES), 5u}) {
         std::vector<int32_t> occ(segments.size());
-        for (uint32_t b = 0; b < segments.size(); b += batch)
-            accel.occluded_n(&segments[b], &occ[b], std::min(batch, uint32_t(segments.size()) - b));
+        for (uint32_t b = 0; b < segments.size(); b += batch) {
+            uint32_t n = std::min(batch, uint32_t(segments.size()) - b);
+            auto lanes = std::make_unique<SegmentLanes>();
+            for (uint32_t i = 0; i < n; ++i) {
+                const gl_ray& r = segments[b + i];
+                lanes->ox[i] = r.org.x, lanes->oy[i] = r.org.y, lanes->oz[i] = r.org.z;
+                lanes->dx[i] = r.dir.x, lanes->dy[i] = r.dir.y, lanes->dz[i] = r.dir.z;
+            }
+            EXPECT_EQ(accel.occluded_lanes(*lanes, active.data(), n, &occ[b]), n);
+        }
         int blocked = 0;
         for (size_t i = 0; i < segments.size(); ++i) {
             const gl_ray& r = segments[i];

@@ -427,20 +427,4 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
     }
 }
 
-void Accel::occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const {
-    constexpr uint32_t kChunk = RayKernels::kChunk;
-    RTCRay r[kChunk];
-    for (uint32_t base = 0; base < n; base += kChunk) {
-        uint32_t m = std::min(kChunk, n - base);
-        for (uint32_t i = 0; i < m; ++i) {
-            RTCRayHit tmp;
-            to_rayhit(rays[base + i], tmp);
-            r[i] = tmp.ray;
-        }
-        impl_->occlude(r, m);
-        for (uint32_t i = 0; i < m; ++i)
-            occluded[base + i] = r[i].tfar < 0.f;
-    }
-}
-
 } // namespace gilab

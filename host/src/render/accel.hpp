@@ -37,7 +37,6 @@ class Accel {
     // `coherent`: Embree traces the rays as packets (fast for coherent rays only).
     void intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint32_t n,
                      bool coherent = false) const;
-    void occluded_n(const gl_ray* rays, int32_t* occluded, uint32_t n) const;
     // The same over structure-of-arrays lanes (accel_lanes.cpp), for trace_lanes and
     // occluded_lanes: no gl_ray or gl_hit between the lanes and Embree. Lanes without a hit
     // get found = 0 and bsdf = -1; inactive lanes are not traced. Both return the number of
