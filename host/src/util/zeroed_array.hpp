@@ -2,7 +2,8 @@
 // pages from the kernel, which arrive zero when first touched, and an array of 2 MiB or more
 // asks for transparent huge pages (madvise), so that touching it costs a page fault per 2 MiB
 // rather than per 4 KiB. On the virtual machines this project runs on a fault costs about
-// 8 us: zero-filling the film's 45 MB page by page took 30 ms before a render could start.
+// 8 us: zero-filling the film's 12 MB (peer-cbox, 256x256) page by page took 30 ms before a
+// render could start.
 // Where the kernel gives no huge pages the array still costs only the pages that are used.
 #pragma once
 
