@@ -3,7 +3,7 @@
      z in [-1,1], open toward the camera), one square area light below the ceiling, two boxes.
      Override with -D name=value: spp, res, max_depth, integrator, rfilter (box, tent,
      gaussian), light_x and light_z (the light's centre; gilab animate can sweep them, e.g.
-     -D light_x=-0.5:0.5). -->
+     -D light_x=-0.5:0.5), component_format (the EXR's float16 or float32). -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="256"/>
@@ -12,6 +12,7 @@
     <default name="rfilter" value="box"/>
     <default name="light_x" value="0"/>
     <default name="light_z" value="0"/>
+    <default name="component_format" value="float16"/>
 
     <integrator type="$integrator">
         <integer name="max_depth" value="$max_depth"/>
@@ -30,6 +31,7 @@
             <integer name="width" value="$res"/>
             <integer name="height" value="$res"/>
             <rfilter type="$rfilter"/>
+            <string name="component_format" value="$component_format"/>
         </film>
     </sensor>
 

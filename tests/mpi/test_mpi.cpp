@@ -133,15 +133,19 @@ INSTANTIATE_TEST_SUITE_P(Integrators, BitIdentical,
 // are summed in float per pass and the ranks' sums in double at rank 0, so the order of the
 // additions differs from one process's (where it already depends on the threads). Each pixel
 // differs by at most a few units in the last place of float per pass: relative 1e-5 over these
-// passes. A rank that rendered other samples would differ by the noise, 1e-1 here.
+// passes. A rank that rendered other samples would differ by the noise, 1e-1 here. The images
+// are written in float32: in float16 a difference in float's last place that crosses a rounding
+// boundary of half is one unit of half, 1e-3 relative.
 TEST(Splatting, BdptAndPtracerEqualOneProcessToFloatRounding) {
     for (std::string integrator : {"bdpt", "ptracer"})
         for (bool variance : {true, false}) {
             // With --variance rank 0 sums every pass's estimates and splats; without, each rank
             // keeps its own splat total until the end.
             auto [one, many] =
-                render_both("-D res=72 -D rfilter=gaussian --spp 16 --integrator " + integrator, 3,
-                            "splat-" + integrator, variance);
+                render_both("-D res=72 -D rfilter=gaussian -D component_format=float32 --spp 16 "
+                            "--integrator " +
+                                integrator,
+                            3, "splat-" + integrator, variance);
             Image a = read_image(one), b = read_image(many);
             EXPECT_LE(max_relative_difference(a, b), 1e-5) << integrator << " " << variance;
             if (!variance) continue;

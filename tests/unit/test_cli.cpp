@@ -139,7 +139,7 @@ TEST(Cli, UnknownIntegratorParameterAndRange) {
     EXPECT_NE(r.output.find("has no parameter 'max_dept'"), std::string::npos) << r.output;
     r = run("render " + box() + " -o " + tmp("x.exr") + " -D max_depth=-7 -q");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("cornell-box.xml:17:9: error: integrator 'path' parameter 'max_depth': "
+    EXPECT_NE(r.output.find("cornell-box.xml:18:9: error: integrator 'path' parameter 'max_depth': "
                             "-7 is out of range"),
               std::string::npos)
         << r.output;
