@@ -21,6 +21,13 @@ target_compile_definitions(gilab_tests PRIVATE
   GILAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GILAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   GILAB_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bad_plugins")
+# A library whose constructor keeps the dynamic loader's lock for the loader-lock test.
+add_library(gilab_slow_constructor MODULE loader_lock/slow_constructor.cpp)
+set_target_properties(gilab_slow_constructor PROPERTIES PREFIX ""
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test_libraries)
+target_compile_definitions(gilab_tests PRIVATE
+  GILAB_SLOW_CONSTRUCTOR="$<TARGET_FILE:gilab_slow_constructor>")
+add_dependencies(gilab_tests gilab_slow_constructor)
 add_dependencies(gilab_tests gilab gilab_path gilab_bdpt gilab_ir gilab_rsm gilab_iir gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws gilab_nan_at_pixel gilab_frame_counter)
 
 include(GoogleTest)

@@ -31,7 +31,7 @@ class PathTracer final : public Integrator {
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
         if (lanes_) {
-            PathLanes(host_, {max_depth_, rr_depth_, hide_emitters_})
+            PathLanes(host_, {max_depth_, rr_depth_, hide_emitters_}, lane_scratch_)
                 .render_tile(tile, first, count);
             return;
         }
@@ -117,6 +117,7 @@ class PathTracer final : public Integrator {
     Host host_;
     int max_depth_, rr_depth_;
     bool hide_emitters_, lanes_;
+    PathLanes::Scratch lane_scratch_;
 };
 
 } // namespace

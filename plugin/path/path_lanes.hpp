@@ -6,8 +6,7 @@
 
 #include <gilab/lanes.hpp>
 #include <gilab/mis.hpp>
-
-#include <memory>
+#include <gilab/scratch.hpp>
 
 namespace gilab {
 
@@ -17,12 +16,17 @@ struct PathSettings {
 };
 
 class PathLanes {
+    struct State;
+
   public:
-    PathLanes(const Host& host, PathSettings p) : host_(host), q_(host), p_(p) {}
+    // The batches' state, kept by the integrator from tile to tile.
+    using Scratch = ScratchPool<State>;
+
+    PathLanes(const Host& host, PathSettings p, Scratch& scratch)
+        : host_(host), q_(host), p_(p), scratch_(scratch) {}
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) {
-        thread_local std::unique_ptr<State> state;
-        if (!state) state = std::make_unique<State>();
+        Scratch::Lease state = scratch_.take();
         State& s = *state;
         uint32_t n = 0;
         for (uint32_t y = tile.y0; y < tile.y1; ++y)
@@ -262,6 +266,7 @@ class PathLanes {
     const Host& host_;
     LaneQueries q_;
     PathSettings p_;
+    Scratch& scratch_;
 };
 
 } // namespace gilab

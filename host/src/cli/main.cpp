@@ -10,7 +10,6 @@
 #include "scene/loader.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
-#include "util/parallel.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -156,10 +155,8 @@ int cmd_render(const RenderArgs& a, Cluster& cluster, const std::vector<std::str
         plugins.find_or_load(scene.integrator.type, PluginRegistry::search_path(a.plugin_paths));
         if (!root) return inputs_digest(argv, scene.source_files);
         // OIIO loads while the scene renders. Its 260 libraries hold the dynamic loader's lock
-        // for 0.3 s, so what else loads libraries goes first: the plugin, and TBB, which opens
-        // tbbmalloc and its thread-pool library on its first parallel loop. (A scene with
-        // textures has loaded OIIO already.)
-        parallel_for_chunks(2, 0, [](size_t, size_t) {});
+        // for 0.3 s, so the plugin is loaded first (and TBB's libraries, by the call). A scene
+        // with textures has loaded OIIO already.
         start_loading_image_io();
         // gilab compare's rows: the render's time is the integrator's alone, not shared with
         // the loader's 0.15 s of CPU (a fifth of a half-second render on two cores)

@@ -1,11 +1,14 @@
 // The host's side of image I/O: finds and loads the module that links OIIO and OCIO, on a
 // helper thread (started by `gilab render` once its plugin is loaded, else by the first image
-// call), and forwards every call to it.
+// call), and forwards every call to it. The module's 260 libraries keep the dynamic loader's
+// lock for most of the load, so what the render itself opens goes before it: the plugin (by
+// the caller) and TBB's libraries (here).
 #include "io/image_io.hpp"
 #include "io/image_io_module.hpp"
 
 #include "scene/spectrum.hpp"
 #include "util/error.hpp"
+#include "util/parallel.hpp"
 
 #include <dlfcn.h>
 
@@ -92,8 +95,10 @@ const ImageIoModule& io() {
 } // namespace
 
 void start_loading_image_io() {
-    std::call_once(g_started,
-                   [] { g_module = std::async(std::launch::async, load_module).share(); });
+    std::call_once(g_started, [] {
+        open_parallel_runtime();
+        g_module = std::async(std::launch::async, load_module).share();
+    });
 }
 
 void wait_for_image_io() { io(); }

@@ -12,7 +12,7 @@ namespace gilab {
 
 // Starts loading the image I/O module on a helper thread. Call it once nothing else needs the
 // dynamic loader for a while (it holds the loader's lock for about 0.3 s): gilab render calls
-// it after loading its plugin and starting TBB.
+// it after loading its plugin. TBB's libraries are opened first, by the call.
 void start_loading_image_io();
 // Waits until the module is loaded (throws its loading error).
 void wait_for_image_io();

@@ -40,4 +40,12 @@ template <class Body> void parallel_for_chunks(size_t count, int max_threads, Bo
 #endif
 }
 
+// TBB opens libraries on its first parallel loop: tbbmalloc, its thread pool's libirml, and a
+// look for OpenMP's libiomp5. Done before another thread loads libraries (the image module,
+// beside the render), so that the render's first loop does not wait for the dynamic loader's
+// lock that thread holds.
+inline void open_parallel_runtime() {
+    parallel_for_chunks(2, 0, [](size_t, size_t) {});
+}
+
 } // namespace gilab
