@@ -105,6 +105,15 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
             warn(p.loc_of(name).str() + ": " + name + " has negative components");
         return c;
     };
+    if (type == "constant" || type == "envmap") {
+        // As in Mitsuba 0.6 and 3: escaped rays see one environment, whose density light
+        // sampling's MIS weights use (a second one's would be left out of them: a biased image).
+        if (environment_ && environment_ != &node)
+            throw SceneError(node.loc, "the scene may only contain one environment emitter "
+                                       "(constant or envmap); the first is at " +
+                                           environment_->loc.str());
+        environment_ = &node;
+    }
     if (type == "area") {
         if (shape < 0) throw SceneError(node.loc, "an area emitter must be attached to a shape");
         e.kind = Emitter::Kind::Area;

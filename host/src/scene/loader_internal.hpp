@@ -52,6 +52,7 @@ class Loader {
     std::map<const XmlNode*, int> group_memo_;
     std::set<std::string> fallback_warned_;
     bool have_sensor_ = false, have_integrator_ = false;
+    const XmlNode* environment_ = nullptr; // the constant or envmap emitter, if any
 };
 
 } // namespace gilab
