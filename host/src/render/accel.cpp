@@ -271,9 +271,9 @@ void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float
         hit.p = pt.p;
         hit.p_error = pt.p_error;
         hit.ng = hit.ns = pt.n;
-        Vec3 d = glm::normalize(p - s.center);
-        hit.u = std::atan2(d.y, d.x) * (0.5f * kInvPi) + 0.5f;
-        hit.v = std::acos(std::clamp(d.z, -1.f, 1.f)) * kInvPi;
+        Vec2 uv = sphere_uv(s, p - s.center);
+        hit.u = uv.x;
+        hit.v = uv.y;
         return;
     }
     const TriangleRecord& r = recs[prim];

@@ -75,9 +75,7 @@ ShadingPoint shading_point(const Scene& sc, const gl_hit& h, const BsdfNode& b, 
     if (s.kind == Shape::Kind::Sphere) {
         Vec3 p = to_vec(h.p);
         if (instance) p = Vec3(hit_shape.from_world * glm::vec4(p, 1.f));
-        Vec3 d = p - s.center;
-        dpdu = 2.f * kPi * Vec3(-d.y, d.x, 0.f);
-        dpdv = glm::cross(glm::normalize(s.flip_normals ? -d : d), dpdu); // the hit's normal
+        sphere_tangents(s, p - s.center, dpdu, dpdv);
     } else if (!triangle_tangents(s, h.prim, dpdu, dpdv)) {
         return sp; // no texture coordinates: any frame around the normal
     }

@@ -98,9 +98,7 @@ Color delta_intensity(const Emitter& e, Vec3 d) {
 gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out) {
     if (s.kind == Shape::Kind::Sphere) {
         Vec3 d = square_to_uniform_sphere(u);
-        if (uv_out)
-            *uv_out = {std::atan2(d.y, d.x) * (0.5f * kInvPi) + 0.5f,
-                       std::acos(std::clamp(d.z, -1.f, 1.f)) * kInvPi};
+        if (uv_out) *uv_out = sphere_uv(s, d);
         return sphere_point(s, d);
     }
     float pmf;
@@ -177,9 +175,7 @@ bool emitter_sample_direct(const Scene& sc, const gl_point& ref, float u_pick, V
             out.wi = to_gl(wi);
             out.dist = glm::length(to_vec(at.p) - p_ref);
             out.pdf = pmf / (2.f * kPi * omc);
-            Vec3 dn = glm::normalize(to_vec(at.p) - s.center);
-            uv = {std::atan2(dn.y, dn.x) * (0.5f * kInvPi) + 0.5f,
-                  std::acos(std::clamp(dn.z, -1.f, 1.f)) * kInvPi};
+            uv = sphere_uv(s, to_vec(at.p) - s.center);
             Color le = area_radiance(e, uv.x, uv.y);
             out.radiance = to_gl_color(le);
             out.weight = to_gl_color(le / out.pdf);

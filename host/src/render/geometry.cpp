@@ -50,6 +50,23 @@ gl_point sphere_point(const Shape& s, Vec3 d) {
     return {to_gl(p), to_gl(n), to_gl(err)};
 }
 
+Vec2 sphere_uv(const Shape& s, Vec3 d) {
+    Vec3 l = glm::transpose(s.rotation) * d;
+    float phi = std::atan2(l.y, l.x);
+    if (phi < 0.f) phi += 2.f * kPi;
+    float theta = std::acos(std::clamp(l.z / glm::length(l), -1.f, 1.f));
+    return {phi * (0.5f * kInvPi), 1.f - theta * kInvPi};
+}
+
+void sphere_tangents(const Shape& s, Vec3 d, Vec3& dpdu, Vec3& dpdv) {
+    Vec3 l = glm::transpose(s.rotation) * d;
+    float rxy = std::sqrt(l.x * l.x + l.y * l.y), len = glm::length(l);
+    float cos_phi = rxy > 0.f ? l.x / rxy : 1.f, sin_phi = rxy > 0.f ? l.y / rxy : 0.f;
+    float sin_theta = len > 0.f ? rxy / len : 0.f;
+    dpdu = s.rotation * Vec3(-l.y, l.x, 0.f) * (2.f * kPi);
+    dpdv = s.rotation * Vec3(l.z * cos_phi, l.z * sin_phi, -s.radius * sin_theta) * kPi;
+}
+
 namespace {
 glm::mat3 abs_matrix(const glm::mat3& m) {
     return {glm::abs(m[0]), glm::abs(m[1]), glm::abs(m[2])};
@@ -98,6 +115,20 @@ bool is_similarity(const glm::mat3& m, float* area_scale) {
         for (int j = 0; j < 3; ++j)
             if (std::abs(g[i][j] - (i == j ? s2 : 0.f)) > 1e-5f * s2) return false;
     return true;
+}
+
+glm::mat3 rotation_of(const glm::mat3& m) {
+    // Newton's iteration for the polar factor, q <- (q + q^-T) / 2, in double: quadratic
+    // convergence from m scaled to unit size (a similarity is done after the first step).
+    glm::dmat3 q = glm::dmat3(m) / std::cbrt(std::abs(glm::determinant(glm::dmat3(m))));
+    for (int i = 0; i < 40; ++i)
+        q = 0.5 * (q + glm::transpose(glm::inverse(q)));
+    if (glm::determinant(q) < 0.0) q = -q;
+    glm::mat3 r(q);
+    for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 3; ++k)
+            if (!std::isfinite(r[c][k])) return glm::mat3(1.f);
+    return r;
 }
 
 double instance_area(const Shape& inst, const Shape& proto) {

@@ -17,6 +17,13 @@ inline gl_point triangle_point(const TriangleRecord& r, float b1, float b2) {
 // Point on a shape's surface: position, geometric normal and error bound.
 gl_point shape_point(const Shape& s, uint32_t prim, float b1, float b2);
 gl_point sphere_point(const Shape& s, Vec3 dir_from_center);
+// A sphere's parametrization at the point in direction d (any length) from its centre, as
+// Mitsuba's: in the sphere's own frame, u = phi / 2 pi with phi in [0, 2 pi) about its z axis,
+// and v = theta / pi from its +z pole. The uv is in the hit records' convention, v up as mesh
+// files store it (1 - theta / pi); the tangents are dp/du and dp/dv for Mitsuba's v (theta /
+// pi), as triangle_tangents gives them.
+Vec2 sphere_uv(const Shape& s, Vec3 d);
+void sphere_tangents(const Shape& s, Vec3 d, Vec3& dpdu, Vec3& dpdv);
 
 // Instances. A point of the prototype (group space) in the world: position, unit normal and an
 // error bound that also covers the transform's rounding and the ray's trip back into the
@@ -30,6 +37,10 @@ double instance_area(const Shape& inst, const Shape& proto);
 // True when a linear map is a similarity (rotation, mirror and uniform scale): it scales every
 // area by one factor, `area_scale`.
 bool is_similarity(const glm::mat3& m, float* area_scale);
+// The rotation in a linear map, as Mitsuba 3 takes a sphere's frame from its to_world: the
+// orthogonal factor of the polar decomposition, negated where it mirrors (a mirroring map turns
+// the sphere inside out instead). The identity for a singular map.
+glm::mat3 rotation_of(const glm::mat3& m);
 inline bool instance_is_similarity(const Shape& inst, float* area_scale) {
     return is_similarity(glm::mat3(inst.to_world), area_scale);
 }

@@ -65,6 +65,7 @@ struct Shape {
     Mesh mesh;
     Vec3 center{0.f};
     float radius = 1.f;
+    glm::mat3 rotation{1.f}; // sphere: its own frame, to_world's rotation (uv and tangents)
     bool flip_normals = false;
     int bsdf = -1;
     int emitter = -1;

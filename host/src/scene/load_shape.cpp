@@ -163,6 +163,7 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
             warn(p.loc_of("to_world").str() + ": a sphere's to_world scales unevenly or shears; "
                                               "its radius is taken along x, as Mitsuba takes it");
         mirrored = glm::determinant(glm::mat3(to_world)) < 0.f;
+        s.rotation = rotation_of(glm::mat3(to_world));
     } else {
         throw SceneError(node.loc,
                          "shape type \"" + type +
