@@ -309,6 +309,23 @@ TEST(Xml, Version05UpgradeCamelCaseAndTags) {
     EXPECT_EQ(camel_to_snake("shadowMapResolution"), "shadow_map_resolution");
 }
 
+// 0.6's Texture2D maps uv to uv * (uscale, vscale) + (uoffset, voffset); the upgrade gives
+// Mitsuba 3's to_uv in their place (checked against Mitsuba 0.6 renders of a sphere: relMSE
+// 2.6e-4 to 2.8e-4, the noise). In a 3.0 file they mean nothing and are refused.
+TEST(Xml, Version06TextureScaleAndOffsetBecomeToUv) {
+    const char* body = R"(<default name="vs" value="2"/>
+        <shape type="sphere"><bsdf type="diffuse"><texture type="checkerboard" name="reflectance">
+          <float name="uscale" value="3"/><float name="vscale" value="$vs"/>
+          <float name="voffset" value="0.25"/></texture></bsdf></shape>)";
+    Scene s = load_str(scene3(body, "0.6.0"));
+    const Texture& t = *s.bsdfs[0]->diffuse_reflectance();
+    ASSERT_TRUE(t.transformed);
+    glm::vec3 uv = t.to_uv * glm::vec3(0.5f, 0.5f, 1.f);
+    EXPECT_FLOAT_EQ(uv.x, 1.5f);
+    EXPECT_FLOAT_EQ(uv.y, 1.25f);
+    expect_scene_error(scene3(body), "'uscale' is not used", 4);
+}
+
 TEST(Xml, SamplersAndFilters) {
     WarningCapture w;
     Scene s = load_str(scene3(

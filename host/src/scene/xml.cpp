@@ -110,6 +110,36 @@ std::string read_text_file(const std::string& path, const SourceLoc& from) {
     return text;
 }
 
+// A 0.x bitmap or checkerboard's uscale, vscale, uoffset and voffset (uv * scale + offset, in
+// 0.6's Texture2D) become the to_uv transform Mitsuba 3 has in their place.
+void upgrade_uv_mapping(XmlNode& tex) {
+    const std::string* type = tex.find_attr("type");
+    if (!type || (*type != "bitmap" && *type != "checkerboard")) return;
+    std::map<std::string, std::string> given; // by name; "$x" values are substituted later
+    std::vector<XmlNode> rest;
+    SourceLoc at = tex.loc;
+    for (XmlNode& c : tex.children) {
+        const std::string* name = c.tag == "float" ? c.find_attr("name") : nullptr;
+        const std::string* value = c.find_attr("value");
+        if (name && value &&
+            (*name == "uscale" || *name == "vscale" || *name == "uoffset" || *name == "voffset")) {
+            given[*name] = *value;
+            at = c.loc;
+            continue;
+        }
+        rest.push_back(std::move(c));
+    }
+    if (given.empty()) return;
+    auto get = [&](const char* name, const char* fallback) {
+        return given.count(name) ? given[name] : std::string(fallback);
+    };
+    XmlNode scale{"scale", {{"x", get("uscale", "1")}, {"y", get("vscale", "1")}}, {}, at, {}};
+    XmlNode shift{
+        "translate", {{"x", get("uoffset", "0")}, {"y", get("voffset", "0")}}, {}, at, {}};
+    rest.push_back(XmlNode{"transform", {{"name", "to_uv"}}, {scale, shift}, at, {}});
+    tex.children = std::move(rest);
+}
+
 // Mitsuba 0.x/1.x -> 3.x: property names become snake_case and a few tags change name.
 void upgrade(XmlNode& n) {
     static const std::set<std::string> named_tags = {
@@ -122,6 +152,7 @@ void upgrade(XmlNode& n) {
             if (k == "name") v = camel_to_snake(v);
     for (XmlNode& c : n.children)
         upgrade(c);
+    if (n.tag == "texture") upgrade_uv_mapping(n);
 }
 
 class Reader {
