@@ -50,14 +50,6 @@ gl_point sphere_point(const Shape& s, Vec3 d) {
     return {to_gl(p), to_gl(n), to_gl(err)};
 }
 
-Vec2 sphere_uv(const Shape& s, Vec3 d) {
-    Vec3 l = glm::transpose(s.rotation) * d;
-    float phi = std::atan2(l.y, l.x);
-    if (phi < 0.f) phi += 2.f * kPi;
-    float theta = std::acos(std::clamp(l.z / glm::length(l), -1.f, 1.f));
-    return {phi * (0.5f * kInvPi), 1.f - theta * kInvPi};
-}
-
 void sphere_tangents(const Shape& s, Vec3 d, Vec3& dpdu, Vec3& dpdv) {
     Vec3 l = glm::transpose(s.rotation) * d;
     float rxy = std::sqrt(l.x * l.x + l.y * l.y), len = glm::length(l);

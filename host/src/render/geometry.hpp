@@ -22,7 +22,14 @@ gl_point sphere_point(const Shape& s, Vec3 dir_from_center);
 // and v = theta / pi from its +z pole. The uv is in the hit records' convention, v up as mesh
 // files store it (1 - theta / pi); the tangents are dp/du and dp/dv for Mitsuba's v (theta /
 // pi), as triangle_tangents gives them.
-Vec2 sphere_uv(const Shape& s, Vec3 d);
+inline Vec2 sphere_uv(const Shape& s, Vec3 d) {
+    const glm::mat3& r = s.rotation; // its columns are the sphere's axes: l = r^T d
+    Vec3 l(glm::dot(r[0], d), glm::dot(r[1], d), glm::dot(r[2], d));
+    float phi = std::atan2(l.y, l.x);
+    if (phi < 0.f) phi += 2.f * kPi;
+    float theta = std::acos(std::clamp(l.z / glm::length(l), -1.f, 1.f));
+    return {phi * (0.5f * kInvPi), 1.f - theta * kInvPi};
+}
 void sphere_tangents(const Shape& s, Vec3 d, Vec3& dpdu, Vec3& dpdv);
 
 // Instances. A point of the prototype (group space) in the world: position, unit normal and an
