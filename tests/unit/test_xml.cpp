@@ -324,6 +324,14 @@ TEST(Xml, Version06TextureScaleAndOffsetBecomeToUv) {
     EXPECT_FLOAT_EQ(uv.x, 1.5f);
     EXPECT_FLOAT_EQ(uv.y, 1.25f);
     expect_scene_error(scene3(body), "'uscale' is not used", 4);
+    // uvscale: both scales, where uscale or vscale does not say otherwise
+    Scene both = load_str(scene3(R"(<shape type="sphere"><bsdf type="diffuse">
+        <texture type="checkerboard" name="reflectance"><float name="uvscale" value="4"/>
+          <float name="vscale" value="2"/></texture></bsdf></shape>)",
+                                 "0.6.0"));
+    glm::vec3 uv2 = both.bsdfs[0]->diffuse_reflectance()->to_uv * glm::vec3(0.5f, 0.5f, 1.f);
+    EXPECT_FLOAT_EQ(uv2.x, 2.f);
+    EXPECT_FLOAT_EQ(uv2.y, 1.f);
 }
 
 TEST(Xml, SamplersAndFilters) {

@@ -51,7 +51,7 @@ gl_point sphere_point(const Shape& s, Vec3 d) {
 }
 
 void sphere_tangents(const Shape& s, Vec3 d, Vec3& dpdu, Vec3& dpdv) {
-    Vec3 l = glm::transpose(s.rotation) * d;
+    Vec3 l = sphere_local(s, d);
     float rxy = std::sqrt(l.x * l.x + l.y * l.y), len = glm::length(l);
     float cos_phi = rxy > 0.f ? l.x / rxy : 1.f, sin_phi = rxy > 0.f ? l.y / rxy : 0.f;
     float sin_theta = len > 0.f ? rxy / len : 0.f;

@@ -22,9 +22,12 @@ gl_point sphere_point(const Shape& s, Vec3 dir_from_center);
 // and v = theta / pi from its +z pole. The uv is in the hit records' convention, v up as mesh
 // files store it (1 - theta / pi); the tangents are dp/du and dp/dv for Mitsuba's v (theta /
 // pi), as triangle_tangents gives them.
+inline Vec3 sphere_local(const Shape& s, Vec3 d) { // rotation^T d: its columns are the axes
+    const glm::mat3& r = s.rotation;
+    return {glm::dot(r[0], d), glm::dot(r[1], d), glm::dot(r[2], d)};
+}
 inline Vec2 sphere_uv(const Shape& s, Vec3 d) {
-    const glm::mat3& r = s.rotation; // its columns are the sphere's axes: l = r^T d
-    Vec3 l(glm::dot(r[0], d), glm::dot(r[1], d), glm::dot(r[2], d));
+    Vec3 l = sphere_local(s, d);
     float phi = std::atan2(l.y, l.x);
     if (phi < 0.f) phi += 2.f * kPi;
     float theta = std::acos(std::clamp(l.z / glm::length(l), -1.f, 1.f));

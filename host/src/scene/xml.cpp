@@ -111,7 +111,8 @@ std::string read_text_file(const std::string& path, const SourceLoc& from) {
 }
 
 // A 0.x bitmap or checkerboard's uscale, vscale, uoffset and voffset (uv * scale + offset, in
-// 0.6's Texture2D) become the to_uv transform Mitsuba 3 has in their place.
+// 0.6's Texture2D; uvscale is both scales' default) become the to_uv transform Mitsuba 3 has in
+// their place.
 void upgrade_uv_mapping(XmlNode& tex) {
     const std::string* type = tex.find_attr("type");
     if (!type || (*type != "bitmap" && *type != "checkerboard")) return;
@@ -122,7 +123,8 @@ void upgrade_uv_mapping(XmlNode& tex) {
         const std::string* name = c.tag == "float" ? c.find_attr("name") : nullptr;
         const std::string* value = c.find_attr("value");
         if (name && value &&
-            (*name == "uscale" || *name == "vscale" || *name == "uoffset" || *name == "voffset")) {
+            (*name == "uscale" || *name == "vscale" || *name == "uvscale" || *name == "uoffset" ||
+             *name == "voffset")) {
             given[*name] = *value;
             at = c.loc;
             continue;
@@ -133,7 +135,12 @@ void upgrade_uv_mapping(XmlNode& tex) {
     auto get = [&](const char* name, const char* fallback) {
         return given.count(name) ? given[name] : std::string(fallback);
     };
-    XmlNode scale{"scale", {{"x", get("uscale", "1")}, {"y", get("vscale", "1")}}, {}, at, {}};
+    std::string both = get("uvscale", "1");
+    XmlNode scale{"scale",
+                  {{"x", get("uscale", both.c_str())}, {"y", get("vscale", both.c_str())}},
+                  {},
+                  at,
+                  {}};
     XmlNode shift{
         "translate", {{"x", get("uoffset", "0")}, {"y", get("voffset", "0")}}, {}, at, {}};
     rest.push_back(XmlNode{"transform", {{"name", "to_uv"}}, {scale, shift}, at, {}});
