@@ -65,6 +65,8 @@ TEST(Parallel, ThreadSplatBuffersAndTheSharedOneAgree) {
     FilmDesc d;
     d.width = 37;
     d.height = 23;
+    d.filter.kind = FilterDesc::Kind::Box; // one pixel a splat: none falls off the film
+    d.filter.radius = 0.5f;
     auto splat_all = [&](Film& film) {
         for (int pass = 0; pass < 2; ++pass) {
             std::vector<std::thread> threads;
@@ -92,4 +94,43 @@ TEST(Parallel, ThreadSplatBuffersAndTheSharedOneAgree) {
     }
     // every splat landed: 2 passes x 4 threads x 20000 x (1 + 0.5 + mean of 1..4) / 2 spp
     EXPECT_NEAR(sum, 2 * 4 * 20000 * (1.0 + 0.5 + 2.5) / 2.0, 1e-3 * sum);
+}
+
+// A splat spreads over the filter's footprint as a camera sample's weights do (Mitsuba's
+// normalized splat): its total is its value, and its shape is the camera sample's.
+TEST(Parallel, FilteredSplatsSpreadAsCameraSamplesAndKeepTheirEnergy) {
+    for (FilterDesc::Kind kind : {FilterDesc::Kind::Gaussian, FilterDesc::Kind::Tent}) {
+        FilmDesc d;
+        d.width = d.height = 16;
+        d.filter.kind = kind;
+        d.filter.radius = kind == FilterDesc::Kind::Tent ? 1.5f : 2.f;
+        Film splats(d);
+        const float fx = 7.3f, fy = 8.6f;
+        splats.splat(fx, fy, Color(1.f, 2.f, 3.f));
+        splats.end_pass(1);
+        Image a = splats.develop(1.0);
+        double total = 0;
+        for (size_t i = 0; i < a.data.size(); i += 3)
+            total += a.data[i];
+        EXPECT_NEAR(total, 1.0, 1e-5);
+        int lit = 0;
+        for (size_t i = 0; i < a.data.size(); i += 3)
+            lit += a.data[i] > 0.f;
+        EXPECT_GE(lit, kind == FilterDesc::Kind::Tent ? 9 : 16); // not one pixel
+        // the camera sample's weights: each pixel's share of the filter at its centre
+        for (int y = 0; y < d.height; ++y)
+            for (int x = 0; x < d.width; ++x) {
+                float w = d.filter.eval(x + 0.5f - fx, y + 0.5f - fy);
+                float share = a.data[(size_t(y) * d.width + x) * 3];
+                if (w <= 0.f) {
+                    EXPECT_EQ(share, 0.f) << x << "," << y;
+                    continue;
+                }
+                float ref =
+                    a.data[(size_t(8) * d.width + 7) * 3] * w / d.filter.eval(7.5f - fx, 8.5f - fy);
+                EXPECT_NEAR(share, ref, 1e-5f) << x << "," << y;
+            }
+        EXPECT_NEAR(a.data[(size_t(8) * d.width + 7) * 3 + 2],
+                    3.f * a.data[(size_t(8) * d.width + 7) * 3], 1e-6f);
+    }
 }

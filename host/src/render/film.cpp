@@ -88,41 +88,58 @@ void Film::record_nonfinite(float fx, float fy, Color v) {
     }
 }
 
+namespace {
+constexpr int kMaxFootprint = 34; // pixels along one axis, for radii up to 16
+
+// The pixels a filtered sample at (fx, fy) reaches, and its separable weights along each axis.
+struct Footprint {
+    int x0, y0, nx, ny;
+    float wx[kMaxFootprint], wy[kMaxFootprint];
+    Footprint(const FilterDesc& f, float fx, float fy) {
+        x0 = int(std::ceil(fx - 0.5f - f.radius));
+        y0 = int(std::ceil(fy - 0.5f - f.radius));
+        nx = std::min(int(std::floor(fx - 0.5f + f.radius)) - x0 + 1, kMaxFootprint);
+        ny = std::min(int(std::floor(fy - 0.5f + f.radius)) - y0 + 1, kMaxFootprint);
+        float w00 = f.eval(0.f, 0.f); // eval(d, 0) / eval(0, 0) is the factor along one axis
+        for (int i = 0; i < nx; ++i)
+            wx[i] = f.eval(x0 + i + 0.5f - fx, 0.f) / w00;
+        for (int j = 0; j < ny; ++j)
+            wy[j] = f.eval(0.f, y0 + j + 0.5f - fy) / w00;
+    }
+};
+} // namespace
+
 void Film::add(Block& b, float fx, float fy, Color v) {
     if (!is_finite(v) || !std::isfinite(fx) || !std::isfinite(fy)) {
         record_nonfinite(fx, fy, v);
         return;
     }
-    const FilterDesc& f = desc_.filter;
-    int px0, px1, py0, py1;
-    if (f.kind == FilterDesc::Kind::Box) { // exactly the pixel that contains the sample
-        px0 = px1 = std::min(int(fx), desc_.width - 1);
-        py0 = py1 = std::min(int(fy), desc_.height - 1);
-    } else {
-        px0 = int(std::ceil(fx - 0.5f - f.radius));
-        px1 = int(std::floor(fx - 0.5f + f.radius));
-        py0 = int(std::ceil(fy - 0.5f - f.radius));
-        py1 = int(std::floor(fy - 0.5f + f.radius));
+    auto accumulate = [&](int px, int py, float w) {
+        float* d = &b.data[(size_t(py - b.y0) * b.w + (px - b.x0)) * kStride];
+        d[0] += w;
+        d[1] += w * v.x;
+        d[2] += w * v.y;
+        d[3] += w * v.z;
+        d[4] += w * v.x * v.x;
+        d[5] += w * v.y * v.y;
+        d[6] += w * v.z * v.z;
+        d[7] += w * w;
+    };
+    if (desc_.filter.kind == FilterDesc::Kind::Box) { // exactly the pixel that contains the sample
+        int px = std::min(int(fx), desc_.width - 1), py = std::min(int(fy), desc_.height - 1);
+        if (px >= b.x0 && py >= b.y0 && px < b.x0 + b.w && py < b.y0 + b.h) accumulate(px, py, 1.f);
+        return;
     }
-    px0 = std::max(px0, b.x0);
-    py0 = std::max(py0, b.y0);
-    px1 = std::min(px1, b.x0 + b.w - 1);
-    py1 = std::min(py1, b.y0 + b.h - 1);
-    for (int py = py0; py <= py1; ++py)
-        for (int px = px0; px <= px1; ++px) {
-            float w =
-                f.kind == FilterDesc::Kind::Box ? 1.f : f.eval(px + 0.5f - fx, py + 0.5f - fy);
-            if (w == 0.f) continue;
-            float* d = &b.data[(size_t(py - b.y0) * b.w + (px - b.x0)) * kStride];
-            d[0] += w;
-            d[1] += w * v.x;
-            d[2] += w * v.y;
-            d[3] += w * v.z;
-            d[4] += w * v.x * v.x;
-            d[5] += w * v.y * v.y;
-            d[6] += w * v.z * v.z;
-            d[7] += w * w;
+    Footprint fp(desc_.filter, fx, fy);
+    for (int j = 0; j < fp.ny; ++j) {
+        int py = fp.y0 + j;
+        if (py < b.y0 || py >= b.y0 + b.h || fp.wy[j] == 0.f) continue;
+        for (int i = 0; i < fp.nx; ++i) {
+            int px = fp.x0 + i;
+            float w = fp.wx[i] * fp.wy[j];
+            if (px >= b.x0 && px < b.x0 + b.w && w != 0.f) accumulate(px, py, w);
         }
+    }
 }
 
 namespace {
@@ -134,17 +151,45 @@ void atomic_add(float& value, float v) {
 }
 } // namespace
 
+// A light-traced sample spreads over the filter's footprint as a camera sample does, with
+// weights summing to one over the whole footprint (Mitsuba's normalized splat): what falls off
+// the film is lost, as in Mitsuba.
 void Film::splat(float fx, float fy, Color v) {
     if (!is_finite(v) || !std::isfinite(fx) || !std::isfinite(fy)) {
         record_nonfinite(fx, fy, v);
         return;
     }
-    int px = int(fx), py = int(fy);
-    if (px < 0 || py < 0 || px >= desc_.width || py >= desc_.height) return;
+    const FilterDesc& f = desc_.filter;
+    if (f.kind == FilterDesc::Kind::Box) {
+        int px = int(fx), py = int(fy);
+        if (px >= 0 && py >= 0 && px < desc_.width && py < desc_.height)
+            splat_pixel(size_t(py) * desc_.width + px, v);
+        return;
+    }
+    Footprint fp(f, fx, fy);
+    float sx = 0.f, sy = 0.f;
+    for (int i = 0; i < fp.nx; ++i)
+        sx += fp.wx[i];
+    for (int j = 0; j < fp.ny; ++j)
+        sy += fp.wy[j];
+    if (!(sx * sy > 0.f)) return;
+    float norm = 1.f / (sx * sy);
+    for (int j = 0; j < fp.ny; ++j) {
+        int py = fp.y0 + j;
+        if (py < 0 || py >= desc_.height || fp.wy[j] == 0.f) continue;
+        for (int i = 0; i < fp.nx; ++i) {
+            int px = fp.x0 + i;
+            if (px >= 0 && px < desc_.width && fp.wx[i] != 0.f)
+                splat_pixel(size_t(py) * desc_.width + px, v * (fp.wx[i] * fp.wy[j] * norm));
+        }
+    }
+}
+
+void Film::splat_pixel(size_t pixel, Color v) {
     // Stored once: a store on every splat would bounce the flag's cache line between threads.
     if (!splats_used_.load(std::memory_order_relaxed))
         splats_used_.store(true, std::memory_order_relaxed);
-    size_t i = (size_t(py) * desc_.width + px) * 3;
+    size_t i = pixel * 3;
     if (ThreadSplats* mine = thread_splats()) {
         __builtin_prefetch(&mine->data[i], 1);
         mine->add_pending();

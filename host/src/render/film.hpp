@@ -98,6 +98,7 @@ class Film {
         }
     };
     ThreadSplats* thread_splats();
+    void splat_pixel(size_t pixel, Color value); // into this thread's buffer, or splat_
 
     FilmDesc desc_;
     int radius_px_;

@@ -97,10 +97,12 @@ struct Emitter {
     std::string name;
 };
 
+// A film without <rfilter> filters as Mitsuba 0.6 and 3 do: gaussian, stddev 0.5, radius 4
+// stddev.
 struct FilterDesc {
     enum class Kind { Box, Tent, Gaussian };
-    Kind kind = Kind::Box;
-    float radius = 0.5f;
+    Kind kind = Kind::Gaussian;
+    float radius = 2.f;
     float stddev = 0.5f;
     float eval(float dx, float dy) const;
 };
