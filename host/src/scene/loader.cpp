@@ -2,7 +2,9 @@
 
 #include "util/log.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 
 namespace fs = std::filesystem;
 
@@ -12,6 +14,7 @@ Loader::Loader(const XmlScene& xml, const LoadOptions& opts, Scene& scene)
     : xml_(xml), opts_(opts), scene_(scene) {
     scene_.source_files = xml.files;
     collect_ids(xml.root);
+    refuse_reference_cycles(xml.root);
 }
 
 void Loader::collect_ids(const XmlNode& n) {
@@ -26,6 +29,41 @@ void Loader::collect_ids(const XmlNode& n) {
                 }
         collect_ids(c);
     }
+}
+
+// A <ref> back to an element that contains it would send every builder around the loop
+// without end: refused up front, naming each element of the cycle.
+void Loader::refuse_reference_cycles(const XmlNode& root) const {
+    std::vector<const XmlNode*> path; // from the root to the element being walked
+    std::set<const XmlNode*> done;    // walked whole: no cycle runs through it
+    auto name = [](const XmlNode* n) {
+        std::string id = n->attr_or("id", "");
+        return "<" + n->tag + (id.empty() ? "" : " id=\"" + id + "\"") + "> (" + n->loc.str() + ")";
+    };
+    std::function<void(const XmlNode&)> walk = [&](const XmlNode& n) {
+        if (done.count(&n)) return;
+        path.push_back(&n);
+        for (const XmlNode& c : n.children) {
+            if (c.tag != "ref") {
+                walk(c);
+                continue;
+            }
+            auto it = ids_.find(c.attr_or("id", ""));
+            if (it == ids_.end()) continue; // named where it is used
+            auto back = std::find(path.begin(), path.end(), it->second);
+            if (back != path.end()) {
+                std::string cycle;
+                for (auto e = back; e != path.end(); ++e)
+                    if ((*e)->find_attr("id") || e == back) cycle += name(*e) + " -> ";
+                throw SceneError(c.loc, "reference cycle: " + cycle + "back to " + name(*back) +
+                                            " by this <ref>");
+            }
+            walk(*it->second);
+        }
+        path.pop_back();
+        done.insert(&n);
+    };
+    walk(root);
 }
 
 std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) const {

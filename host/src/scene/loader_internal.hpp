@@ -42,6 +42,7 @@ class Loader {
 
   private:
     void collect_ids(const XmlNode& n);
+    void refuse_reference_cycles(const XmlNode& root) const;
 
     const XmlScene& xml_;
     const LoadOptions& opts_;
