@@ -197,7 +197,8 @@ int Loader::build_bsdf(const ChildObject& obj) {
         b = make_twosided(k[0], k.size() > 1 ? k[1] : k[0]);
     } else if (type == "conductor" || type == "roughconductor") {
         TexturePtr eta, k;
-        std::string material = p.get_string("material", "none");
+        // 0.6's conductors are copper unless told otherwise; Mitsuba 3's are perfect mirrors.
+        std::string material = p.get_string("material", p.legacy() ? "Cu" : "none");
         if (p.has("eta") || p.child_named("eta") || p.has("k") || p.child_named("k")) {
             if (p.has("material"))
                 throw SceneError(p.loc_of("material"), "give either material or eta and k");
@@ -211,6 +212,13 @@ int Loader::build_bsdf(const ChildObject& obj) {
                                                            conductor_names());
             eta = Texture::constant(preset->eta);
             k = Texture::constant(preset->k);
+        }
+        if (p.legacy()) { // 0.6's extEta: the index outside, which eta and k are relative to
+            float ext = ior(p, "ext_eta", "air");
+            if (!eta->is_constant() || !k->is_constant())
+                throw SceneError(obj.node->loc, "a 0.x conductor's eta and k are numbers");
+            eta = Texture::constant(eta->value / ext);
+            k = Texture::constant(k->value / ext);
         }
         Roughness r = type == "roughconductor" ? roughness(p, true, true) : Roughness{};
         b = make_conductor(eta, k, texture("specular_reflectance", 1.f), r);

@@ -114,6 +114,9 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
     const std::string& type = p.type();
     bool mirrored = false; // a sphere under a mirroring to_world
+    // Vertex normals computed in world space, as Mitsuba computes them: 180 smooths every
+    // vertex, a smaller angle splits the sharper edges (0.6's maxSmoothAngle); -1 keeps the file's.
+    float smooth_angle = -1.f;
     if (type == "obj" || type == "ply" || type == "serialized") {
         if (!p.has("filename"))
             throw SceneError(node.loc, "<shape type=\"" + type + "\"> needs a filename");
@@ -129,7 +132,21 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
                 load_serialized(file, p.get_int("shape_index", 0), p.loc_of("filename"), &flat);
             s.name = file + "@" + std::to_string(p.get_int("shape_index", 0));
         }
-        if (p.get_bool("face_normals", flat)) s.mesh.n.clear();
+        bool face_normals = p.get_bool("face_normals", flat);
+        if (p.legacy() && p.has("max_smooth_angle")) {
+            if (face_normals)
+                throw SceneError(p.loc_of("max_smooth_angle"),
+                                 "max_smooth_angle and face_normals cannot both be given (as in "
+                                 "Mitsuba 0.6)");
+            smooth_angle = p.get_float("max_smooth_angle", 0.f);
+            if (!(smooth_angle >= 0.f && smooth_angle <= 180.f))
+                throw SceneError(p.loc_of("max_smooth_angle"),
+                                 "max_smooth_angle must be in [0, 180] degrees");
+        }
+        if (face_normals)
+            s.mesh.n.clear();
+        else if (s.mesh.n.empty() && smooth_angle < 0.f)
+            smooth_angle = 180.f; // the file has none: Mitsuba's smooth normals
         if (!p.get_bool("flip_tex_coords", true))
             for (Vec2& uv : s.mesh.uv)
                 uv.y = 1.f - uv.y;
@@ -172,6 +189,10 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
     }
     if (s.kind == Shape::Kind::Triangles) {
         transform_mesh(s.mesh, to_world);
+        if (smooth_angle >= 180.f)
+            compute_vertex_normals(s.mesh);
+        else if (smooth_angle >= 0.f)
+            split_sharp_edges(s.mesh, smooth_angle);
         s.mesh.p.reserve(s.mesh.p.size() + 1); // Embree reads the last vertex as 16 bytes
         for (const Vec3& v : s.mesh.p)
             if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))

@@ -16,4 +16,11 @@ Mesh load_ply(const std::string& path, const SourceLoc& loc);
 Mesh load_serialized(const std::string& path, int shape_index, const SourceLoc& loc,
                      bool* face_normals);
 
+// Smooth vertex normals where a file gives none: the unit normals of the triangles around a
+// vertex, weighted by their corners' angles (Thuermer and Wuethrich 1998), as Mitsuba does.
+void compute_vertex_normals(Mesh& m);
+// 0.6's maxSmoothAngle: a vertex is split where its faces turn by more than the angle, and the
+// normals are computed anew (smooth across the edges below the angle, creased above).
+void split_sharp_edges(Mesh& m, float max_angle_degrees);
+
 } // namespace gilab

@@ -257,6 +257,7 @@ glm::mat4 parse_transform(const XmlNode& node) {
 Properties::Properties(const XmlNode& node, const IdTable& ids) {
     tag_ = node.tag;
     loc_ = node.loc;
+    legacy_ = node.legacy;
     type_ = node.attr_or("type", "");
     id_ = node.attr_or("id", "");
     node.attr_or("name", "");

@@ -46,6 +46,8 @@ class Properties {
     const std::string& type() const { return type_; }
     const std::string& id() const { return id_; }
     const SourceLoc& loc() const { return loc_; }
+    // Written in a 0.x file: where Mitsuba 0.6 and 3 differ, 0.6's meaning holds.
+    bool legacy() const { return legacy_; }
 
     bool has(const std::string& name) const { return props_.count(name) != 0; }
     bool get_bool(const std::string& name, bool def) const;
@@ -72,6 +74,7 @@ class Properties {
   private:
     std::string tag_, type_, id_;
     SourceLoc loc_;
+    bool legacy_ = false;
     std::map<std::string, Property> props_;
     struct Child {
         std::string tag;

@@ -43,16 +43,22 @@ void XmlNode::check_attrs_used() const {
             throw SceneError(loc, "unexpected attribute '" + attrs[i].first + "' on <" + tag + ">");
 }
 
+// Mitsuba 3's rule for 0.x names: an underscore where a lower-case letter meets an upper-case
+// one, and that run of capitals lower-cased (intIOR -> int_ior, toWorld -> to_world); every other
+// character stays as written.
 std::string camel_to_snake(const std::string& name) {
+    auto lower = [](char c) { return std::islower(static_cast<unsigned char>(c)) != 0; };
+    auto upper = [](char c) { return std::isupper(static_cast<unsigned char>(c)) != 0; };
     std::string out;
     for (size_t i = 0; i < name.size(); ++i) {
-        char c = name[i];
-        if (std::isupper(static_cast<unsigned char>(c))) {
-            if (i > 0 && name[i - 1] != '_') out += '_';
-            out += char(std::tolower(static_cast<unsigned char>(c)));
-        } else {
-            out += c;
+        if (i == 0 || !lower(name[i - 1]) || !upper(name[i])) {
+            out += name[i];
+            continue;
         }
+        out += '_';
+        for (; i < name.size() && upper(name[i]); ++i)
+            out += char(std::tolower(static_cast<unsigned char>(name[i])));
+        --i;
     }
     return out;
 }
@@ -121,7 +127,7 @@ void upgrade_uv_mapping(XmlNode& tex) {
     SourceLoc at = tex.loc;
     for (XmlNode& c : tex.children) {
         const std::string* name = c.tag == "float" ? c.find_attr("name") : nullptr;
-        const std::string* value = c.find_attr("value");
+        const std::string* value = name ? c.find_attr("value") : nullptr;
         if (name && value &&
             (*name == "uscale" || *name == "vscale" || *name == "uvscale" || *name == "uoffset" ||
              *name == "voffset")) {
@@ -129,9 +135,9 @@ void upgrade_uv_mapping(XmlNode& tex) {
             at = c.loc;
             continue;
         }
-        rest.push_back(std::move(c));
+        rest.push_back(c);
     }
-    if (given.empty()) return;
+    if (given.empty()) return; // the texture keeps its children untouched
     auto get = [&](const char* name, const char* fallback) {
         return given.count(name) ? given[name] : std::string(fallback);
     };
@@ -149,6 +155,7 @@ void upgrade_uv_mapping(XmlNode& tex) {
 
 // Mitsuba 0.x/1.x -> 3.x: property names become snake_case and a few tags change name.
 void upgrade(XmlNode& n) {
+    n.legacy = true;
     static const std::set<std::string> named_tags = {
         "integer", "float",   "boolean",   "string",  "rgb",     "srgb",       "spectrum",
         "point",   "vector",  "transform", "ref",     "texture", "bsdf",       "emitter",
@@ -160,6 +167,11 @@ void upgrade(XmlNode& n) {
     for (XmlNode& c : n.children)
         upgrade(c);
     if (n.tag == "texture") upgrade_uv_mapping(n);
+    const std::string* type = n.tag == "bsdf" ? n.find_attr("type") : nullptr;
+    if (type && *type == "diffuse") // 0.6's diffuse reads either name; Mitsuba 3 renames it
+        for (XmlNode& c : n.children)
+            for (auto& [k, v] : c.attrs)
+                if (k == "name" && v == "diffuse_reflectance") v = "reflectance";
 }
 
 class Reader {

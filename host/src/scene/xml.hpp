@@ -17,6 +17,7 @@ struct XmlNode {
     std::vector<XmlNode> children;
     SourceLoc loc;
     mutable std::vector<bool> attr_used; // whitelisting: every attribute must be read
+    bool legacy = false; // written in a 0.x file (upgraded on load): 0.6's own defaults apply
 
     const std::string* find_attr(const std::string& name) const;
     // Attribute that must be present; marks it used.
