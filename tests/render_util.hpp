@@ -5,7 +5,12 @@
 #include "render/renderer.hpp"
 #include "scene/loader.hpp"
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 namespace gilab::test {
 
@@ -30,5 +35,24 @@ inline RenderResult render_file(const std::string& path, const LoadOptions& lo =
 }
 
 inline std::string shared_dir() { return GILAB_SHARED_DIR; }
+
+// The scene files under `dir`, sorted: XML files with a <scene>, not the fragments, includes,
+// common files or references beside them.
+inline std::vector<std::string> scene_files_under(const std::string& dir) {
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+        std::string p = e.path().string();
+        if (e.path().extension() != ".xml") continue;
+        bool aside = false;
+        for (const char* part : {"/refs/", "/fragments/", "/common/", "/include/"})
+            aside = aside || p.find(part) != std::string::npos;
+        if (aside) continue;
+        std::ifstream in(p);
+        std::string text((std::istreambuf_iterator<char>(in)), {});
+        if (text.find("<scene") != std::string::npos) files.push_back(p);
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
 
 } // namespace gilab::test

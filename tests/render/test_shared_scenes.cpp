@@ -193,17 +193,7 @@ TEST(SharedScenes, VariousEmittersPtracerMatchesMitsubaReference) { various_emit
 TEST(SharedScenes, EveryFileRendersOrIsRefusedWithItsLocation) {
     REQUIRE_SHARED();
     namespace fs = std::filesystem;
-    std::vector<std::string> files;
-    for (const auto& e : fs::recursive_directory_iterator(shared_dir() + "/scenes")) {
-        std::string p = e.path().string();
-        if (e.path().extension() != ".xml" || p.find("/refs/") != std::string::npos ||
-            p.find("/fragments/") != std::string::npos || p.find("/common/") != std::string::npos)
-            continue;
-        std::ifstream in(p);
-        std::string head((std::istreambuf_iterator<char>(in)), {});
-        if (head.find("<scene") != std::string::npos) files.push_back(p);
-    }
-    std::sort(files.begin(), files.end());
+    std::vector<std::string> files = scene_files_under(shared_dir() + "/scenes");
     ASSERT_GE(files.size(), 20u);
     int rendered = 0, refused = 0;
     for (const std::string& f : files) {
