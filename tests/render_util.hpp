@@ -5,10 +5,13 @@
 #include "render/renderer.hpp"
 #include "scene/loader.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +56,20 @@ inline std::vector<std::string> scene_files_under(const std::string& dir) {
     }
     std::sort(files.begin(), files.end());
     return files;
+}
+
+// Renders a scene file at 1 spp with its own integrator, expecting no non-finite sample: the
+// error message when it is refused, nothing when it renders.
+inline std::optional<std::string> refusal_of(const std::string& file) {
+    LoadOptions lo;
+    lo.spp = 1;
+    try {
+        RenderResult r = render_file(file, lo);
+        EXPECT_EQ(r.nonfinite, 0u) << file;
+        return std::nullopt;
+    } catch (const std::exception& e) {
+        return std::string(e.what());
+    }
 }
 
 } // namespace gilab::test

@@ -189,15 +189,15 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
     }
     if (s.kind == Shape::Kind::Triangles) {
         transform_mesh(s.mesh, to_world);
-        if (smooth_angle >= 180.f)
-            compute_vertex_normals(s.mesh);
-        else if (smooth_angle >= 0.f)
-            split_sharp_edges(s.mesh, smooth_angle);
-        s.mesh.p.reserve(s.mesh.p.size() + 1); // Embree reads the last vertex as 16 bytes
         for (const Vec3& v : s.mesh.p)
             if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
                 throw SceneError(node.loc,
                                  "shape '" + s.name + "' has non-finite vertices after to_world");
+        if (smooth_angle >= 180.f)
+            compute_vertex_normals(s.mesh);
+        else if (smooth_angle >= 0.f)
+            split_sharp_edges(s.mesh, smooth_angle); // a new vertex array
+        s.mesh.p.reserve(s.mesh.p.size() + 1);       // Embree reads the last vertex as 16 bytes
         std::vector<double> areas;
         areas.reserve(s.mesh.tris.size());
         for (const glm::uvec3& t : s.mesh.tris) {

@@ -2,6 +2,8 @@
 // semantics (Mitsuba 0.6's TriMesh::computeNormals and rebuildTopology).
 #include "scene/mesh_io.hpp"
 
+#include <glm/trigonometric.hpp>
+
 #include <array>
 #include <cmath>
 #include <map>
@@ -19,7 +21,7 @@ Vec3 face_normal(const Mesh& m, const glm::uvec3& t) {
 // The angle between two unit vectors, accurate near 0 and pi as well.
 float unit_angle(Vec3 a, Vec3 b) {
     float d = glm::dot(a, b);
-    return d < 0.f ? 3.14159265f - 2.f * std::asin(0.5f * glm::length(a + b))
+    return d < 0.f ? kPi - 2.f * std::asin(0.5f * glm::length(a + b))
                    : 2.f * std::asin(0.5f * glm::length(a - b));
 }
 } // namespace
@@ -42,7 +44,7 @@ void compute_vertex_normals(Mesh& m) {
 }
 
 void split_sharp_edges(Mesh& m, float max_angle_degrees) {
-    const float cos_max = std::cos(max_angle_degrees * 3.14159265f / 180.f);
+    const float cos_max = std::cos(glm::radians(max_angle_degrees));
     std::vector<Vec3> fn(m.tris.size());
     for (size_t i = 0; i < m.tris.size(); ++i)
         fn[i] = face_normal(m, m.tris[i]);
