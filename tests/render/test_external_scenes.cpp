@@ -59,20 +59,6 @@ std::string reference_of(const std::string& scene) {
     return fs::exists(ref) ? ref.string() : "";
 }
 
-// Scenes known to fail the z-test, and why; each still renders and is reported.
-const Refusal kKnownMismatches[] = {
-    {"test_spot_direct.xml",
-     "emitters are picked by power, Mitsuba's by sampling_weight alone: beside the constant "
-     "environment the spot is picked 7 % of the time, and its noise fails the reference's "
-     "variance"},
-};
-
-const char* known_mismatch(const std::string& scene) {
-    for (const Refusal& k : kKnownMismatches)
-        if (fs::path(scene).filename() == k.message) return k.reason;
-    return nullptr;
-}
-
 } // namespace
 
 TEST(ExternalScenes, EveryFileRendersOrIsRefusedForAListedReason) {
@@ -125,12 +111,9 @@ TEST(ExternalScenes, ScenesWithMitsubaReferencesPassItsZTest) {
             var[i] =
                 std::max(r.variance.data[i], std::max(ref_var.data[i], 1e-4f) / float(r.spp_done));
         ZTestResult z = z_test(r.image.data, var, ref.data, zero);
-        std::printf("%s at %d spp: %s\n", fs::path(f).filename().c_str(), lo.spp,
-                    z.summary().c_str());
-        if (const char* why = known_mismatch(f))
-            std::printf("  known mismatch: %s\n", why);
-        else
-            EXPECT_GE(z.pass_fraction(), 0.9975) << f << ": " << z.summary();
+        std::printf("%s at %s spp: %s\n", fs::path(f).filename().c_str(),
+                    std::to_string(r.spp_done).c_str(), z.summary().c_str());
+        EXPECT_GE(z.pass_fraction(), 0.9975) << f << ": " << z.summary();
         EXPECT_EQ(r.nonfinite, 0u) << f;
         ++tested;
     }

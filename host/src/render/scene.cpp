@@ -131,44 +131,20 @@ void Scene::finalize() {
     shape_area = {};
     if (!shapes.empty()) shape_area.build(areas);
 
-    float r = std::max(bounds_radius(), 1e-3f);
-    std::vector<double> power;
+    // Emitters are picked by their sampling_weight alone, as Mitsuba 0.6 and 3 pick them. An
+    // estimate of power misleads beside an environment, whose power grows with the scene's
+    // bounds: a spot next to a dim constant got 7 % of the picks, and its noise failed Mitsuba
+    // 3's reference test (94 % of pixels; 100 % with this rule).
+    std::vector<double> weights;
     infinite_emitters.clear();
     for (size_t i = 0; i < emitters.size(); ++i) {
-        Emitter& e = emitters[i];
-        switch (e.kind) {
-        case Emitter::Kind::Area: {
-            Color mean = e.radiance_texture ? e.radiance_texture->value : e.radiance;
-            e.power = luminance(mean) * kPi * shapes[e.shape].area;
-            break;
-        }
-        case Emitter::Kind::Point:
-            e.power = 4.0 * kPi * luminance(e.intensity);
-            break;
-        case Emitter::Kind::Spot:
-            e.power = (e.texture ? luminance(e.texture->value) : 1.f) * 2.0 * kPi *
-                      (1.0 - std::cos(0.5 * (e.cutoff + e.beam_width))) * luminance(e.intensity);
-            break;
-        case Emitter::Kind::Projector: // pi * scale * mean(E) over the image plane's area
-            e.power = kPi * e.scale * luminance(e.texture->value) * 4.0 * e.tan_x * e.tan_y;
-            break;
-        case Emitter::Kind::Constant:
-            e.power = 4.0 * kPi * kPi * r * r * luminance(e.radiance);
+        Emitter::Kind k = emitters[i].kind;
+        if (k == Emitter::Kind::Constant || k == Emitter::Kind::Envmap ||
+            k == Emitter::Kind::Directional)
             infinite_emitters.push_back(int(i));
-            break;
-        case Emitter::Kind::Envmap:
-            e.power = 4.0 * kPi * kPi * r * r * luminance(e.envmap->mean());
-            infinite_emitters.push_back(int(i));
-            break;
-        case Emitter::Kind::Directional:
-            e.power = kPi * r * r * luminance(e.irradiance);
-            infinite_emitters.push_back(int(i));
-            break;
-        }
-        double w = e.power * e.sampling_weight;
-        power.push_back(std::isfinite(w) ? std::max(w, 0.0) : 0.0);
+        weights.push_back(emitters[i].sampling_weight);
     }
-    emitter_pick.build(power);
+    emitter_pick.build(weights);
 }
 
 } // namespace gilab

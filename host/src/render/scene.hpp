@@ -92,8 +92,7 @@ struct Emitter {
     float scale = 1.f;                      // projector
     float tan_x = 1.f, tan_y = 1.f;         // projector image plane half-extent at z = 1
     std::shared_ptr<const EnvMap> envmap;   // envmap
-    double power = 0;                       // estimate used to pick emitters
-    float sampling_weight = 1.f;            // user's multiplier on the pick probability
+    float sampling_weight = 1.f;            // the pick probability is in proportion to it
     std::string name;
 };
 
@@ -150,7 +149,7 @@ struct Scene {
 
     Vec3 bounds_center() const { return 0.5f * (bounds_lo + bounds_hi); }
     float bounds_radius() const { return 0.5f * glm::length(bounds_hi - bounds_lo); }
-    // After loading: bounds (recentred when far from the origin), emitter powers and the pick
+    // After loading: bounds (recentred when far from the origin) and the emitters' pick
     // distribution.
     void finalize();
     void recenter();
