@@ -120,6 +120,8 @@ void expect_same_triangles(const Shape& a, const Shape& b) {
 
 } // namespace
 
+// The twin's uv as written: Mitsuba takes a serialized mesh's uv as stored and flips an OBJ's v
+// unless flip_tex_coords is false.
 TEST(Serialized, LoadsTheSameTrianglesAsItsObjTwin) {
     std::vector<TestMesh> meshes = {strip(0.3f), strip(-0.7f), strip(1.1f)};
     const std::string tf = R"(<transform name="to_world"><scale x="2" y="1" z="0.5"/>
@@ -136,7 +138,7 @@ TEST(Serialized, LoadsTheSameTrianglesAsItsObjTwin) {
                     R"(<shape type="serialized"><string name="filename" value=")" + file +
                     R"("/><integer name="shape_index" value=")" + std::to_string(index) + R"("/>)" +
                     tf + R"(</shape><shape type="obj"><string name="filename" value=")" + obj +
-                    R"("/>)" + tf + "</shape>"));
+                    R"("/><boolean name="flip_tex_coords" value="false"/>)" + tf + "</shape>"));
                 SCOPED_TRACE("version " + std::to_string(version) + (dbl ? " double" : " float") +
                              " mesh " + std::to_string(index));
                 expect_same_triangles(s.shapes[0], s.shapes[1]);
@@ -248,4 +250,57 @@ TEST(Cylinder, FlippedEmittingTubeSeenFromInside) {
                 ASSERT_NEAR(v, flip ? 2.f : 0.f, 1e-5f) << i << "," << j;
             }
     }
+}
+
+// Each mesh format's texture coordinates as Mitsuba (0.6 and 3) reads them: a serialized
+// mesh's and a PLY's v as stored, an OBJ's flipped unless flip_tex_coords is false, a PLY's
+// flipped when it is true. gilab keeps v bottom-up, so Mitsuba's v is 1 - mesh.uv.y.
+TEST(Serialized, TexCoordsAreMitsubasInEveryMeshFormat) {
+    TestMesh t = strip(0.4f);
+    for (Vec2& uv : t.uv)
+        uv.y = 0.1f + 0.6f * uv.y; // no v is its own flip
+    std::string ply = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(t.p.size()) +
+                      "\nproperty float x\nproperty float y\nproperty float z\nproperty float "
+                      "u\nproperty float v\nelement face " +
+                      std::to_string(t.tris.size()) +
+                      "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (size_t i = 0; i < t.p.size(); ++i)
+        ply += std::to_string(t.p[i].x) + " " + std::to_string(t.p[i].y) + " " +
+               std::to_string(t.p[i].z) + " " + std::to_string(t.uv[i].x) + " " +
+               std::to_string(t.uv[i].y) + "\n";
+    for (const glm::uvec3& f : t.tris)
+        ply += "3 " + std::to_string(f.x) + " " + std::to_string(f.y) + " " + std::to_string(f.z) +
+               "\n";
+    std::string files[] = {write_temp("uv.serialized", serialized_file({t}, 4, false)),
+                           write_temp("uv.ply", ply), write_temp("uv.obj", obj_text(t))};
+    auto mitsuba_v = [&](const std::string& type, const std::string& file,
+                         const std::string& extra) {
+        Scene s =
+            load_str(scene3("<shape type=\"" + type + "\"><string name=\"filename\" value=\"" +
+                            file + "\"/>" + extra + "</shape>"));
+        std::vector<float> v;
+        for (const glm::uvec3& f : s.shapes[0].mesh.tris)
+            for (int k = 0; k < 3; ++k)
+                v.push_back(1.f - s.shapes[0].mesh.uv[f[k]].y);
+        return v;
+    };
+    std::vector<float> stored, flipped;
+    for (const glm::uvec3& f : t.tris)
+        for (int k = 0; k < 3; ++k) {
+            stored.push_back(t.uv[f[k]].y);
+            flipped.push_back(1.f - t.uv[f[k]].y);
+        }
+    auto expect_near = [](const std::vector<float>& a, const std::vector<float>& b,
+                          const char* what) {
+        ASSERT_EQ(a.size(), b.size()) << what;
+        for (size_t i = 0; i < a.size(); ++i)
+            EXPECT_NEAR(a[i], b[i], 1e-5f) << what << " corner " << i;
+    };
+    expect_near(mitsuba_v("serialized", files[0], ""), stored, "serialized");
+    expect_near(mitsuba_v("ply", files[1], ""), stored, "ply");
+    expect_near(mitsuba_v("ply", files[1], R"(<boolean name="flip_tex_coords" value="true"/>)"),
+                flipped, "ply, flip_tex_coords");
+    expect_near(mitsuba_v("obj", files[2], ""), flipped, "obj");
+    expect_near(mitsuba_v("obj", files[2], R"(<boolean name="flip_tex_coords" value="false"/>)"),
+                stored, "obj, no flip_tex_coords");
 }

@@ -147,7 +147,12 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
             s.mesh.n.clear();
         else if (s.mesh.n.empty() && smooth_angle < 0.f)
             smooth_angle = 180.f; // the file has none: Mitsuba's smooth normals
-        if (!p.get_bool("flip_tex_coords", true))
+        // gilab's hit v runs bottom-up (shading reads Mitsuba's v as 1 - v). Mitsuba flips an
+        // OBJ's v unless flip_tex_coords is false, keeps a PLY's unless it is true, and keeps a
+        // serialized mesh's: so an OBJ's file v is gilab's as it stands, the others' turned over.
+        bool flip = type == "obj" ? p.get_bool("flip_tex_coords", true)
+                                  : type == "ply" && p.get_bool("flip_tex_coords", false);
+        if (!flip)
             for (Vec2& uv : s.mesh.uv)
                 uv.y = 1.f - uv.y;
     } else if (type == "rectangle") {
