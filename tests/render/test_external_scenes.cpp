@@ -45,8 +45,6 @@ const Refusal kRefusals[] = {
     {"shape type \"linearcurve\"", "curves: not modelled yet"},
     {"shape type \"sdfgrid\"", "SDF grids: not modelled yet"},
     {"polariz", "polarization: refused on purpose"},
-    {"which shape", "mesh attributes named as Mitsuba 3 names PLY property groups: not yet"},
-    {"is not one gilab reads", "mesh attributes other than PLY colours: not yet"},
 };
 
 // Mitsuba 3's reference of a test scene: refs/<name without its integrator>_ref_rgb.exr.

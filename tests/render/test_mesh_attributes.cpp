@@ -123,5 +123,62 @@ TEST(MeshAttributes, ScenesThatCannotHaveThemAreRefused) {
     expect_scene_error(scene3(R"(<shape type="rectangle"><bsdf type="diffuse">
         <texture type="mesh_attribute" name="reflectance"><string name="name" value="vertex_uv2"/>
         </texture></bsdf></shape>)"),
-                       "expected vertex_color or face_color", 3);
+                       "\"vertex_uv2\", which shape 'rectangle' does not have", 2);
+    expect_scene_error(scene3(R"(<shape type="rectangle"><bsdf type="diffuse">
+        <texture type="mesh_attribute" name="reflectance"><string name="name" value="uv2"/>
+        </texture></bsdf></shape>)"),
+                       "names no mesh attribute; expected vertex_NAME or face_NAME", 3);
+}
+
+// Mitsuba 3's PLY property groups NAME_0.., NAME_x.., NAME_r..: one or three fields make the
+// attribute vertex_NAME or face_NAME (NAME_color for r, g, b), a group named color is the colour;
+// others are ignored with a warning. A quad face's values go to both its triangles.
+TEST(MeshAttributes, PlyPropertyGroupsAreNamedAsMitsuba3NamesThem) {
+    std::string ply =
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+        "property float z\nproperty float color_0\nproperty float color_1\nproperty float "
+        "color_2\nproperty float dir_x\nproperty float dir_y\nproperty float dir_z\n"
+        "property float pair_0\nproperty float pair_1\nproperty float tint_r\nproperty float "
+        "tint_g\nproperty float tint_b\nproperty float lonely\nelement face 1\nproperty list "
+        "uchar int vertex_indices\nproperty float weight_0\nend_header\n";
+    for (int v = 0; v < 4; ++v) {
+        float x = float(v == 1 || v == 2), y = float(v >= 2);
+        ply += std::to_string(2 * x - 1) + " " + std::to_string(2 * y - 1) + " 0";
+        for (float a : {0.1f * v, 0.2f, 0.3f, x, y, 0.5f, 1.f, 2.f, 0.4f, 0.5f, 0.6f, 9.f})
+            ply += " " + std::to_string(a);
+        ply += "\n";
+    }
+    ply += "4 0 1 2 3 0.25\n";
+    std::string file = write_temp("groups.ply", ply);
+    WarningCapture w;
+    Mesh m = load_ply(file, {"test.xml", 1, 1});
+    ASSERT_EQ(m.vertex_color.size(), 4u); // color_0..2
+    EXPECT_FLOAT_EQ(m.vertex_color[3].x, 0.3f);
+    EXPECT_FLOAT_EQ(m.vertex_color[3].z, 0.3f);
+    ASSERT_EQ(m.vertex_attributes.size(), 2u);
+    EXPECT_EQ(m.vertex_attributes[0].name, "vertex_dir");
+    EXPECT_EQ(m.vertex_attributes[0].dim, 3);
+    EXPECT_EQ(m.vertex_attributes[1].name, "vertex_tint_color");
+    EXPECT_FLOAT_EQ(m.vertex_attributes[1].at(2).y, 0.5f);
+    ASSERT_EQ(m.face_attributes.size(), 1u);
+    EXPECT_EQ(m.face_attributes[0].name, "face_weight");
+    ASSERT_EQ(m.face_attributes[0].values.size(), 2u); // the quad's two triangles
+    EXPECT_FLOAT_EQ(m.face_attributes[0].values[1], 0.25f);
+    EXPECT_EQ(w.count("'pair' with 2 fields"), 1u);
+    EXPECT_EQ(w.count("'lonely'"), 1u);
+
+    // rendered: a plane under a sky of radiance 1 shows vertex_dir = (x, y, 0.5) as its albedo
+    RenderResult r = render_xml(scene(file, "vertex_dir"));
+    std::vector<float> expected, exact;
+    std::vector<float> img = channel(r.image, 0), var = channel(r.variance, 0);
+    for (int j = 0; j < 16; ++j)
+        for (int i = 0; i < 16; ++i)
+            expected.push_back(0.5f * (pixel_xy(i, j).x + 1.f));
+    exact.assign(expected.size(), 0.f);
+    ZTestResult z = z_test(img, var, expected, exact);
+    EXPECT_GE(z.pass_fraction(), 0.99) << z.summary();
+    EXPECT_LT(std::abs(z.aggregate_z), 3.5) << z.summary();
+    RenderResult f = render_xml(scene(file, "face_weight"));
+    for (size_t k = 0; k < f.image.data.size(); ++k)
+        EXPECT_NEAR(f.image.data[k], 0.25f, 5.f * std::sqrt(f.variance.data[k]) + 1e-4f) << k;
 }

@@ -3,12 +3,14 @@
 
 #include "scene/loader.hpp"
 #include "util/error.hpp"
+#include "util/log.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace gilab::test {
 
@@ -39,6 +41,24 @@ inline void expect_scene_error(const std::string& xml, const std::string& what, 
         EXPECT_FALSE(e.loc().file.empty()) << e.what();
     }
 }
+
+// Collects the warnings logged while it lives.
+struct WarningCapture {
+    std::vector<std::string> warnings;
+    LogSink old;
+    WarningCapture() {
+        old = set_log_sink([this](LogLevel l, const std::string& m) {
+            if (l == LogLevel::Warn) warnings.push_back(m);
+        });
+    }
+    ~WarningCapture() { set_log_sink(old); }
+    size_t count(const std::string& s) const {
+        size_t n = 0;
+        for (const auto& w : warnings)
+            n += w.find(s) != std::string::npos;
+        return n;
+    }
+};
 
 inline std::string write_temp(const std::string& name, const std::string& text) {
     std::string path = ::testing::TempDir() + "/" + name;

@@ -17,22 +17,6 @@ const Shape& only_shape(const Scene& s) {
     return s.shapes.at(0);
 }
 
-struct WarningCapture {
-    std::vector<std::string> warnings;
-    LogSink old;
-    WarningCapture() {
-        old = set_log_sink([this](LogLevel l, const std::string& m) {
-            if (l == LogLevel::Warn) warnings.push_back(m);
-        });
-    }
-    ~WarningCapture() { set_log_sink(old); }
-    size_t count(const std::string& s) const {
-        size_t n = 0;
-        for (const auto& w : warnings)
-            n += w.find(s) != std::string::npos;
-        return n;
-    }
-};
 } // namespace
 
 TEST(Xml, DefaultsSubstituteEverywhereIncludingType) {

@@ -44,7 +44,9 @@ bool triangle_tangents(const Shape& s, uint32_t prim, Vec3& dpdu, Vec3& dpdv) {
 void mesh_attributes(const Shape& s, const Shape& hit_shape, const gl_hit& h, TexturePoint& tp) {
     if (s.kind != Shape::Kind::Triangles || h.prim >= s.mesh.tris.size()) return;
     if (!s.mesh.face_color.empty()) tp.face_color = s.mesh.face_color[h.prim];
-    if (s.mesh.vertex_color.empty()) return;
+    tp.mesh = &s.mesh;
+    tp.prim = h.prim;
+    if (s.mesh.vertex_color.empty() && s.mesh.vertex_attributes.empty()) return;
     const glm::uvec3& t = s.mesh.tris[h.prim];
     Vec3 p = to_vec(h.p);
     if (&s != &hit_shape) p = Vec3(hit_shape.from_world * glm::vec4(p, 1.f));
@@ -55,6 +57,9 @@ void mesh_attributes(const Shape& s, const Shape& hit_shape, const gl_hit& h, Te
     if (!(den > 0.f)) return;
     float b1 = std::clamp((d22 * glm::dot(d, e1) - d12 * glm::dot(d, e2)) / den, 0.f, 1.f);
     float b2 = std::clamp((d11 * glm::dot(d, e2) - d12 * glm::dot(d, e1)) / den, 0.f, 1.f - b1);
+    tp.b1 = b1;
+    tp.b2 = b2;
+    if (s.mesh.vertex_color.empty()) return;
     tp.vertex_color = (1.f - b1 - b2) * s.mesh.vertex_color[t.x] + b1 * s.mesh.vertex_color[t.y] +
                       b2 * s.mesh.vertex_color[t.z];
 }

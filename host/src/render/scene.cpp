@@ -79,11 +79,21 @@ void own_bounds(Shape& s) {
 }
 } // namespace
 
+bool Mesh::has_attribute(const std::string& name) const {
+    if (name == "vertex_color") return !vertex_color.empty();
+    if (name == "face_color") return !face_color.empty();
+    for (const auto* list : {&vertex_attributes, &face_attributes})
+        for (const MeshAttributeArray& a : *list)
+            if (a.name == name) return true;
+    return false;
+}
+
 void Scene::finalize() {
     has_mesh_attributes = false;
     for (const std::vector<Shape>* list : {&shapes, &prototypes})
         for (const Shape& s : *list)
-            if (!s.mesh.vertex_color.empty() || !s.mesh.face_color.empty())
+            if (!s.mesh.vertex_color.empty() || !s.mesh.face_color.empty() ||
+                !s.mesh.vertex_attributes.empty() || !s.mesh.face_attributes.empty())
                 has_mesh_attributes = true;
     for (Shape& proto : prototypes) {
         own_bounds(proto);

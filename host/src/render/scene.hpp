@@ -38,6 +38,10 @@ struct Mesh {
     // PLY colour attributes (Mitsuba's vertex_color and face_color), linear RGB; may be empty.
     std::vector<Color> vertex_color;
     std::vector<Color> face_color; // per triangle: a polygon's colour on each of its triangles
+    // Other PLY attributes, named as Mitsuba 3 names them (vertex_NAME, face_NAME): per vertex,
+    // or per triangle as face_color is.
+    std::vector<MeshAttributeArray> vertex_attributes, face_attributes;
+    bool has_attribute(const std::string& name) const;
 };
 
 // What a hit record needs of one triangle, precomputed into one cache line: a hit then costs

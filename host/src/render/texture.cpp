@@ -1,5 +1,7 @@
 #include "render/texture.hpp"
 
+#include "render/scene.hpp"
+
 #include <cmath>
 
 namespace gilab {
@@ -39,10 +41,26 @@ const Texture& Texture::checker_child(Vec2 uv_in, bool as_number) const {
     return (mx == my) != as_number ? *color0 : *color1; // children: their own to_uv
 }
 
+// The mesh attribute at a shading point: the colours come ready in the point, others are
+// looked up by name (only scenes that name them pay for it).
+Color Texture::attribute_at(const TexturePoint& tp) const {
+    if (attribute == "vertex_color") return tp.vertex_color;
+    if (attribute == "face_color") return tp.face_color;
+    if (!tp.mesh) return Color(0.f);
+    for (const MeshAttributeArray& a :
+         face_attribute ? tp.mesh->face_attributes : tp.mesh->vertex_attributes) {
+        if (a.name != attribute) continue;
+        if (face_attribute) return a.at(tp.prim);
+        const glm::uvec3& t = tp.mesh->tris[tp.prim];
+        return (1.f - tp.b1 - tp.b2) * a.at(t.x) + tp.b1 * a.at(t.y) + tp.b2 * a.at(t.z);
+    }
+    return Color(0.f);
+}
+
 Color Texture::eval(const TexturePoint& tp) const {
     switch (kind) {
     case Kind::MeshAttribute:
-        return scale * (face_attribute ? tp.face_color : tp.vertex_color);
+        return scale * attribute_at(tp);
     case Kind::Checkerboard:
         return checker_child(tp.uv, false).eval(tp);
     default:

@@ -6,15 +6,33 @@
 #include <glm/mat3x3.hpp>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace gilab {
 
+struct Mesh;
+
+// One of a mesh's attributes: 1 or 3 floats per vertex or per triangle.
+struct MeshAttributeArray {
+    std::string name; // vertex_NAME or face_NAME
+    int dim = 1;
+    std::vector<float> values;
+    Color at(size_t i) const {
+        const float* v = &values[i * size_t(dim)];
+        return dim == 1 ? Color(v[0]) : Color(v[0], v[1], v[2]);
+    }
+};
+
 // What a texture reads at a shading point: Mitsuba's uv and the mesh's colour attributes there
-// (interpolated vertex colours, the face's colour; zero where the mesh has none).
+// (interpolated vertex colours, the face's colour; zero where the mesh has none); for other
+// attributes, the mesh, the triangle and the barycentrics of vertices 1 and 2.
 struct TexturePoint {
     Vec2 uv{0.f};
     Color vertex_color{0.f}, face_color{0.f};
+    const Mesh* mesh = nullptr;
+    uint32_t prim = 0;
+    float b1 = 0.f, b2 = 0.f;
 };
 
 struct Texture {
@@ -29,13 +47,15 @@ struct Texture {
     std::shared_ptr<const Texture> color0, color1; // checkerboard
     glm::mat3 to_uv{1.f};
     bool transformed = false;
-    bool face_attribute = false; // mesh_attribute: face_color, else vertex_color
+    std::string attribute;       // mesh_attribute: its name
+    bool face_attribute = false; // mesh_attribute: per face, else interpolated per vertex
     float scale = 1.f;           // mesh_attribute
 
     // At a shading point: every kind. (The uv-only forms below serve emitters, which hold no
     // mesh_attribute: the loader refuses one there.)
     Color eval(const TexturePoint& tp) const;
     float eval_1(const TexturePoint& tp) const;
+    Color attribute_at(const TexturePoint& tp) const; // mesh_attribute
     // True when this texture, or one nested in it, reads a mesh attribute.
     bool reads_mesh() const {
         return kind == Kind::MeshAttribute ||

@@ -44,12 +44,14 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
         // Mitsuba's attribute of the shape being shaded; gilab reads PLY colours
         tex->kind = Texture::Kind::MeshAttribute;
         std::string name = p.get_string("name", "");
-        if (name != "vertex_color" && name != "face_color")
+        bool face = name.rfind("face_", 0) == 0;
+        if (!face && name.rfind("vertex_", 0) != 0)
             throw SceneError(p.has("name") ? p.loc_of("name") : obj.node->loc,
                              "mesh_attribute name \"" + name +
-                                 "\" is not one gilab reads; expected vertex_color or face_color "
-                                 "(PLY colours)");
-        tex->face_attribute = name == "face_color";
+                                 "\" names no mesh attribute; expected vertex_NAME or face_NAME "
+                                 "(vertex_color, face_color, or a PLY property group NAME_0..)");
+        tex->attribute = name;
+        tex->face_attribute = face;
         tex->scale = p.get_float("scale", 1.f);
         tex->value =
             Color(0.5f * tex->scale);       // a stand-in mean; only light power estimates read it

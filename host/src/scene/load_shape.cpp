@@ -222,11 +222,12 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
         std::set<std::string> names;
         mesh_attributes_read(*bsdfs[0].node, names);
         for (const std::string& name : names)
-            if ((name == "vertex_color" ? s.mesh.vertex_color : s.mesh.face_color).empty())
-                throw SceneError(bsdfs[0].loc, "this BSDF reads the mesh attribute \"" + name +
-                                                   "\", which shape '" + s.name +
-                                                   "' does not have (PLY files give r, g, b "
-                                                   "properties of vertices or faces)");
+            if (!s.mesh.has_attribute(name))
+                throw SceneError(bsdfs[0].loc,
+                                 "this BSDF reads the mesh attribute \"" + name +
+                                     "\", which shape '" + s.name +
+                                     "' does not have (PLY files give r, g, b properties of "
+                                     "vertices or faces, or groups NAME_0, NAME_1, NAME_2)");
     }
     return s;
 }

@@ -64,6 +64,10 @@ void split_sharp_edges(Mesh& m, float max_angle_degrees) {
     Mesh out;
     out.tris.assign(m.tris.size(), glm::uvec3(0));
     out.face_color = m.face_color;
+    out.face_attributes = m.face_attributes;
+    out.vertex_attributes = m.vertex_attributes;
+    for (MeshAttributeArray& a : out.vertex_attributes)
+        a.values.clear();
     // Greedy clusters, as 0.6 makes them: each unclustered corner starts a vertex that every
     // later corner whose face turns from the first one's by at most the angle joins.
     for (auto& [key, list] : corners) {
@@ -75,6 +79,16 @@ void split_sharp_edges(Mesh& m, float max_angle_degrees) {
             out.p.push_back(pos);
             if (!m.uv.empty()) out.uv.push_back({key[3], key[4]});
             if (!m.vertex_color.empty()) out.vertex_color.push_back({key[5], key[6], key[7]});
+            for (int j = 0; j < 3; ++j) // other attributes: those of the first corner's vertex
+                if (m.p[m.tris[t1][j]] == pos) {
+                    for (size_t k = 0; k < out.vertex_attributes.size(); ++k) {
+                        const MeshAttributeArray& from = m.vertex_attributes[k];
+                        const float* src = &from.values[size_t(m.tris[t1][j]) * size_t(from.dim)];
+                        out.vertex_attributes[k].values.insert(
+                            out.vertex_attributes[k].values.end(), src, src + from.dim);
+                    }
+                    break;
+                }
             for (size_t b = a; b < list.size(); ++b) {
                 uint32_t t2 = list[b].first;
                 if (list[b].second || !(fn[t1] == fn[t2] || glm::dot(fn[t1], fn[t2]) > cos_max))

@@ -1,10 +1,13 @@
 #include "scene/mesh_io.hpp"
 
+#include "util/log.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -82,6 +85,71 @@ struct ColorProps {
         return out;
     }
 };
+
+// Mitsuba 3's other PLY attributes: a run of properties NAME_p whose postfixes follow x, y, z,
+// r, g, b, 0, 1, 2 or 1, 2, 3, one or three long, is the attribute `kind`_NAME (`kind`_NAME_color
+// for an r, g, b run). Anything else is ignored with a warning, as Mitsuba ignores it.
+struct AttributeGroup {
+    std::string name;
+    std::vector<int> idx; // the element's properties, in order
+};
+
+std::vector<AttributeGroup> attribute_groups(const PlyElement& e, const std::string& kind,
+                                             const std::set<std::string>& reserved,
+                                             const std::string& path) {
+    static const char* kRuns[4] = {"xyzw", "rgba", "0123", "1234"};
+    std::vector<AttributeGroup> out;
+    std::set<std::string> seen;
+    std::string prefix;
+    int run = -1; // the open group's postfix run
+    std::vector<int> idx;
+    auto ignored = [&](const std::string& what) {
+        warn("PLY '" + path + "': " + what + " is not a mesh attribute gilab reads: ignored");
+    };
+    auto flush = [&] {
+        if (run < 0) return;
+        if (idx.size() == 1 || idx.size() == 3)
+            out.push_back({kind + "_" + prefix + (run == 1 ? "_color" : ""), idx});
+        else
+            ignored(kind + " attribute '" + prefix + "' with " + std::to_string(idx.size()) +
+                    " fields (Mitsuba reads 1 or 3)");
+        seen.insert(prefix);
+        run = -1;
+        idx.clear();
+    };
+    for (size_t i = 0; i < e.props.size(); ++i) {
+        const PlyProp& p = e.props[i];
+        if (p.is_list || reserved.count(p.name)) continue;
+        size_t cut = p.name.find_last_of('_');
+        std::string pre = cut == std::string::npos ? "" : p.name.substr(0, cut);
+        char post = cut != std::string::npos && cut + 2 == p.name.size() ? p.name.back() : 0;
+        if (run >= 0 && pre == prefix && idx.size() < 4 && post == kRuns[run][idx.size()]) {
+            idx.push_back(int(i));
+            continue;
+        }
+        flush();
+        for (int r = 0; r < 4 && post && !seen.count(pre); ++r)
+            if (post == kRuns[r][0]) {
+                run = r;
+                prefix = pre;
+                idx = {int(i)};
+                break;
+            }
+        if (run < 0) ignored(kind + " property '" + p.name + "'");
+    }
+    flush();
+    return out;
+}
+
+// Reads the groups' values of one row into the mesh's arrays (`copies` times: a polygon's
+// triangles).
+void read_groups(const std::vector<AttributeGroup>& groups, const std::vector<double>& row,
+                 std::vector<MeshAttributeArray>& arrays, size_t copies) {
+    for (size_t g = 0; g < groups.size(); ++g)
+        for (size_t c = 0; c < copies; ++c)
+            for (int i : groups[g].idx)
+                arrays[g].values.push_back(float(row[size_t(i)]));
+}
 
 class PlyReader {
   public:
@@ -250,6 +318,12 @@ class PlyReader {
         if (ix < 0 || iy < 0 || iz < 0) fail("vertices have no x, y, z");
         bool has_n = inx >= 0 && iny >= 0 && inz >= 0, has_uv = iu >= 0 && iv >= 0;
         ColorProps colors = ColorProps::find(e);
+        std::vector<AttributeGroup> groups = attribute_groups(
+            e, "vertex", {"x", "y", "z",         "nx",        "ny",        "nz",        "u", "v",
+                          "s", "t", "texture_u", "texture_v", "texture_s", "texture_t", "r", "g",
+                          "b", "a", "red",       "green",     "blue",      "alpha"},
+            path_);
+        m.vertex_attributes = arrays_for(groups, colors.found(), "vertex");
         m.p.reserve(e.count);
         std::vector<double> row(e.props.size());
         for (uint64_t i = 0; i < e.count; ++i) {
@@ -271,6 +345,32 @@ class PlyReader {
             if (has_n) m.n.emplace_back(float(row[inx]), float(row[iny]), float(row[inz]));
             if (has_uv) m.uv.emplace_back(float(row[iu]), float(row[iv]));
             if (colors.found()) m.vertex_color.push_back(colors.read(e, row));
+            read_groups(groups, row, m.vertex_attributes, 1);
+        }
+        take_colors(m.vertex_attributes, "vertex_color", m.vertex_color);
+    }
+
+    // The arrays for an element's groups; a second colour attribute is refused.
+    std::vector<MeshAttributeArray> arrays_for(const std::vector<AttributeGroup>& groups,
+                                               bool have_colors, const std::string& kind) {
+        std::vector<MeshAttributeArray> out;
+        for (const AttributeGroup& g : groups) {
+            if (g.name == kind + "_color" && have_colors)
+                fail("the " + kind + "s have colours twice (r, g, b and a group named color)");
+            out.push_back({g.name, int(g.idx.size()), {}});
+        }
+        return out;
+    }
+
+    // A three-float group named color is the mesh's vertex_color (or face_color), as in Mitsuba.
+    static void take_colors(std::vector<MeshAttributeArray>& arrays, const std::string& name,
+                            std::vector<Color>& colors) {
+        for (size_t a = 0; a < arrays.size(); ++a) {
+            if (arrays[a].name != name || arrays[a].dim != 3) continue;
+            for (size_t i = 0; i < arrays[a].values.size() / 3; ++i)
+                colors.push_back(arrays[a].at(i));
+            arrays.erase(arrays.begin() + long(a));
+            return;
         }
     }
 
@@ -282,9 +382,13 @@ class PlyReader {
                 list = int(i);
         if (list < 0) fail("faces have no vertex_indices list");
         ColorProps colors = ColorProps::find(e);
+        std::vector<AttributeGroup> groups = attribute_groups(
+            e, "face", {"r", "g", "b", "a", "red", "green", "blue", "alpha"}, path_);
+        m.face_attributes = arrays_for(groups, colors.found(), "face");
         std::vector<uint32_t> poly;
         std::vector<double> row(e.props.size());
         for (uint64_t i = 0; i < e.count; ++i) {
+            size_t triangles_before = m.tris.size();
             for (size_t k = 0; k < e.props.size(); ++k) {
                 const PlyProp& p = e.props[k];
                 if (!p.is_list) {
@@ -311,7 +415,9 @@ class PlyReader {
                     m.tris.emplace_back(poly[0], poly[j], poly[j + 1]);
             }
             if (colors.found()) m.face_color.resize(m.tris.size(), colors.read(e, row));
+            read_groups(groups, row, m.face_attributes, m.tris.size() - triangles_before);
         }
+        take_colors(m.face_attributes, "face_color", m.face_color);
     }
 
     // A value as the file has it (any double: never cast to an integer for a message).
