@@ -148,10 +148,7 @@ void Scene::finalize() {
     std::vector<double> weights;
     infinite_emitters.clear();
     for (size_t i = 0; i < emitters.size(); ++i) {
-        Emitter::Kind k = emitters[i].kind;
-        if (k == Emitter::Kind::Constant || k == Emitter::Kind::Envmap ||
-            k == Emitter::Kind::Directional)
-            infinite_emitters.push_back(int(i));
+        if (emitter_flags(emitters[i]) & GL_EMITTER_INFINITE) infinite_emitters.push_back(int(i));
         weights.push_back(emitters[i].sampling_weight);
     }
     emitter_pick.build(weights);
