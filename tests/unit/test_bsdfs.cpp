@@ -101,6 +101,20 @@ std::vector<Case> cases() {
     pp.diff_trans = value(0.8f);
     pp.eta_texture = value(1.33f);
     add("principledthin", make_principled_thin(pp));
+    add("hair", make_hair(HairParams{}));
+    HairParams light;
+    light.eumelanin = 0.2f;
+    light.pheomelanin = 0.4f;
+    light.longitudinal_roughness = 0.5f;
+    light.azimuthal_roughness = 0.7f;
+    light.scale_tilt = 5.f;
+    add("hair light, rough, tilted", make_hair(light));
+    HairParams absorbing;
+    absorbing.sigma_a = rgb(0.2f, 0.25f, 0.7f);
+    absorbing.scale = 2.f;
+    absorbing.longitudinal_roughness = 0.2f;
+    absorbing.azimuthal_roughness = 0.2f;
+    add("hair sigma_a, smooth", make_hair(absorbing));
     return c;
 }
 
@@ -233,6 +247,9 @@ TEST(BsdfProperties, ReciprocityAndTheAdjointOfRefraction) {
         // mirrored half vector, so near grazing one order has the lobe and the other not
         // (measured: 0.01528 against 0.01583). Sampling and eval/pdf are checked above.
         if (c.name == "principledthin") continue;
+        // The hair model reads the fibre offset h from wo alone (as Mitsuba's does): not
+        // reciprocal, by construction.
+        if (c.name.rfind("hair", 0) == 0) continue;
         for (int i = 0; i < 500; ++i) {
             Vec3 a = direction(uni(rng) * 2.f - 1.f, uni(rng) * 2 * kPi);
             Vec3 b = direction(uni(rng) * 2.f - 1.f, uni(rng) * 2 * kPi);
@@ -296,6 +313,15 @@ TEST(BsdfProperties, WhiteFurnaces) {
     // Mitsuba's rough plastic loses the single-scattering energy of its coat, inside too
     fs.push_back({"white rough plastic",
                   make_plastic(1.5f, value(1.f), nullptr, true, rough(T::GGX, 0.3f)), 0.6, 0.8});
+    // a fibre that absorbs nothing scatters everything, from every direction: its lobes' A_p
+    // sum to one and each M_p and N_p is normalized
+    HairParams clear;
+    clear.eumelanin = clear.pheomelanin = 0.f;
+    fs.push_back({"clear hair", make_hair(clear), 1.0, 1.0});
+    clear.longitudinal_roughness = 0.1f;
+    clear.azimuthal_roughness = 0.9f;
+    clear.scale_tilt = -3.f;
+    fs.push_back({"clear hair, smooth and tilted", make_hair(clear), 1.0, 1.0});
     for (const F& f : fs)
         for (float cos_o : {0.8f, 0.2f}) {
             double se;
@@ -384,4 +410,32 @@ TEST(BsdfProperties, BoundHoldsOverEveryConeAndIsTight) {
     EXPECT_GE(on, peak);
     EXPECT_LT(off, 0.1f * on);
     EXPECT_LT(on, 1.5f * peak); // the cone is narrow: the bound is near the peak
+}
+
+// Energy of the hair model itself, not of its sampler (whose weights are eval / pdf): a clear
+// fibre's eval integrates to one over the sphere, from every direction of view, and an
+// absorbing one's to less.
+TEST(BsdfProperties, ClearHairScattersAllTheEnergyItReceives) {
+    HairParams clear;
+    clear.eumelanin = clear.pheomelanin = 0.f;
+    auto integral = [](const BsdfNode& b, Vec3 wo) {
+        constexpr int nt = 400, np = 800; // midpoint rule in (sin theta along the fibre, phi)
+        double sum = 0;
+        ShadingPoint sp = point(GL_MODE_RADIANCE);
+        for (int i = 0; i < nt; ++i)
+            for (int j = 0; j < np; ++j) {
+                double y = -1 + 2.0 * (i + 0.5) / nt, phi = 2 * kPi * (j + 0.5) / np;
+                double c = std::sqrt(1 - y * y);
+                Vec3 wi(float(c * std::cos(phi)), float(y), float(c * std::sin(phi)));
+                sum += luminance(b.eval(sp, wo, wi));
+            }
+        return sum * (2.0 / nt) * (2 * kPi / np);
+    };
+    auto hair = make_hair(clear);
+    for (Vec3 wo : {direction(0.9f), direction(0.3f, 2.f), direction(0.5f, -1.f)})
+        EXPECT_NEAR(integral(*hair, wo), 1.0, 5e-3) << wo.x << " " << wo.y << " " << wo.z;
+    auto brown = make_hair(HairParams{});
+    double a = integral(*brown, direction(0.9f));
+    EXPECT_GT(a, 0.05);
+    EXPECT_LT(a, 0.5); // dark hair keeps most of what enters it
 }

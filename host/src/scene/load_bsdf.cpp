@@ -13,14 +13,14 @@ namespace {
 
 // Mitsuba BSDFs gilab does not model.
 const std::set<std::string> kUnmodelled = {
-    "principled", "principledthin",    "coating",   "roughcoating", "phong",    "ward",
-    "hk",         "difftrans",         "polarizer", "measured",     "pplastic", "retarder",
-    "circular",   "roughdiffuse",      "irawan",    "dipole",       "sssbrdf",  "mixturebsdf",
-    "hair",       "measured_polarized"};
+    "coating",     "roughcoating",      "phong",    "ward",     "hk",
+    "difftrans",   "polarizer",         "measured", "pplastic", "retarder",
+    "circular",    "roughdiffuse",      "irawan",   "dipole",   "sssbrdf",
+    "mixturebsdf", "measured_polarized"};
 
 const char* kModelled = "diffuse, twosided, conductor, roughconductor, dielectric, "
                         "thindielectric, roughdielectric, plastic, roughplastic, principled, "
-                        "principledthin, mask, blendbsdf, null, normalmap, bumpmap";
+                        "principledthin, hair, mask, blendbsdf, null, normalmap, bumpmap";
 
 // The element's parameters as written, so that two loads of a scene can be compared.
 void write_signature(const XmlNode& n, std::string& out) {
@@ -163,6 +163,40 @@ std::unique_ptr<BsdfNode> Loader::build_principled(const Properties& p, bool thi
     return make_principled(pp);
 }
 
+HairParams Loader::hair_params(const Properties& p) {
+    HairParams hp;
+    for (const char* name : {"longitudinal_roughness", "azimuthal_roughness"}) {
+        float r = number(p, name, 0.3f);
+        if (!(r >= 0.f && r <= 1.f))
+            throw SceneError(p.loc_of(name), std::string(name) + " must be in [0, 1]");
+        (name[0] == 'l' ? hp.longitudinal_roughness : hp.azimuthal_roughness) = r;
+    }
+    hp.scale_tilt = number(p, "scale_tilt", 2.f);
+    if (!(std::abs(hp.scale_tilt) < 90.f))
+        throw SceneError(p.loc_of("scale_tilt"), "scale_tilt is an angle in degrees, below 90");
+    float int_ior = ior(p, "int_ior", "amber"), ext_ior = ior(p, "ext_ior", "air");
+    if (int_ior == ext_ior)
+        throw SceneError(p.loc_of("int_ior"), "hair needs int_ior different from ext_ior");
+    hp.eta = int_ior / ext_ior;
+    bool melanin = p.has("eumelanin") || p.has("pheomelanin");
+    if (p.has("sigma_a") || p.child_named("sigma_a")) {
+        if (melanin)
+            throw SceneError(p.loc_of(p.has("eumelanin") ? "eumelanin" : "pheomelanin"),
+                             "give either sigma_a or the melanin concentrations, not both");
+        hp.sigma_a = color_or_texture(p, "sigma_a", Color(0.f));
+        if (hp.sigma_a->is_constant() &&
+            glm::min(hp.sigma_a->value.x, glm::min(hp.sigma_a->value.y, hp.sigma_a->value.z)) < 0.f)
+            throw SceneError(p.loc_of("sigma_a"), "hair's sigma_a must be at least 0");
+    }
+    hp.eumelanin = number(p, "eumelanin", 1.3f);
+    hp.pheomelanin = number(p, "pheomelanin", 0.2f);
+    hp.scale = number(p, "scale", 1.f);
+    if (!(hp.eumelanin >= 0.f && hp.pheomelanin >= 0.f && hp.scale >= 0.f))
+        throw SceneError(p.loc_of(hp.scale < 0.f ? "scale" : "eumelanin"),
+                         "melanin concentrations and scale must be at least 0");
+    return hp;
+}
+
 int Loader::build_bsdf(const ChildObject& obj) {
     auto it = bsdf_memo_.find(obj.node);
     if (it != bsdf_memo_.end()) return it->second;
@@ -239,6 +273,8 @@ int Loader::build_bsdf(const ChildObject& obj) {
                          r);
     } else if (type == "principled" || type == "principledthin") {
         b = build_principled(p, type == "principledthin");
+    } else if (type == "hair") {
+        b = make_hair(hair_params(p));
     } else if (type == "mask") {
         b = make_mask(texture("opacity", 0.5f), nested(1, 1)[0]);
     } else if (type == "blendbsdf") {

@@ -39,6 +39,17 @@ struct PrincipledParams {
 };
 std::unique_ptr<BsdfNode> make_principled(const PrincipledParams& p);
 std::unique_ptr<BsdfNode> make_principled_thin(const PrincipledParams& p);
+// Mitsuba 3's hair fibre: absorption from the two melanins' concentrations, or sigma_a (times
+// scale) when given; eta is interior over exterior.
+struct HairParams {
+    float eumelanin = 1.3f, pheomelanin = 0.2f;
+    TexturePtr sigma_a; // null: from the melanins
+    float scale = 1.f;
+    float eta = 1.55f;
+    float longitudinal_roughness = 0.3f, azimuthal_roughness = 0.3f;
+    float scale_tilt = 2.f; // degrees
+};
+std::unique_ptr<BsdfNode> make_hair(const HairParams& p);
 std::unique_ptr<BsdfNode> make_twosided(const BsdfNode* front, const BsdfNode* back);
 std::unique_ptr<BsdfNode> make_mask(TexturePtr opacity, const BsdfNode* nested);
 std::unique_ptr<BsdfNode> make_blend(TexturePtr weight, const BsdfNode* first,
