@@ -85,7 +85,7 @@ QueryRates measure(const Scene& s, size_t n) {
             rtcIntersect1(scene, &c, &rh);
             if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
                 accel.fill_hit(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, rs.rays[i],
-                               rh.ray.tfar, h);
+                               rh.ray.tfar, {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, h);
                 ++hits;
             }
         }

@@ -95,8 +95,22 @@ RTCGeometry sphere_geometry(RTCDevice device, const Shape& s) {
     return g;
 }
 
-// A shape's own Embree geometry (triangles or a sphere), its records filled in; null for an
-// empty mesh.
+// Curves are one-sided: a hit whose geometric normal faces along the ray is on a tube's inside
+// (through a B-spline's open end, or from a ray that starts inside), and the ray goes on.
+// Embree culls most such hits itself, but not those through an open end. (Mitsuba 3 drops
+// them after the fact, which ends the ray there as if it had escaped.)
+void cull_curve_insides(const RTCFilterFunctionNArguments* a) {
+    for (unsigned i = 0; i < a->N; ++i) {
+        if (a->valid[i] != -1) continue;
+        float d = RTCHitN_Ng_x(a->hit, a->N, i) * RTCRayN_dir_x(a->ray, a->N, i) +
+                  RTCHitN_Ng_y(a->hit, a->N, i) * RTCRayN_dir_y(a->ray, a->N, i) +
+                  RTCHitN_Ng_z(a->hit, a->N, i) * RTCRayN_dir_z(a->ray, a->N, i);
+        if (d > 0.f) a->valid[i] = 0;
+    }
+}
+
+// A shape's own Embree geometry (triangles, a sphere or curves), its records filled in; null
+// for an empty mesh.
 RTCGeometry make_geometry(RTCDevice device, const Shape& s, TriangleRecord* recs) {
     RTCGeometry g;
     if (s.kind == Shape::Kind::Triangles) {
@@ -112,6 +126,19 @@ RTCGeometry make_geometry(RTCDevice device, const Shape& s, TriangleRecord* recs
                                    0, sizeof(Vec3), s.mesh.p.size());
         rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                    s.mesh.tris.data(), 0, sizeof(glm::uvec3), s.mesh.tris.size());
+    } else if (s.kind == Shape::Kind::Curve) {
+        // Embree's round curves, as Mitsuba 3 builds them (no flags buffer: Embree caps a
+        // linear curve's segments with spheres).
+        const Curves& cv = *s.curves;
+        g = rtcNewGeometry(device, cv.basis == Curves::Basis::Linear
+                                       ? RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE
+                                       : RTC_GEOMETRY_TYPE_ROUND_BSPLINE_CURVE);
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                   cv.control.data(), 0, sizeof(glm::vec4), cv.control.size());
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, cv.segments.data(),
+                                   0, sizeof(uint32_t), cv.segments.size());
+        rtcSetGeometryIntersectFilterFunction(g, cull_curve_insides);
+        rtcSetGeometryOccludedFilterFunction(g, cull_curve_insides);
     } else {
         g = sphere_geometry(device, s);
     }
@@ -264,7 +291,22 @@ size_t Accel::memory_bytes() const {
 namespace {
 // The hit on shape `s` (never an instance) whose triangle records start at `recs`, in s's space.
 void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float b1, float b2,
-                const gl_ray& ray, float t, gl_hit& hit) {
+                const gl_ray& ray, float t, Vec3 ng, gl_hit& hit) {
+    if (s.kind == Shape::Kind::Curve) {
+        // The geometric normal is Embree's, of the surface it intersected; the shading normal
+        // Mitsuba's (the two differ by a few degrees on thick, strongly bent B-splines).
+        Vec3 p = to_vec(ray.org) + t * to_vec(ray.dir);
+        CurveSurface cs = curve_surface(*s.curves, prim, b1, p);
+        float len = glm::length(ng);
+        Vec3 n = len > 0.f ? ng / len : cs.n;
+        hit.p = to_gl(p);
+        hit.p_error = to_gl(cs.err);
+        hit.ng = to_gl(n);
+        hit.ns = to_gl(glm::dot(cs.n, n) > 0.f ? cs.n : n);
+        hit.u = cs.uv.x;
+        hit.v = 1.f - cs.uv.y; // gilab's hit v runs bottom-up, as for the other shapes
+        return;
+    }
     if (s.kind == Shape::Kind::Sphere) {
         Vec3 p = to_vec(ray.org) + t * to_vec(ray.dir);
         gl_point pt = sphere_point(s, p - s.center);
@@ -289,7 +331,7 @@ void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float
 } // namespace
 
 void Accel::fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl_ray& ray, float t,
-                     gl_hit& hit) const {
+                     Vec3 ng, gl_hit& hit) const {
     const Shape& s = scene_.shapes[shape];
     hit.t = t;
     hit.shape = shape;
@@ -298,14 +340,16 @@ void Accel::fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl
     hit.emitter = s.emitter;
     const TriangleRecord* recs = impl_->records(scene_, shape);
     if (s.kind != Shape::Kind::Instance) {
-        fill_local(s, recs, prim, b1, b2, ray, t, hit);
+        fill_local(s, recs, prim, b1, b2, ray, t, ng, hit);
         return;
     }
     // Embree intersected the ray mapped into the group's space, where t is the same.
     gl_ray local = ray;
     local.org = to_gl(Vec3(s.from_world * glm::vec4(to_vec(ray.org), 1.f)));
     local.dir = to_gl(glm::mat3(s.from_world) * to_vec(ray.dir));
-    fill_local(scene_.prototypes[size_t(s.prototype)], recs, prim, b1, b2, local, t, hit);
+    (void)ng; // no curve is in a group (the loader refuses them)
+    fill_local(scene_.prototypes[size_t(s.prototype)], recs, prim, b1, b2, local, t, Vec3(0.f),
+               hit);
     gl_point pt = instance_point(s, {hit.p, hit.ng, hit.p_error});
     hit.p = pt.p;
     hit.p_error = pt.p_error;
@@ -340,7 +384,7 @@ bool Accel::intersect(const gl_ray& ray, gl_hit& hit) const {
     rtcIntersect1(impl_->scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     fill_hit(impl_->shape_of(scene_, rh.hit), rh.hit.primID, rh.hit.u, rh.hit.v, ray, rh.ray.tfar,
-             hit);
+             embree_ng(rh.hit), hit);
     return true;
 }
 
@@ -422,7 +466,8 @@ void Accel::intersect_n(const gl_ray* rays, gl_hit* hits, int32_t* did_hit, uint
             did_hit[base + i] = rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
             if (did_hit[base + i])
                 fill_hit(impl_->shape_of(scene_, rh[i].hit), rh[i].hit.primID, rh[i].hit.u,
-                         rh[i].hit.v, rays[base + i], rh[i].ray.tfar, hits[base + i]);
+                         rh[i].hit.v, rays[base + i], rh[i].ray.tfar, embree_ng(rh[i].hit),
+                         hits[base + i]);
         }
     }
 }

@@ -45,9 +45,10 @@ class Accel {
     uint32_t occluded_lanes(const SegmentLanes& s, const int32_t* active, uint32_t n,
                             int32_t* occluded) const;
     // Builds the hit record for a primitive of a shape at barycentrics (b1, b2) or, for
-    // spheres, at ray parameter t.
+    // spheres, at ray parameter t; curves at their parameter b1 and t, with Embree's
+    // unnormalized geometric normal `ng` (in the world, or the instance's group space).
     void fill_hit(uint32_t shape, uint32_t prim, float b1, float b2, const gl_ray& ray, float t,
-                  gl_hit& hit) const;
+                  Vec3 ng, gl_hit& hit) const;
 
     // Bytes held for ray queries: Embree's (by its memory monitor) and the triangle records.
     size_t memory_bytes() const;

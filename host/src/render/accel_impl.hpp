@@ -61,6 +61,10 @@ inline void triangle_shading(const Shape& s, const TriangleRecord& r, float b1, 
     }
 }
 
+// Embree's unnormalized geometric normal of a hit (what curves shade with as their geometric
+// normal).
+inline Vec3 embree_ng(const RTCHit& h) { return {h.Ng_x, h.Ng_y, h.Ng_z}; }
+
 struct Accel::Impl {
     std::atomic<int64_t> embree_bytes{0}; // what Embree holds, from its memory monitor
     RTCDevice device = nullptr;

@@ -75,7 +75,8 @@ uint32_t Accel::intersect_lanes(gl_lanes& l, bool coherent) const {
         const RTCHit& h = rh[k].hit;
         gl_ray ray{{l.ox[i], l.oy[i], l.oz[i]}, {l.dx[i], l.dy[i], l.dz[i]}, l.tmin[i], l.tmax[i]};
         gl_hit hit;
-        fill_hit(impl_->shape_of(scene_, h), h.primID, h.u, h.v, ray, rh[k].ray.tfar, hit);
+        fill_hit(impl_->shape_of(scene_, h), h.primID, h.u, h.v, ray, rh[k].ray.tfar, embree_ng(h),
+                 hit);
         put_lane_hit(l, i, hit);
     }
     for (uint32_t k = 0; k < n_shaded; ++k) {

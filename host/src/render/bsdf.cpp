@@ -77,7 +77,15 @@ ShadingPoint shading_point(const Scene& sc, const gl_hit& h, const BsdfNode& b, 
     if (sc.has_mesh_attributes) mesh_attributes(s, hit_shape, h, sp);
     if (!b.needs_tangents()) return sp;
     Vec3 dpdu, dpdv;
-    if (s.kind == Shape::Kind::Sphere) {
+    if (s.kind == Shape::Kind::Curve) {
+        // The segment's own parameter back from Mitsuba's v, which runs along all segments
+        // (to within the segment count times float precision: a small turn of the tangent).
+        float v =
+            std::clamp((1.f - h.v) * float(s.curves->segment_count()) - float(h.prim), 0.f, 1.f);
+        CurveSurface cs = curve_surface(*s.curves, h.prim, v, to_vec(h.p));
+        dpdu = cs.dpdu;
+        dpdv = cs.dpdv;
+    } else if (s.kind == Shape::Kind::Sphere) {
         Vec3 p = to_vec(h.p);
         if (instance) p = Vec3(hit_shape.from_world * glm::vec4(p, 1.f));
         sphere_tangents(s, p - s.center, dpdu, dpdv);

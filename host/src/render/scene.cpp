@@ -7,36 +7,6 @@
 
 namespace gilab {
 
-void Distribution1D::build(const std::vector<double>& weights) {
-    cdf.assign(weights.size() + 1, 0.f);
-    total = 0;
-    for (double w : weights)
-        total += std::max(0.0, w);
-    double run = 0;
-    for (size_t i = 0; i < weights.size(); ++i) {
-        run += total > 0 ? std::max(0.0, weights[i]) : 1.0;
-        cdf[i + 1] = float(run / (total > 0 ? total : double(weights.size())));
-    }
-    if (!weights.empty()) cdf.back() = 1.f;
-}
-
-size_t Distribution1D::sample(float u, float* pmf, float* u_remapped) const {
-    size_t n = size();
-    // First bin whose upper cdf exceeds u; empty bins are never chosen.
-    size_t lo = 0, hi = n - 1;
-    while (lo < hi) {
-        size_t mid = (lo + hi) / 2;
-        if (cdf[mid + 1] <= u)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    float p = cdf[lo + 1] - cdf[lo];
-    if (pmf) *pmf = p;
-    if (u_remapped) *u_remapped = p > 0.f ? std::min((u - cdf[lo]) / p, 0x1.fffffep-1f) : 0.f;
-    return lo;
-}
-
 // Floats are coarse far from the origin (2^-7 apart at 1e5), and ray offsets, which follow
 // the error bounds, grow with them. A scene far away relative to its size is moved so that its
 // bounds are centred on the origin: every later computation has the precision of a scene
@@ -50,6 +20,9 @@ void Scene::recenter() {
         s.bounds_hi -= c;
         for (Vec3& p : s.mesh.p)
             p -= c;
+        if (s.curves)
+            for (glm::vec4& q : s.curves->control)
+                q -= glm::vec4(c, 0.f);
         if (s.kind == Shape::Kind::Instance) {
             s.to_world[3] -= glm::vec4(c, 0.f);
             s.from_world = glm::inverse(s.to_world);
@@ -65,6 +38,10 @@ void Scene::recenter() {
 
 namespace {
 void own_bounds(Shape& s) {
+    if (s.kind == Shape::Kind::Curve) {
+        curve_bounds(*s.curves, s.bounds_lo, s.bounds_hi);
+        return;
+    }
     if (s.kind == Shape::Kind::Sphere) {
         s.bounds_lo = s.center - Vec3(s.radius);
         s.bounds_hi = s.center + Vec3(s.radius);

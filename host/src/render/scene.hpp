@@ -4,6 +4,8 @@
 
 #include "render/bsdf/bsdf_node.hpp"
 #include "render/camera.hpp"
+#include "render/curves.hpp"
+#include "render/distribution.hpp"
 #include "render/envmap.hpp"
 #include "render/texture.hpp"
 #include "scene/properties.hpp"
@@ -18,17 +20,6 @@
 #include <vector>
 
 namespace gilab {
-
-// Piecewise-constant 1D distribution over n items.
-struct Distribution1D {
-    std::vector<float> cdf; // n + 1 entries, cdf[0] = 0, cdf[n] = 1
-    double total = 0;
-    void build(const std::vector<double>& weights);
-    size_t size() const { return cdf.empty() ? 0 : cdf.size() - 1; }
-    // Index for u in [0,1); `u_remapped` gets u rescaled into [0,1) inside the chosen bin.
-    size_t sample(float u, float* pmf, float* u_remapped = nullptr) const;
-    float pmf(size_t i) const { return cdf[i + 1] - cdf[i]; }
-};
 
 struct Mesh {
     std::vector<Vec3> p;  // capacity > size: Embree reads the last vertex as 16 bytes
@@ -59,7 +50,7 @@ struct Shape {
     // Instance: one member of a <shapegroup> placed by an <instance>. Its geometry, records and
     // BSDF are the prototype's (Scene::prototypes, in the group's space), shared by every
     // instance: what it owns is its transform.
-    enum class Kind { Triangles, Sphere, Instance };
+    enum class Kind { Triangles, Sphere, Curve, Instance };
     Kind kind = Kind::Triangles;
     int prototype = -1;                       // instance: index into Scene::prototypes
     int group = -1, member = -1;              // instance: Scene::groups[group][member]
@@ -69,7 +60,8 @@ struct Shape {
     Mesh mesh;
     Vec3 center{0.f};
     float radius = 1.f;
-    glm::mat3 rotation{1.f}; // sphere: its own frame, to_world's rotation (uv and tangents)
+    glm::mat3 rotation{1.f};        // sphere: its own frame, to_world's rotation (uv and tangents)
+    std::shared_ptr<Curves> curves; // curve: its control points in world space
     bool flip_normals = false;
     int bsdf = -1;
     int emitter = -1;

@@ -171,6 +171,17 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
         glm::mat4 local;
         s.mesh = make_cylinder(p0, p1, radius, local);
         to_world = to_world * local;
+    } else if (type == "linearcurve" || type == "bsplinecurve") {
+        if (!p.has("filename"))
+            throw SceneError(node.loc, "<shape type=\"" + type + "\"> needs a filename");
+        std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
+        s.kind = Shape::Kind::Curve;
+        s.name = file;
+        s.curves = std::make_shared<Curves>(load_curves(
+            file, type == "linearcurve" ? Curves::Basis::Linear : Curves::Basis::BSpline, to_world,
+            p.loc_of("filename")));
+        // Only differentiable rendering samples silhouettes: nothing to do with it here.
+        if (type == "bsplinecurve") p.get_float("silhouette_sampling_weight", 1.f);
     } else if (type == "sphere") {
         s.kind = Shape::Kind::Sphere;
         Vec3 center = p.get_point("center", Vec3(0.f));
@@ -190,7 +201,8 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
         throw SceneError(node.loc,
                          "shape type \"" + type +
                              "\" is not supported; expected obj, ply, serialized, rectangle, "
-                             "cube, disk, cylinder, sphere, shapegroup or instance");
+                             "cube, disk, cylinder, sphere, linearcurve, bsplinecurve, "
+                             "shapegroup or instance");
     }
     if (s.kind == Shape::Kind::Triangles) {
         transform_mesh(s.mesh, to_world);
@@ -211,10 +223,13 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
         }
         s.triangle_area.build(areas);
         s.area = s.triangle_area.total;
+    } else if (s.kind == Shape::Kind::Curve) {
+        s.area = build_curve_area(*s.curves);
     } else {
         s.area = 4.0 * kPi * double(s.radius) * s.radius;
     }
-    s.flip_normals = p.get_bool("flip_normals", false) != mirrored;
+    if (s.kind != Shape::Kind::Curve) // a curve's normal points out of its tube, always
+        s.flip_normals = p.get_bool("flip_normals", false) != mirrored;
     std::vector<ChildObject> bsdfs = p.children("bsdf");
     if (bsdfs.size() > 1) throw SceneError(bsdfs[1].loc, "a shape takes at most one <bsdf>");
     if (!bsdfs.empty()) {
@@ -258,6 +273,10 @@ int Loader::build_group(const XmlNode& node) {
         if (type == "shapegroup" || type == "instance")
             throw SceneError(c.loc, "a <shapegroup> cannot contain a shape of type \"" + type +
                                         "\"" + " (Mitsuba does not nest instancing either)");
+        if (type == "linearcurve" || type == "bsplinecurve")
+            throw SceneError(c.loc, "curves in a <shapegroup> are not modelled yet: place the "
+                                    "<shape type=\"" +
+                                        type + "\"> in the scene itself");
         Properties cp = props(*c.node);
         if (!cp.children("emitter").empty())
             throw SceneError(cp.children("emitter")[0].loc,
@@ -322,6 +341,9 @@ void Loader::build_shape(const XmlNode& node) {
     if (!emitters.empty()) {
         if (emitters[0].node->attr_or("type", "") != "area")
             throw SceneError(emitters[0].loc, "an emitter inside a <shape> must be type=\"area\"");
+        if (scene_.shapes[shape_index].kind == Shape::Kind::Curve)
+            throw SceneError(emitters[0].loc, "curves cannot emit (nor can they in Mitsuba 3, "
+                                              "which samples no points on them)");
         if (scene_.shapes[shape_index].area <= 0.0)
             throw SceneError(emitters[0].loc, "an area emitter needs a shape with nonzero area");
         int e = build_emitter(*emitters[0].node, shape_index);

@@ -1,6 +1,6 @@
-// Mesh files: Wavefront OBJ (through tinyobjloader), PLY (ASCII and binary, read here since
-// Debian packages no C++ PLY library) and Mitsuba's .serialized (through zlib). Every index and
-// count is checked before it is used.
+// Mesh and curve files: Wavefront OBJ (through tinyobjloader), PLY (ASCII and binary, read here
+// since Debian packages no C++ PLY library) and Mitsuba's .serialized (through zlib). Every index
+// and count is checked before it is used.
 #pragma once
 
 #include "render/scene.hpp"
@@ -15,6 +15,11 @@ Mesh load_ply(const std::string& path, const SourceLoc& loc);
 // Mesh `shape_index` of a Mitsuba .serialized file; `face_normals`: the file asks for them.
 Mesh load_serialized(const std::string& path, int shape_index, const SourceLoc& loc,
                      bool* face_normals);
+
+// Mitsuba 3's curve files: one control point "x y z radius" per line, curves separated by empty
+// lines; positions mapped by to_world, radii kept. Errors name the curve file and its line.
+Curves load_curves(const std::string& path, Curves::Basis basis, const glm::mat4& to_world,
+                   const SourceLoc& loc);
 
 // Smooth vertex normals where a file gives none: the unit normals of the triangles around a
 // vertex, weighted by their corners' angles (Thuermer and Wuethrich 1998), as Mitsuba does.

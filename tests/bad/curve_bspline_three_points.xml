@@ -1,0 +1,3 @@
+<scene version="3.0.0">
+<shape type="bsplinecurve"><string name="filename" value="data/curve_three_points.txt"/></shape>
+</scene>

@@ -1,0 +1,3 @@
+<scene version="3.0.0">
+<shape type="linearcurve"><string name="filename" value="data/curve_negative_radius.txt"/></shape>
+</scene>
