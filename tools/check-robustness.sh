@@ -42,10 +42,11 @@ echo "== libFuzzer"
 FUZZ=build-asan/fuzz
 rm -rf "$FUZZ"
 pids=""
-for t in xml obj ply serialized; do
+for t in xml obj ply serialized vol; do
   mkdir -p "$FUZZ/corpus/$t" "$FUZZ/findings"
   xargs -a "build-asan/tests/fuzz/seeds_$t.txt" cp -t "$FUZZ/corpus/$t" 2>/dev/null || true
-  case $t in xml) runs=300000 ;; obj) runs=140000 ;; ply) runs=100000 ;; serialized) runs=60000 ;; esac
+  case $t in xml) runs=300000 ;; obj) runs=140000 ;; ply) runs=100000 ;; serialized) runs=60000 ;;
+    vol) runs=60000 ;; esac
   if [ "$FUZZ_SEED" = random ]; then budget="-max_total_time=${FUZZ_SECONDS:-600}"
   else budget="-seed=$FUZZ_SEED -runs=$runs -max_total_time=${FUZZ_SECONDS:-180}"; fi
   build-asan/tests/fuzz/gilab_fuzz_$t "$FUZZ/corpus/$t" $budget \
@@ -55,7 +56,7 @@ for t in xml obj ply serialized; do
 done
 failed=0
 for p in $pids; do wait "$p" || failed=1; done
-for t in xml obj ply serialized; do
+for t in xml obj ply serialized vol; do
   echo "$t: $(grep -E '^stat::number_of_executed_units' "$FUZZ/$t.log" | awk '{print $2}') executions," \
     "$(ls "$FUZZ/corpus/$t" | wc -l) corpus inputs"
 done

@@ -1,4 +1,4 @@
-# Fuzzing the scene loader and the mesh readers. Each target's seed inputs and the crash inputs
+# Fuzzing the scene loader, the mesh readers and the .vol grid reader. Each target's seed inputs and the crash inputs
 # kept after fixing them (regressions/<target>/) are replayed by every build as a CTest test
 # (gilab_replay_<target>); with -DGILAB_FUZZ=ON and clang, gilab_fuzz_<target> are the
 # libFuzzer binaries that tools/check-robustness.sh runs for a bounded time.
@@ -6,8 +6,9 @@ set(GILAB_FUZZ_SEEDS_xml ${PROJECT_SOURCE_DIR}/scenes/*.xml ${PROJECT_SOURCE_DIR
 set(GILAB_FUZZ_SEEDS_obj ${PROJECT_SOURCE_DIR}/tests/bad/data/*.obj)
 set(GILAB_FUZZ_SEEDS_ply ${PROJECT_SOURCE_DIR}/scenes/meshes/*.ply ${PROJECT_SOURCE_DIR}/tests/bad/data/*.ply)
 set(GILAB_FUZZ_SEEDS_serialized ${PROJECT_SOURCE_DIR}/tests/bad/data/*.serialized)
+set(GILAB_FUZZ_SEEDS_vol ${PROJECT_SOURCE_DIR}/tests/bad/data/*.vol ${PROJECT_SOURCE_DIR}/tests/data/*.vol)
 
-foreach(target xml obj ply serialized)
+foreach(target xml obj ply serialized vol)
   file(GLOB inputs CONFIGURE_DEPENDS ${GILAB_FUZZ_SEEDS_${target}}
        ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target}/*)
   add_executable(gilab_replay_${target} fuzz_${target}.cpp replay_main.cpp)

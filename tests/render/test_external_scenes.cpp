@@ -41,7 +41,6 @@ struct Refusal {
 const Refusal kRefusals[] = {
     {"participating media are outside what gilab renders", "media: the next issue"},
     {"shape type \"ellipsoids", "Mitsuba 3's volumetric primitives: not modelled"},
-    {"shape type \"sdfgrid\"", "SDF grids: not modelled yet"},
     {"polariz", "polarization: refused on purpose"},
 };
 

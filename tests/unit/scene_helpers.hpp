@@ -60,6 +60,12 @@ struct WarningCapture {
     }
 };
 
+// A temporary file's name that no other test uses: ctest runs tests side by side.
+inline std::string test_unique(const std::string& name) {
+    return std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+           name;
+}
+
 inline std::string write_temp(const std::string& name, const std::string& text) {
     std::string path = ::testing::TempDir() + "/" + name;
     std::ofstream(path, std::ios::binary) << text;

@@ -19,7 +19,7 @@ namespace {
 // A scene of one curve shape from the given control points (one curve per block).
 Scene curve_scene(const std::string& type, const std::string& points,
                   const std::string& extra = "") {
-    std::string file = write_temp("curve_" + type + ".txt", points);
+    std::string file = write_temp(test_unique("curve_" + type + ".txt"), points);
     return load_str(scene3("<shape type=\"" + type + "\"><string name=\"filename\" value=\"" +
                            file + "\"/>" + extra + "</shape>"));
 }
@@ -210,7 +210,7 @@ TEST(Curves, BadCurveFilesAndUsesAreLocatedErrors) {
               1u);
     expect_scene_error(scene3("<shape type=\"linearcurve\">\n<string name=\"filename\" value=\"" +
                               ok + "\"/>\n<emitter type=\"area\"/></shape>"),
-                       "curves cannot emit", 4);
+                       "cannot emit", 4);
     expect_scene_error(
         scene3("<shape type=\"shapegroup\" id=\"g\">\n<shape type=\"bsplinecurve\">\n"
                "<string name=\"filename\" value=\"" +

@@ -61,14 +61,7 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* a) {
                                 RTCRayN_tnear(ray, a->N, i), tfar);
         if (t < 0 || !(float(t) < tfar)) continue;
         tfar = float(t);
-        RTCHitN_u(hit, a->N, i) = 0.f;
-        RTCHitN_v(hit, a->N, i) = 0.f;
-        RTCHitN_Ng_x(hit, a->N, i) = 0.f; // fill_local derives the normal from t
-        RTCHitN_Ng_y(hit, a->N, i) = 0.f;
-        RTCHitN_Ng_z(hit, a->N, i) = 1.f;
-        RTCHitN_primID(hit, a->N, i) = a->primID;
-        RTCHitN_geomID(hit, a->N, i) = a->geomID;
-        RTCHitN_instID(hit, a->N, i, 0) = a->context->instID[0];
+        report_user_hit(a, hit, i);
     }
 }
 
@@ -139,6 +132,8 @@ RTCGeometry make_geometry(RTCDevice device, const Shape& s, TriangleRecord* recs
                                    0, sizeof(uint32_t), cv.segments.size());
         rtcSetGeometryIntersectFilterFunction(g, cull_curve_insides);
         rtcSetGeometryOccludedFilterFunction(g, cull_curve_insides);
+    } else if (s.kind == Shape::Kind::SdfGrid) {
+        g = sdf_geometry(device, s);
     } else {
         g = sphere_geometry(device, s);
     }
@@ -305,6 +300,18 @@ void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float
         hit.ns = to_gl(glm::dot(cs.n, n) > 0.f ? cs.n : n);
         hit.u = cs.uv.x;
         hit.v = 1.f - cs.uv.y; // gilab's hit v runs bottom-up, as for the other shapes
+        return;
+    }
+    if (s.kind == Shape::Kind::SdfGrid) { // no texture coordinates, as in Mitsuba
+        const SdfGrid& g = *s.sdf;
+        Vec3 p = to_vec(ray.org) + t * to_vec(ray.dir);
+        Vec3 local = Vec3(g.from_world * glm::vec4(p, 1.f));
+        hit.p = to_gl(p);
+        // the root is found to double precision in the voxel; the rest is float rounding
+        hit.p_error = to_gl(Vec3(2e-4f * g.voxel_extent()) + 1e-6f * glm::abs(p));
+        hit.ng = to_gl(g.geometric_normal(local));
+        hit.ns = to_gl(g.normal(local));
+        hit.u = hit.v = 0.f;
         return;
     }
     if (s.kind == Shape::Kind::Sphere) {

@@ -61,6 +61,22 @@ inline void triangle_shading(const Shape& s, const TriangleRecord& r, float b1, 
     }
 }
 
+// A user geometry's hit for ray i of a packet, once its tfar holds the hit's t: the hit record
+// is rebuilt from t (fill_local), so Embree keeps only which primitive it was.
+inline void report_user_hit(const RTCIntersectFunctionNArguments* a, RTCHitN* hit, unsigned i) {
+    RTCHitN_u(hit, a->N, i) = 0.f;
+    RTCHitN_v(hit, a->N, i) = 0.f;
+    RTCHitN_Ng_x(hit, a->N, i) = 0.f;
+    RTCHitN_Ng_y(hit, a->N, i) = 0.f;
+    RTCHitN_Ng_z(hit, a->N, i) = 1.f;
+    RTCHitN_primID(hit, a->N, i) = a->primID;
+    RTCHitN_geomID(hit, a->N, i) = a->geomID;
+    RTCHitN_instID(hit, a->N, i, 0) = a->context->instID[0];
+}
+
+// An SDF grid's Embree user geometry (accel_sdf.cpp).
+RTCGeometry sdf_geometry(RTCDevice device, const Shape& s);
+
 // Embree's unnormalized geometric normal of a hit (what curves shade with as their geometric
 // normal).
 inline Vec3 embree_ng(const RTCHit& h) { return {h.Ng_x, h.Ng_y, h.Ng_z}; }

@@ -77,7 +77,9 @@ ShadingPoint shading_point(const Scene& sc, const gl_hit& h, const BsdfNode& b, 
     if (sc.has_mesh_attributes) mesh_attributes(s, hit_shape, h, sp);
     if (!b.needs_tangents()) return sp;
     Vec3 dpdu, dpdv;
-    if (s.kind == Shape::Kind::Curve) {
+    if (s.kind == Shape::Kind::SdfGrid) {
+        return sp; // no parameterization, as in Mitsuba: any frame around the normal
+    } else if (s.kind == Shape::Kind::Curve) {
         // The segment's own parameter back from Mitsuba's v, which runs along all segments
         // (to within the segment count times float precision: a small turn of the tangent).
         float v =

@@ -96,6 +96,7 @@ Color delta_intensity(const Emitter& e, Vec3 d) {
 }
 
 gl_point sample_shape_point(const Shape& s, Vec2 u, float u_tri, Vec2* uv_out) {
+    // (an SDF grid has no area: surface_sample never picks one, and it cannot emit)
     if (s.kind == Shape::Kind::Curve) { // never an emitter: only surface_sample's points
         if (uv_out) *uv_out = Vec2(0.f);
         return sample_curve_point(*s.curves, u, u_tri);

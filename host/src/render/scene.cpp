@@ -23,6 +23,10 @@ void Scene::recenter() {
         if (s.curves)
             for (glm::vec4& q : s.curves->control)
                 q -= glm::vec4(c, 0.f);
+        if (s.sdf) {
+            s.sdf->to_world[3] -= glm::vec4(c, 0.f);
+            s.sdf->from_world = glm::inverse(s.sdf->to_world);
+        }
         if (s.kind == Shape::Kind::Instance) {
             s.to_world[3] -= glm::vec4(c, 0.f);
             s.from_world = glm::inverse(s.to_world);
@@ -40,6 +44,17 @@ namespace {
 void own_bounds(Shape& s) {
     if (s.kind == Shape::Kind::Curve) {
         curve_bounds(*s.curves, s.bounds_lo, s.bounds_hi);
+        return;
+    }
+    if (s.kind == Shape::Kind::SdfGrid) {
+        s.bounds_lo = Vec3(kInfinity);
+        s.bounds_hi = Vec3(-kInfinity);
+        for (uint32_t i = 0; i < s.sdf->voxels.size(); ++i) {
+            Vec3 lo, hi;
+            sdf_voxel_bounds(*s.sdf, s.sdf->voxels[i], lo, hi);
+            s.bounds_lo = glm::min(s.bounds_lo, lo);
+            s.bounds_hi = glm::max(s.bounds_hi, hi);
+        }
         return;
     }
     if (s.kind == Shape::Kind::Sphere) {

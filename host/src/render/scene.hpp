@@ -7,6 +7,7 @@
 #include "render/curves.hpp"
 #include "render/distribution.hpp"
 #include "render/envmap.hpp"
+#include "render/sdf_grid.hpp"
 #include "render/texture.hpp"
 #include "scene/properties.hpp"
 
@@ -50,7 +51,7 @@ struct Shape {
     // Instance: one member of a <shapegroup> placed by an <instance>. Its geometry, records and
     // BSDF are the prototype's (Scene::prototypes, in the group's space), shared by every
     // instance: what it owns is its transform.
-    enum class Kind { Triangles, Sphere, Curve, Instance };
+    enum class Kind { Triangles, Sphere, Curve, SdfGrid, Instance };
     Kind kind = Kind::Triangles;
     int prototype = -1;                       // instance: index into Scene::prototypes
     int group = -1, member = -1;              // instance: Scene::groups[group][member]
@@ -62,6 +63,7 @@ struct Shape {
     float radius = 1.f;
     glm::mat3 rotation{1.f};        // sphere: its own frame, to_world's rotation (uv and tangents)
     std::shared_ptr<Curves> curves; // curve: its control points in world space
+    std::shared_ptr<SdfGrid> sdf;   // sdfgrid: its values and to_world
     bool flip_normals = false;
     int bsdf = -1;
     int emitter = -1;

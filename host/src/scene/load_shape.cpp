@@ -3,6 +3,7 @@
 #include "render/geometry.hpp"
 #include "scene/loader_internal.hpp"
 #include "scene/mesh_io.hpp"
+#include "scene/volume_io.hpp"
 
 #include "util/log.hpp"
 
@@ -25,38 +26,44 @@ Mesh make_rectangle() {
     return m;
 }
 
+// Mitsuba 3's cube: six faces of four vertices on the corners (+-1, +-1, +-1), corner c with
+// bit k of c the sign of axis k; each face repeats one uv pattern (Mitsuba's (0, 1), (1, 1),
+// (1, 0), (0, 0), v flipped for gilab) and is split as Mitsuba splits it.
 Mesh make_cube() {
+    static const uint32_t corner[24] = {1, 5, 4, 0, 3, 2, 6, 7, 1, 3, 7, 5,
+                                        5, 7, 6, 4, 4, 6, 2, 0, 3, 1, 0, 2};
+    static const Vec2 uv[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     Mesh m;
-    for (int axis = 0; axis < 3; ++axis)
-        for (int side = -1; side <= 1; side += 2) {
-            Vec3 n(0.f);
-            n[axis] = float(side);
-            Vec3 a(0.f), b(0.f);
-            a[(axis + 1) % 3] = 1.f;
-            b[(axis + 2) % 3] = 1.f;
-            if (side < 0) std::swap(a, b); // keep counter-clockwise seen from outside
-            uint32_t base = uint32_t(m.p.size());
-            Vec3 c = n;
-            m.p.insert(m.p.end(), {c - a - b, c + a - b, c + a + b, c - a + b});
-            m.uv.insert(m.uv.end(), {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
-            m.tris.push_back({base, base + 1, base + 2});
-            m.tris.push_back({base, base + 2, base + 3});
-        }
+    for (uint32_t v = 0; v < 24; ++v) {
+        uint32_t c = corner[v];
+        m.p.push_back({c & 1 ? 1.f : -1.f, c & 2 ? 1.f : -1.f, c & 4 ? 1.f : -1.f});
+        m.uv.push_back(uv[v % 4]);
+    }
+    for (uint32_t v = 0; v < 24; v += 4) {
+        m.tris.push_back({v, v + 1, v + 2});
+        m.tris.push_back({v + 3, v, v + 2});
+    }
     return m;
 }
 
+// Mitsuba's disk: polar texture coordinates, u = r and v = phi / 2 pi (v flipped for gilab).
+// Each fan triangle has its own centre vertex at its middle angle, and the rim's first vertex
+// is repeated at v = 1, so that v runs 0 to 1 around without a seam; interpolated v is then
+// within 1 / 512 of phi / 2 pi, and u within 1e-4 of r.
 Mesh make_disk() {
     constexpr int kSegments = 256; // area error below 1e-4 relative to pi r^2
     Mesh m;
-    m.p.push_back({0, 0, 0});
-    m.uv.push_back({0.5f, 0.5f});
-    for (int i = 0; i < kSegments; ++i) {
-        float phi = 2.f * kPi * float(i) / kSegments;
+    for (int i = 0; i <= kSegments; ++i) {
+        float phi = 2.f * kPi * float(i % kSegments) / kSegments;
         m.p.push_back({std::cos(phi), std::sin(phi), 0});
-        m.uv.push_back({0.5f + 0.5f * std::cos(phi), 0.5f + 0.5f * std::sin(phi)});
+        m.uv.push_back({1.f, 1.f - float(i) / kSegments});
     }
-    for (int i = 0; i < kSegments; ++i)
-        m.tris.push_back({0u, uint32_t(1 + i), uint32_t(1 + (i + 1) % kSegments)});
+    for (int i = 0; i < kSegments; ++i) {
+        uint32_t centre = uint32_t(m.p.size());
+        m.p.push_back({0, 0, 0});
+        m.uv.push_back({0.f, 1.f - (float(i) + 0.5f) / kSegments});
+        m.tris.push_back({centre, uint32_t(i), uint32_t(i + 1)});
+    }
     return m;
 }
 
@@ -94,8 +101,13 @@ Mesh make_cylinder(Vec3 p0, Vec3 p1, float radius, glm::mat4& to_local_world) {
     return m;
 }
 
+// A mirroring map turns the triangles' winding over, as Mitsuba 3 does, so that geometric
+// normals stay on the side the vertex normals (mapped by the inverse transpose) point to.
 void transform_mesh(Mesh& m, const glm::mat4& to_world) {
     glm::mat3 normal_m = glm::inverseTranspose(glm::mat3(to_world));
+    if (glm::determinant(glm::mat3(to_world)) < 0.f)
+        for (glm::uvec3& t : m.tris)
+            std::swap(t.y, t.z);
     for (Vec3& p : m.p)
         p = Vec3(to_world * glm::vec4(p, 1.f));
     for (Vec3& n : m.n) {
@@ -182,6 +194,10 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
             p.loc_of("filename")));
         // Only differentiable rendering samples silhouettes: nothing to do with it here.
         if (type == "bsplinecurve") p.get_float("silhouette_sampling_weight", 1.f);
+    } else if (type == "sdfgrid") {
+        s.kind = Shape::Kind::SdfGrid;
+        s.sdf = sdf_grid(node, p, to_world);
+        s.name = p.get_string("filename", "sdfgrid");
     } else if (type == "sphere") {
         s.kind = Shape::Kind::Sphere;
         Vec3 center = p.get_point("center", Vec3(0.f));
@@ -202,7 +218,7 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
                          "shape type \"" + type +
                              "\" is not supported; expected obj, ply, serialized, rectangle, "
                              "cube, disk, cylinder, sphere, linearcurve, bsplinecurve, "
-                             "shapegroup or instance");
+                             "sdfgrid, shapegroup or instance");
     }
     if (s.kind == Shape::Kind::Triangles) {
         transform_mesh(s.mesh, to_world);
@@ -225,10 +241,13 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
         s.area = s.triangle_area.total;
     } else if (s.kind == Shape::Kind::Curve) {
         s.area = build_curve_area(*s.curves);
+    } else if (s.kind == Shape::Kind::SdfGrid) {
+        s.area = 0.0; // as Mitsuba 3's: no points are drawn on it, and it cannot emit
     } else {
         s.area = 4.0 * kPi * double(s.radius) * s.radius;
     }
-    if (s.kind != Shape::Kind::Curve) // a curve's normal points out of its tube, always
+    // a curve's normal points out of its tube, an SDF's up its gradient, always
+    if (s.kind != Shape::Kind::Curve && s.kind != Shape::Kind::SdfGrid)
         s.flip_normals = p.get_bool("flip_normals", false) != mirrored;
     std::vector<ChildObject> bsdfs = p.children("bsdf");
     if (bsdfs.size() > 1) throw SceneError(bsdfs[1].loc, "a shape takes at most one <bsdf>");
@@ -245,6 +264,39 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
                                      "vertices or faces, or groups NAME_0, NAME_1, NAME_2)");
     }
     return s;
+}
+
+// Mitsuba 3's sdfgrid: a one-channel .vol file of distances at the grid's points, the grid
+// filling [0, 1]^3 of the shape's space (the file's own bounds are not used, as in Mitsuba).
+std::shared_ptr<SdfGrid> Loader::sdf_grid(const XmlNode& node, const Properties& p,
+                                          const glm::mat4& to_world) {
+    if (!p.has("filename"))
+        throw SceneError(node.loc, "<shape type=\"sdfgrid\"> needs a filename (a .vol grid)");
+    std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
+    VolumeFile v = load_volume(file, p.loc_of("filename"));
+    if (v.channels != 1)
+        throw SceneError(p.loc_of("filename"), "grid file '" + file + "' has " +
+                                                   std::to_string(v.channels) +
+                                                   " channels; an sdfgrid reads one");
+    if (v.res.x < 2 || v.res.y < 2 || v.res.z < 2)
+        throw SceneError(p.loc_of("filename"),
+                         "grid file '" + file + "' needs at least 2 points per axis (one voxel)");
+    auto g = std::make_shared<SdfGrid>();
+    g->res = v.res;
+    g->values = std::move(v.values);
+    g->to_world = to_world;
+    g->from_world = glm::inverse(to_world);
+    std::string normals = p.get_string("normals", "smooth");
+    if (normals != "smooth" && normals != "analytic")
+        throw SceneError(p.loc_of("normals"),
+                         "normals \"" + normals + "\" is not one of smooth, analytic");
+    g->smooth_normals = normals == "smooth";
+    find_surface_voxels(*g);
+    if (g->voxels.empty())
+        throw SceneError(p.loc_of("filename"), "grid file '" + file +
+                                                   "' has no voxel the surface crosses (its "
+                                                   "values never change sign)");
+    return g;
 }
 
 // The mesh_attribute names a BSDF's textures read, through <ref>s too.
@@ -341,9 +393,11 @@ void Loader::build_shape(const XmlNode& node) {
     if (!emitters.empty()) {
         if (emitters[0].node->attr_or("type", "") != "area")
             throw SceneError(emitters[0].loc, "an emitter inside a <shape> must be type=\"area\"");
-        if (scene_.shapes[shape_index].kind == Shape::Kind::Curve)
-            throw SceneError(emitters[0].loc, "curves cannot emit (nor can they in Mitsuba 3, "
-                                              "which samples no points on them)");
+        if (scene_.shapes[shape_index].kind == Shape::Kind::Curve ||
+            scene_.shapes[shape_index].kind == Shape::Kind::SdfGrid)
+            throw SceneError(emitters[0].loc, "a " + p.type() +
+                                                  " cannot emit (nor can it in Mitsuba 3, which "
+                                                  "samples no points on it)");
         if (scene_.shapes[shape_index].area <= 0.0)
             throw SceneError(emitters[0].loc, "an area emitter needs a shape with nonzero area");
         int e = build_emitter(*emitters[0].node, shape_index);

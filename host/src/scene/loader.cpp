@@ -129,7 +129,24 @@ void Loader::run() {
     }
     if (opts_.spp) scene_.sampler.sample_count = *opts_.spp;
     if (opts_.seed) scene_.sampler.seed = *opts_.seed;
+    refuse_ism_without_points();
     scene_.finalize();
+}
+
+// Imperfect shadow maps splat points drawn on every surface in proportion to area; an SDF grid
+// has no area to draw from (none in Mitsuba 3 either), so its shadows would silently be missing.
+void Loader::refuse_ism_without_points() const {
+    bool sdf = false;
+    for (const std::vector<Shape>* list : {&scene_.shapes, &scene_.prototypes})
+        for (const Shape& s : *list)
+            sdf = sdf || s.kind == Shape::Kind::SdfGrid;
+    if (!sdf) return;
+    for (const auto& [name, prop] : scene_.integrator.params)
+        if (name == "visibility" && prop.kind == Property::Kind::String && prop.s == "ism")
+            throw SceneError(prop.loc.file.empty() ? scene_.integrator.loc : prop.loc,
+                             "visibility=ism draws its points on the scene's surfaces, and an "
+                             "sdfgrid offers none (it has no area): use visibility=ray or "
+                             "shadowmap with SDF grids");
 }
 
 void Loader::build_integrator(const XmlNode& node) {

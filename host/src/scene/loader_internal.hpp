@@ -21,6 +21,9 @@ class Loader {
     float ior(const Properties& p, const std::string& name, const std::string& def);
     Roughness roughness(const Properties& p, bool allow_anisotropic, bool allow_texture);
     std::unique_ptr<BsdfNode> build_principled(const Properties& p, bool thin);
+    void refuse_ism_without_points() const;
+    std::shared_ptr<SdfGrid> sdf_grid(const XmlNode& node, const Properties& p,
+                                      const glm::mat4& to_world);
     HairParams hair_params(const Properties& p);
     std::shared_ptr<const Texture> build_texture(const ChildObject& obj);
     // A texture read by uv alone (emitters, bump heights): a mesh_attribute is refused.
