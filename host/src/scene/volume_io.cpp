@@ -1,5 +1,6 @@
 #include "scene/volume_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -49,12 +50,16 @@ VolumeFile load_volume(const std::string& path, const SourceLoc& loc) {
     std::memcpy(b, head + 24, sizeof b);
     v.bounds_lo = {b[0], b[1], b[2]};
     v.bounds_hi = {b[3], b[4], b[5]};
+    // the product in double first: four 31-bit sizes overflow 64 bits (a wrapped count once
+    // passed this check)
+    const uint64_t have = (bytes.size() - 48) / 4;
+    const double asked = double(v.res.x) * v.res.y * v.res.z * v.channels;
+    if (asked > double(have))
+        throw fail("truncated: its sizes ask for " +
+                   std::to_string(uint64_t(std::min(asked, 1e19))) + " values, the file has " +
+                   std::to_string(have));
     const uint64_t count =
         uint64_t(v.res.x) * uint64_t(v.res.y) * uint64_t(v.res.z) * uint64_t(v.channels);
-    const uint64_t have = (bytes.size() - 48) / 4;
-    if (count > have)
-        throw fail("truncated: its sizes ask for " + std::to_string(count) +
-                   " values, the file has " + std::to_string(have));
     v.values.resize(size_t(count));
     std::memcpy(v.values.data(), head + 48, size_t(count) * 4);
     for (size_t i = 0; i < v.values.size(); ++i)
