@@ -285,37 +285,33 @@ size_t Accel::memory_bytes() const {
 
 namespace {
 // The hit on shape `s` (never an instance) whose triangle records start at `recs`, in s's space.
-void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float b1, float b2,
-                const gl_ray& ray, float t, Vec3 ng, gl_hit& hit) {
+// The hit on a shape that is not a triangle mesh: out of line, so that the triangles' path,
+// which nearly every hit takes, stays small enough to inline (inlined, these branches made
+// bdpt's hits 2.5 % slower on peer-cbox).
+[[gnu::noinline]] void fill_analytic(const Shape& s, uint32_t prim, float b1, const gl_ray& ray,
+                                     float t, Vec3 ng, gl_hit& hit) {
+    Vec3 p = to_vec(ray.org) + t * to_vec(ray.dir);
+    hit.p = to_gl(p);
     if (s.kind == Shape::Kind::Curve) {
         // The geometric normal is Embree's, of the surface it intersected; the shading normal
         // Mitsuba's (the two differ by a few degrees on thick, strongly bent B-splines).
-        Vec3 p = to_vec(ray.org) + t * to_vec(ray.dir);
         CurveSurface cs = curve_surface(*s.curves, prim, b1, p);
         float len = glm::length(ng);
         Vec3 n = len > 0.f ? ng / len : cs.n;
-        hit.p = to_gl(p);
         hit.p_error = to_gl(cs.err);
         hit.ng = to_gl(n);
         hit.ns = to_gl(glm::dot(cs.n, n) > 0.f ? cs.n : n);
         hit.u = cs.uv.x;
         hit.v = 1.f - cs.uv.y; // gilab's hit v runs bottom-up, as for the other shapes
-        return;
-    }
-    if (s.kind == Shape::Kind::SdfGrid) { // no texture coordinates, as in Mitsuba
+    } else if (s.kind == Shape::Kind::SdfGrid) { // no texture coordinates, as in Mitsuba
         const SdfGrid& g = *s.sdf;
-        Vec3 p = to_vec(ray.org) + t * to_vec(ray.dir);
         Vec3 local = Vec3(g.from_world * glm::vec4(p, 1.f));
-        hit.p = to_gl(p);
         // the root is found to double precision in the voxel; the rest is float rounding
         hit.p_error = to_gl(Vec3(2e-4f * g.voxel_extent()) + 1e-6f * glm::abs(p));
         hit.ng = to_gl(g.geometric_normal(local));
         hit.ns = to_gl(g.normal(local));
         hit.u = hit.v = 0.f;
-        return;
-    }
-    if (s.kind == Shape::Kind::Sphere) {
-        Vec3 p = to_vec(ray.org) + t * to_vec(ray.dir);
+    } else { // a sphere
         gl_point pt = sphere_point(s, p - s.center);
         hit.p = pt.p;
         hit.p_error = pt.p_error;
@@ -323,6 +319,13 @@ void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float
         Vec2 uv = sphere_uv(s, p - s.center);
         hit.u = uv.x;
         hit.v = uv.y;
+    }
+}
+
+void fill_local(const Shape& s, const TriangleRecord* recs, uint32_t prim, float b1, float b2,
+                const gl_ray& ray, float t, Vec3 ng, gl_hit& hit) {
+    if (s.kind != Shape::Kind::Triangles) {
+        fill_analytic(s, prim, b1, ray, t, ng, hit);
         return;
     }
     const TriangleRecord& r = recs[prim];
