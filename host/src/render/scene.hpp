@@ -61,9 +61,7 @@ struct Shape {
     Mesh mesh;
     Vec3 center{0.f};
     float radius = 1.f;
-    glm::mat3 rotation{1.f};        // sphere: its own frame, to_world's rotation (uv and tangents)
-    std::shared_ptr<Curves> curves; // curve: its control points in world space
-    std::shared_ptr<SdfGrid> sdf;   // sdfgrid: its values and to_world
+    glm::mat3 rotation{1.f}; // sphere: its own frame, to_world's rotation (uv and tangents)
     bool flip_normals = false;
     int bsdf = -1;
     int emitter = -1;
@@ -72,6 +70,9 @@ struct Shape {
     Distribution1D triangle_area;                  // for sampling points on an emitting mesh
     std::vector<TriangleRecord> emitter_triangles; // an emitting mesh's records, for sampling
     std::string name;                              // for messages
+    // Last, after what every hit reads: the rare kinds' data.
+    std::shared_ptr<Curves> curves; // curve: its control points in world space
+    std::shared_ptr<SdfGrid> sdf;   // sdfgrid: its values and to_world
 };
 
 struct Emitter {
