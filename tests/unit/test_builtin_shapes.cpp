@@ -58,3 +58,13 @@ TEST(BuiltinShapes, MirroringToWorldKeepsTheGeometricNormalWithTheVertexNormals)
     EXPECT_NEAR(h.ns.z, -1.f, 1e-5f);
     EXPECT_NEAR(h.ng.z, -1.f, 1e-5f);
 }
+
+// Mitsuba 3's shapes all take silhouette_sampling_weight (for differentiable rendering, which
+// gilab does not do: it changes no image).
+TEST(BuiltinShapes, EveryShapeTakesASilhouetteSamplingWeight) {
+    for (const char* type : {"sphere", "rectangle", "cube", "disk", "cylinder"})
+        EXPECT_NO_THROW(load_str(scene3(std::string("<shape type=\"") + type +
+                                        "\"><float name=\"silhouette_sampling_weight\" "
+                                        "value=\"2\"/></shape>")))
+            << type;
+}

@@ -192,8 +192,6 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
         s.curves = std::make_shared<Curves>(load_curves(
             file, type == "linearcurve" ? Curves::Basis::Linear : Curves::Basis::BSpline, to_world,
             p.loc_of("filename")));
-        // Only differentiable rendering samples silhouettes: nothing to do with it here.
-        if (type == "bsplinecurve") p.get_float("silhouette_sampling_weight", 1.f);
     } else if (type == "sdfgrid") {
         s.kind = Shape::Kind::SdfGrid;
         s.sdf = sdf_grid(node, p, to_world);
@@ -220,6 +218,8 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
                              "cube, disk, cylinder, sphere, linearcurve, bsplinecurve, "
                              "sdfgrid, shapegroup or instance");
     }
+    // Every Mitsuba 3 shape takes it; only differentiable rendering samples silhouettes.
+    p.get_float("silhouette_sampling_weight", 1.f);
     if (s.kind == Shape::Kind::Triangles) {
         transform_mesh(s.mesh, to_world);
         for (const Vec3& v : s.mesh.p)
