@@ -77,7 +77,8 @@ std::vector<Case> cases() {
     add("mask over diffuse", make_mask(value(0.4f), kept(make_diffuse(value(0.7f)))));
     add("blend of diffuse and rough conductor",
         make_blend(value(0.3f), kept(make_diffuse(value(0.7f))),
-                   kept(make_conductor(eta, k, value(1.f), rough(T::GGX, 0.3f)))));
+                   kept(make_conductor(eta, k, value(1.f), rough(T::GGX, 0.3f))),
+                   Texture::AsNumber::Luminance));
     add("twosided rough conductor",
         make_twosided(kept(make_conductor(eta, k, value(1.f), rough(T::GGX, 0.3f))),
                       kept(make_conductor(eta, k, value(1.f), rough(T::GGX, 0.3f)))));

@@ -236,7 +236,7 @@ TEST(Upgrade06, BitmapsWithoutScalesLoad) {
                "0.6.0"));
     ASSERT_EQ(s.bsdfs.size(), 2u);
     EXPECT_EQ(s.bsdfs[0]->diffuse_reflectance()->kind, Texture::Kind::Bitmap);
-    EXPECT_EQ(s.bsdfs[0]->diffuse_reflectance()->wrap, Texture::Wrap::Clamp);
+    EXPECT_EQ(s.bsdfs[0]->diffuse_reflectance()->wrap_u, Texture::Wrap::Clamp);
     EXPECT_FALSE(s.bsdfs[1]->diffuse_reflectance()->transformed);
     // a mistake inside such a bitmap is located at its own line
     expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="diffuse">
@@ -246,6 +246,206 @@ TEST(Upgrade06, BitmapsWithoutScalesLoad) {
           <string name="wrapMode" value="sideways"/></texture></bsdf></shape>)",
                               "0.6.0"),
                        "wrap_mode must be", 5);
+}
+
+// A 0.6 bitmap's own parameters (its source: src/textures/bitmap.cpp), on a 4 x 2 RGBA image
+// whose texel (x, y) is (40 + 50 x, 200 - 40 x, 100 + 100 y, 255 - 60 x) / 255.
+namespace {
+const Texture& bitmap06(const std::string& params, const char* version = "0.6.0") {
+    static std::vector<Scene> keep; // the textures live as long as the test
+    keep.push_back(load_str(scene3(
+        R"(<shape type="sphere"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">
+           <string name="filename" value=")" +
+            data_dir() + R"(/rgba_ramp.png"/>)" + params + "</texture></bsdf></shape>",
+        version)));
+    return *keep.back().bsdfs[0]->diffuse_reflectance();
+}
+// A bitmap of checker.png with one more parameter, refused with `what` at `line`.
+void expect_bitmap_error(const std::string& param, const char* version, const std::string& what,
+                         int line) {
+    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="diffuse">
+        <texture type="bitmap" name="reflectance"><string name="filename" value=")" +
+                                  data_dir() + R"(/checker.png"/>
+          )" + param + "</texture></bsdf></shape>",
+                              version),
+                       what, line);
+}
+Vec2 texel_centre(int x, int y) { return {(x + 0.5f) / 4.f, (y + 0.5f) / 2.f}; }
+float srgb(float v8) { // 0.6's and gilab's sRGB decoding of an 8-bit value
+    float v = v8 / 255.f;
+    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+} // namespace
+
+TEST(Upgrade06, BitmapGammaAndChannelAreRead) {
+    const Texture& file = bitmap06("");
+    EXPECT_NEAR(file.eval_uv(texel_centre(1, 0)).x, srgb(90), 1e-5f); // the PNG's sRGB
+    const Texture& linear = bitmap06(R"(<float name="gamma" value="1"/>)");
+    EXPECT_NEAR(linear.eval_uv(texel_centre(1, 0)).x, 90 / 255.f, 1e-5f);
+    const Texture& power = bitmap06(R"(<float name="gamma" value="2.2"/>)");
+    EXPECT_NEAR(power.eval_uv(texel_centre(2, 1)).z, std::pow(200 / 255.f, 2.2f), 1e-5f);
+    const Texture& green = bitmap06(R"(<string name="channel" value="g"/>)");
+    EXPECT_NEAR(green.eval_uv(texel_centre(3, 0)).x, srgb(80), 1e-5f);
+    EXPECT_EQ(green.eval_uv(texel_centre(3, 0)).x, green.eval_uv(texel_centre(3, 0)).z);
+    const Texture& alpha = bitmap06(R"(<string name="channel" value="a"/>)");
+    EXPECT_NEAR(alpha.eval_uv(texel_centre(2, 0)).y, 135 / 255.f, 1e-5f); // alpha is linear
+    expect_bitmap_error(R"(<string name="channel" value="a"/>)", "0.6.0", "has no channel a",
+                        3); // the file lacks it
+    expect_bitmap_error(R"(<float name="gamma" value="-3"/>)", "0.6.0", "gamma must be", 4);
+    // gamma is 0.6's alone: Mitsuba 3 refuses it, and so does gilab in a 3.x file
+    expect_bitmap_error(R"(<float name="gamma" value="1"/>)", "3.0.0", "'gamma' is not used", 4);
+}
+
+TEST(Upgrade06, BitmapWrapModesPerAxisWithZeroAndOne) {
+    const Texture& t = bitmap06(R"(<string name="filterType" value="nearest"/>
+        <string name="wrapModeU" value="zero"/><string name="wrapModeV" value="one"/>
+        <float name="gamma" value="1"/>)");
+    EXPECT_TRUE(t.nearest);
+    EXPECT_EQ(t.wrap_u, Texture::Wrap::Zero);
+    EXPECT_EQ(t.wrap_v, Texture::Wrap::One);
+    EXPECT_NEAR(t.eval_uv({0.9f, 0.2f}).y, 80 / 255.f, 1e-5f); // inside: the texel
+    EXPECT_EQ(t.eval_uv({1.1f, 0.2f}), Color(0.f));            // u outside: zero
+    EXPECT_EQ(t.eval_uv({0.6f, -0.3f}), Color(1.f));           // v outside: one
+    // wrapMode sets both axes, and each axis's own name overrides it
+    const Texture& m = bitmap06(R"(<string name="wrapMode" value="mirror"/>
+        <string name="wrapModeV" value="clamp"/>)");
+    EXPECT_EQ(m.wrap_u, Texture::Wrap::Mirror);
+    EXPECT_EQ(m.wrap_v, Texture::Wrap::Clamp);
+    EXPECT_EQ(m.eval_uv(texel_centre(1, 0) + Vec2(1.f, 0.f)), m.eval_uv(texel_centre(2, 0)));
+    EXPECT_EQ(m.eval_uv(texel_centre(1, 1) + Vec2(0.f, 3.f)), m.eval_uv(texel_centre(1, 1)));
+}
+
+// EWA (0.6's default) and trilinear prefilter the texture over the pixel's footprint; gilab's
+// pixel samples integrate the footprint instead, from bilinear lookups (README, Differences).
+TEST(Upgrade06, BitmapFiltersOf06) {
+    EXPECT_FALSE(bitmap06("").nearest);
+    EXPECT_FALSE(bitmap06(R"(<string name="filterType" value="trilinear"/>)").nearest);
+    EXPECT_FALSE(bitmap06(R"(<string name="filterType" value="ewa"/>
+        <float name="maxAnisotropy" value="8"/><boolean name="cache" value="false"/>)")
+                     .nearest);
+    expect_bitmap_error(R"(<string name="filterType" value="bilinear"/>)", "0.6.0",
+                        "filterType must be ewa, trilinear or nearest", 4);
+    expect_bitmap_error(R"(<float name="maxAnisotropy" value="0"/>)", "0.6.0",
+                        "maxAnisotropy must be positive", 4);
+}
+
+// 0.6 reads a colour roughness or blend weight as the mean of its channels (roughconductor.cpp,
+// blendbsdf.cpp: average()), Mitsuba 3 as its luminance.
+TEST(Upgrade06, ColourRoughnessAndWeightsAreTheirChannelMean) {
+    const char* colour = R"(<texture type="checkerboard" name="%s">
+        <rgb name="color0" value="0.05, 0.3, 0.6"/><rgb name="color1" value="0.05, 0.3, 0.6"/>
+        </texture>)";
+    auto with = [&](const char* name) {
+        char buf[512];
+        std::snprintf(buf, sizeof buf, colour, name);
+        return std::string(buf);
+    };
+    const float mean = (0.05f + 0.3f + 0.6f) / 3.f;
+    const float lum = luminance(Color(0.05f, 0.3f, 0.6f));
+    auto rough = [&](const std::string& alpha, const char* version) {
+        return reflect(load_str(scene3(R"(<shape type="sphere"><bsdf type="roughconductor">)" +
+                                           alpha + "</bsdf></shape>",
+                                       version)));
+    };
+    auto number = [](float a) {
+        return "<float name=\"alpha\" value=\"" + std::to_string(a) + "\"/>";
+    };
+    Color legacy = rough(with("alpha"), "0.6.0"), modern = rough(with("alpha"), "3.0.0");
+    EXPECT_NEAR(legacy.x, rough(number(mean), "0.6.0").x, 1e-4f * legacy.x);
+    EXPECT_NEAR(modern.x, rough(number(lum), "3.0.0").x, 1e-4f * modern.x);
+    EXPECT_GT(std::abs(legacy.x - modern.x), 0.05f * modern.x); // the two readings differ
+    auto blend = [&](const std::string& weight, const char* version) {
+        return reflect(load_str(scene3(R"(<shape type="sphere"><bsdf type="blendbsdf">)" + weight +
+                                           R"(<bsdf type="diffuse"/>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.9"/></bsdf></bsdf></shape>)",
+                                       version)));
+    };
+    auto w = [](float v) { return "<float name=\"weight\" value=\"" + std::to_string(v) + "\"/>"; };
+    EXPECT_NEAR(blend(with("weight"), "0.6.0").x, blend(w(mean), "0.6.0").x, 1e-5f);
+    EXPECT_NEAR(blend(with("weight"), "3.0.0").x, blend(w(lum), "3.0.0").x, 1e-5f);
+    // 0.6's rough plastic takes a texture as its roughness; gilab says it does not model one
+    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="roughplastic">
+        )" + with("alpha") + "</bsdf></shape>",
+                              "0.6.0"),
+                       "a rough plastic whose roughness varies is not modelled yet", 3);
+}
+
+// 0.6's scale texture (a colour or number times a nested texture or a value) and vertexcolors.
+TEST(Upgrade06, ScaleAndVertexColourTextures) {
+    auto diffuse = [](const std::string& tex, const char* version = "0.6.0") {
+        return load_str(scene3(
+            R"(<shape type="sphere"><bsdf type="diffuse">)" + tex + "</bsdf></shape>", version));
+    };
+    Scene a = diffuse(R"(<texture type="scale" name="reflectance">
+        <rgb name="scale" value="0.5, 1, 2"/><texture type="checkerboard">
+        <rgb name="color0" value="0.4"/><rgb name="color1" value="0.1"/></texture></texture>)");
+    const Texture& t = *a.bsdfs[0]->diffuse_reflectance();
+    Color c0 = t.eval_uv({0.25f, 0.25f}), c1 = t.eval_uv({0.75f, 0.25f});
+    EXPECT_NEAR(c0.x, 0.2f, 1e-6f); // 0.4 x 0.5
+    EXPECT_NEAR(c0.z, 0.8f, 1e-6f);
+    EXPECT_NEAR(c1.y, 0.1f, 1e-6f);
+    Scene b = diffuse(R"(<texture type="scale" name="reflectance"><float name="scale" value="0.5"/>
+        <rgb name="value" value="0.2, 0.4, 0.6"/></texture>)");
+    EXPECT_NEAR(b.bsdfs[0]->diffuse_reflectance()->eval_uv({0.f, 0.f}).z, 0.3f, 1e-6f);
+    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="diffuse">
+        <texture type="scale" name="reflectance"><float name="scale" value="2"/></texture>
+        </bsdf></shape>)",
+                              "0.6.0"),
+                       "needs one nested texture or a value", 3);
+    Scene v = diffuse(R"(<texture type="vertexcolors" name="reflectance"/>)");
+    EXPECT_EQ(v.bsdfs[0]->diffuse_reflectance()->kind, Texture::Kind::MeshAttribute);
+    EXPECT_EQ(v.bsdfs[0]->diffuse_reflectance()->attribute, "vertex_color");
+    // both are 0.6's alone
+    expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="diffuse">
+        <texture type="vertexcolors" name="reflectance"/></bsdf></shape>)"),
+                       "texture type \"vertexcolors\" is not supported", 3);
+}
+
+// 0.6 scales a reflectance above 1 down to a maximum of 0.99 (BSDF::ensureEnergyConservation)
+// unless told not to; Mitsuba 3 keeps it.
+TEST(Upgrade06, ReflectancesAboveOneAreScaledAs06Does) {
+    auto reflectance = [](const std::string& params, const char* version) {
+        Scene s = load_str(scene3(R"(<shape type="sphere"><bsdf type="diffuse">
+            <rgb name="reflectance" value="0.6, 1.8, 0.9"/>)" +
+                                      params + "</bsdf></shape>",
+                                  version));
+        return s.bsdfs[0]->diffuse_reflectance()->eval_uv({0.f, 0.f});
+    };
+    Color legacy = reflectance("", "0.6.0");
+    EXPECT_NEAR(legacy.y, 0.99f, 1e-6f);
+    EXPECT_NEAR(legacy.x, 0.6f * 0.99f / 1.8f, 1e-6f);
+    EXPECT_NEAR(
+        reflectance(R"(<boolean name="ensureEnergyConservation" value="false"/>)", "0.6.0").y, 1.8f,
+        1e-6f);
+    EXPECT_NEAR(reflectance("", "3.0.0").y, 1.8f, 1e-6f);
+    // textures too, by their largest texel: a plastic's diffuse reflectance
+    auto plastic = [](const char* c0, const char* c1, const char* version) {
+        std::string name = version[0] == '0' ? "diffuseReflectance" : "diffuse_reflectance";
+        return reflect(load_str(scene3(R"(<shape type="sphere"><bsdf type="plastic">
+            <texture type="checkerboard" name=")" +
+                                           name + R"("><rgb name="color0" value=")" + c0 +
+                                           R"("/><rgb name="color1" value=")" + c1 +
+                                           R"("/></texture></bsdf></shape>)",
+                                       version)));
+    };
+    Color scaled06 = plastic("2", "0.5", "0.6.0"), written = plastic("0.99", "0.2475", "0.6.0");
+    EXPECT_NEAR(scaled06.x, written.x, 1e-6f);
+    EXPECT_GT(plastic("2", "0.5", "3.0.0").x, 1.5f * written.x);
+}
+
+// An RGBA image's colours are read as stored, as both Mitsubas read them; OIIO would have
+// multiplied them by the alpha (texels with alpha 195/255 were 24 % darker).
+TEST(Textures, RgbaColoursAreReadAsStoredNotMultipliedByAlpha) {
+    const Texture& t = bitmap06(R"(<boolean name="raw" value="true"/>
+        <string name="filter_type" value="nearest"/>)",
+                                "3.0.0");
+    for (int x = 0; x < 4; ++x)
+        for (int y = 0; y < 2; ++y) {
+            Color c = t.eval_uv(texel_centre(x, y));
+            EXPECT_NEAR(c.x, (40 + 50 * x) / 255.f, 1e-6f);
+            EXPECT_NEAR(c.y, (200 - 40 * x) / 255.f, 1e-6f);
+            EXPECT_NEAR(c.z, (100 + 100 * y) / 255.f, 1e-6f);
+        }
 }
 
 // 0.6's conductors: copper by default, and eta and k relative to extEta (air by default).

@@ -103,19 +103,36 @@ void start_loading_image_io() {
 
 void wait_for_image_io() { io(); }
 
-Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& loc) {
+Texture load_texture_image(const std::string& path, const TextureDecode& decode,
+                           const SourceLoc& loc) {
     TexturePixels px = io().read_texture(path, loc);
+    // the channel's index: alpha is the last of grey-alpha and RGBA images
+    int channel = decode.channel == 3 && px.channels == 2 ? 1 : decode.channel;
+    if (channel >= px.channels || (decode.channel == 3 && px.channels % 2))
+        throw SceneError(loc, "texture '" + path + "' has " + std::to_string(px.channels) +
+                                  " channels: it has no channel " +
+                                  std::string(1, "rgba"[decode.channel]));
     Texture t;
     t.kind = Texture::Kind::Bitmap;
     t.width = px.width;
     t.height = px.height;
     t.pixels.resize(size_t(t.width) * t.height);
-    bool srgb = px.srgb && !raw;
+    using Curve = TextureDecode::Curve;
+    Curve curve =
+        decode.curve == Curve::FromFile ? (px.srgb ? Curve::Srgb : Curve::Linear) : decode.curve;
+    auto linear = [&](float v) {
+        if (curve == Curve::Srgb) return srgb_to_linear(v);
+        if (curve == Curve::Power) return std::copysign(std::pow(std::abs(v), decode.gamma), v);
+        return v;
+    };
     Color sum(0.f);
     for (size_t i = 0; i < t.pixels.size(); ++i) {
         const float* p = &px.data[i * size_t(px.channels)];
-        Color c = px.channels >= 3 ? Color(p[0], p[1], p[2]) : Color(p[0]);
-        if (srgb) c = Color(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z));
+        Color c = channel >= 0       ? Color(p[channel])
+                  : px.channels >= 3 ? Color(p[0], p[1], p[2])
+                                     : Color(p[0]);
+        // alpha is stored linearly whatever the colour's curve
+        if (decode.channel != 3) c = Color(linear(c.x), linear(c.y), linear(c.z));
         if (!is_finite(c))
             throw SceneError(loc, "texture '" + path + "' contains non-finite values");
         t.pixels[i] = c;

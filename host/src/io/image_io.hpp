@@ -17,8 +17,17 @@ void start_loading_image_io();
 // Waits until the module is loaded (throws its loading error).
 void wait_for_image_io();
 
-// Texture from an image file; 8-bit data is sRGB-decoded unless raw.
-Texture load_texture_image(const std::string& path, bool raw, const SourceLoc& loc);
+// How a texture file's values become linear ones. By default 8-bit data is sRGB-decoded and
+// float data kept; Mitsuba 3's raw keeps every file's values, and 0.6's gamma names the curve
+// (1 linear, -1 sRGB, else value^gamma). 0.6's channel makes a grey texture of one channel.
+struct TextureDecode {
+    enum class Curve { FromFile, Linear, Srgb, Power };
+    Curve curve = Curve::FromFile;
+    float gamma = 1.f; // Power
+    int channel = -1;  // 0..3 (r, g, b, a), -1: all
+};
+Texture load_texture_image(const std::string& path, const TextureDecode& decode,
+                           const SourceLoc& loc);
 
 // Linear EXR of `img` with the options' channels, precision and metadata.
 void write_exr(const std::string& path, const Image& img, const ExrOptions& opts);

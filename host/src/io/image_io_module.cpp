@@ -74,7 +74,11 @@ TexturePixels read_texture(const std::string& path, const SourceLoc& loc) {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec))
         throw SceneError(loc, "texture file '" + path + "' does not exist or is not a file");
-    auto in = OIIO::ImageInput::open(path);
+    // The colours as stored: OIIO would multiply a PNG's or TIFF's by its alpha, and Mitsuba
+    // (0.6 and 3) reads a bitmap's colour without its alpha.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) throw SceneError(loc, "cannot read texture '" + path + "': " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||

@@ -7,7 +7,9 @@
 namespace gilab {
 
 namespace {
+// The texel index that a lookup at i reads, or -1 for a constant outside (zero and one).
 int wrap_index(int i, int n, Texture::Wrap w) {
+    if ((w == Texture::Wrap::Zero || w == Texture::Wrap::One) && (i < 0 || i >= n)) return -1;
     switch (w) {
     case Texture::Wrap::Clamp:
         return std::clamp(i, 0, n - 1);
@@ -28,7 +30,10 @@ Vec2 Texture::transform(Vec2 uv) const {
 }
 
 Color Texture::texel(int x, int y) const {
-    return pixels[size_t(wrap_index(y, height, wrap)) * width + wrap_index(x, width, wrap)];
+    int i = wrap_index(x, width, wrap_u), j = wrap_index(y, height, wrap_v);
+    if (i < 0) return Color(wrap_u == Wrap::One ? 1.f : 0.f);
+    if (j < 0) return Color(wrap_v == Wrap::One ? 1.f : 0.f);
+    return pixels[size_t(j) * width + i];
 }
 
 // The checkerboard's square at uv: color0 where both halves agree. Mitsuba 3 reads a

@@ -37,19 +37,21 @@ struct TexturePoint {
 
 struct Texture {
     enum class Kind { Constant, Bitmap, Checkerboard, MeshAttribute };
-    enum class Wrap { Repeat, Mirror, Clamp };
+    // Lookups outside [0, 1]: Mitsuba 3's three modes, and 0.6's zero and one (a texel outside
+    // the image reads as 0 or 1).
+    enum class Wrap { Repeat, Mirror, Clamp, Zero, One };
     Kind kind = Kind::Constant;
-    Color value{0.f};          // the constant, or the texture's mean
-    int width = 0, height = 0; // bitmaps
-    std::vector<Color> pixels; // row-major, top row first
-    bool nearest = false;      // filter_type="nearest" instead of bilinear
-    Wrap wrap = Wrap::Repeat;
-    std::shared_ptr<const Texture> color0, color1; // checkerboard
+    Color value{0.f};                                  // the constant, or the texture's mean
+    int width = 0, height = 0;                         // bitmaps
+    std::vector<Color> pixels;                         // row-major, top row first
+    bool nearest = false;                              // filter_type="nearest" instead of bilinear
+    Wrap wrap_u = Wrap::Repeat, wrap_v = Wrap::Repeat; // 0.6 sets each axis; Mitsuba 3 both
+    std::shared_ptr<const Texture> color0, color1;     // checkerboard
     glm::mat3 to_uv{1.f};
     bool transformed = false;
     std::string attribute;       // mesh_attribute: its name
     bool face_attribute = false; // mesh_attribute: per face, else interpolated per vertex
-    float scale = 1.f;           // mesh_attribute
+    Color scale{1.f};            // mesh_attribute (0.6's scale texture makes it a colour)
 
     // At a shading point: every kind. (The uv-only forms below serve emitters, which hold no
     // mesh_attribute: the loader refuses one there.)
@@ -72,6 +74,14 @@ struct Texture {
     Color eval_top_down(float u, float v) const { return eval_uv({u, v}); }
     // The texture read as a number (roughness, opacity, weights, heights): the luminance.
     float eval_1(Vec2 uv) const;
+    // 0.6 reads roughness, blend weights and Phong exponents as the mean of the channels (its
+    // bump maps and masks as the luminance, as Mitsuba 3 reads every number).
+    enum class AsNumber { Luminance, ChannelMean };
+    float eval_1(const TexturePoint& tp, AsNumber how) const {
+        if (how == AsNumber::Luminance) return eval_1(tp);
+        Color c = eval(tp);
+        return (c.x + c.y + c.z) / 3.f;
+    }
     // Gradient of eval_1 with respect to Mitsuba's uv (bump mapping); zero for constants.
     Vec2 grad_1(Vec2 uv) const;
     bool is_constant() const { return kind == Kind::Constant; }

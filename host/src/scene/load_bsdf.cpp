@@ -36,9 +36,16 @@ void write_signature(const XmlNode& n, std::string& out) {
 } // namespace
 
 float Loader::number(const Properties& p, const std::string& name, float def) {
-    if (auto child = p.child_named(name))
+    if (auto child = p.child_named(name)) {
+        // 0.6's rough plastic takes a roughness texture: its coat tables would then vary with
+        // alpha, which gilab does not model yet
+        bool rough06 = p.legacy() && p.type() == "roughplastic" && name == "alpha";
         throw SceneError(child->loc,
-                         "'" + name + "' must be a number here, not a <" + child->node->tag + ">");
+                         "'" + name + "' must be a number here, not a <" + child->node->tag + ">" +
+                             (rough06 ? " (Mitsuba 0.6 takes a texture; a rough plastic whose "
+                                        "roughness varies is not modelled yet)"
+                                      : ""));
+    }
     return p.get_float(name, def);
 }
 
@@ -67,6 +74,7 @@ float Loader::ior(const Properties& p, const std::string& name, const std::strin
 Roughness Loader::roughness(const Properties& p, bool allow_anisotropic, bool allow_texture) {
     Roughness r;
     r.rough = true;
+    r.as_number = as_number(p);
     std::string dist = p.get_string("distribution", "beckmann");
     if (dist == "beckmann")
         r.type = Microfacet::Type::Beckmann;
@@ -223,9 +231,22 @@ int Loader::build_bsdf(const ChildObject& obj) {
     auto optional_texture = [&](const std::string& name) -> TexturePtr {
         return p.has(name) || p.child_named(name) ? texture(name, 1.f) : nullptr;
     };
+    // 0.6 scales a reflectance, transmittance or opacity whose maximum exceeds 1 down to 0.99
+    // (BSDF::ensureEnergyConservation, on unless ensureEnergyConservation is false); Mitsuba 3
+    // keeps it as written.
+    bool conserve = p.legacy() && p.get_bool("ensure_energy_conservation", true);
+    auto conserving = [&](const std::string& name, TexturePtr t) -> TexturePtr {
+        float max = t ? texture_max(*t) : 0.f;
+        if (!conserve || !(max > 1.f)) return t;
+        float s = 0.99f / max;
+        warn(obj.node->loc.str() + ": '" + name + "' has a largest value of " +
+             std::to_string(max) + "; as Mitsuba 0.6 does, it is scaled by " + std::to_string(s) +
+             " (ensureEnergyConservation=false keeps it)");
+        return scaled(*t, Color(s));
+    };
     std::unique_ptr<BsdfNode> b;
     if (type == "diffuse") {
-        b = make_diffuse(texture("reflectance", 0.5f));
+        b = make_diffuse(conserving("reflectance", texture("reflectance", 0.5f)));
     } else if (type == "twosided") {
         auto k = nested(1, 2);
         b = make_twosided(k[0], k.size() > 1 ? k[1] : k[0]);
@@ -255,31 +276,35 @@ int Loader::build_bsdf(const ChildObject& obj) {
             k = Texture::constant(k->value / ext);
         }
         Roughness r = type == "roughconductor" ? roughness(p, true, true) : Roughness{};
-        b = make_conductor(eta, k, texture("specular_reflectance", 1.f), r);
+        b = make_conductor(
+            eta, k, conserving("specular_reflectance", texture("specular_reflectance", 1.f)), r);
     } else if (type == "dielectric" || type == "thindielectric" || type == "roughdielectric") {
         float eta = ior(p, "int_ior", "bk7") / ior(p, "ext_ior", "air");
         Roughness r = type == "roughdielectric" ? roughness(p, true, true) : Roughness{};
         if (eta == 1.f && r.rough)
             throw SceneError(obj.node->loc, "roughdielectric needs int_ior different from ext_ior");
-        b = make_dielectric(eta, texture("specular_reflectance", 1.f),
-                            texture("specular_transmittance", 1.f), r, type == "thindielectric");
+        b = make_dielectric(
+            eta, conserving("specular_reflectance", texture("specular_reflectance", 1.f)),
+            conserving("specular_transmittance", texture("specular_transmittance", 1.f)), r,
+            type == "thindielectric");
     } else if (type == "plastic" || type == "roughplastic") {
         float eta = ior(p, "int_ior", "polypropylene") / ior(p, "ext_ior", "air");
         if (eta == 1.f)
             throw SceneError(obj.node->loc, type + " needs int_ior different from ext_ior");
         Roughness r = type == "roughplastic" ? roughness(p, false, false) : Roughness{};
-        b = make_plastic(eta, texture("diffuse_reflectance", 0.5f),
-                         optional_texture("specular_reflectance"), p.get_bool("nonlinear", false),
-                         r);
+        b = make_plastic(
+            eta, conserving("diffuse_reflectance", texture("diffuse_reflectance", 0.5f)),
+            conserving("specular_reflectance", optional_texture("specular_reflectance")),
+            p.get_bool("nonlinear", false), r);
     } else if (type == "principled" || type == "principledthin") {
         b = build_principled(p, type == "principledthin");
     } else if (type == "hair") {
         b = make_hair(hair_params(p));
     } else if (type == "mask") {
-        b = make_mask(texture("opacity", 0.5f), nested(1, 1)[0]);
+        b = make_mask(conserving("opacity", texture("opacity", 0.5f)), nested(1, 1)[0]);
     } else if (type == "blendbsdf") {
         auto k = nested(2, 2);
-        b = make_blend(texture("weight", 0.5f), k[0], k[1]);
+        b = make_blend(texture("weight", 0.5f), k[0], k[1], as_number(p));
     } else if (type == "null") {
         b = make_null();
     } else if (type == "normalmap") {

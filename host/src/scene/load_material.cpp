@@ -9,6 +9,40 @@
 
 namespace gilab {
 
+// A copy of t with every value times s (0.6's scale texture), baked into its texels.
+std::shared_ptr<const Texture> scaled(const Texture& t, Color s) {
+    auto c = std::make_shared<Texture>(t);
+    c->value *= s;
+    for (Color& px : c->pixels)
+        px *= s;
+    if (c->kind == Texture::Kind::MeshAttribute) c->scale *= s;
+    if (c->kind == Texture::Kind::Checkerboard) {
+        c->color0 = scaled(*c->color0, s);
+        c->color1 = scaled(*c->color1, s);
+    }
+    return c;
+}
+
+// The largest channel value the texture takes (0.6's getMaximum().max()); a mesh attribute's
+// colours are taken to be at most its scale.
+float texture_max(const Texture& t) {
+    auto max3 = [](Color c) { return std::max({c.x, c.y, c.z}); };
+    switch (t.kind) {
+    case Texture::Kind::Bitmap: {
+        float m = 0.f;
+        for (const Color& px : t.pixels)
+            m = std::max(m, max3(px));
+        return m;
+    }
+    case Texture::Kind::Checkerboard:
+        return std::max(texture_max(*t.color0), texture_max(*t.color1));
+    case Texture::Kind::MeshAttribute:
+        return max3(t.scale);
+    default:
+        return max3(t.value);
+    }
+}
+
 std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
     auto it = texture_memo_.find(obj.node);
     if (it != texture_memo_.end()) return it->second;
@@ -20,20 +54,30 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
         if (!p.has("filename"))
             throw SceneError(obj.node->loc, "<texture type=\"bitmap\"> needs a filename");
         std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
-        *tex = load_texture_image(file, p.get_bool("raw", false), p.loc_of("filename"));
-        std::string filter = p.get_string("filter_type", "bilinear");
+        TextureDecode decode;
+        if (p.get_bool("raw", false)) decode.curve = TextureDecode::Curve::Linear;
+        std::string filter = p.get_string("filter_type", p.legacy() ? "ewa" : "bilinear");
+        if (p.legacy()) legacy_bitmap(p, filter, decode);
+        *tex = load_texture_image(file, decode, p.loc_of("filename"));
         if (filter != "bilinear" && filter != "nearest")
             throw SceneError(p.loc_of("filter_type"), "filter_type must be bilinear or nearest");
         tex->nearest = filter == "nearest";
-        std::string wrap = p.get_string("wrap_mode", "repeat");
-        if (wrap == "repeat")
-            tex->wrap = Texture::Wrap::Repeat;
-        else if (wrap == "mirror")
-            tex->wrap = Texture::Wrap::Mirror;
-        else if (wrap == "clamp")
-            tex->wrap = Texture::Wrap::Clamp;
-        else
-            throw SceneError(p.loc_of("wrap_mode"), "wrap_mode must be repeat, mirror or clamp");
+        auto wrap_mode = [&](const std::string& name, const std::string& def) {
+            std::string wrap = p.get_string(name, def);
+            if (wrap == "repeat") return Texture::Wrap::Repeat;
+            if (wrap == "mirror") return Texture::Wrap::Mirror;
+            if (wrap == "clamp") return Texture::Wrap::Clamp;
+            if (p.legacy() && wrap == "zero") return Texture::Wrap::Zero;
+            if (p.legacy() && wrap == "one") return Texture::Wrap::One;
+            throw SceneError(p.loc_of(name), name + " must be repeat, mirror or clamp" +
+                                                 (p.legacy() ? ", zero or one" : ""));
+        };
+        std::string both = p.get_string("wrap_mode", "repeat");
+        tex->wrap_u = tex->wrap_v = wrap_mode("wrap_mode", "repeat");
+        if (p.legacy()) { // 0.6's wrapModeU and wrapModeV, wrapMode their default
+            tex->wrap_u = wrap_mode("wrap_mode_u", both);
+            tex->wrap_v = wrap_mode("wrap_mode_v", both);
+        }
         p.get_string("format", "variant"); // storage precision: gilab keeps 32-bit floats
     } else if (p.type() == "checkerboard") {
         tex->kind = Texture::Kind::Checkerboard;
@@ -52,17 +96,35 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
                                  "(vertex_color, face_color, or a PLY property group NAME_0..)");
         tex->attribute = name;
         tex->face_attribute = face;
-        tex->scale = p.get_float("scale", 1.f);
-        tex->value =
-            Color(0.5f * tex->scale);       // a stand-in mean; only light power estimates read it
+        tex->scale = Color(p.get_float("scale", 1.f));
+        tex->value = 0.5f * tex->scale; // a stand-in mean; only light power estimates read it
+    } else if (p.legacy() && p.type() == "vertexcolors") { // 0.6's name for the mesh's colours
+        tex->kind = Texture::Kind::MeshAttribute;
+        tex->attribute = "vertex_color";
+        tex->value = Color(0.5f);
+    } else if (p.legacy() && p.type() == "scale") {
+        // 0.6's scale: a nested texture (or `value`) times a colour or a number
+        std::vector<ChildObject> nested = p.children("texture");
+        if (nested.size() + p.has("value") != 1)
+            throw SceneError(obj.node->loc,
+                             "<texture type=\"scale\"> needs one nested texture or a value");
+        std::shared_ptr<const Texture> inner =
+            nested.empty() ? Texture::constant(p.get_color("value", {})) : build_texture(nested[0]);
+        Color s = p.get_color("scale", Color(1.f));
+        if (!(std::min({s.x, s.y, s.z}) > 0.f))
+            throw SceneError(p.loc_of("scale"), "scale must be positive (as in Mitsuba 0.6)");
+        finish(p);
+        return texture_memo_[obj.node] = scaled(*inner, s);
     } else if (p.type() == "rawconstant") { // Mitsuba's constant without colour conversion
         tex->value = p.has("value") && p.find("value")->kind == Property::Kind::Vector
                          ? p.get_vector("value", Vec3(0.f))
                          : p.get_color("value", Color(1.f));
     } else {
-        throw SceneError(obj.node->loc, "texture type \"" + p.type() +
-                                            "\" is not supported; gilab has bitmap, "
-                                            "checkerboard, mesh_attribute and rawconstant");
+        throw SceneError(obj.node->loc,
+                         "texture type \"" + p.type() +
+                             "\" is not supported; gilab has bitmap, "
+                             "checkerboard, mesh_attribute and rawconstant" +
+                             (p.legacy() ? " (and 0.6's scale and vertexcolors)" : ""));
     }
     if (p.has("to_uv")) {
         if (tex->is_constant() || tex->kind == Texture::Kind::MeshAttribute)
@@ -75,6 +137,43 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
     finish(p);
     texture_memo_[obj.node] = tex;
     return tex;
+}
+
+// A 0.6 bitmap's own parameters. Its filters become gilab's lookups: EWA and trilinear
+// filtering prefilter the texture over a pixel's footprint, which gilab's pixel samples
+// integrate instead (bilinear lookups, as Mitsuba 3 has them; README, "Differences").
+void Loader::legacy_bitmap(const Properties& p, std::string& filter, TextureDecode& decode) {
+    if (filter == "ewa" || filter == "trilinear")
+        filter = "bilinear";
+    else if (filter != "nearest")
+        throw SceneError(p.loc_of("filter_type"),
+                         "filterType must be ewa, trilinear or nearest (Mitsuba 0.6)");
+    if (!(p.get_float("max_anisotropy", 20.f) > 0.f))
+        throw SceneError(p.loc_of("max_anisotropy"), "maxAnisotropy must be positive");
+    p.get_bool("cache", false); // 0.6's MIP map cache file: gilab makes no MIP map
+    if (p.has("gamma")) {
+        float g = p.get_float("gamma", 0.f);
+        if (g == 1.f)
+            decode.curve = TextureDecode::Curve::Linear;
+        else if (g == -1.f)
+            decode.curve = TextureDecode::Curve::Srgb;
+        else if (g > 0.f && std::isfinite(g)) {
+            decode.curve = TextureDecode::Curve::Power;
+            decode.gamma = g;
+        } else if (g != 0.f) // 0 is 0.6's "from the file"
+            throw SceneError(p.loc_of("gamma"),
+                             "gamma must be positive, -1 (sRGB) or 0 (the file's own)");
+    }
+    if (p.has("channel")) {
+        std::string c = p.get_string("channel", "");
+        static const char* names[] = {"r", "g", "b", "a", "x", "y", "z"};
+        int index = -1;
+        for (int i = 0; i < 7; ++i)
+            if (c == names[i]) index = i < 4 ? i : i - 4;
+        if (index < 0)
+            throw SceneError(p.loc_of("channel"), "channel must be r, g, b, a, x, y or z");
+        decode.channel = index;
+    }
 }
 
 std::shared_ptr<const Texture> Loader::uv_texture(const ChildObject& obj, const char* what) {
@@ -175,7 +274,7 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
         e.kind = Emitter::Kind::Envmap;
         if (!p.has("filename")) throw SceneError(node.loc, "envmap needs a filename");
         std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
-        Texture image = load_texture_image(file, false, p.loc_of("filename"));
+        Texture image = load_texture_image(file, {}, p.loc_of("filename"));
         float scale = p.get_float("scale", 1.f);
         if (!(scale >= 0.f)) throw SceneError(p.loc_of("scale"), "envmap scale must be >= 0");
         p.get_bool("mis_compensation", false);

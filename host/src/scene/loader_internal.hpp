@@ -9,6 +9,13 @@
 
 namespace gilab {
 
+struct TextureDecode;
+
+// A copy of t with every value times s, baked into its texels (0.6's scale texture).
+std::shared_ptr<const Texture> scaled(const Texture& t, Color s);
+// The largest channel value the texture takes.
+float texture_max(const Texture& t);
+
 class Loader {
   public:
     Loader(const XmlScene& xml, const LoadOptions& opts, Scene& scene);
@@ -20,12 +27,18 @@ class Loader {
     float number(const Properties& p, const std::string& name, float def);
     float ior(const Properties& p, const std::string& name, const std::string& def);
     Roughness roughness(const Properties& p, bool allow_anisotropic, bool allow_texture);
+    // How the element's textures are read as numbers: 0.6's channel mean in 0.x files.
+    static Texture::AsNumber as_number(const Properties& p) {
+        return p.legacy() ? Texture::AsNumber::ChannelMean : Texture::AsNumber::Luminance;
+    }
     std::unique_ptr<BsdfNode> build_principled(const Properties& p, bool thin);
     void refuse_ism_without_points() const;
     std::shared_ptr<SdfGrid> sdf_grid(const XmlNode& node, const Properties& p,
                                       const glm::mat4& to_world);
     HairParams hair_params(const Properties& p);
     std::shared_ptr<const Texture> build_texture(const ChildObject& obj);
+    // A 0.6 bitmap's filterType, maxAnisotropy, cache, gamma and channel.
+    void legacy_bitmap(const Properties& p, std::string& filter, TextureDecode& decode);
     // A texture read by uv alone (emitters, bump heights): a mesh_attribute is refused.
     std::shared_ptr<const Texture> uv_texture(const ChildObject& obj, const char* what);
     std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name,

@@ -13,9 +13,11 @@ struct Roughness {
     bool rough = false;
     Microfacet::Type type = Microfacet::Type::Beckmann;
     TexturePtr alpha_u, alpha_v; // equal for isotropic surfaces
+    Texture::AsNumber as_number = Texture::AsNumber::Luminance;
     bool anisotropic() const { return alpha_u != alpha_v; }
     Microfacet at(const ShadingPoint& sp) const {
-        return {type, std::max(1e-4f, alpha_u->eval_1(sp)), std::max(1e-4f, alpha_v->eval_1(sp))};
+        return {type, std::max(1e-4f, alpha_u->eval_1(sp, as_number)),
+                std::max(1e-4f, alpha_v->eval_1(sp, as_number))};
     }
 };
 
@@ -53,7 +55,7 @@ std::unique_ptr<BsdfNode> make_hair(const HairParams& p);
 std::unique_ptr<BsdfNode> make_twosided(const BsdfNode* front, const BsdfNode* back);
 std::unique_ptr<BsdfNode> make_mask(TexturePtr opacity, const BsdfNode* nested);
 std::unique_ptr<BsdfNode> make_blend(TexturePtr weight, const BsdfNode* first,
-                                     const BsdfNode* second);
+                                     const BsdfNode* second, Texture::AsNumber as_number);
 std::unique_ptr<BsdfNode> make_null();
 std::unique_ptr<BsdfNode> make_normalmap(TexturePtr normals, const BsdfNode* nested);
 std::unique_ptr<BsdfNode> make_bumpmap(TexturePtr height, float scale, const BsdfNode* nested);

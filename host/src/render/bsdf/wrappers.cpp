@@ -62,8 +62,8 @@ class Null final : public BsdfNode {
 // (f and pdf of both), so that path tracing's MIS sees the density it samples with.
 class Blend final : public BsdfNode {
   public:
-    Blend(TexturePtr weight, const BsdfNode* a, const BsdfNode* b)
-        : w_(std::move(weight)), a_(a), b_(b) {}
+    Blend(TexturePtr weight, const BsdfNode* a, const BsdfNode* b, Texture::AsNumber as_number)
+        : w_(std::move(weight)), as_number_(as_number), a_(a), b_(b) {}
     uint32_t flags() const override { return a_->flags() | b_->flags(); }
     bool needs_tangents() const override { return a_->needs_tangents() || b_->needs_tangents(); }
     Color eval(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {
@@ -103,8 +103,11 @@ class Blend final : public BsdfNode {
     }
 
   private:
-    float weight(const ShadingPoint& sp) const { return std::clamp(w_->eval_1(sp), 0.f, 1.f); }
+    float weight(const ShadingPoint& sp) const {
+        return std::clamp(w_->eval_1(sp, as_number_), 0.f, 1.f);
+    }
     TexturePtr w_;
+    Texture::AsNumber as_number_;
     const BsdfNode *a_, *b_;
 };
 
@@ -235,11 +238,12 @@ std::unique_ptr<BsdfNode> make_twosided(const BsdfNode* front, const BsdfNode* b
 std::unique_ptr<BsdfNode> make_null() { return std::make_unique<Null>(); }
 std::unique_ptr<BsdfNode> make_mask(TexturePtr opacity, const BsdfNode* nested) {
     static const Null kNull;
-    return std::make_unique<Blend>(std::move(opacity), &kNull, nested);
+    return std::make_unique<Blend>(std::move(opacity), &kNull, nested,
+                                   Texture::AsNumber::Luminance);
 }
 std::unique_ptr<BsdfNode> make_blend(TexturePtr weight, const BsdfNode* first,
-                                     const BsdfNode* second) {
-    return std::make_unique<Blend>(std::move(weight), first, second);
+                                     const BsdfNode* second, Texture::AsNumber as_number) {
+    return std::make_unique<Blend>(std::move(weight), first, second, as_number);
 }
 std::unique_ptr<BsdfNode> make_normalmap(TexturePtr normals, const BsdfNode* nested) {
     return std::make_unique<NormalMap>(std::move(normals), nested);
