@@ -4,8 +4,8 @@
 # Usage: bench/peer-mitsuba06.sh [BUILD_DIR]      (default: build)
 # Environment: ROUNDS (default 3), SPP (default 64), THREADS (default: all cores), ONLY (a
 #   regular expression: only the cases whose name matches, and no thread scaling),
-#   MITSUBA_DIST (default $HOME/peers/src/mitsuba/dist, where
-#   ../shared/peers/build-mitsuba06.sh puts it), SHARED (default ../shared beside the checkout).
+#   MITSUBA_DIST (default $HOME/peers/src/mitsuba/dist, where Mitsuba 0.6 built by hand from
+#   its fetched source is looked for; ../shared/peers/README.md), SHARED (default ../shared beside the checkout).
 #
 # Each round renders every scene with Mitsuba, then with gilab, both as a user runs them (wall
 # time of the whole command: start-up, scene load, render, writing the EXR). The images are
@@ -24,8 +24,8 @@ MTS=${MITSUBA_DIST:-$HOME/peers/src/mitsuba/dist}
 GILAB=$BUILD/gilab
 
 if [ ! -x "$MTS/mitsuba" ]; then
-    echo "peer-mitsuba06: Mitsuba 0.6 not found at $MTS (build it with" \
-        "../shared/peers/build-mitsuba06.sh, or set MITSUBA_DIST); skipped"
+    echo "peer-mitsuba06: Mitsuba 0.6 not found at $MTS (build it by hand from its fetched" \
+        "source, or set MITSUBA_DIST); skipped"
     exit 0
 fi
 CBOX=$SHARED/scenes/peer-cbox/cbox.xml

@@ -126,3 +126,12 @@ if(TARGET gilab_python)
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GILAB_BINARY=$<TARGET_FILE:gilab>;GILAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endif()
 endif()
+
+# gilab against Mitsuba 0.6, side by side on 0.6 scenes of this project's (tests/mitsuba06),
+# where Mitsuba 0.6 has been built by hand at $MITSUBA_DIST; skipped otherwise.
+if(TARGET gilab_python)
+  add_test(NAME mitsuba06_side_by_side
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mitsuba06/compare.py
+                   $<TARGET_FILE:gilab>)
+  set_tests_properties(mitsuba06_side_by_side PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""gilab against Mitsuba 0.6 on the scenes of make_scenes.py: each scene rendered by both, side
+by side in one run (tests/mitsuba06/README.md).
+
+    compare.py GILAB_BINARY [--spp N] [--keep DIR]
+
+Mitsuba 0.6 is looked for at $MITSUBA_DIST (default ~/peers/src/mitsuba/dist), built by hand
+from its fetched source; without it the comparison is skipped (exit code 77). The gilab Python
+module is found beside the binary (BUILD/python).
+
+For each scene: gilab at N spp with two seeds, Mitsuba at 4N spp. It passes when every
+channel's mean is within 1 % of Mitsuba's, and gilab's relMSE against Mitsuba is at the noise:
+at most 1.5x what two gilab renders say gilab's own noise is (Mitsuba's image, at four times
+the samples, adds a quarter of its own noise per sample). A texture placed elsewhere, a
+normal smoothed across another edge or a different Fresnel term each fail one or the other."""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCENES = ["uv-formats", "bitmap-params", "minified", "conductor-exteta", "numbers",
+          "smooth-angle"]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("gilab")
+    ap.add_argument("--spp", type=int, default=64)
+    ap.add_argument("--keep", help="write the scenes and images here and keep them")
+    args = ap.parse_args()
+    mts = os.environ.get("MITSUBA_DIST",
+                         os.path.expanduser("~/peers/src/mitsuba/dist"))
+    if not os.access(os.path.join(mts, "mitsuba"), os.X_OK):
+        print("mitsuba06 comparison: Mitsuba 0.6 not found at %s (build it by hand from its "
+              "fetched source, or set MITSUBA_DIST); skipped" % mts)
+        return 77
+    gilab = os.path.abspath(args.gilab)
+    sys.path.insert(0, os.path.join(os.path.dirname(gilab), "python"))
+    try:
+        import numpy as np
+        import gilab as gl
+        import make_scenes
+    except ImportError as e:
+        print("mitsuba06 comparison: %s (needs the gilab Python module, NumPy and Pillow); "
+              "skipped" % e)
+        return 77
+
+    out = args.keep or tempfile.mkdtemp(prefix="gilab-mitsuba06-")
+    make_scenes.main(out)
+    env = dict(os.environ, LD_LIBRARY_PATH=mts)
+
+    def run(cmd):
+        r = subprocess.run(cmd, cwd=out, env=env, capture_output=True, text=True)
+        return r.returncode, r.stdout + r.stderr
+
+    def image(name):
+        return np.asarray(gl.read_image(os.path.join(out, name)))[..., :3].astype(np.float64)
+
+    def relmse(a, b):
+        return float(((a - b) ** 2 / (b ** 2 + 1e-2)).mean())
+
+    failed = []
+    print("%-18s %-26s %-11s %-11s %s" % ("scene", "mean gilab / Mitsuba (rgb)",
+                                          "relMSE", "gilab noise", "ratio"))
+    for s in SCENES:
+        m = "m-%s.exr" % s
+        for f in (m, "g1-%s.exr" % s, "g2-%s.exr" % s):
+            if os.path.exists(os.path.join(out, f)):
+                os.remove(os.path.join(out, f))
+        rc, log = run([os.path.join(mts, "mitsuba"), "-q", "-D", "spp=%d" % (4 * args.spp),
+                       "-o", m, s + ".xml"])
+        # Mitsuba 0.6 exits 0 when a render fails: its image says whether it rendered
+        if not os.path.exists(os.path.join(out, m)):
+            print("%s: Mitsuba 0.6 rendered nothing:\n%s" % (s, log))
+            failed.append(s)
+            continue
+        bad = False
+        for seed in (1, 2):
+            rc, log = run([gilab, "render", s + ".xml", "-D", "spp=%d" % args.spp, "--seed",
+                           str(seed), "-q", "--no-png", "-o", "g%d-%s.exr" % (seed, s)])
+            if rc != 0:
+                print("%s: gilab failed:\n%s" % (s, log))
+                bad = True
+        if bad:
+            failed.append(s)
+            continue
+        mi, g1, g2 = image(m), image("g1-%s.exr" % s), image("g2-%s.exr" % s)
+        ratio = g1.reshape(-1, 3).mean(0) / mi.reshape(-1, 3).mean(0)
+        err = relmse(g1, mi)
+        noise = 0.5 * (relmse(g1, g2) + relmse(g2, g1)) / 2  # one render's, from two
+        ok = bool(np.all(np.abs(ratio - 1) < 0.01)) and err <= 1.5 * noise
+        print("%-18s %-26s %-11.3e %-11.3e %.2f %s" % (
+            s, " ".join("%.4f" % r for r in ratio), err, noise, err / noise,
+            "" if ok else "FAILED"))
+        if not ok:
+            failed.append(s)
+    if args.keep:
+        print("scenes and images kept in", out)
+    if failed:
+        print("mitsuba06 comparison: differs from Mitsuba 0.6 on", ", ".join(failed))
+        return 1
+    print("mitsuba06 comparison: all %d scenes agree with Mitsuba 0.6" % len(SCENES))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
