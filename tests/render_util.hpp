@@ -60,8 +60,7 @@ inline std::vector<std::string> scene_files_under(const std::string& dir) {
 
 // Renders a scene file at 1 spp with its own integrator, expecting no non-finite sample: the
 // error message when it is refused, nothing when it renders.
-inline std::optional<std::string> refusal_of(const std::string& file) {
-    LoadOptions lo;
+inline std::optional<std::string> refusal_of(const std::string& file, LoadOptions lo = {}) {
     lo.spp = 1;
     try {
         RenderResult r = render_file(file, lo);

@@ -24,6 +24,48 @@ SCENES = ["uv-formats", "bitmap-params", "minified", "conductor-exteta", "number
           "smooth-angle"]
 
 
+def corpus_dir():
+    return os.environ.get("GILAB_EXTERNAL_SCENES",
+                          os.path.expanduser("~/.cache/gilab/external-scenes"))
+
+
+def kitchen(out):
+    """Bitterli's kitchen as practical-path-guiding ships it (a 0.5 file: OBJ meshes, JPEG and
+    PNG textures, trilinear filtering, bump maps, a mask), where tools/layout-external-scenes.sh
+    has laid it out. Made comparable: 0.6.0 as its version (0.6's upgrade of 0.5 files changes
+    nothing else), path in place of guided_path, a constant sky in place of sunsky (which gilab
+    does not model), 350 x 200 pixels, and without the meshes the fetched copy lacks. Returns
+    the scene file and its folder, or None."""
+    import re
+    folder = os.path.join(corpus_dir(), "practical-path-guiding", "scenes", "kitchen")
+    src = os.path.join(folder, "kitchen.xml")
+    if not os.path.exists(src):
+        return None
+    s = open(src).read()
+    s = s.replace('<scene version="0.5.0" >',
+                  '<scene version="0.6.0" >\n\t<default name="spp" value="64"/>')
+    s = re.sub(r'<integrator type="guided_path">.*?</integrator>',
+               '<integrator type="path"><integer name="maxDepth" value="8"/></integrator>', s,
+               flags=re.S)
+    s = re.sub(r'<emitter type="sunsky">.*?</emitter>',
+               '<emitter type="constant"><spectrum name="radiance" value="5"/></emitter>', s,
+               flags=re.S)
+    s = re.sub(r'<integer name="sampleCount" value="\d+" />',
+               '<integer name="sampleCount" value="$spp" />', s)
+    s = s.replace('<integer name="width" value="700" />', '<integer name="width" value="350" />')
+    s = s.replace('<integer name="height" value="400" />',
+                  '<integer name="height" value="200" />')
+
+    def present(m):
+        f = re.search(r'value="(models/[^"]+)"', m.group(0))
+        return m.group(0) if not f or os.path.exists(os.path.join(folder, f.group(1))) else ""
+    s = re.sub(r'<shape type="obj"[^>]*>.*?</shape>', present, s, flags=re.S)
+    # a name of its own: the folder on the search path holds kitchen.xml
+    with open(os.path.join(out, "kitchen-compared.xml"), "w") as f:
+        f.write(s)
+    return "kitchen-compared", folder
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("gilab")
@@ -61,16 +103,24 @@ def main():
     def relmse(a, b):
         return float(((a - b) ** 2 / (b ** 2 + 1e-2)).mean())
 
+    scenes = [(s, None) for s in SCENES]
+    external = kitchen(out)
+    if external:
+        scenes.append(external)
+    else:
+        print("(the kitchen is absent from %s: lay it out with tools/layout-external-scenes.sh "
+              "to compare it too)" % corpus_dir())
     failed = []
     print("%-18s %-26s %-11s %-11s %s" % ("scene", "mean gilab / Mitsuba (rgb)",
                                           "relMSE", "gilab noise", "ratio"))
-    for s in SCENES:
+    for s, folder in scenes:
+        search = ["-a", folder] if folder else []
         m = "m-%s.exr" % s
         for f in (m, "g1-%s.exr" % s, "g2-%s.exr" % s):
             if os.path.exists(os.path.join(out, f)):
                 os.remove(os.path.join(out, f))
-        rc, log = run([os.path.join(mts, "mitsuba"), "-q", "-D", "spp=%d" % (4 * args.spp),
-                       "-o", m, s + ".xml"])
+        rc, log = run([os.path.join(mts, "mitsuba"), "-q", "-D", "spp=%d" % (4 * args.spp)] +
+                      search + ["-o", m, s + ".xml"])
         # Mitsuba 0.6 exits 0 when a render fails: its image says whether it rendered
         if not os.path.exists(os.path.join(out, m)):
             print("%s: Mitsuba 0.6 rendered nothing:\n%s" % (s, log))
@@ -79,7 +129,7 @@ def main():
         bad = False
         for seed in (1, 2):
             rc, log = run([gilab, "render", s + ".xml", "-D", "spp=%d" % args.spp, "--seed",
-                           str(seed), "-q", "--no-png", "-o", "g%d-%s.exr" % (seed, s)])
+                           str(seed), "-q", "--no-png", "-o", "g%d-%s.exr" % (seed, s)] + search)
             if rc != 0:
                 print("%s: gilab failed:\n%s" % (s, log))
                 bad = True
@@ -101,7 +151,7 @@ def main():
     if failed:
         print("mitsuba06 comparison: differs from Mitsuba 0.6 on", ", ".join(failed))
         return 1
-    print("mitsuba06 comparison: all %d scenes agree with Mitsuba 0.6" % len(SCENES))
+    print("mitsuba06 comparison: all %d scenes agree with Mitsuba 0.6" % len(scenes))
     return 0
 
 

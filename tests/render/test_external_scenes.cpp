@@ -42,7 +42,34 @@ const Refusal kRefusals[] = {
     {"participating media are outside what gilab renders", "media: the next issue"},
     {"shape type \"ellipsoids", "Mitsuba 3's volumetric primitives: not modelled"},
     {"polariz", "polarization: refused on purpose"},
+    {"emitter type \"sunsky\"", "Mitsuba's sun and sky model: not modelled yet"},
 };
+
+// The files that tools/layout-external-scenes.sh left out (objects the fetched copy lacks), as
+// its LEFT_OUT.txt lists them: a scene that needs one cannot load, for that reason alone.
+std::vector<std::string> left_out_files(const std::string& dir) {
+    std::vector<std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        if (e.path().filename() != "LEFT_OUT.txt") continue;
+        std::ifstream in(e.path());
+        for (std::string line; std::getline(in, line);)
+            if (!line.empty()) out.push_back(line);
+    }
+    return out;
+}
+
+// The message names a missing file that the layout left out.
+bool needs_left_out_file(const std::string& m, const std::vector<std::string>& left_out) {
+    size_t at = m.find("' does not exist in any folder searched");
+    if (at == std::string::npos) return false;
+    size_t start = m.rfind('\'', at - 1);
+    if (start == std::string::npos) return false;
+    std::string name = m.substr(start + 1, at - start - 1);
+    for (const std::string& f : left_out)
+        if (f.size() >= name.size() && f.compare(f.size() - name.size(), name.size(), name) == 0)
+            return true;
+    return false;
+}
 
 // Mitsuba 3's reference of a test scene: refs/<name without its integrator>_ref_rgb.exr.
 std::string reference_of(const std::string& scene) {
@@ -60,9 +87,21 @@ TEST(ExternalScenes, EveryFileRendersOrIsRefusedForAListedReason) {
     REQUIRE_CORPUS();
     std::vector<std::string> files = scene_files_under(corpus_dir());
     ASSERT_GE(files.size(), 10u) << corpus_dir();
-    int rendered = 0, refused = 0;
+    std::vector<std::string> left_out = left_out_files(corpus_dir());
+    int rendered = 0, replaced = 0, refused = 0;
     for (const std::string& f : files) {
         std::optional<std::string> refused_by = refusal_of(f);
+        // another renderer's integrator (guided_path, restirpt): the rest of the scene with path
+        if (refused_by && refused_by->find("is not provided by any plugin") != std::string::npos) {
+            LoadOptions lo;
+            lo.integrator = "path";
+            refused_by = refusal_of(f, lo);
+            if (!refused_by) {
+                std::printf("renders with path in place of its own integrator: %s\n", f.c_str());
+                ++replaced;
+                continue;
+            }
+        }
         if (!refused_by) {
             ++rendered;
             continue;
@@ -70,15 +109,17 @@ TEST(ExternalScenes, EveryFileRendersOrIsRefusedForAListedReason) {
         const std::string& m = *refused_by;
         // located in the scene or in a file it includes
         EXPECT_NE(m.find(".xml:"), std::string::npos) << "refused without a location: " << m;
-        const Refusal* why = nullptr;
+        const char* why = nullptr;
         for (const Refusal& r : kRefusals)
-            if (m.find(r.message) != std::string::npos) why = &r;
+            if (m.find(r.message) != std::string::npos) why = r.reason;
+        if (needs_left_out_file(m, left_out)) why = "a file the fetched copy lacks";
         EXPECT_TRUE(why) << "refused for no listed reason: " << m;
-        std::printf("refused (%s): %s\n", why ? why->reason : "?", m.substr(0, 200).c_str());
+        std::printf("refused (%s): %s\n", why ? why : "?", m.substr(0, 200).c_str());
         ++refused;
     }
-    std::printf("%d corpus scenes render with their own integrator, %d are refused\n", rendered,
-                refused);
+    std::printf("%d corpus scenes render with their own integrator, %d with path in place of "
+                "another renderer's, %d are refused\n",
+                rendered, replaced, refused);
 }
 
 // Mitsuba's test: spp = 2e6 / pixels, the variance the larger of Mitsuba's per-sample variance
