@@ -199,10 +199,10 @@ TEST(Curves, BadCurveFilesAndUsesAreLocatedErrors) {
     expect_file_error("bsplinecurve", "0 0 0 1\n1 0 0 1\n2 0 0 1\n", "at least 4", 1);
     expect_file_error("linearcurve", "0 0 0 1\n1 0 zero 1\n", "four numbers", 2);
     expect_file_error("linearcurve", "0 0 0 1\n1 0 0\n", "four numbers", 2);
-    expect_file_error("linearcurve", "0 0 0 1\n1 0 0 1 7\n", "found more", 2);
     expect_file_error("linearcurve", "0 0 0 1\n1 0 0 -1\n", "radius", 2);
     expect_file_error("linearcurve", "0 0 0 1\n1 nan 0 1\n", "not finite", 2);
-    std::string ok = write_temp("ok_curve.txt", "0 0 0 1\n+1 0 0 1e-1\r\n");
+    // what follows the radius is ignored, as Mitsuba 3 ignores it
+    std::string ok = write_temp("ok_curve.txt", "0 0 0 1\n+1 0 0 1e-1 7 eight\r\n");
     EXPECT_EQ(load_str(scene3("<shape type=\"linearcurve\"><string name=\"filename\" value=\"" +
                               ok + "\"/></shape>"))
                   .shapes[0]

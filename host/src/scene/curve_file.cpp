@@ -1,5 +1,7 @@
 #include "scene/mesh_io.hpp"
 
+#include "util/log.hpp"
+
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -38,6 +40,7 @@ Curves load_curves(const std::string& path, Curves::Basis basis, const glm::mat4
         first = cv.control.size();
     };
     std::string line;
+    bool warned_extra = false;
     while (std::getline(in, line)) {
         ++line_no;
         const char *c = line.data(), *end = c + line.size();
@@ -63,10 +66,11 @@ Curves load_curves(const std::string& path, Curves::Basis basis, const glm::mat4
         }
         while (c < end && blank(*c))
             ++c;
-        if (c != end)
-            throw SceneError({path, line_no, int(c - line.data()) + 1},
-                             "expected four numbers per line (x y z radius), found more: '" + line +
-                                 "'");
+        if (c != end && !warned_extra) { // Mitsuba 3 reads four numbers and ignores the rest
+            warn(path + ":" + std::to_string(line_no) + ": what follows x y z radius is ignored, " +
+                 "as Mitsuba 3 ignores it (said once per file): '" + line + "'");
+            warned_extra = true;
+        }
         Vec3 p = Vec3(to_world * glm::vec4(v[0], v[1], v[2], 1.f));
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw SceneError({path, line_no, 0},
