@@ -68,14 +68,14 @@ TEST(MeshAttributes, PlyColoursAreReadAsMitsubaReadsThem) {
     EXPECT_NEAR(m.vertex_color[1].z, srgb(0.7f - 0.4f), 1e-6f);
     EXPECT_LT(m.vertex_color[1].z, 0.08f);       // far below the byte's 0.3: it was decoded
     EXPECT_NEAR(m.face_color[1].z, 0.8f, 1e-6f); // floats as they stand
-    Mesh f = load_ply(write_temp("cf.ply", quad_ply(false)), here);
+    Mesh f = load_ply(write_temp("cf_load.ply", quad_ply(false)), here);
     EXPECT_NEAR(f.vertex_color[1].x, 0.8f, 1e-6f);
 }
 
 // A plane under a uniform sky of radiance 1 sends its albedo: every pixel shows the colour
 // attribute at its centre (vertex colours linear over the quad) or its triangle's colour.
 TEST(MeshAttributes, VertexAndFaceColoursRenderAsTheAlbedo) {
-    std::string ply = write_temp("cf.ply", quad_ply(false));
+    std::string ply = write_temp("cf_render.ply", quad_ply(false));
     RenderResult v = render_xml(scene(ply, "vertex_color"));
     RenderResult f = render_xml(scene(ply, "face_color"));
     for (int c = 0; c < 3; ++c) {
