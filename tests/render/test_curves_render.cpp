@@ -52,6 +52,31 @@ std::string curve(const std::string& type, const std::string& points) {
            "\"/></bsdf></shape>";
 }
 
+// Every image row's mean against the closed form, within 4.5 standard errors; the worst |z|.
+double check_tube(const RenderResult& r, const std::string& what) {
+    EXPECT_EQ(r.nonfinite, 0u) << what;
+    const double scale = kRho / kPi * kIrradiance;
+    double worst = 0;
+    int lit_rows = 0;
+    for (int y = 0; y < kSize; ++y) {
+        double y0 = 1.0 - 2.0 * (y + 1) / kSize, y1 = 1.0 - 2.0 * y / kSize;
+        double expect = scale * mean_cosine(y0, y1);
+        double sum = 0, var = 0;
+        for (int x = 0; x < kSize; ++x) {
+            sum += r.image.at(x, y)[1];
+            var += r.variance.at(x, y)[1];
+        }
+        double mean = sum / kSize, se = std::sqrt(var) / kSize;
+        double z = (mean - expect) / std::max(se, 1e-4 * scale);
+        worst = std::max(worst, std::abs(z));
+        lit_rows += expect > 0;
+        EXPECT_LT(std::abs(z), 4.5) << what << " row " << y << ": " << mean << " against " << expect
+                                    << " (se " << se << ")";
+    }
+    EXPECT_EQ(lit_rows, kSize / 2) << what;
+    return worst;
+}
+
 } // namespace
 
 TEST(CurvesRender, EveryIntegratorShadesATubeAsTheClosedFormSays) {
@@ -77,27 +102,29 @@ TEST(CurvesRender, EveryIntegratorShadesATubeAsTheClosedFormSays) {
     for (const std::string* shape : {&linear, &bspline})
         for (const Case& c : cases) {
             RenderResult r = render_xml(scene(c.integrator, *shape, c.spp));
-            ASSERT_EQ(r.nonfinite, 0u) << c.integrator;
-            const double scale = kRho / kPi * kIrradiance;
-            double worst = 0;
-            int lit_rows = 0;
-            for (int y = 0; y < kSize; ++y) {
-                double y0 = 1.0 - 2.0 * (y + 1) / kSize, y1 = 1.0 - 2.0 * y / kSize;
-                double expect = scale * mean_cosine(y0, y1);
-                double sum = 0, var = 0;
-                for (int x = 0; x < kSize; ++x) {
-                    sum += r.image.at(x, y)[1];
-                    var += r.variance.at(x, y)[1];
-                }
-                double mean = sum / kSize, se = std::sqrt(var) / kSize;
-                double z = (mean - expect) / std::max(se, 1e-4 * scale);
-                worst = std::max(worst, std::abs(z));
-                lit_rows += expect > 0;
-                EXPECT_LT(std::abs(z), 4.5) << c.integrator << " row " << y << ": " << mean
-                                            << " against " << expect << " (se " << se << ")";
-            }
-            EXPECT_EQ(lit_rows, kSize / 2);
+            double worst = check_tube(r, c.integrator);
             std::printf("%s on %s: worst row |z| %.2f\n", c.integrator,
                         shape == &linear ? "linearcurve" : "bsplinecurve", worst);
         }
+}
+
+// A shape group's curves, instanced: the tube along y in the group, turned onto x by the
+// instance, shades as the closed form says (Mitsuba 3 instances curves as any shape).
+TEST(CurvesRender, InstancedCurvesShadeAsTheClosedFormSays) {
+    for (const char* type : {"linearcurve", "bsplinecurve"}) {
+        std::string file = write_temp(std::string("instanced_") + type + ".txt",
+                                      "0 -6 0 0.5\n0 -2 0 0.5\n0 2 0 0.5\n0 6 0 0.5\n");
+        std::string group = R"(<shape type="shapegroup" id="tube"><shape type=")" +
+                            std::string(type) + R"("><string name="filename" value=")" + file +
+                            R"("/><bsdf type="diffuse"><rgb name="reflectance" value=")" +
+                            std::to_string(kRho) + R"("/></bsdf></shape></shape>
+            <shape type="instance"><ref id="tube"/>
+              <transform name="to_world"><rotate z="1" angle="90"/></transform></shape>)";
+        for (const char* integrator :
+             {R"(<integrator type="path"/>)", R"(<integrator type="bdpt"/>)"}) {
+            double worst = check_tube(render_xml(scene(integrator, group, 16)),
+                                      std::string(type) + " " + integrator);
+            std::printf("instanced %s, %s: worst row |z| %.2f\n", type, integrator, worst);
+        }
+    }
 }

@@ -211,11 +211,6 @@ TEST(Curves, BadCurveFilesAndUsesAreLocatedErrors) {
     expect_scene_error(scene3("<shape type=\"linearcurve\">\n<string name=\"filename\" value=\"" +
                               ok + "\"/>\n<emitter type=\"area\"/></shape>"),
                        "cannot emit", 4);
-    expect_scene_error(
-        scene3("<shape type=\"shapegroup\" id=\"g\">\n<shape type=\"bsplinecurve\">\n"
-               "<string name=\"filename\" value=\"" +
-               ok + "\"/></shape></shape>"),
-        "not modelled yet", 3);
     expect_scene_error(scene3("<shape type=\"linearcurve\">\n<string name=\"filename\" "
                               "value=\"missing.txt\"/></shape>"),
                        "missing.txt", 3);

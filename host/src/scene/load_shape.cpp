@@ -325,10 +325,6 @@ int Loader::build_group(const XmlNode& node) {
         if (type == "shapegroup" || type == "instance")
             throw SceneError(c.loc, "a <shapegroup> cannot contain a shape of type \"" + type +
                                         "\"" + " (Mitsuba does not nest instancing either)");
-        if (type == "linearcurve" || type == "bsplinecurve")
-            throw SceneError(c.loc, "curves in a <shapegroup> are not modelled yet: place the "
-                                    "<shape type=\"" +
-                                        type + "\"> in the scene itself");
         Properties cp = props(*c.node);
         if (!cp.children("emitter").empty())
             throw SceneError(cp.children("emitter")[0].loc,
