@@ -287,6 +287,9 @@ TEST(Upgrade06, BitmapGammaAndChannelAreRead) {
     const Texture& green = bitmap06(R"(<string name="channel" value="g"/>)");
     EXPECT_NEAR(green.eval_uv(texel_centre(3, 0)).x, srgb(80), 1e-5f);
     EXPECT_EQ(green.eval_uv(texel_centre(3, 0)).x, green.eval_uv(texel_centre(3, 0)).z);
+    // y is a colour image's green (0.6 finds channels by name, in either case)
+    const Texture& y = bitmap06(R"(<string name="channel" value="Y"/>)");
+    EXPECT_EQ(y.eval_uv(texel_centre(3, 0)), green.eval_uv(texel_centre(3, 0)));
     const Texture& alpha = bitmap06(R"(<string name="channel" value="a"/>)");
     EXPECT_NEAR(alpha.eval_uv(texel_centre(2, 0)).y, 135 / 255.f, 1e-5f); // alpha is linear
     expect_bitmap_error(R"(<string name="channel" value="a"/>)", "0.6.0", "has no channel a",
@@ -306,6 +309,9 @@ TEST(Upgrade06, BitmapWrapModesPerAxisWithZeroAndOne) {
     EXPECT_NEAR(t.eval_uv({0.9f, 0.2f}).y, 80 / 255.f, 1e-5f); // inside: the texel
     EXPECT_EQ(t.eval_uv({1.1f, 0.2f}), Color(0.f));            // u outside: zero
     EXPECT_EQ(t.eval_uv({0.6f, -0.3f}), Color(1.f));           // v outside: one
+    // 0.6's other names for them
+    EXPECT_EQ(bitmap06(R"(<string name="wrapMode" value="black"/>)").wrap_u, Texture::Wrap::Zero);
+    EXPECT_EQ(bitmap06(R"(<string name="wrapMode" value="white"/>)").wrap_v, Texture::Wrap::One);
     // wrapMode sets both axes, and each axis's own name overrides it
     const Texture& m = bitmap06(R"(<string name="wrapMode" value="mirror"/>
         <string name="wrapModeV" value="clamp"/>)");
@@ -323,8 +329,11 @@ TEST(Upgrade06, BitmapFiltersOf06) {
     EXPECT_FALSE(bitmap06(R"(<string name="filterType" value="ewa"/>
         <float name="maxAnisotropy" value="8"/><boolean name="cache" value="false"/>)")
                      .nearest);
-    expect_bitmap_error(R"(<string name="filterType" value="bilinear"/>)", "0.6.0",
-                        "filterType must be ewa, trilinear or nearest", 4);
+    // 0.6 also takes bilinear (its message leaves it out), in either case
+    EXPECT_FALSE(bitmap06(R"(<string name="filterType" value="Bilinear"/>)").nearest);
+    EXPECT_TRUE(bitmap06(R"(<string name="filterType" value="NEAREST"/>)").nearest);
+    expect_bitmap_error(R"(<string name="filterType" value="cubic"/>)", "0.6.0",
+                        "filterType must be ewa, trilinear, bilinear or nearest", 4);
     expect_bitmap_error(R"(<float name="maxAnisotropy" value="0"/>)", "0.6.0",
                         "maxAnisotropy must be positive", 4);
 }

@@ -106,12 +106,35 @@ void wait_for_image_io() { io(); }
 Texture load_texture_image(const std::string& path, const TextureDecode& decode,
                            const SourceLoc& loc) {
     TexturePixels px = io().read_texture(path, loc);
-    // the channel's index: alpha is the last of grey-alpha and RGBA images
-    int channel = decode.channel == 3 && px.channels == 2 ? 1 : decode.channel;
-    if (channel >= px.channels || (decode.channel == 3 && px.channels % 2))
-        throw SceneError(loc, "texture '" + path + "' has " + std::to_string(px.channels) +
-                                  " channels: it has no channel " +
-                                  std::string(1, "rgba"[decode.channel]));
+    // The channel's index as 0.6 finds it by name: a grey image has y (and a), a colour image
+    // r, g, b (or x, y, z) and a; alpha comes last
+    int channel = -1;
+    if (decode.channel) {
+        bool grey = px.channels <= 2;
+        switch (decode.channel) {
+        case 'a':
+            channel = px.channels % 2 == 0 ? px.channels - 1 : -1;
+            break;
+        case 'y':
+            channel = grey ? 0 : 1;
+            break;
+        case 'r':
+        case 'x':
+            channel = grey ? -1 : 0;
+            break;
+        case 'g':
+            channel = grey ? -1 : 1;
+            break;
+        case 'b':
+        case 'z':
+            channel = grey ? -1 : 2;
+            break;
+        }
+        if (channel < 0)
+            throw SceneError(loc, "texture '" + path + "' has " + std::to_string(px.channels) +
+                                      " channels: it has no channel " +
+                                      std::string(1, decode.channel));
+    }
     Texture t;
     t.kind = Texture::Kind::Bitmap;
     t.width = px.width;
@@ -132,7 +155,7 @@ Texture load_texture_image(const std::string& path, const TextureDecode& decode,
                   : px.channels >= 3 ? Color(p[0], p[1], p[2])
                                      : Color(p[0]);
         // alpha is stored linearly whatever the colour's curve
-        if (decode.channel != 3) c = Color(linear(c.x), linear(c.y), linear(c.z));
+        if (decode.channel != 'a') c = Color(linear(c.x), linear(c.y), linear(c.z));
         if (!is_finite(c))
             throw SceneError(loc, "texture '" + path + "' contains non-finite values");
         t.pixels[i] = c;

@@ -24,7 +24,7 @@ struct TextureDecode {
     enum class Curve { FromFile, Linear, Srgb, Power };
     Curve curve = Curve::FromFile;
     float gamma = 1.f; // Power
-    int channel = -1;  // 0..3 (r, g, b, a), -1: all
+    char channel = 0;  // 0.6's channel name (r, g, b, a, x, y, z), 0: all channels
 };
 Texture load_texture_image(const std::string& path, const TextureDecode& decode,
                            const SourceLoc& loc);

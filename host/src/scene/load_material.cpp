@@ -67,10 +67,12 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
             if (wrap == "repeat") return Texture::Wrap::Repeat;
             if (wrap == "mirror") return Texture::Wrap::Mirror;
             if (wrap == "clamp") return Texture::Wrap::Clamp;
-            if (p.legacy() && wrap == "zero") return Texture::Wrap::Zero;
-            if (p.legacy() && wrap == "one") return Texture::Wrap::One;
-            throw SceneError(p.loc_of(name), name + " must be repeat, mirror or clamp" +
-                                                 (p.legacy() ? ", zero or one" : ""));
+            // 0.6's zero and one, also called black and white
+            if (p.legacy() && (wrap == "zero" || wrap == "black")) return Texture::Wrap::Zero;
+            if (p.legacy() && (wrap == "one" || wrap == "white")) return Texture::Wrap::One;
+            throw SceneError(p.loc_of(name),
+                             name + " must be repeat, mirror or clamp" +
+                                 (p.legacy() ? ", zero (black) or one (white)" : ""));
         };
         std::string both = p.get_string("wrap_mode", "repeat");
         tex->wrap_u = tex->wrap_v = wrap_mode("wrap_mode", "repeat");
@@ -143,11 +145,13 @@ std::shared_ptr<const Texture> Loader::build_texture(const ChildObject& obj) {
 // filtering prefilter the texture over a pixel's footprint, which gilab's pixel samples
 // integrate instead (bilinear lookups, as Mitsuba 3 has them; README, "Differences").
 void Loader::legacy_bitmap(const Properties& p, std::string& filter, TextureDecode& decode) {
+    for (char& ch : filter) // 0.6 reads the filter's name in either case
+        ch = char(std::tolower(static_cast<unsigned char>(ch)));
     if (filter == "ewa" || filter == "trilinear")
         filter = "bilinear";
-    else if (filter != "nearest")
+    else if (filter != "bilinear" && filter != "nearest")
         throw SceneError(p.loc_of("filter_type"),
-                         "filterType must be ewa, trilinear or nearest (Mitsuba 0.6)");
+                         "filterType must be ewa, trilinear, bilinear or nearest (Mitsuba 0.6)");
     if (!(p.get_float("max_anisotropy", 20.f) > 0.f))
         throw SceneError(p.loc_of("max_anisotropy"), "maxAnisotropy must be positive");
     p.get_bool("cache", false); // 0.6's MIP map cache file: gilab makes no MIP map
@@ -164,15 +168,13 @@ void Loader::legacy_bitmap(const Properties& p, std::string& filter, TextureDeco
             throw SceneError(p.loc_of("gamma"),
                              "gamma must be positive, -1 (sRGB) or 0 (the file's own)");
     }
-    if (p.has("channel")) {
+    if (p.has("channel")) { // found in the image by its name when it is read
         std::string c = p.get_string("channel", "");
-        static const char* names[] = {"r", "g", "b", "a", "x", "y", "z"};
-        int index = -1;
-        for (int i = 0; i < 7; ++i)
-            if (c == names[i]) index = i < 4 ? i : i - 4;
-        if (index < 0)
+        for (char& ch : c)
+            ch = char(std::tolower(static_cast<unsigned char>(ch)));
+        if (c.size() != 1 || std::string("rgbaxyz").find(c[0]) == std::string::npos)
             throw SceneError(p.loc_of("channel"), "channel must be r, g, b, a, x, y or z");
-        decode.channel = index;
+        decode.channel = c[0];
     }
 }
 
