@@ -46,29 +46,30 @@ const Refusal kRefusals[] = {
 };
 
 // The files that tools/layout-external-scenes.sh left out (objects the fetched copy lacks), as
-// its LEFT_OUT.txt lists them: a scene that needs one cannot load, for that reason alone.
-std::vector<std::string> left_out_files(const std::string& dir) {
-    std::vector<std::string> out;
+// its LEFT_OUT.txt lists them beside the files it laid out: a scene that needs one cannot load,
+// for that reason alone.
+std::vector<fs::path> left_out_files(const std::string& dir) {
+    std::vector<fs::path> out;
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
         if (e.path().filename() != "LEFT_OUT.txt") continue;
         std::ifstream in(e.path());
         for (std::string line; std::getline(in, line);)
-            if (!line.empty()) out.push_back(line);
+            if (!line.empty()) out.push_back((e.path().parent_path() / line).lexically_normal());
     }
     return out;
 }
 
-// The message names a missing file that the layout left out.
-bool needs_left_out_file(const std::string& m, const std::vector<std::string>& left_out) {
+// The message says that `scene` names a file, relative to its own folder, that the layout left
+// out.
+bool needs_left_out_file(const std::string& scene, const std::string& m,
+                         const std::vector<fs::path>& left_out) {
     size_t at = m.find("' does not exist in any folder searched");
     if (at == std::string::npos) return false;
     size_t start = m.rfind('\'', at - 1);
     if (start == std::string::npos) return false;
-    std::string name = m.substr(start + 1, at - start - 1);
-    for (const std::string& f : left_out)
-        if (f.size() >= name.size() && f.compare(f.size() - name.size(), name.size(), name) == 0)
-            return true;
-    return false;
+    fs::path wanted =
+        (fs::path(scene).parent_path() / m.substr(start + 1, at - start - 1)).lexically_normal();
+    return std::find(left_out.begin(), left_out.end(), wanted) != left_out.end();
 }
 
 // Mitsuba 3's reference of a test scene: refs/<name without its integrator>_ref_rgb.exr.
@@ -87,7 +88,7 @@ TEST(ExternalScenes, EveryFileRendersOrIsRefusedForAListedReason) {
     REQUIRE_CORPUS();
     std::vector<std::string> files = scene_files_under(corpus_dir());
     ASSERT_GE(files.size(), 10u) << corpus_dir();
-    std::vector<std::string> left_out = left_out_files(corpus_dir());
+    std::vector<fs::path> left_out = left_out_files(corpus_dir());
     int rendered = 0, replaced = 0, refused = 0;
     for (const std::string& f : files) {
         std::optional<std::string> refused_by = refusal_of(f);
@@ -112,7 +113,7 @@ TEST(ExternalScenes, EveryFileRendersOrIsRefusedForAListedReason) {
         const char* why = nullptr;
         for (const Refusal& r : kRefusals)
             if (m.find(r.message) != std::string::npos) why = r.reason;
-        if (needs_left_out_file(m, left_out)) why = "a file the fetched copy lacks";
+        if (needs_left_out_file(f, m, left_out)) why = "a file the fetched copy lacks";
         EXPECT_TRUE(why) << "refused for no listed reason: " << m;
         std::printf("refused (%s): %s\n", why ? why : "?", m.substr(0, 200).c_str());
         ++refused;
