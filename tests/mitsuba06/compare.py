@@ -15,6 +15,7 @@ the samples, adds a quarter of its own noise per sample). A texture placed elsew
 normal smoothed across another edge or a different Fresnel term each fail one or the other."""
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -98,10 +99,10 @@ def main():
         return r.returncode, r.stdout + r.stderr
 
     def image(name):
-        return np.asarray(gl.read_image(os.path.join(out, name)))[..., :3].astype(np.float64)
+        return np.asarray(gl.read_image(os.path.join(out, name)), dtype=np.float32)[..., :3]
 
-    def relmse(a, b):
-        return float(((a - b) ** 2 / (b ** 2 + 1e-2)).mean())
+    def relmse(a, b):  # gilab compare's relMSE (eps 1e-2)
+        return gl.metrics(a, b)["rel_mse"]
 
     scenes = [(s, None) for s in SCENES]
     external = kitchen(out)
@@ -137,7 +138,8 @@ def main():
             failed.append(s)
             continue
         mi, g1, g2 = image(m), image("g1-%s.exr" % s), image("g2-%s.exr" % s)
-        ratio = g1.reshape(-1, 3).mean(0) / mi.reshape(-1, 3).mean(0)
+        means = [x.reshape(-1, 3).mean(0, dtype=np.float64) for x in (g1, mi)]
+        ratio = means[0] / means[1]
         err = relmse(g1, mi)
         noise = 0.5 * (relmse(g1, g2) + relmse(g2, g1)) / 2  # one render's, from two
         ok = bool(np.all(np.abs(ratio - 1) < 0.01)) and err <= 1.5 * noise
@@ -148,6 +150,8 @@ def main():
             failed.append(s)
     if args.keep:
         print("scenes and images kept in", out)
+    else:
+        shutil.rmtree(out, ignore_errors=True)
     if failed:
         print("mitsuba06 comparison: differs from Mitsuba 0.6 on", ", ".join(failed))
         return 1
