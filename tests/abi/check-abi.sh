@@ -22,7 +22,7 @@ trap 'rm -rf "$WORK"' EXIT
 
 abi_of() { # include-dir output.abi
     cc -std=c11 -g -O0 -shared -fPIC -I"$1" "$HERE/probe.c" -o "$WORK/libgilab_abi_probe.so"
-    abidw --no-corpus-path --out-file "$2" "$WORK/libgilab_abi_probe.so"
+    abidw --no-corpus-path --no-comp-dir-path --out-file "$2" "$WORK/libgilab_abi_probe.so"
 }
 # Compatible: no change, or only members inserted after the old end of the two growable
 # tables (no other type changed, no member moved, retyped or removed). Report in $WORK/report.
