@@ -62,6 +62,8 @@ find_package(GTest REQUIRED)
 set(GILAB_POISON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/plugin/sdk/poison)
 add_subdirectory(plugin)
 add_subdirectory(host)
+# Apache-2.0 (LICENSE), installed with the package for whoever embeds or redistributes it.
+install(FILES LICENSE DESTINATION share/doc/gilab)
 # What rendering needs and nothing else (README command 1): the executable, its image I/O
 # module and the plugins. The tests, benchmarks and fuzzers come with the default target.
 get_property(GILAB_PLUGIN_TARGETS GLOBAL PROPERTY GILAB_PLUGIN_TARGETS)

@@ -1,8 +1,8 @@
 // Shared by the benchmarks: incoherent ray sets, best-of-N rates, raw Embree baselines.
 #pragma once
 
-#include "render/scene.hpp"
-#include "scene/loader.hpp"
+#include "load/loader.hpp"
+#include "model/scene.hpp"
 
 #include <gilab/sampling.hpp>
 

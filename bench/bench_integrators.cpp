@@ -3,10 +3,10 @@
 // against a long bdpt reference. Usage: gilab_bench_integrators [--reference-seconds S]
 #include "bench_common.hpp"
 #include "compare/metrics.hpp"
-#include "plugins/registry.hpp"
+#include "load/loader.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/accel.hpp"
 #include "render/renderer.hpp"
-#include "scene/loader.hpp"
 
 #include <cstdio>
 #include <cstring>

@@ -4,9 +4,9 @@
 // lightcuts over ~100k VPLs against the full gather over ~1k.
 // Usage: gilab_bench_lightcuts [--res R] [--full-max N]
 #include "bench_common.hpp"
-#include "plugins/registry.hpp"
+#include "load/loader.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/renderer.hpp"
-#include "scene/loader.hpp"
 
 #include <cmath>
 #include <cstdio>

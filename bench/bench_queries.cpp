@@ -2,11 +2,11 @@
 // (rtcIntersect1 / rtcOccluded1) on the same rays in the same run, and the path integrator's
 // ray rate against that raw rate. Usage: gilab_bench [--rays N] [--threads N]
 #include "bench_common.hpp"
-#include "plugins/registry.hpp"
+#include "load/loader.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/accel.hpp"
 #include "render/context.hpp"
 #include "render/renderer.hpp"
-#include "scene/loader.hpp"
 
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>

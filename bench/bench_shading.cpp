@@ -12,8 +12,8 @@
 // share of a render it takes (docs/benchmarks.md). The two must agree hit by hit.
 // Usage: gilab_bench_shading [--hits N] [--repeats N]
 #include "bench_common.hpp"
+#include "model/shading.hpp"
 #include "render/accel.hpp"
-#include "render/shading.hpp"
 
 #include <gilab/mis.hpp>
 #include <gilab/sampling.hpp>

@@ -4,10 +4,10 @@
 // Usage: gilab_bench_vpl [--vpls N] [--shadow-map-resolution R]
 #include "bench_common.hpp"
 #include "compare/metrics.hpp"
-#include "plugins/registry.hpp"
+#include "load/loader.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/accel.hpp"
 #include "render/renderer.hpp"
-#include "scene/loader.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -13,11 +13,11 @@
 #include "bench_common.hpp"
 #include "compare/metrics.hpp"
 #include "io/image_io.hpp"
-#include "plugins/registry.hpp"
-#include "render/geometry.hpp"
+#include "load/loader.hpp"
+#include "model/geometry.hpp"
+#include "model/shading.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/renderer.hpp"
-#include "render/shading.hpp"
-#include "scene/loader.hpp"
 
 #include <gilab/hash.hpp>
 

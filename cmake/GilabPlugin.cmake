@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # gilab_add_plugin(NAME source...): an integrator plugin, the module gilab_NAME.so, built
 # against the SDK alone. One definition for the plugins in this tree and for plugins built
 # against an installed gilab (find_package(gilab) includes this file).

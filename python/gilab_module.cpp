@@ -4,9 +4,9 @@
 // same scene, integrator, spp and seed.
 #include "compare/metrics.hpp"
 #include "io/image_io.hpp"
-#include "plugins/registry.hpp"
+#include "load/loader.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/renderer.hpp"
-#include "scene/loader.hpp"
 #include "util/error.hpp"
 
 #include <pybind11/numpy.h>

@@ -39,6 +39,16 @@ add_test(NAME plugin_links_only_the_sdk
                  -DFOREIGN=$<TARGET_FILE:gilab_foreign_host>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_boundary.cmake)
 
+# The host's layers: every include of host/src runs downward; the check refuses an upward one.
+add_test(NAME include_layers
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/host/src
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+add_test(NAME include_layers_refuses_an_upward_include
+         COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/data/layers_upward
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+set_tests_properties(include_layers_refuses_an_upward_include PROPERTIES
+                     PASS_REGULAR_EXPRESSION "upward.hpp \\(layer 4\\) includes \"render/film.hpp\" \\(layer 5\\)")
+
 # `gilab compare` end to end: one run writes a report folder (fixture), a second must take the
 # reference from the cache (its options in a TOML file); gilab_compare_tests reads both folders.
 set(GILAB_COMPARE_DIR ${CMAKE_CURRENT_BINARY_DIR}/compare)

@@ -1,9 +1,9 @@
 // Renders scenes in-process through the real host and the built plugins.
 #pragma once
 
-#include "plugins/registry.hpp"
+#include "load/loader.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/renderer.hpp"
-#include "scene/loader.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* `ao_c`: ambient occlusion in plain C11 against gilab_api.h alone: proof that the plugin
  * boundary is C. The same estimator as the C++ example: a camera ray's hit takes the fraction
  * of `samples` cosine-weighted directions around its shading normal that travel

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # An integrator plugin built out of tree, against an installed gilab only:
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/where/gilab/is/installed && cmake --build build
 cmake_minimum_required(VERSION 3.20)

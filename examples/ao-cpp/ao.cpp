@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `ao_cpp`: ambient occlusion with gilab's C++ SDK. A camera ray's hit is white where the
 // cosine-weighted hemisphere around its shading normal is open: the value is the fraction of
 // `samples` directions that travel `max_distance` (the scene's diameter by default) without

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A renderer of its own that loads gilab's integrator plugins: the worked example of embedding
 # them in another program, built against the SDK alone, from an installed gilab
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/where/gilab/is/installed && cmake --build build

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // gilab_foreign_host: a minimal renderer that implements gl_host_api on its own (brute-force
 // ray-triangle tests over a hard-coded copy of scenes/cornell-box.xml), loads an integrator
 // plugin binary and writes the mean and per-pixel variance of its image.

@@ -1,6 +1,6 @@
 // libFuzzer target: the OBJ reader (tinyobjloader plus gilab's index and value checks).
 #include "fuzz_target.hpp"
-#include "scene/mesh_io.hpp"
+#include "load/mesh_io.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     gilab::fuzz::quiet();

@@ -1,6 +1,6 @@
 // libFuzzer target: the PLY reader (ASCII and both binary byte orders).
 #include "fuzz_target.hpp"
-#include "scene/mesh_io.hpp"
+#include "load/mesh_io.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     gilab::fuzz::quiet();

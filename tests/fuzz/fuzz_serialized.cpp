@@ -1,7 +1,7 @@
 // libFuzzer target: the .serialized reader (its header, offset table and zlib stream), for the
 // first and the second mesh of the file.
 #include "fuzz_target.hpp"
-#include "scene/mesh_io.hpp"
+#include "load/mesh_io.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     gilab::fuzz::quiet();

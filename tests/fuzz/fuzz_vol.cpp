@@ -1,8 +1,8 @@
 // libFuzzer target: Mitsuba's .vol grid reader, and an SDF grid built from what it accepts
 // (its surface voxels, and rays through a few of them).
 #include "fuzz_target.hpp"
-#include "render/sdf_grid.hpp"
-#include "scene/volume_io.hpp"
+#include "load/volume_io.hpp"
+#include "model/sdf_grid.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     gilab::fuzz::quiet();

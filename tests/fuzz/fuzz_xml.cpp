@@ -2,7 +2,7 @@
 // transforms, objects) on arbitrary text. Relative files resolve in scenes/, so inputs can
 // reach the bundled mesh.
 #include "fuzz_target.hpp"
-#include "scene/loader.hpp"
+#include "load/loader.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     gilab::fuzz::quiet();

@@ -2,7 +2,7 @@
 // floats linear), rendering (a plane under a uniform sky shows its albedo, here the colours),
 // and the scenes that cannot have them.
 #include "analytic.hpp"
-#include "scene/mesh_io.hpp"
+#include "load/mesh_io.hpp"
 #include "unit/scene_helpers.hpp"
 
 using namespace gilab;

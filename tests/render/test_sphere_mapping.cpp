@@ -4,8 +4,8 @@
 // mesh files' convention); dp/du and dp/dv the derivatives of that map. gilab once took u from
 // -x and ignored the rotation: a textured sphere showed the far side of its texture, upside
 // down, and did not turn with its to_world.
+#include "model/geometry.hpp"
 #include "render/accel.hpp"
-#include "render/geometry.hpp"
 #include "render_util.hpp"
 #include "unit/scene_helpers.hpp"
 

@@ -13,6 +13,11 @@ trap 'rm -rf "$WORK"' EXIT
 mkdir "$WORK/pc"
 P=$WORK/prefix
 cmake --install "$BUILD" --prefix "$P" >"$WORK/install.log"
+# the licence travels with the package, and the SDK headers say which it is
+cmp "$SRC/LICENSE" "$P/share/doc/gilab/LICENSE"
+for h in "$P"/include/gilab/*; do
+    grep -q 'SPDX-License-Identifier: Apache-2.0' "$h" || { echo "$h: no SPDX identifier"; exit 1; }
+done
 for ex in ao-cpp ao-c foreign-host; do
     cmake -S "$SRC/examples/$ex" -B "$WORK/$ex" -DCMAKE_PREFIX_PATH="$P" \
         -DCMAKE_BUILD_TYPE=Release >"$WORK/$ex.log" 2>&1 || { cat "$WORK/$ex.log"; exit 1; }

@@ -1,7 +1,7 @@
 // Helpers for loader tests: scenes from strings, and error expectations with locations.
 #pragma once
 
-#include "scene/loader.hpp"
+#include "load/loader.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 

@@ -1,6 +1,6 @@
 // gilab animate's pieces: interpolated defaults, frame file names, the scene difference.
 #include "animate/animate.hpp"
-#include "scene/loader.hpp"
+#include "load/loader.hpp"
 #include "util/error.hpp"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // density (chi-square, per lobe, at normal and grazing incidence, rough and nearly smooth, in
 // both transport modes), sample weights equal to eval / pdf, reciprocity where the BSDF is
 // reciprocal (and the adjoint relation of refraction), and energy (white furnaces).
-#include "render/bsdf/bsdfs.hpp"
+#include "model/bsdf/bsdfs.hpp"
 #include "stats.hpp"
 
 #include <gtest/gtest.h>

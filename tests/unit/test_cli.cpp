@@ -256,6 +256,15 @@ TEST(Cli, IntegratorDocsAreGeneratedFromTheSchemas) {
     EXPECT_EQ(doc, r.output) << "regenerate: build/gilab plugins --markdown > docs/integrators.md";
 }
 
+TEST(Cli, SceneFormatDocsAreGeneratedFromTheRegistries) {
+    CliRun r = run("elements --markdown");
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::ifstream in(std::string(GILAB_SOURCE_DIR) + "/docs/scene-format.md");
+    std::string doc((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(doc, r.output)
+        << "regenerate: build/gilab elements --markdown > docs/scene-format.md";
+}
+
 TEST(Cli, TimeBudgetWritesImageAndVariance) {
     std::string out = tmp("cli_time.exr"), var = tmp("cli_time.variance.exr");
     std::filesystem::remove(out);

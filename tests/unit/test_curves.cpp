@@ -2,10 +2,10 @@
 // tubes against closed forms (position, normal, Mitsuba's uv and tangents), Embree's culling of
 // hits from inside, the joints and caps of linear curves, and points on curves in proportion
 // to area.
+#include "load/mesh_io.hpp"
+#include "model/geometry.hpp"
+#include "model/shading.hpp"
 #include "render/accel.hpp"
-#include "render/geometry.hpp"
-#include "render/shading.hpp"
-#include "scene/mesh_io.hpp"
 #include "scene_helpers.hpp"
 #include "stats.hpp"
 

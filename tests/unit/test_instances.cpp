@@ -1,9 +1,9 @@
 // <shapegroup> and <instance>: what the loader builds and refuses, an instance's area, points,
 // error bounds and hits against the same geometry placed without instancing, and what 1,000
 // instances of a 100k-triangle group cost in memory.
+#include "model/geometry.hpp"
+#include "model/shading.hpp"
 #include "render/accel.hpp"
-#include "render/geometry.hpp"
-#include "render/shading.hpp"
 #include "scene_helpers.hpp"
 #include "stats.hpp"
 

@@ -1,5 +1,5 @@
 // OBJ and PLY reading, shapes' geometry, and corrupt mesh files.
-#include "scene/mesh_io.hpp"
+#include "load/mesh_io.hpp"
 #include "scene_helpers.hpp"
 
 #include <cstring>

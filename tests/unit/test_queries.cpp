@@ -1,10 +1,10 @@
 // The host's ray queries: single, batched and coherent-batched closest hits agree record for
 // record, batched occlusion agrees with single (in batches large and small), and a hit's error
 // bound covers the exact point at its barycentrics.
+#include "model/geometry.hpp"
 #include "render/accel.hpp"
 #include "render/context.hpp"
 #include "render/film.hpp"
-#include "render/geometry.hpp"
 #include "render/ray_kernels.hpp"
 #include "render/sampler.hpp"
 #include "scene_helpers.hpp"

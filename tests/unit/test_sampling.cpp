@@ -1,9 +1,9 @@
 // Chi-square tests of every sampling routine against the density it claims: warps, the diffuse
 // BSDF, area sampling of shapes and solid-angle sampling of emitters. Each test is at level 1%.
 #include "io/image_io.hpp"
+#include "model/shading.hpp"
 #include "render/accel.hpp"
 #include "render/sampler.hpp"
-#include "render/shading.hpp"
 #include "scene_helpers.hpp"
 #include "stats.hpp"
 

@@ -2,8 +2,8 @@
 // a sphere's distance against the sphere, from outside and inside, occlusion that agrees with
 // intersection, and the refusals (emitting grids, imperfect shadow maps, grids the surface
 // never crosses).
+#include "load/volume_io.hpp"
 #include "render/accel.hpp"
-#include "scene/volume_io.hpp"
 #include "scene_helpers.hpp"
 
 #include <cstring>

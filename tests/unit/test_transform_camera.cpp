@@ -1,6 +1,8 @@
 // Transforms and the camera against values computed by hand.
 #include "scene_helpers.hpp"
 
+#include "load/properties.hpp"
+
 using namespace gilab;
 using namespace gilab::test;
 

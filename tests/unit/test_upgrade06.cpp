@@ -2,9 +2,9 @@
 // parameters and defaults where they differ from 3's, and meshes' normals as Mitsuba makes them.
 #include "scene_helpers.hpp"
 
-#include "render/bsdf/bsdf_node.hpp"
-#include "scene/mesh_io.hpp"
-#include "scene/xml.hpp"
+#include "load/mesh_io.hpp"
+#include "load/xml.hpp"
+#include "model/bsdf/bsdf_node.hpp"
 
 #include <cmath>
 

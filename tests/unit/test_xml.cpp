@@ -193,12 +193,13 @@ TEST(Xml, UnknownTagsAndPlugins) {
                        "unknown element <colour>", 2);
     expect_scene_error(scene3(R"(<shape type="teapot"/>)"),
                        "shape type \"teapot\" is not supported", 2);
-    expect_scene_error(scene3(R"(<emitter type="sunsky"/>)"),
-                       "emitter type \"sunsky\" is not supported", 2);
+    expect_scene_error(
+        scene3(R"(<emitter type="sunsky"/>)"),
+        "emitter type \"sunsky\" is not modelled by gilab (Mitsuba's sun and sky model)", 2);
     expect_scene_error(scene3(R"(<sensor type="radiancemeter"/>)"), "sensor type \"radiancemeter\"",
                        2);
     expect_scene_error(scene3(R"(<shape type="sphere"><bsdf type="velvetine"/></shape>)"),
-                       "BSDF type \"velvetine\" is unknown", 2);
+                       "BSDF type \"velvetine\" is not supported", 2);
 }
 
 // A BSDF gilab does not model is an error at its element; --approximate-unsupported renders it
@@ -265,10 +266,10 @@ TEST(Xml, IntegratorOverrideFromCommandLine) {
         lo);
     EXPECT_EQ(s.integrator.type, "path");
     ASSERT_EQ(s.integrator.params.size(), 4u);
-    EXPECT_EQ(s.integrator.params[0].second.kind, Property::Kind::Int);
-    EXPECT_EQ(s.integrator.params[1].second.kind, Property::Kind::Bool);
-    EXPECT_EQ(s.integrator.params[2].second.kind, Property::Kind::Float);
-    EXPECT_EQ(s.integrator.params[3].second.kind, Property::Kind::String);
+    EXPECT_EQ(s.integrator.params[0].second.kind, ParamValue::Kind::Int);
+    EXPECT_EQ(s.integrator.params[1].second.kind, ParamValue::Kind::Bool);
+    EXPECT_EQ(s.integrator.params[2].second.kind, ParamValue::Kind::Float);
+    EXPECT_EQ(s.integrator.params[3].second.kind, ParamValue::Kind::String);
 }
 
 TEST(Xml, Version05UpgradeCamelCaseAndTags) {

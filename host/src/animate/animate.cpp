@@ -1,7 +1,7 @@
 #include "animate.hpp"
 
-#include "scene/loader.hpp"
-#include "scene/properties.hpp"
+#include "load/loader.hpp"
+#include "load/properties.hpp"
 #include "util/error.hpp"
 
 #include <cmath>
@@ -98,9 +98,9 @@ std::optional<SceneChange> emitters_only_change(const Scene& a, const Scene& b) 
         return std::nullopt;
     if (a.integrator.params.size() != b.integrator.params.size()) return std::nullopt;
     for (size_t i = 0; i < a.integrator.params.size(); ++i) {
-        const Property &p = a.integrator.params[i].second, &q = b.integrator.params[i].second;
+        const ParamValue &p = a.integrator.params[i].second, &q = b.integrator.params[i].second;
         if (a.integrator.params[i].first != b.integrator.params[i].first || p.kind != q.kind ||
-            p.b != q.b || p.i != q.i || p.f != q.f || p.s != q.s || p.v != q.v)
+            p.written_as != q.written_as || p.b != q.b || p.i != q.i || p.f != q.f || p.s != q.s)
             return std::nullopt;
     }
     for (size_t i = 0; i < a.bsdfs.size(); ++i)

@@ -2,8 +2,8 @@
 // frames' scenes, and the frames' file names.
 #pragma once
 
+#include "model/scene.hpp"
 #include "render/renderer.hpp"
-#include "render/scene.hpp"
 
 #include <map>
 #include <optional>

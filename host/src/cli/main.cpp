@@ -5,9 +5,10 @@
 #include "compare/metrics.hpp"
 #include "dist/agreement.hpp"
 #include "io/image_io.hpp"
-#include "plugins/registry.hpp"
+#include "load/element_types.hpp"
+#include "load/loader.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/renderer.hpp"
-#include "scene/loader.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"
 
@@ -72,6 +73,51 @@ struct RenderArgs {
     std::vector<std::string> plugin_paths;
     DisplayOptions display;
 };
+
+// The options render, animate and compare share, declared once: the scene's -D values and
+// search folders, sampling, threads, plugins, the display images, quiet. Only the meaning of
+// -D and --spp differs between the commands.
+struct SharedOptions {
+    std::vector<std::string>& defines;
+    std::vector<std::string>& search_dirs;
+    int& spp;
+    int& threads;
+    int64_t& seed;
+    std::vector<std::string>& plugin_paths;
+    DisplayOptions& display;
+    bool& quiet;
+};
+
+void add_shared_options(CLI::App* cmd, SharedOptions o, const char* defines_doc,
+                        const char* spp_doc) {
+    cmd->add_option("-D", o.defines, defines_doc);
+    cmd->add_option("-a", o.search_dirs,
+                    "Add a folder to search for the scene's relative file names, after the "
+                    "scene's own and its <path>s (as Mitsuba's -a; repeatable)");
+    cmd->add_option("--spp", o.spp, spp_doc)->check(CLI::Range(1, 1 << 30));
+    cmd->add_option("--threads", o.threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    cmd->add_option("--seed", o.seed, "Sampler seed (overrides the scene's)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--plugin-path", o.plugin_paths, "Extra folder to search for plugins");
+    cmd->add_option("--ocio-config", o.display.config,
+                    "OCIO config for the display images (default: $OCIO, else gilab's)");
+    cmd->add_option("--display", o.display.display, "OCIO display (default: the config's default)");
+    cmd->add_option("--view", o.display.view, "OCIO view (default: the display's default)");
+    cmd->add_option("--exposure", o.display.exposure, "Exposure in stops for the display images");
+    cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or summary");
+}
+
+// The options of render and animate that choose how the scene is read and what is written.
+void add_scene_choice_options(CLI::App* cmd, RenderArgs& a) {
+    cmd->add_option("--integrator", a.integrator, "Replace the scene's integrator: TYPE[:k=v,...]");
+    cmd->add_flag("--allow-unused", a.allow_unused,
+                  "Unused scene parameters are warnings, not errors");
+    cmd->add_flag("--approximate-unsupported", a.approximate_unsupported,
+                  "Render BSDFs gilab does not model as diffuse (one warning per type) instead of "
+                  "failing");
+    cmd->add_flag("--no-png", a.no_png, "Write only the EXR");
+}
 
 std::string join_params(const RenderResult& r) {
     std::string s;
@@ -357,32 +403,12 @@ int main(int argc, char** argv) {
     render_cmd->add_option("scene", ra.scene, "Scene file (Mitsuba XML)")->required();
     render_cmd->add_option("-o,--output", ra.output,
                            "Output image (.exr; a .png display image is written beside it)");
-    render_cmd->add_option("-D", ra.defines,
-                           "Set a scene parameter: -D name=value (overrides <default>)");
-    render_cmd->add_option("-a", ra.search_dirs,
-                           "Add a folder to search for the scene's relative file names, after the "
-                           "scene's own and its <path>s (as Mitsuba's -a; repeatable)");
-    render_cmd->add_option("--spp", ra.spp, "Samples per pixel (overrides the scene's sampler)")
-        ->check(CLI::Range(1, 1 << 30));
-    render_cmd->add_option("--threads", ra.threads, "Worker threads (default: all cores)")
-        ->check(CLI::Range(1, 1024));
-    render_cmd->add_option("--seed", ra.seed, "Sampler seed (overrides the scene's)")
-        ->check(CLI::NonNegativeNumber);
-    render_cmd->add_option("--integrator", ra.integrator,
-                           "Replace the scene's integrator: TYPE[:k=v,...]");
-    render_cmd->add_flag("--allow-unused", ra.allow_unused,
-                         "Unused scene parameters are warnings, not errors");
-    render_cmd->add_flag("--approximate-unsupported", ra.approximate_unsupported,
-                         "Render BSDFs gilab does not model as diffuse (one warning per type) "
-                         "instead of failing");
-    render_cmd->add_option("--plugin-path", ra.plugin_paths, "Extra folder to search for plugins");
-    render_cmd->add_option("--ocio-config", ra.display.config,
-                           "OCIO config for the display image (default: $OCIO, else gilab's)");
-    render_cmd->add_option("--display", ra.display.display,
-                           "OCIO display (default: the config's default)");
-    render_cmd->add_option("--view", ra.display.view, "OCIO view (default: the display's default)");
-    render_cmd->add_option("--exposure", ra.display.exposure,
-                           "Exposure in stops for the display image");
+    add_shared_options(render_cmd,
+                       {ra.defines, ra.search_dirs, ra.spp, ra.threads, ra.seed, ra.plugin_paths,
+                        ra.display, ra.quiet},
+                       "Set a scene parameter: -D name=value (overrides <default>)",
+                       "Samples per pixel (overrides the scene's sampler)");
+    add_scene_choice_options(render_cmd, ra);
     render_cmd
         ->add_option(
             "--time", ra.time_budget,
@@ -391,11 +417,9 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     render_cmd->add_flag("--variance", ra.variance,
                          "Also write the per-pixel variance of the mean (OUT.variance.exr)");
-    render_cmd->add_flag("--no-png", ra.no_png, "Write only the EXR");
     render_cmd->add_flag("--debug-nan", ra.debug_nan,
                          "Report the first non-finite samples (pixel, integrator, path depth, "
                          "term) and fail, writing nothing, if there were any");
-    render_cmd->add_flag("-q,--quiet", ra.quiet, "No progress bar or summary");
 
     RenderArgs aa;
     int frames = 60;
@@ -408,26 +432,13 @@ int main(int argc, char** argv) {
         ->add_option("-o,--output", aa.output,
                      "Frame file pattern, #### for the frame number (frames/f_####.exr)")
         ->required();
-    animate_cmd->add_option("-D", aa.defines,
-                            "name=value for all frames, name=A:B from A (first frame) to B (last); "
-                            "A, B numbers or comma lists");
-    animate_cmd->add_option("-a", aa.search_dirs,
-                            "Add a folder to search for the scene's relative file names, after the "
-                            "scene's own and its <path>s (as Mitsuba's -a; repeatable)");
-    animate_cmd->add_option("--spp", aa.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 30));
-    animate_cmd->add_option("--threads", aa.threads, "Worker threads")->check(CLI::Range(1, 1024));
-    animate_cmd->add_option("--seed", aa.seed, "Sampler seed")->check(CLI::NonNegativeNumber);
-    animate_cmd->add_option("--integrator", aa.integrator, "Replace the scene's integrator");
-    animate_cmd->add_flag("--allow-unused", aa.allow_unused, "Unused parameters are warnings");
-    animate_cmd->add_flag("--approximate-unsupported", aa.approximate_unsupported,
-                          "Render unmodelled BSDFs as diffuse instead of failing");
-    animate_cmd->add_option("--plugin-path", aa.plugin_paths, "Extra folder to search for plugins");
-    animate_cmd->add_option("--ocio-config", aa.display.config, "OCIO config for the PNGs");
-    animate_cmd->add_option("--display", aa.display.display, "OCIO display");
-    animate_cmd->add_option("--view", aa.display.view, "OCIO view");
-    animate_cmd->add_option("--exposure", aa.display.exposure, "Exposure in stops");
-    animate_cmd->add_flag("--no-png", aa.no_png, "Write only the EXRs");
-    animate_cmd->add_flag("-q,--quiet", aa.quiet, "No summary per frame");
+    add_shared_options(animate_cmd,
+                       {aa.defines, aa.search_dirs, aa.spp, aa.threads, aa.seed, aa.plugin_paths,
+                        aa.display, aa.quiet},
+                       "name=value for all frames, name=A:B from A (first frame) to B (last); "
+                       "A, B numbers or comma lists",
+                       "Samples per pixel (overrides the scene's sampler)");
+    add_scene_choice_options(animate_cmd, aa);
 
     CompareArgs ca;
     CLI::App* compare_cmd = app.add_subcommand(
@@ -464,21 +475,11 @@ int main(int argc, char** argv) {
         ->add_option("--equal-time", ca.equal_time,
                      "Seconds of the equal-time summary (default: one all have a result by)")
         ->check(CLI::PositiveNumber);
-    compare_cmd->add_option("-D", ca.defines, "Set a scene parameter: -D name=value");
-    compare_cmd->add_option("-a", ca.search_dirs,
-                            "Add a folder to search for the scene's relative file names, after the "
-                            "scene's own and its <path>s (as Mitsuba's -a; repeatable)");
-    compare_cmd->add_option("--spp", ca.spp, "Samples per pixel when no time budget is given")
-        ->check(CLI::Range(1, 1 << 30));
-    compare_cmd->add_option("--threads", ca.threads, "Worker threads per render")
-        ->check(CLI::Range(1, 1024));
-    compare_cmd->add_option("--seed", ca.seed, "Sampler seed")->check(CLI::NonNegativeNumber);
-    compare_cmd->add_option("--plugin-path", ca.plugin_paths, "Extra folder to search for plugins");
-    compare_cmd->add_option("--ocio-config", ca.display.config, "OCIO config for the PNGs");
-    compare_cmd->add_option("--display", ca.display.display, "OCIO display");
-    compare_cmd->add_option("--view", ca.display.view, "OCIO view");
-    compare_cmd->add_option("--exposure", ca.display.exposure, "Exposure in stops for the PNGs");
-    compare_cmd->add_flag("-q,--quiet", ca.quiet, "No progress or summary");
+    add_shared_options(compare_cmd,
+                       {ca.defines, ca.search_dirs, ca.spp, ca.threads, ca.seed, ca.plugin_paths,
+                        ca.display, ca.quiet},
+                       "Set a scene parameter: -D name=value (overrides <default>)",
+                       "Samples per pixel when no time budget is given");
     app.set_config("--config", "", "Read options from a TOML file ([compare] section)");
 
     std::vector<std::string> plugin_paths;
@@ -488,6 +489,13 @@ int main(int argc, char** argv) {
     bool markdown = false;
     plugins_cmd->add_flag("--markdown", markdown,
                           "Print the parameter tables as Markdown (docs/integrators.md)");
+
+    CLI::App* elements_cmd = app.add_subcommand(
+        "elements", "List the scene element types gilab loads (and the Mitsuba types it refuses), "
+                    "with their parameters");
+    bool elements_markdown = false;
+    elements_cmd->add_flag("--markdown", elements_markdown,
+                           "Print them as Markdown (docs/scene-format.md)");
 
     std::string diff_image, diff_reference, diff_variance;
     CLI::App* diff_cmd = app.add_subcommand(
@@ -514,6 +522,12 @@ int main(int argc, char** argv) {
         // The commands that only print: once, from rank 0, under mpirun.
         if ((*plugins_cmd || *diff_cmd || *stats_cmd) && !cluster->root()) return 0;
         if (*plugins_cmd) return cmd_plugins(plugin_paths, markdown);
+        if (*elements_cmd) {
+            std::fputs(
+                (elements_markdown ? format_elements_markdown() : format_elements_text()).c_str(),
+                stdout);
+            return 0;
+        }
         if (*diff_cmd) return cmd_diff(diff_image, diff_reference, diff_variance);
         if (*stats_cmd) return cmd_stats(stats_image);
         if (*animate_cmd) return cmd_animate(aa, frames, *cluster, args);

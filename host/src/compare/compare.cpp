@@ -4,7 +4,7 @@
 #include "compare/report.hpp"
 #include "compare/sweep.hpp"
 #include "dist/agreement.hpp"
-#include "scene/loader.hpp"
+#include "load/loader.hpp"
 #include "util/digest.hpp"
 #include "util/error.hpp"
 #include "util/log.hpp"

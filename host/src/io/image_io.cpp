@@ -6,7 +6,7 @@
 #include "io/image_io.hpp"
 #include "io/image_io_module.hpp"
 
-#include "scene/spectrum.hpp"
+#include "color/spectrum.hpp"
 #include "util/error.hpp"
 #include "util/parallel.hpp"
 
@@ -103,8 +103,8 @@ void start_loading_image_io() {
 
 void wait_for_image_io() { io(); }
 
-Texture load_texture_image(const std::string& path, const TextureDecode& decode,
-                           const SourceLoc& loc) {
+DecodedTexture load_texture_image(const std::string& path, const TextureDecode& decode,
+                                  const SourceLoc& loc) {
     TexturePixels px = io().read_texture(path, loc);
     // The channel's index as 0.6 finds it by name: a grey image has y (and a), a colour image
     // r, g, b (or x, y, z) and a; alpha comes last
@@ -135,8 +135,7 @@ Texture load_texture_image(const std::string& path, const TextureDecode& decode,
                                       " channels: it has no channel " +
                                       std::string(1, decode.channel));
     }
-    Texture t;
-    t.kind = Texture::Kind::Bitmap;
+    DecodedTexture t;
     t.width = px.width;
     t.height = px.height;
     t.pixels.resize(size_t(t.width) * t.height);
@@ -161,7 +160,7 @@ Texture load_texture_image(const std::string& path, const TextureDecode& decode,
         t.pixels[i] = c;
         sum += c;
     }
-    t.value = sum / float(t.pixels.size());
+    t.mean = sum / float(t.pixels.size());
     return t;
 }
 

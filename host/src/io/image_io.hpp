@@ -6,7 +6,11 @@
 #pragma once
 
 #include "io/image_types.hpp"
-#include "render/scene.hpp"
+#include "util/error.hpp"
+
+#include <gilab/math.hpp>
+
+#include <vector>
 
 namespace gilab {
 
@@ -26,8 +30,14 @@ struct TextureDecode {
     float gamma = 1.f; // Power
     char channel = 0;  // 0.6's channel name (r, g, b, a, x, y, z), 0: all channels
 };
-Texture load_texture_image(const std::string& path, const TextureDecode& decode,
-                           const SourceLoc& loc);
+// A texture's texels, linear, row-major from the top row, and their mean.
+struct DecodedTexture {
+    int width = 0, height = 0;
+    std::vector<Color> pixels;
+    Color mean{0.f};
+};
+DecodedTexture load_texture_image(const std::string& path, const TextureDecode& decode,
+                                  const SourceLoc& loc);
 
 // Linear EXR of `img` with the options' channels, precision and metadata.
 void write_exr(const std::string& path, const Image& img, const ExrOptions& opts);

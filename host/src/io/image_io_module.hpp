@@ -8,6 +8,8 @@
 #include "io/image_types.hpp"
 #include "util/error.hpp"
 
+#include <gilab/math.hpp>
+
 #include <cstdint>
 
 namespace gilab {

@@ -1,14 +1,20 @@
-// What image I/O takes besides pixels: the options of linear and display-referred files. Shared
-// by the host's image_io.hpp and the module (image_io_module.hpp), which must not see the
-// host's functions of the same names.
+// Images, and what image I/O takes besides pixels: the options of linear and display-referred
+// files. Shared by the host's image_io.hpp and the module (image_io_module.hpp), which must not
+// see the host's functions of the same names.
 #pragma once
-
-#include "render/film.hpp"
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace gilab {
+
+struct Image {
+    int width = 0, height = 0, channels = 3;
+    std::vector<float> data; // row-major, interleaved
+    float* at(int x, int y) { return &data[(size_t(y) * width + x) * channels]; }
+    const float* at(int x, int y) const { return &data[(size_t(y) * width + x) * channels]; }
+};
 
 // Linear image with metadata (string attributes "gilab:<key>").
 struct ExrOptions {

@@ -1,7 +1,7 @@
 #include "accel.hpp"
 
+#include "model/geometry.hpp"
 #include "render/accel_impl.hpp"
-#include "render/geometry.hpp"
 #include "render/ray_kernels.hpp"
 
 #include "util/error.hpp"

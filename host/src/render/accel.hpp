@@ -2,7 +2,7 @@
 // floating-point error bounds for robust ray spawning.
 #pragma once
 
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 #include <gilab/gilab_api.h>
 

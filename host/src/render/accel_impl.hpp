@@ -2,8 +2,8 @@
 // (accel_lanes.cpp).
 #pragma once
 
+#include "model/geometry.hpp"
 #include "render/accel.hpp"
-#include "render/geometry.hpp"
 #include "render/ray_kernels.hpp"
 
 #include "util/error.hpp"

@@ -3,8 +3,8 @@
 // over lanes on peer-cbox, more than the shading it feeds; without them the render took 8-9 %
 // less time. (A loop over the lanes vectorized with gathers from the records ran no faster
 // than the plain loop over the hits here.)
+#include "model/geometry.hpp"
 #include "render/accel_impl.hpp"
-#include "render/geometry.hpp"
 
 #include <gilab/lanes.hpp>
 

@@ -1,11 +1,11 @@
 // The host side of gl_host_api: one RenderContext per render, reached through api.ctx.
 #pragma once
 
+#include "model/scene.hpp"
 #include "render/accel.hpp"
 #include "render/film.hpp"
-#include "render/lanes.hpp"
+#include "render/lanes_api.hpp"
 #include "render/sampler.hpp"
-#include "render/scene.hpp"
 
 #include <gilab/gilab_api.h>
 

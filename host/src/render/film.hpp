@@ -4,7 +4,8 @@
 // non-finite accounting.
 #pragma once
 
-#include "render/scene.hpp"
+#include "io/image_types.hpp"
+#include "model/scene.hpp"
 #include "util/zeroed_array.hpp"
 
 #include <cstdint>
@@ -18,13 +19,6 @@
 namespace gilab {
 
 class Cluster;
-
-struct Image {
-    int width = 0, height = 0, channels = 3;
-    std::vector<float> data; // row-major, interleaved
-    float* at(int x, int y) { return &data[(size_t(y) * width + x) * channels]; }
-    const float* at(int x, int y) const { return &data[(size_t(y) * width + x) * channels]; }
-};
 
 class Film {
   public:

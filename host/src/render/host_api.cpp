@@ -1,8 +1,8 @@
 // gl_host_api entries: thin adapters from the C ABI to the host's scene, film and sampler.
 // Nothing here may throw across the boundary.
+#include "model/shading.hpp"
 #include "render/context.hpp"
-#include "render/lanes.hpp"
-#include "render/shading.hpp"
+#include "render/lanes_api.hpp"
 
 #include "util/log.hpp"
 

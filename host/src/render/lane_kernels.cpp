@@ -6,9 +6,9 @@
 // per-hit code's (bsdf.cpp, emitter.cpp, sampler.cpp) in the same order, but for sin and cos
 // (polynomials) and the selects that replace its branches: every test is a minimum of floats
 // or an integer mask, compared once, because chains of bools keep GCC from vectorizing.
+#include "model/camera.hpp"
 #include "render/accel.hpp"
-#include "render/camera.hpp"
-#include "render/lanes.hpp"
+#include "render/lanes_api.hpp"
 #include "render/sampler.hpp"
 
 #include <gilab/math.hpp>

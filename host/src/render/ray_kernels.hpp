@@ -5,7 +5,7 @@
 // tuning time.
 #pragma once
 
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 #include <embree3/rtcore.h>
 

@@ -2,9 +2,9 @@
 // the acceleration structure and film, schedules tiles in passes, reports progress.
 #pragma once
 
-#include "plugins/registry.hpp"
+#include "model/scene.hpp"
+#include "plugin_registry/registry.hpp"
 #include "render/film.hpp"
-#include "render/scene.hpp"
 
 #include <atomic>
 #include <map>

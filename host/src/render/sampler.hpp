@@ -2,7 +2,7 @@
 // shared between threads, so an image does not depend on how tiles are scheduled.
 #pragma once
 
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 #include <gilab/gilab_api.h>
 #include <gilab/hash.hpp>

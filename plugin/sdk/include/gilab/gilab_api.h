@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* gilab host interface: the C ABI between the gilab host and integrator plugins.
  *
  * Only C types cross this boundary. A plugin library exports two functions:

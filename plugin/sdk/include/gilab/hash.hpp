@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Integer mixers, for hashing indices into well-spread bits: the host's samplers and the
 // plugins' scrambles share them.
 #pragma once

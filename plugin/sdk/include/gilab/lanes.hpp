@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The lanes queries of interface v10 for plugins: up to GL_LANES paths in lockstep, their state
 // as structure of arrays, each query answered over all active lanes at once.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Low-discrepancy sequences for plugins that choose their own sample points (light paths, rays
 // from a VPL, sub-pixel positions): a scrambled (0,2)-sequence, and Halton points whose digits
 // are randomly permuted per seed, so that independent seeds give independent point sets that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Vector math shared by the host and the plugins: GLM types plus the conversions to the C ABI.
 #pragma once
 

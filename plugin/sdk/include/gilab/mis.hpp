@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one home of multiple importance sampling weights for every gilab integrator.
 #pragma once
 

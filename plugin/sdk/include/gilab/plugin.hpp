@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Thin C++ layer over the C ABI for plugin authors: a Host wrapper with GLM types, typed
 // parameter access, an Integrator base class and the macro that exports a plugin library.
 // Exceptions thrown by an integrator are caught here, at the boundary, and become status codes.

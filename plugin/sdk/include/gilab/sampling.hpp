@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Warping functions from the unit square to common domains, with their densities.
 // Shared by the host (emitters, BSDFs) and by plugins (their own sampling decisions).
 #pragma once

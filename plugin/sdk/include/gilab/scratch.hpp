@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Working memory a plugin reuses from tile to tile: taken when a tile starts, given back when it
 // ends, so that no tile allocates it afresh.
 //
