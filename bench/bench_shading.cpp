@@ -9,7 +9,7 @@
 //           GCC (AVX-512, AVX2 or SSE2, picked when the program loads), the gather from the
 //           hit records into the blocks included.
 // No ray is traced in either: the figures are the shading's alone, to be set against the
-// share of a render it takes (docs/benchmarks.md). The two must agree hit by hit.
+// share of a render it takes (docs/benchmarks-history.md). The two must agree hit by hit.
 // Usage: gilab_bench_shading [--hits N] [--repeats N]
 #include "bench_common.hpp"
 #include "model/shading.hpp"

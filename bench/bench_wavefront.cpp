@@ -1,4 +1,4 @@
-// gilab_bench_wavefront: a prototype of the whole-vertex wavefront (docs/benchmarks.md,
+// gilab_bench_wavefront: a prototype of the whole-vertex wavefront (docs/benchmarks-history.md,
 // "Vectorized shading, measured before it is built"), timed against gilab's `path` on the same
 // scene at equal spp and measured against the scene's reference at equal error. The prototype
 // models only diffuse triangle meshes with constant reflectance and one area light on a few

@@ -4,7 +4,9 @@
 # and of the bundled Cornell box with every integrator configuration. A refactoring that must
 # not change behaviour diffs this output before and after:
 #   sh tools/render-digests.sh build > before.txt  ...  sh tools/render-digests.sh build > after.txt
-# Renders are small (4 spp, seed 7, 2 threads). A scene that fails is tried again with path (its
+# Renders are small (4 spp, seed 7) and use one thread: ptracer's splats, added by several
+# threads in whatever order they arrive, differ in their last bits from run to run (measured:
+# 3 digests in 8 two-thread runs of one binary), while one thread always adds them alike. A scene that fails is tried again with path (its
 # integrator may be one gilab lacks, or a parameter); one that fails then too prints its exit
 # code instead of a digest, so that a change in what loads shows up as well.
 set -u
@@ -17,7 +19,7 @@ trap 'rm -rf "$out"' EXIT
 render() { # SCENE [gilab render options...]
   scene=$1
   shift
-  "$build/gilab" render -q --no-png --spp 4 --seed 7 --threads 2 -o "$out/i.exr" "$@" \
+  "$build/gilab" render -q --no-png --spp 4 --seed 7 --threads 1 -o "$out/i.exr" "$@" \
     "$scene" > /dev/null 2>&1
 }
 

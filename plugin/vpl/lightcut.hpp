@@ -16,7 +16,7 @@ namespace gilab::vpl {
 // The share of `error` each node's bound may take. Walter's test bounds each node's error, but a
 // point's error is the sum of its nodes' (zero-mean) errors: with the whole of `error` per node,
 // 83-87 % of the box's pixels came within `error` of the full gather; with a half, 97 %; with a
-// third, 99.4-99.8 % on the box and peer-cbox (docs/benchmarks.md), for 1.6-2.2x the nodes.
+// third, 99.4-99.8 % on the box and peer-cbox (docs/benchmarks-history.md), for 1.6-2.2x the nodes.
 inline constexpr float kNodeErrorShare = 1.f / 3.f;
 
 // A VPL's light at the receiver before visibility, as the integrator weighs it (clamped,

@@ -1,8 +1,10 @@
-// The element registries (load/element_types.cpp) against the loader: every registered type
-// loads from an example, in a 3.x and (where it exists there) a 0.x file; the parameters the
-// loader asks for while loading it are exactly those docs/scene-format.md lists; the types
-// registered as not modelled and the names nobody registered are refused, naming what gilab has.
+// The element registries (each kind's beside its loaders in load/) against the loader: every
+// registered type loads from an example, in a 3.x and (where it exists there) a 0.x file; the
+// parameters the loader asks for while loading it are exactly those docs/scene-format.md lists; the
+// types registered as not modelled and the names nobody registered are refused, naming what gilab
+// has.
 #include "load/element_types.hpp"
+#include "load/loader_internal.hpp"
 #include "load/properties.hpp"
 #include "scene_helpers.hpp"
 #include "serialized_writer.hpp"
@@ -216,4 +218,16 @@ TEST(ElementTypes, EachTypeIsRegisteredOnce) {
         for (const ElementParam& p : t.params)
             EXPECT_TRUE(params.insert(p.name).second) << t.name << " lists " << p.name << " twice";
     }
+}
+
+TEST(ElementTypes, ModelledTypesHaveALoaderAndTheOthersNone) {
+    auto check = [](const auto& registry, auto has_loader) {
+        for (const auto& r : registry)
+            EXPECT_EQ(r.type.modelled, has_loader(r.load)) << r.type.kind << " " << r.type.name;
+    };
+    auto pointer = [](auto load) { return load != nullptr; };
+    check(bsdf_types(), pointer);
+    check(emitter_types(), pointer);
+    check(texture_types(), pointer);
+    check(shape_types(), [](const ShapeLoad& l) { return l.geometry || l.place; });
 }

@@ -325,6 +325,7 @@ TEST(Chi2, SpotEmitterRays) {
 TEST(Sampler, DeterministicAndStratified) {
     SamplerDesc d;
     d.type = "stratified";
+    d.pattern = SamplerDesc::Pattern::Stratified;
     d.sample_count = 16;
     Sampler s(d);
     std::vector<int> strata(16, 0);

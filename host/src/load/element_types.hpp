@@ -1,7 +1,7 @@
 // The scene elements gilab knows, one registry per kind (<bsdf>, <shape>, <emitter>, ...): each
-// type named once, with what it is and the parameters the loader reads for it. The loader
-// refuses unknown and unmodelled types from here, its messages list what gilab has from here,
-// and `gilab elements --markdown` prints docs/scene-format.md from here. A test loads an
+// type named once, with what it is, the parameters the loader reads for it and its loader. The
+// loader refuses unknown and unmodelled types from here, its messages list what gilab has from
+// here, and `gilab elements --markdown` prints docs/scene-format.md from here. A test loads an
 // example of every type and checks that the parameters the loader asks for are the ones listed.
 #pragma once
 
@@ -30,6 +30,41 @@ struct ElementType {
     bool legacy_only = false; // a 0.x type (0.6's scale texture); Mitsuba 3 files lack it
     std::vector<ElementParam> params = {};
 };
+
+// A registered type and its loader: each kind's registry (bsdf_types.cpp, ...) holds these,
+// so that a type is named once, beside the code that builds it and the parameters it reads.
+template <class Load> struct Registered {
+    ElementType type;
+    Load load{}; // empty for a type gilab does not model
+};
+
+// The entry of a kind's registry called `name`, after element_type() has refused an unknown
+// or unmodelled type (with the same arguments).
+template <class Load>
+const Registered<Load>& registered_type(const std::vector<Registered<Load>>& types,
+                                        const std::string& name, bool legacy, const SourceLoc& loc,
+                                        bool allow_unmodelled = false, const char* hint = nullptr) {
+    element_type(types.front().type.kind, name, legacy, loc, allow_unmodelled, hint);
+    for (const Registered<Load>& r : types)
+        if (name == r.type.name) return r;
+    throw SceneError(loc, std::string(types.front().type.kind) + " type \"" + name +
+                              "\" is in no registry (a bug)");
+}
+
+// a's parameters followed by b's (a type's own after those of its family).
+inline std::vector<ElementParam> joined(std::vector<ElementParam> a,
+                                        const std::vector<ElementParam>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+
+// Parameters several kinds share.
+inline constexpr ElementParam kToWorldParam{"to_world", "transform", "identity", "object to world"};
+inline constexpr ElementParam kFilenameParam{
+    "filename", "string", "(required)",
+    "the file, found beside the scene, in its <path>s and -a folders"};
+inline constexpr ElementParam kFlipNormalsParam{"flip_normals", "boolean", "false",
+                                                "turn the normals (and the side that emits) over"};
 
 // Every registered type of every kind, kinds in the order of docs/scene-format.md.
 const std::vector<ElementType>& element_types();

@@ -1,7 +1,7 @@
-// BSDFs, with Mitsuba 3's names, parameters and defaults (0.x files arrive upgraded: camelCase
-// names are snake_case by now). What gilab does not model is an error naming the element;
-// --approximate-unsupported renders it as diffuse instead, with one warning per type.
-#include "load/element_types.hpp"
+// BSDFs: the parameters BSDFs share (numbers, IORs, roughness), the principled and hair
+// parameter sets, and the element itself, built by its type's loader (bsdf_types.cpp). What
+// gilab does not model is an error naming the element; --approximate-unsupported renders it as
+// diffuse instead, with one warning per type.
 #include "load/loader_internal.hpp"
 #include "load/optical_constants.hpp"
 #include "model/bsdf/bsdfs.hpp"
@@ -202,9 +202,9 @@ int Loader::build_bsdf(const ChildObject& obj) {
         throw SceneError(obj.loc, "expected a <bsdf>, but this names a <" + obj.node->tag + ">");
     Properties p = props(*obj.node);
     const std::string& type = p.type();
-    const ElementType& registered =
-        element_type("bsdf", type, p.legacy(), obj.node->loc, opts_.approximate_unsupported,
-                     "; --approximate-unsupported renders it as diffuse");
+    const Registered<BsdfLoad>& registered = registered_type(
+        bsdf_types(), type, p.legacy(), obj.node->loc, opts_.approximate_unsupported,
+        "; --approximate-unsupported renders it as diffuse");
     auto nested = [&](size_t min, size_t max) {
         std::vector<ChildObject> kids = p.children("bsdf");
         if (kids.size() < min || kids.size() > max)
@@ -238,85 +238,10 @@ int Loader::build_bsdf(const ChildObject& obj) {
         return scaled(*t, Color(s));
     };
     std::unique_ptr<BsdfNode> b;
-    if (type == "diffuse") {
-        b = make_diffuse(conserving("reflectance", texture("reflectance", 0.5f)));
-    } else if (type == "twosided") {
-        auto k = nested(1, 2);
-        b = make_twosided(k[0], k.size() > 1 ? k[1] : k[0]);
-    } else if (type == "conductor" || type == "roughconductor") {
-        TexturePtr eta, k;
-        // 0.6's conductors are copper unless told otherwise; Mitsuba 3's are perfect mirrors.
-        std::string material = p.get_string("material", p.legacy() ? "Cu" : "none");
-        if (p.has("eta") || p.child_named("eta") || p.has("k") || p.child_named("k")) {
-            if (p.has("material"))
-                throw SceneError(p.loc_of("material"), "give either material or eta and k");
-            eta = texture("eta", 0.f);
-            k = texture("k", 1.f);
-        } else {
-            auto preset = conductor_preset(material);
-            if (!preset)
-                throw SceneError(p.loc_of("material"), "unknown conductor material \"" + material +
-                                                           "\"; expected one of " +
-                                                           conductor_names());
-            eta = Texture::constant(preset->eta);
-            k = Texture::constant(preset->k);
-        }
-        if (p.legacy()) { // 0.6's extEta: the index outside, which eta and k are relative to
-            float ext = ior(p, "ext_eta", "air");
-            if (!eta->is_constant() || !k->is_constant())
-                throw SceneError(obj.node->loc, "a 0.x conductor's eta and k are numbers");
-            eta = Texture::constant(eta->value / ext);
-            k = Texture::constant(k->value / ext);
-        }
-        Roughness r = type == "roughconductor" ? roughness(p, true, true) : Roughness{};
-        b = make_conductor(
-            eta, k, conserving("specular_reflectance", texture("specular_reflectance", 1.f)), r);
-    } else if (type == "dielectric" || type == "thindielectric" || type == "roughdielectric") {
-        float eta = ior(p, "int_ior", "bk7") / ior(p, "ext_ior", "air");
-        Roughness r = type == "roughdielectric" ? roughness(p, true, true) : Roughness{};
-        if (eta == 1.f && r.rough)
-            throw SceneError(obj.node->loc, "roughdielectric needs int_ior different from ext_ior");
-        b = make_dielectric(
-            eta, conserving("specular_reflectance", texture("specular_reflectance", 1.f)),
-            conserving("specular_transmittance", texture("specular_transmittance", 1.f)), r,
-            type == "thindielectric");
-    } else if (type == "plastic" || type == "roughplastic") {
-        float eta = ior(p, "int_ior", "polypropylene") / ior(p, "ext_ior", "air");
-        if (eta == 1.f)
-            throw SceneError(obj.node->loc, type + " needs int_ior different from ext_ior");
-        Roughness r = type == "roughplastic" ? roughness(p, false, false) : Roughness{};
-        b = make_plastic(
-            eta, conserving("diffuse_reflectance", texture("diffuse_reflectance", 0.5f)),
-            conserving("specular_reflectance", optional_texture("specular_reflectance")),
-            p.get_bool("nonlinear", false), r);
-    } else if (type == "principled" || type == "principledthin") {
-        b = build_principled(p, type == "principledthin");
-    } else if (type == "hair") {
-        b = make_hair(hair_params(p));
-    } else if (type == "mask") {
-        b = make_mask(conserving("opacity", texture("opacity", 0.5f)), nested(1, 1)[0]);
-    } else if (type == "blendbsdf") {
-        auto k = nested(2, 2);
-        b = make_blend(texture("weight", 0.5f), k[0], k[1], as_number(p));
-    } else if (type == "null") {
-        b = make_null();
-    } else if (type == "normalmap") {
-        auto child = p.child_named("normalmap");
-        if (!child)
-            throw SceneError(obj.node->loc, "normalmap needs a <texture name=\"normalmap\">");
-        b = make_normalmap(build_texture(*child), nested(1, 1)[0]);
-        p.get_bool("flip_invalid_normals", true);
-        p.get_bool("use_shadowing_function", true);
-    } else if (type == "bumpmap") {
-        std::vector<ChildObject> textures = p.children("texture");
-        if (textures.size() != 1)
-            throw SceneError(obj.node->loc,
-                             "bumpmap needs exactly one nested <texture> (the height)");
-        b = make_bumpmap(uv_texture(textures[0], "a bump map's height"), number(p, "scale", 1.f),
-                         nested(1, 1)[0]);
-        p.get_bool("flip_invalid_normals", true);
-        p.get_bool("use_shadowing_function", true);
-    } else if (!registered.modelled) { // --approximate-unsupported
+    if (registered.load) {
+        BsdfBuild build{*this, p, obj.node->loc, texture, optional_texture, conserving, nested};
+        b = registered.load(build);
+    } else { // not modelled, and --approximate-unsupported
         if (fallback_warned_.insert(type).second)
             warn(obj.node->loc.str() + ": BSDF \"" + type +
                  "\" is not modelled; --approximate-unsupported renders it as diffuse with its "
@@ -330,9 +255,6 @@ int Loader::build_bsdf(const ChildObject& obj) {
         for (const ChildObject& c : p.children("bsdf"))
             build_bsdf(c); // validate nested ones
         p.mark_all_used();
-    } else {
-        throw SceneError(obj.node->loc,
-                         "BSDF type \"" + type + "\" is registered but not loaded (a bug)");
     }
     finish(p);
     b->name = p.id().empty() ? type : p.id();

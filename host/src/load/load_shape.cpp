@@ -118,105 +118,197 @@ void transform_mesh(Mesh& m, const glm::mat4& to_world) {
     }
 }
 
+enum class MeshFile { Obj, Ply, Serialized };
+
+// A mesh read from a file, with its normals and texture coordinates as Mitsuba has them.
+void mesh_from_file(ShapeBuild& b, MeshFile format) {
+    const Properties& p = b.p;
+    Shape& s = b.s;
+    if (!p.has("filename"))
+        throw SceneError(b.node.loc, "<shape type=\"" + p.type() + "\"> needs a filename");
+    std::string file = b.loader.resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
+    bool flat = false;
+    s.name = file;
+    if (format == MeshFile::Obj) {
+        s.mesh = load_obj(file, p.loc_of("filename"));
+    } else if (format == MeshFile::Ply) {
+        s.mesh = load_ply(file, p.loc_of("filename"));
+    } else {
+        s.mesh = load_serialized(file, p.get_int("shape_index", 0), p.loc_of("filename"), &flat);
+        s.name = file + "@" + std::to_string(p.get_int("shape_index", 0));
+    }
+    bool face_normals = p.get_bool("face_normals", flat);
+    if (p.legacy() && p.has("max_smooth_angle")) {
+        if (face_normals)
+            throw SceneError(p.loc_of("max_smooth_angle"),
+                             "max_smooth_angle and face_normals cannot both be given (as in "
+                             "Mitsuba 0.6)");
+        b.smooth_angle = p.get_float("max_smooth_angle", 0.f);
+        if (!(b.smooth_angle >= 0.f && b.smooth_angle <= 180.f))
+            throw SceneError(p.loc_of("max_smooth_angle"),
+                             "max_smooth_angle must be in [0, 180] degrees");
+    }
+    if (face_normals)
+        s.mesh.n.clear();
+    else if (s.mesh.n.empty() && b.smooth_angle < 0.f)
+        b.smooth_angle = 180.f; // the file has none: Mitsuba's smooth normals
+    // gilab's hit v runs bottom-up (shading reads Mitsuba's v as 1 - v). Mitsuba flips an
+    // OBJ's v unless flip_tex_coords is false, keeps a PLY's unless it is true, and keeps a
+    // serialized mesh's: so an OBJ's file v is gilab's as it stands, the others' turned over.
+    bool flip = format == MeshFile::Obj   ? p.get_bool("flip_tex_coords", true)
+                : format == MeshFile::Ply ? p.get_bool("flip_tex_coords", false)
+                                          : false;
+    if (!flip)
+        for (Vec2& uv : s.mesh.uv)
+            uv.y = 1.f - uv.y;
+}
+
+void curves(ShapeBuild& b, Curves::Basis basis) {
+    const Properties& p = b.p;
+    if (!p.has("filename"))
+        throw SceneError(b.node.loc, "<shape type=\"" + p.type() + "\"> needs a filename");
+    std::string file = b.loader.resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
+    b.s.kind = Shape::Kind::Curve;
+    b.s.name = file;
+    b.s.curves =
+        std::make_shared<Curves>(load_curves(file, basis, b.to_world, p.loc_of("filename")));
+}
+
+using P = ElementParam;
+const P kSilhouette{"silhouette_sampling_weight", "float", "1",
+                    "accepted (only differentiable rendering samples silhouettes)"};
+const std::vector<P> kMesh = {
+    kFilenameParam,
+    kToWorldParam,
+    {"face_normals", "boolean", "false (true for a serialized mesh stored flat)",
+     "flat shading: drop the file's vertex normals"},
+    {"max_smooth_angle", "float", "(the file's normals)",
+     "0.6: smooth vertex normals, split at edges sharper than this many degrees", true},
+    kFlipNormalsParam,
+    kSilhouette};
+const std::vector<P> kBuiltin = {kToWorldParam, kFlipNormalsParam, kSilhouette};
+const std::vector<P> kCurve = {kFilenameParam, kToWorldParam, kSilhouette};
+
+// A shapegroup or an instance inside a shapegroup: Mitsuba does not nest instancing either.
+void refuse_in_group(const ShapeBuild& b) {
+    if (b.in_group)
+        throw SceneError(b.node.loc, "a <shapegroup> cannot contain a shape of type \"" +
+                                         b.p.type() +
+                                         "\" (Mitsuba does not nest instancing either)");
+}
+
+using R = Registered<ShapeLoad>;
+const std::vector<R> kShapes = {
+    {{"shape", "obj", "Wavefront OBJ mesh", true, false,
+      joined(kMesh,
+             {{"flip_tex_coords", "boolean", "true", "v becomes 1 - v, as Mitsuba reads OBJ"}})},
+     {[](ShapeBuild& b) { mesh_from_file(b, MeshFile::Obj); }}},
+    {{"shape", "ply", "PLY mesh (ASCII or binary), with its colour and other attributes", true,
+      false, joined(kMesh, {{"flip_tex_coords", "boolean", "false", "v becomes 1 - v"}})},
+     {[](ShapeBuild& b) { mesh_from_file(b, MeshFile::Ply); }}},
+    {{"shape", "serialized", "Mitsuba's serialized mesh", true, false,
+      joined(kMesh, {{"shape_index", "integer", "0", "which mesh of the file"}})},
+     {[](ShapeBuild& b) { mesh_from_file(b, MeshFile::Serialized); }}},
+    {{"shape", "rectangle", "the square [-1, 1]^2 at z = 0, facing +z", true, false, kBuiltin},
+     {[](ShapeBuild& b) { b.s.mesh = make_rectangle(); }}},
+    {{"shape", "cube", "the cube [-1, 1]^3", true, false, kBuiltin},
+     {[](ShapeBuild& b) { b.s.mesh = make_cube(); }}},
+    {{"shape", "disk", "the unit disk at z = 0, facing +z", true, false, kBuiltin},
+     {[](ShapeBuild& b) { b.s.mesh = make_disk(); }}},
+    {{"shape", "cylinder", "an open cylinder", true, false,
+      joined(kBuiltin, {{"p0", "point", "0, 0, 0", "centre of one end"},
+                        {"p1", "point", "0, 0, 1", "centre of the other"},
+                        {"radius", "float", "1", "radius"}})},
+     {[](ShapeBuild& b) {
+         const Properties& p = b.p;
+         float radius = p.get_float("radius", 1.f);
+         if (!(radius > 0.f))
+             throw SceneError(p.loc_of("radius"), "cylinder radius must be positive");
+         Vec3 p0 = p.get_point("p0", Vec3(0.f)), p1 = p.get_point("p1", Vec3(0.f, 0.f, 1.f));
+         if (!(glm::length(p1 - p0) > 0.f))
+             throw SceneError(p.loc_of("p1"), "a cylinder's p0 and p1 must differ");
+         glm::mat4 local;
+         b.s.mesh = make_cylinder(p0, p1, radius, local);
+         b.to_world = b.to_world * local;
+     }}},
+    {{"shape", "sphere", "an exact sphere", true, false,
+      joined(kBuiltin,
+             {{"center", "point", "0, 0, 0", "centre"}, {"radius", "float", "1", "radius"}})},
+     {[](ShapeBuild& b) {
+         const Properties& p = b.p;
+         Shape& s = b.s;
+         s.kind = Shape::Kind::Sphere;
+         Vec3 center = p.get_point("center", Vec3(0.f));
+         float radius = p.get_float("radius", 1.f);
+         if (!(radius > 0.f))
+             throw SceneError(p.loc_of("radius"), "sphere radius must be positive");
+         s.center = Vec3(b.to_world * glm::vec4(center, 1.f));
+         s.radius = radius * glm::length(Vec3(b.to_world[0]));
+         // As Mitsuba: the radius is the image of the x axis, with a warning when the map is
+         // not a similarity, and a mirroring map turns the sphere inside out.
+         float area_scale;
+         if (!is_similarity(glm::mat3(b.to_world), &area_scale))
+             warn(p.loc_of("to_world").str() +
+                  ": a sphere's to_world scales unevenly or shears; its radius is taken along x, "
+                  "as Mitsuba takes it");
+         b.mirrored = glm::determinant(glm::mat3(b.to_world)) < 0.f;
+         s.rotation = rotation_of(glm::mat3(b.to_world));
+     }}},
+    {{"shape", "linearcurve", "round linear curves from a text file of x y z radius lines", true,
+      false, kCurve},
+     {[](ShapeBuild& b) { curves(b, Curves::Basis::Linear); }}},
+    {{"shape", "bsplinecurve", "round cubic B-spline curves from the same format", true, false,
+      kCurve},
+     {[](ShapeBuild& b) { curves(b, Curves::Basis::BSpline); }}},
+    {{"shape",
+      "sdfgrid",
+      "the zero level of a signed distance grid (.vol) over [0, 1]^3",
+      true,
+      false,
+      {kFilenameParam,
+       kToWorldParam,
+       kSilhouette,
+       {"normals", "string", "smooth", "smooth (interpolated gradient) or analytic (per voxel)"}}},
+     {[](ShapeBuild& b) {
+         b.s.kind = Shape::Kind::SdfGrid;
+         b.s.sdf = b.loader.sdf_grid(b.node, b.p, b.to_world);
+         b.s.name = b.p.get_string("filename", "sdfgrid");
+     }}},
+    {{"shape", "shapegroup", "shapes to be instanced (not rendered where defined)"},
+     {nullptr,
+      [](ShapeBuild& b) {
+          refuse_in_group(b);
+          b.loader.build_group(b.node); // its instances place it
+      }}},
+    {{"shape", "instance", "a shapegroup, placed by to_world", true, false, {kToWorldParam}},
+     {nullptr,
+      [](ShapeBuild& b) {
+          refuse_in_group(b);
+          b.loader.build_instance(b.node, b.p);
+          b.loader.finish(b.p);
+      }}},
+    {{"shape", "ellipsoids", "Mitsuba 3's volumetric primitives", false}},
+    {{"shape", "ellipsoidsmesh", "Mitsuba 3's volumetric primitives", false}},
+    {{"shape", "heightfield", "0.6's height field", false}},
+    {{"shape", "hair", "0.6's hair shape (Mitsuba 3's curves are modelled)", false}},
+};
+
 } // namespace
 
-// A shape's geometry and BSDF, in the space its to_world maps to (the world, or its group's).
-Shape Loader::make_shape(const XmlNode& node, const Properties& p) {
+const std::vector<Registered<ShapeLoad>>& shape_types() { return kShapes; }
+
+// A shape's geometry and BSDF, in the space its to_world maps to (the world, or its group's),
+// built by its type's geometry loader.
+Shape Loader::make_shape(const XmlNode& node, const Properties& p, const ShapeLoad& load) {
     Shape s;
     s.name = p.id().empty() ? p.type() : p.id();
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
-    const std::string& type = p.type();
-    element_type("shape", type, p.legacy(), node.loc);
     bool mirrored = false; // a sphere under a mirroring to_world
     // Vertex normals computed in world space, as Mitsuba computes them: 180 smooths every
     // vertex, a smaller angle splits the sharper edges (0.6's maxSmoothAngle); -1 keeps the file's.
     float smooth_angle = -1.f;
-    if (type == "obj" || type == "ply" || type == "serialized") {
-        if (!p.has("filename"))
-            throw SceneError(node.loc, "<shape type=\"" + type + "\"> needs a filename");
-        std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
-        bool flat = false;
-        s.name = file;
-        if (type == "obj") {
-            s.mesh = load_obj(file, p.loc_of("filename"));
-        } else if (type == "ply") {
-            s.mesh = load_ply(file, p.loc_of("filename"));
-        } else {
-            s.mesh =
-                load_serialized(file, p.get_int("shape_index", 0), p.loc_of("filename"), &flat);
-            s.name = file + "@" + std::to_string(p.get_int("shape_index", 0));
-        }
-        bool face_normals = p.get_bool("face_normals", flat);
-        if (p.legacy() && p.has("max_smooth_angle")) {
-            if (face_normals)
-                throw SceneError(p.loc_of("max_smooth_angle"),
-                                 "max_smooth_angle and face_normals cannot both be given (as in "
-                                 "Mitsuba 0.6)");
-            smooth_angle = p.get_float("max_smooth_angle", 0.f);
-            if (!(smooth_angle >= 0.f && smooth_angle <= 180.f))
-                throw SceneError(p.loc_of("max_smooth_angle"),
-                                 "max_smooth_angle must be in [0, 180] degrees");
-        }
-        if (face_normals)
-            s.mesh.n.clear();
-        else if (s.mesh.n.empty() && smooth_angle < 0.f)
-            smooth_angle = 180.f; // the file has none: Mitsuba's smooth normals
-        // gilab's hit v runs bottom-up (shading reads Mitsuba's v as 1 - v). Mitsuba flips an
-        // OBJ's v unless flip_tex_coords is false, keeps a PLY's unless it is true, and keeps a
-        // serialized mesh's: so an OBJ's file v is gilab's as it stands, the others' turned over.
-        bool flip = type == "obj" ? p.get_bool("flip_tex_coords", true)
-                                  : type == "ply" && p.get_bool("flip_tex_coords", false);
-        if (!flip)
-            for (Vec2& uv : s.mesh.uv)
-                uv.y = 1.f - uv.y;
-    } else if (type == "rectangle") {
-        s.mesh = make_rectangle();
-    } else if (type == "cube") {
-        s.mesh = make_cube();
-    } else if (type == "disk") {
-        s.mesh = make_disk();
-    } else if (type == "cylinder") {
-        float radius = p.get_float("radius", 1.f);
-        if (!(radius > 0.f))
-            throw SceneError(p.loc_of("radius"), "cylinder radius must be positive");
-        Vec3 p0 = p.get_point("p0", Vec3(0.f)), p1 = p.get_point("p1", Vec3(0.f, 0.f, 1.f));
-        if (!(glm::length(p1 - p0) > 0.f))
-            throw SceneError(p.loc_of("p1"), "a cylinder's p0 and p1 must differ");
-        glm::mat4 local;
-        s.mesh = make_cylinder(p0, p1, radius, local);
-        to_world = to_world * local;
-    } else if (type == "linearcurve" || type == "bsplinecurve") {
-        if (!p.has("filename"))
-            throw SceneError(node.loc, "<shape type=\"" + type + "\"> needs a filename");
-        std::string file = resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
-        s.kind = Shape::Kind::Curve;
-        s.name = file;
-        s.curves = std::make_shared<Curves>(load_curves(
-            file, type == "linearcurve" ? Curves::Basis::Linear : Curves::Basis::BSpline, to_world,
-            p.loc_of("filename")));
-    } else if (type == "sdfgrid") {
-        s.kind = Shape::Kind::SdfGrid;
-        s.sdf = sdf_grid(node, p, to_world);
-        s.name = p.get_string("filename", "sdfgrid");
-    } else if (type == "sphere") {
-        s.kind = Shape::Kind::Sphere;
-        Vec3 center = p.get_point("center", Vec3(0.f));
-        float radius = p.get_float("radius", 1.f);
-        if (!(radius > 0.f)) throw SceneError(p.loc_of("radius"), "sphere radius must be positive");
-        s.center = Vec3(to_world * glm::vec4(center, 1.f));
-        s.radius = radius * glm::length(Vec3(to_world[0]));
-        // As Mitsuba: the radius is the image of the x axis, with a warning when the map is
-        // not a similarity, and a mirroring map turns the sphere inside out.
-        float area_scale;
-        if (!is_similarity(glm::mat3(to_world), &area_scale))
-            warn(p.loc_of("to_world").str() + ": a sphere's to_world scales unevenly or shears; "
-                                              "its radius is taken along x, as Mitsuba takes it");
-        mirrored = glm::determinant(glm::mat3(to_world)) < 0.f;
-        s.rotation = rotation_of(glm::mat3(to_world));
-    } else {
-        throw SceneError(node.loc,
-                         "shape type \"" + type + "\" is registered but not loaded (a bug)");
-    }
+    ShapeBuild build{*this, node, p, s, to_world, mirrored, smooth_angle, false};
+    load.geometry(build);
     // Every Mitsuba 3 shape takes it; only differentiable rendering samples silhouettes.
     p.get_float("silhouette_sampling_weight", 1.f);
     if (s.kind == Shape::Kind::Triangles) {
@@ -320,17 +412,22 @@ int Loader::build_group(const XmlNode& node) {
     Properties p = props(node);
     std::vector<int> members;
     for (const ChildObject& c : p.children("shape")) {
-        std::string type = c.node->attr_or("type", "");
-        if (type == "shapegroup" || type == "instance")
-            throw SceneError(c.loc, "a <shapegroup> cannot contain a shape of type \"" + type +
-                                        "\"" + " (Mitsuba does not nest instancing either)");
         Properties cp = props(*c.node);
+        const ShapeLoad& load = registered_type(shape_types(), cp.type(), cp.legacy(), c.loc).load;
+        if (load.place) { // a shapegroup or an instance: refused here
+            Shape s;
+            glm::mat4 to_world(1.f);
+            bool mirrored = false;
+            float smooth_angle = -1.f;
+            ShapeBuild build{*this, *c.node, cp, s, to_world, mirrored, smooth_angle, true};
+            load.place(build);
+        }
         if (!cp.children("emitter").empty())
             throw SceneError(cp.children("emitter")[0].loc,
                              "a shape in a <shapegroup> cannot emit: instances of emitters are "
                              "not supported (nor are they in Mitsuba)");
         members.push_back(int(scene_.prototypes.size()));
-        scene_.prototypes.push_back(make_shape(*c.node, cp));
+        scene_.prototypes.push_back(make_shape(*c.node, cp, load));
         finish(cp);
     }
     if (members.empty()) throw SceneError(node.loc, "a <shapegroup> needs at least one <shape>");
@@ -371,18 +468,18 @@ void Loader::build_instance(const XmlNode& node, const Properties& p) {
 
 void Loader::build_shape(const XmlNode& node) {
     Properties p = props(node);
-    element_type("shape", p.type(), p.legacy(), node.loc);
-    if (p.type() == "shapegroup") { // its instances place it
-        build_group(node);
-        return;
-    }
-    if (p.type() == "instance") {
-        build_instance(node, p);
-        finish(p);
+    const ShapeLoad& load = registered_type(shape_types(), p.type(), p.legacy(), node.loc).load;
+    if (load.place) { // a shapegroup or an instance
+        Shape s;
+        glm::mat4 to_world(1.f);
+        bool mirrored = false;
+        float smooth_angle = -1.f;
+        ShapeBuild build{*this, node, p, s, to_world, mirrored, smooth_angle, false};
+        load.place(build);
         return;
     }
     int shape_index = int(scene_.shapes.size());
-    scene_.shapes.push_back(make_shape(node, p));
+    scene_.shapes.push_back(make_shape(node, p, load));
     std::vector<ChildObject> emitters = p.children("emitter");
     if (emitters.size() > 1)
         throw SceneError(emitters[1].loc, "a shape takes at most one <emitter>");

@@ -226,17 +226,16 @@ void Loader::field_of_view(const Properties& p, float& fov, std::string& axis) c
 
 void Loader::build_sensor(const XmlNode& node) {
     Properties p = props(node);
-    std::string type = p.type();
-    element_type("sensor", type, p.legacy(), node.loc);
+    const Camera::Kind kind = registered_type(sensor_types(), p.type(), p.legacy(), node.loc).load;
     glm::mat4 to_world = p.get_transform("to_world", glm::mat4(1.f));
     float fov = 0.f;
     std::string axis = "x";
-    if (type != "orthographic") field_of_view(p, fov, axis);
+    if (kind != Camera::Kind::Orthographic) field_of_view(p, fov, axis);
     float near_clip = p.get_float("near_clip", 1e-2f), far_clip = p.get_float("far_clip", 1e4f);
     if (!(near_clip > 0.f) || !(far_clip > near_clip))
         throw SceneError(node.loc, "need 0 < near_clip < far_clip");
     float aperture = 0.f, focus = far_clip;
-    if (type == "thinlens") { // Mitsuba 3's parameters and defaults
+    if (kind == Camera::Kind::ThinLens) { // Mitsuba 3's parameters and defaults
         if (!p.has("aperture_radius"))
             throw SceneError(node.loc, "a thinlens sensor needs aperture_radius");
         aperture = p.get_float("aperture_radius", 0.f);
@@ -250,7 +249,7 @@ void Loader::build_sensor(const XmlNode& node) {
             if (std::abs(glm::length(Vec3(to_world[c])) - 1.f) > 1e-4f)
                 throw SceneError(p.loc_of("to_world"),
                                  "a thinlens sensor's to_world must not scale (as in Mitsuba)");
-    } else if (type == "perspective") {
+    } else if (kind == Camera::Kind::Perspective) {
         p.get_float("focus_distance", 0.f); // meaningful only for thin lenses
     }
     if (p.has("shutter_open") || p.has("shutter_close"))
@@ -262,7 +261,8 @@ void Loader::build_sensor(const XmlNode& node) {
 
     for (const ChildObject& f : p.children("film")) {
         Properties fp = props(*f.node);
-        element_type("film", fp.type(), fp.legacy(), f.loc);
+        const FilmLoad film_kind =
+            registered_type(film_types(), fp.type(), fp.legacy(), f.loc).load;
         FilmDesc& film = scene_.film;
         film.width = int(fp.get_int("width", 768));
         film.height = int(fp.get_int("height", 576));
@@ -280,28 +280,22 @@ void Loader::build_sensor(const XmlNode& node) {
         std::string ff = fp.get_string("file_format", "openexr");
         (void)ff; // the output name's extension decides; the scene's choice is advisory
         fp.get_bool("banner", false);
-        if (fp.type() == "ldrfilm") { // 0.x LDR film: its tonemapping is our OCIO view
+        if (film_kind == FilmLoad::Display) { // 0.x LDR film: its tonemapping is our OCIO view
             fp.get_float("gamma", -1.f);
             fp.get_float("exposure", 0.f);
             fp.get_string("tonemap_method", "gamma");
         }
         for (const ChildObject& r : fp.children("rfilter")) {
             Properties rp = props(*r.node);
-            element_type("rfilter", rp.type(), rp.legacy(), r.loc);
             FilterDesc& fd = film.filter;
-            if (rp.type() == "box") {
-                fd.kind = FilterDesc::Kind::Box;
+            fd.kind = registered_type(rfilter_types(), rp.type(), rp.legacy(), r.loc).load;
+            if (fd.kind == FilterDesc::Kind::Box) {
                 fd.radius = 0.5f;
-            } else if (rp.type() == "tent") {
-                fd.kind = FilterDesc::Kind::Tent;
+            } else if (fd.kind == FilterDesc::Kind::Tent) {
                 fd.radius = rp.get_float("radius", 1.f);
-            } else if (rp.type() == "gaussian") {
-                fd.kind = FilterDesc::Kind::Gaussian;
+            } else {
                 fd.stddev = rp.get_float("stddev", 0.5f);
                 fd.radius = 4.f * fd.stddev;
-            } else {
-                throw SceneError(r.loc, "rfilter type \"" + rp.type() +
-                                            "\" is registered but not loaded (a bug)");
             }
             if (!(fd.radius > 0.f) || fd.radius > 16.f)
                 throw SceneError(r.loc, "filter radius must be in (0, 16]");
@@ -311,7 +305,8 @@ void Loader::build_sensor(const XmlNode& node) {
     }
     for (const ChildObject& s : p.children("sampler")) {
         Properties sp = props(*s.node);
-        element_type("sampler", sp.type(), sp.legacy(), s.loc);
+        scene_.sampler.pattern =
+            registered_type(sampler_types(), sp.type(), sp.legacy(), s.loc).load;
         scene_.sampler.type = sp.type();
         int64_t n = sp.get_int("sample_count", 4);
         if (n < 1 || n > (int64_t(1) << 30))
@@ -328,14 +323,14 @@ void Loader::build_sensor(const XmlNode& node) {
     cam.near_clip = near_clip;
     cam.far_clip = far_clip;
     try {
-        if (type == "orthographic")
+        if (kind == Camera::Kind::Orthographic)
             cam.setup_orthographic(to_world, scene_.film.width, scene_.film.height);
         else
             cam.setup(to_world, fov, axis, scene_.film.width, scene_.film.height);
     } catch (const Error& e) {
         throw SceneError(p.loc_of("fov_axis"), e.what());
     }
-    if (type == "thinlens") {
+    if (kind == Camera::Kind::ThinLens) {
         cam.kind = Camera::Kind::ThinLens;
         cam.lens_radius = aperture;
         cam.focus_distance = focus;

@@ -1,10 +1,12 @@
 // Shared between the loader's translation units; not part of the loader's interface.
 #pragma once
 
+#include "load/element_types.hpp"
 #include "load/loader.hpp"
 #include "load/properties.hpp"
 #include "model/bsdf/bsdfs.hpp"
 
+#include <functional>
 #include <set>
 
 namespace gilab {
@@ -17,6 +19,81 @@ std::shared_ptr<const Texture> scaled(const Texture& t, Color s);
 float texture_max(const Texture& t);
 // A scene's integrator parameter in the plugin registry's form.
 ParamValue param_value(const Property& p);
+
+class Loader;
+
+// What a BSDF's loader (bsdf_types.cpp) is given: its element, and the helpers the parameters
+// of every BSDF share.
+struct BsdfBuild {
+    Loader& loader;
+    const Properties& p;
+    const SourceLoc& loc; // the element's
+    // The texture (or colour, or number) called name; `def` where absent.
+    std::function<std::shared_ptr<const Texture>(const std::string& name, float def)> texture;
+    // The same, null where absent.
+    std::function<std::shared_ptr<const Texture>(const std::string& name)> optional_texture;
+    // t scaled as 0.6's ensureEnergyConservation scales it, in 0.x files.
+    std::function<std::shared_ptr<const Texture>(const std::string& name,
+                                                 std::shared_ptr<const Texture> t)>
+        conserving;
+    // The nested BSDFs, between min and max of them.
+    std::function<std::vector<const BsdfNode*>(size_t min, size_t max)> nested;
+};
+using BsdfLoad = std::unique_ptr<BsdfNode> (*)(BsdfBuild& b);
+const std::vector<Registered<BsdfLoad>>& bsdf_types();
+
+// What a shape's loader is given: its element, the shape to fill, and what the geometry may
+// change of the shape's set-up.
+struct ShapeBuild {
+    Loader& loader;
+    const XmlNode& node;
+    const Properties& p;
+    Shape& s;
+    glm::mat4& to_world;
+    bool& mirrored;      // a sphere under a mirroring to_world
+    float& smooth_angle; // vertex normals to compute: 180 smooth, less split, -1 the file's
+    bool in_group;       // a member of a shapegroup
+};
+// A shape type's loader: geometry fills `s`; place handles an element that is no geometry
+// (a shapegroup, an instance) whole.
+struct ShapeLoad {
+    void (*geometry)(ShapeBuild& b) = nullptr;
+    void (*place)(ShapeBuild& b) = nullptr;
+};
+const std::vector<Registered<ShapeLoad>>& shape_types();
+
+// What a texture's loader is given: its element and the texture to fill. It returns a texture
+// of its own making instead (0.6's scale), or null.
+struct TextureBuild {
+    Loader& loader;
+    const Properties& p;
+    const SourceLoc& loc;
+    Texture& tex;
+};
+using TextureLoad = std::shared_ptr<const Texture> (*)(TextureBuild& b);
+const std::vector<Registered<TextureLoad>>& texture_types();
+
+// What an emitter's loader is given: its element, the emitter to fill, the shape it is
+// nested in (-1: none) and the claim of the scene's one environment.
+struct EmitterBuild {
+    Loader& loader;
+    const XmlNode& node;
+    const Properties& p;
+    Emitter& e;
+    const glm::mat4& to_world;
+    int shape;
+    std::function<void()> environment;
+};
+using EmitterLoad = void (*)(EmitterBuild& b);
+const std::vector<Registered<EmitterLoad>>& emitter_types();
+
+// The sensor's registries (sensor_types.cpp): what each type makes of the one sensor loader.
+using SensorLoad = Camera::Kind;
+enum class FilmLoad { Linear, Display }; // Display: 0.x's ldrfilm, tone mapped by the OCIO view
+const std::vector<Registered<SensorLoad>>& sensor_types();
+const std::vector<Registered<FilmLoad>>& film_types();
+const std::vector<Registered<FilterDesc::Kind>>& rfilter_types();
+const std::vector<Registered<SamplerDesc::Pattern>>& sampler_types();
 
 class Loader {
   public:
@@ -46,7 +123,7 @@ class Loader {
     std::shared_ptr<const Texture> color_or_texture(const Properties& p, const std::string& name,
                                                     Color def);
     void build_shape(const XmlNode& node);
-    Shape make_shape(const XmlNode& node, const Properties& p);
+    Shape make_shape(const XmlNode& node, const Properties& p, const ShapeLoad& load);
     int build_group(const XmlNode& node); // index into the scene's groups
     void build_instance(const XmlNode& node, const Properties& p);
     void mesh_attributes_read(const XmlNode& n, std::set<std::string>& out) const;

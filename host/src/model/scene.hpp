@@ -113,7 +113,11 @@ struct FilmDesc {
 };
 
 struct SamplerDesc {
+    // How pixels draw their samples; StratifiedStandIn stands stratified samples in for a
+    // low-discrepancy sampler gilab does not have (with a warning).
+    enum class Pattern { Independent, Stratified, StratifiedStandIn };
     std::string type = "independent";
+    Pattern pattern = Pattern::Independent;
     int sample_count = 4;
     uint64_t seed = 0;
 };

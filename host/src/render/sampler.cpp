@@ -36,15 +36,10 @@ uint32_t permute(uint32_t i, uint32_t l, uint32_t p) {
 
 Sampler::Sampler(const SamplerDesc& d)
     : spp_(uint32_t(std::max(1, d.sample_count))), seed_(d.seed) {
-    if (d.type == "independent")
-        kind_ = Kind::Independent;
-    else if (d.type == "stratified" || d.type == "multijitter")
-        kind_ = Kind::Stratified;
-    else {
-        // ldsampler, halton, sobol: low-discrepancy sequences; stratified is the closest we have.
-        kind_ = Kind::Stratified;
+    kind_ = d.pattern == SamplerDesc::Pattern::Independent ? Kind::Independent : Kind::Stratified;
+    // ldsampler, halton, sobol: low-discrepancy sequences; stratified is the closest we have.
+    if (d.pattern == SamplerDesc::Pattern::StratifiedStandIn)
         warn("sampler '" + d.type + "' is rendered with the stratified sampler");
-    }
 }
 
 // words: [0] stream key of (seed, pixel, sample), [1] sample index, [2] dimension,
