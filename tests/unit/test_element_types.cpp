@@ -155,7 +155,8 @@ std::string join(const std::set<std::string>& s) {
 
 TEST(ElementTypes, EveryTypeLoadsAndTheLoaderReadsTheParametersListed) {
     int checked = 0;
-    for (const ElementType& t : element_types()) {
+    for (const ElementType* e : element_types()) {
+        const ElementType& t = *e;
         if (!t.modelled) continue;
         std::string key = std::string(t.kind) + " " + t.name;
         SCOPED_TRACE(key);
@@ -196,8 +197,8 @@ TEST(ElementTypes, UnmodelledAndUnknownTypesAreRefusedWithWhatGilabHas) {
         expect_scene_error(scene3(example(unknown)),
                            "type \"no_such_type\" is not supported" + has);
         int refused = 0;
-        for (const ElementType& t : element_types())
-            if (t.kind == std::string(kind) && !t.modelled) {
+        for (const ElementType* e : element_types())
+            if (const ElementType& t = *e; t.kind == std::string(kind) && !t.modelled) {
                 expect_scene_error(scene3(example(t), t.legacy_only ? "0.6.0" : "3.0.0"),
                                    std::string("type \"") + t.name +
                                        "\" is not modelled by gilab (" + t.doc + ")");
@@ -211,7 +212,8 @@ TEST(ElementTypes, UnmodelledAndUnknownTypesAreRefusedWithWhatGilabHas) {
 
 TEST(ElementTypes, EachTypeIsRegisteredOnce) {
     std::set<std::string> seen;
-    for (const ElementType& t : element_types()) {
+    for (const ElementType* e : element_types()) {
+        const ElementType& t = *e;
         EXPECT_TRUE(seen.insert(std::string(t.kind) + " " + t.name).second)
             << t.kind << " " << t.name;
         std::set<std::string> params;

@@ -11,14 +11,14 @@ namespace gilab {
 
 namespace {
 
-const char* kNoMedia =
-    "participating media are outside what gilab renders: surfaces only, in vacuum";
-
 // Media are the next issue's: known, refused.
 const std::vector<ElementType> kMedia = {
-    {"medium", "homogeneous", kNoMedia, false}, {"medium", "heterogeneous", kNoMedia, false},
-    {"phase", "isotropic", kNoMedia, false},    {"phase", "hg", kNoMedia, false},
-    {"phase", "rayleigh", kNoMedia, false},     {"phase", "blendphase", kNoMedia, false},
+    {"medium", "homogeneous", kMediaRefused, false},
+    {"medium", "heterogeneous", kMediaRefused, false},
+    {"phase", "isotropic", kMediaRefused, false},
+    {"phase", "hg", kMediaRefused, false},
+    {"phase", "rayleigh", kMediaRefused, false},
+    {"phase", "blendphase", kMediaRefused, false},
 };
 
 template <class Load>
@@ -50,15 +50,7 @@ const char* label(const std::string& kind) { return kind == "bsdf" ? "BSDF" : ki
 
 } // namespace
 
-const std::vector<ElementType>& element_types() {
-    static const std::vector<ElementType> copies = [] {
-        std::vector<ElementType> t;
-        for (const ElementType* e : all_types())
-            t.push_back(*e);
-        return t;
-    }();
-    return copies;
-}
+const std::vector<const ElementType*>& element_types() { return all_types(); }
 
 const std::vector<const char*>& element_kinds() {
     static const std::vector<const char*> kinds = {"bsdf",   "shape", "emitter", "texture",
@@ -69,8 +61,8 @@ const std::vector<const char*>& element_kinds() {
 
 std::string modelled_types(const std::string& kind, bool legacy) {
     std::vector<const char*> names;
-    for (const ElementType& t : element_types())
-        if (kind == t.kind && t.modelled && (legacy || !t.legacy_only)) names.push_back(t.name);
+    for (const ElementType* t : element_types())
+        if (kind == t->kind && t->modelled && (legacy || !t->legacy_only)) names.push_back(t->name);
     std::string out = names.empty() ? "none" : "";
     for (size_t i = 0; i < names.size(); ++i)
         out += std::string(i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
@@ -80,7 +72,8 @@ std::string modelled_types(const std::string& kind, bool legacy) {
 const ElementType& element_type(const std::string& kind, const std::string& name, bool legacy,
                                 const SourceLoc& loc, bool allow_unmodelled, const char* hint) {
     std::string what = std::string(label(kind)) + " type \"" + name + "\"";
-    for (const ElementType& t : element_types()) {
+    for (const ElementType* e : element_types()) {
+        const ElementType& t = *e;
         if (kind != t.kind || name != t.name || (t.legacy_only && !legacy)) continue;
         if (t.modelled || allow_unmodelled) return t;
         throw SceneError(loc, what + " is not modelled by gilab (" + t.doc + "); gilab has " +
@@ -104,7 +97,8 @@ std::string format_elements_markdown() {
     for (const char* kind : element_kinds()) {
         ss << "## `<" << kind << ">`\n\n";
         std::string refused;
-        for (const ElementType& t : element_types()) {
+        for (const ElementType* e : element_types()) {
+            const ElementType& t = *e;
             if (std::string(t.kind) != kind) continue;
             if (!t.modelled) {
                 refused +=
@@ -132,7 +126,8 @@ std::string format_elements_markdown() {
 std::string format_elements_text() {
     std::ostringstream ss;
     for (const char* kind : element_kinds())
-        for (const ElementType& t : element_types()) {
+        for (const ElementType* e : element_types()) {
+            const ElementType& t = *e;
             if (std::string(t.kind) != kind) continue;
             ss << "<" << kind << " type=\"" << t.name << "\">"
                << (t.modelled ? "" : " (not modelled)") << (t.legacy_only ? " (0.x files)" : "")

@@ -38,15 +38,16 @@ template <class Load> struct Registered {
     Load load{}; // empty for a type gilab does not model
 };
 
-// The entry of a kind's registry called `name`, after element_type() has refused an unknown
-// or unmodelled type (with the same arguments).
+// The entry of a kind's registry called `name`; what element_type() refuses, refused as it does.
 template <class Load>
 const Registered<Load>& registered_type(const std::vector<Registered<Load>>& types,
                                         const std::string& name, bool legacy, const SourceLoc& loc,
                                         bool allow_unmodelled = false, const char* hint = nullptr) {
-    element_type(types.front().type.kind, name, legacy, loc, allow_unmodelled, hint);
     for (const Registered<Load>& r : types)
-        if (name == r.type.name) return r;
+        if (name == r.type.name && (legacy || !r.type.legacy_only) &&
+            (r.type.modelled || allow_unmodelled))
+            return r;
+    element_type(types.front().type.kind, name, legacy, loc, allow_unmodelled, hint); // throws
     throw SceneError(loc, std::string(types.front().type.kind) + " type \"" + name +
                               "\" is in no registry (a bug)");
 }
@@ -58,6 +59,10 @@ inline std::vector<ElementParam> joined(std::vector<ElementParam> a,
     return a;
 }
 
+// Why a <medium>, a <phase> or a volumetric integrator is refused.
+inline constexpr const char* kMediaRefused =
+    "participating media are outside what gilab renders: surfaces only, in vacuum";
+
 // Parameters several kinds share.
 inline constexpr ElementParam kToWorldParam{"to_world", "transform", "identity", "object to world"};
 inline constexpr ElementParam kFilenameParam{
@@ -67,7 +72,7 @@ inline constexpr ElementParam kFlipNormalsParam{"flip_normals", "boolean", "fals
                                                 "turn the normals (and the side that emits) over"};
 
 // Every registered type of every kind, kinds in the order of docs/scene-format.md.
-const std::vector<ElementType>& element_types();
+const std::vector<const ElementType*>& element_types();
 // The kinds, in that order.
 const std::vector<const char*>& element_kinds();
 

@@ -1,6 +1,5 @@
 // Textures and emitters.
 #include "io/image_io.hpp"
-#include "load/element_types.hpp"
 #include "load/loader_internal.hpp"
 #include "model/camera.hpp"
 

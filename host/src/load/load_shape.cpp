@@ -1,6 +1,5 @@
 // Shapes: meshes from files, Mitsuba's built-in rectangle, cube, disk, cylinder and sphere,
 // and instances of shape groups.
-#include "load/element_types.hpp"
 #include "load/loader_internal.hpp"
 #include "load/mesh_io.hpp"
 #include "load/volume_io.hpp"
@@ -189,14 +188,6 @@ const std::vector<P> kMesh = {
 const std::vector<P> kBuiltin = {kToWorldParam, kFlipNormalsParam, kSilhouette};
 const std::vector<P> kCurve = {kFilenameParam, kToWorldParam, kSilhouette};
 
-// A shapegroup or an instance inside a shapegroup: Mitsuba does not nest instancing either.
-void refuse_in_group(const ShapeBuild& b) {
-    if (b.in_group)
-        throw SceneError(b.node.loc, "a <shapegroup> cannot contain a shape of type \"" +
-                                         b.p.type() +
-                                         "\" (Mitsuba does not nest instancing either)");
-}
-
 using R = Registered<ShapeLoad>;
 const std::vector<R> kShapes = {
     {{"shape", "obj", "Wavefront OBJ mesh", true, false,
@@ -276,16 +267,14 @@ const std::vector<R> kShapes = {
      }}},
     {{"shape", "shapegroup", "shapes to be instanced (not rendered where defined)"},
      {nullptr,
-      [](ShapeBuild& b) {
-          refuse_in_group(b);
-          b.loader.build_group(b.node); // its instances place it
+      [](Loader& l, const XmlNode& node, const Properties&) {
+          l.build_group(node); // its instances place it
       }}},
     {{"shape", "instance", "a shapegroup, placed by to_world", true, false, {kToWorldParam}},
      {nullptr,
-      [](ShapeBuild& b) {
-          refuse_in_group(b);
-          b.loader.build_instance(b.node, b.p);
-          b.loader.finish(b.p);
+      [](Loader& l, const XmlNode& node, const Properties& p) {
+          l.build_instance(node, p);
+          l.finish(p);
       }}},
     {{"shape", "ellipsoids", "Mitsuba 3's volumetric primitives", false}},
     {{"shape", "ellipsoidsmesh", "Mitsuba 3's volumetric primitives", false}},
@@ -307,7 +296,7 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p, const ShapeLo
     // Vertex normals computed in world space, as Mitsuba computes them: 180 smooths every
     // vertex, a smaller angle splits the sharper edges (0.6's maxSmoothAngle); -1 keeps the file's.
     float smooth_angle = -1.f;
-    ShapeBuild build{*this, node, p, s, to_world, mirrored, smooth_angle, false};
+    ShapeBuild build{*this, node, p, s, to_world, mirrored, smooth_angle};
     load.geometry(build);
     // Every Mitsuba 3 shape takes it; only differentiable rendering samples silhouettes.
     p.get_float("silhouette_sampling_weight", 1.f);
@@ -414,14 +403,9 @@ int Loader::build_group(const XmlNode& node) {
     for (const ChildObject& c : p.children("shape")) {
         Properties cp = props(*c.node);
         const ShapeLoad& load = registered_type(shape_types(), cp.type(), cp.legacy(), c.loc).load;
-        if (load.place) { // a shapegroup or an instance: refused here
-            Shape s;
-            glm::mat4 to_world(1.f);
-            bool mirrored = false;
-            float smooth_angle = -1.f;
-            ShapeBuild build{*this, *c.node, cp, s, to_world, mirrored, smooth_angle, true};
-            load.place(build);
-        }
+        if (load.place) // a shapegroup or an instance
+            throw SceneError(c.loc, "a <shapegroup> cannot contain a shape of type \"" + cp.type() +
+                                        "\" (Mitsuba does not nest instancing either)");
         if (!cp.children("emitter").empty())
             throw SceneError(cp.children("emitter")[0].loc,
                              "a shape in a <shapegroup> cannot emit: instances of emitters are "
@@ -470,12 +454,7 @@ void Loader::build_shape(const XmlNode& node) {
     Properties p = props(node);
     const ShapeLoad& load = registered_type(shape_types(), p.type(), p.legacy(), node.loc).load;
     if (load.place) { // a shapegroup or an instance
-        Shape s;
-        glm::mat4 to_world(1.f);
-        bool mirrored = false;
-        float smooth_angle = -1.f;
-        ShapeBuild build{*this, node, p, s, to_world, mirrored, smooth_angle, false};
-        load.place(build);
+        load.place(*this, node, p);
         return;
     }
     int shape_index = int(scene_.shapes.size());

@@ -1,4 +1,3 @@
-#include "load/element_types.hpp"
 #include "load/loader_internal.hpp"
 
 #include "util/log.hpp"
@@ -73,9 +72,6 @@ std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) 
 }
 
 namespace {
-const std::string kNoMedia =
-    "participating media are outside what gilab renders (surfaces only, in vacuum):";
-
 // The first <medium> or <phase> anywhere in the scene, which gilab does not render.
 const XmlNode* find_medium(const XmlNode& n) {
     if (n.tag == "medium" || n.tag == "phase") return &n;
@@ -88,7 +84,9 @@ const XmlNode* find_medium(const XmlNode& n) {
 void Loader::run() {
     if (const XmlNode* m = find_medium(xml_.root)) { // refused by its registry, naming its type
         element_type(m->tag, m->attr_or("type", ""), false, m->loc);
-        throw SceneError(m->loc, kNoMedia + " this <" + m->tag + "> would need them");
+        // not reached while the registry refuses every medium and phase type
+        throw SceneError(m->loc,
+                         std::string(kMediaRefused) + "; this <" + m->tag + "> would need them");
     }
     for (const XmlNode& c : xml_.root.children) {
         if (c.tag == "integrator") {
@@ -173,7 +171,8 @@ void Loader::build_integrator(const XmlNode& node) {
     }
     std::string type = n->attr_or("type", "");
     if (type == "volpath" || type == "volpathmis" || type == "prbvolpath")
-        throw SceneError(n->loc, kNoMedia + " <integrator type=\"" + type + "\"> is one");
+        throw SceneError(n->loc, std::string(kMediaRefused) + "; <integrator type=\"" + type +
+                                     "\"> renders media");
     scene_.integrator.type = n->attr("type");
     scene_.integrator.loc = n->loc;
     n->attr_or("id", "");

@@ -52,13 +52,12 @@ struct ShapeBuild {
     glm::mat4& to_world;
     bool& mirrored;      // a sphere under a mirroring to_world
     float& smooth_angle; // vertex normals to compute: 180 smooth, less split, -1 the file's
-    bool in_group;       // a member of a shapegroup
 };
 // A shape type's loader: geometry fills `s`; place handles an element that is no geometry
-// (a shapegroup, an instance) whole.
+// (a shapegroup, an instance) whole, and is refused inside a shapegroup.
 struct ShapeLoad {
     void (*geometry)(ShapeBuild& b) = nullptr;
-    void (*place)(ShapeBuild& b) = nullptr;
+    void (*place)(Loader& loader, const XmlNode& node, const Properties& p) = nullptr;
 };
 const std::vector<Registered<ShapeLoad>>& shape_types();
 

@@ -30,12 +30,6 @@ struct IntegratorDesc {
     std::string type = "path";
     std::vector<std::pair<std::string, ParamValue>> params;
     SourceLoc loc;
-    // The value given for `name`, if any.
-    const ParamValue* find(const std::string& name) const {
-        for (const auto& [n, v] : params)
-            if (n == name) return &v;
-        return nullptr;
-    }
 };
 
 } // namespace gilab
