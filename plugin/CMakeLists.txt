@@ -20,6 +20,7 @@ add_subdirectory(rsm)
 add_subdirectory(iir)
 add_subdirectory(direct)
 add_subdirectory(ptracer)
+add_subdirectory(volpath)
 
 # The installed SDK: headers, the poison folder, a CMake package (find_package(gilab CONFIG))
 # and a pkg-config file for builds without CMake.

@@ -170,6 +170,27 @@ void occluded_n(void* c, const gl_point* a, const gl_point* b, int32_t* o, uint3
     for (uint32_t i = 0; i < n; ++i)
         o[i] = occluded(c, &a[i], &b[i]);
 }
+// Interface 12's media: this world is vacuum, so every ray keeps its (absent) medium, nothing
+// scatters on the way, and transmittance is visibility.
+int32_t no_medium(void*) { return -1; }
+int32_t emitter_medium(void*, int32_t) { return -1; }
+int32_t medium_after(void*, const gl_hit*, gl_vec3, int32_t current) { return current; }
+uint32_t medium_flags(void*, int32_t) { return 0u; }
+int medium_sample(void*, int32_t, const gl_ray* ray, gl_sampler*, gl_medium_sample* out) {
+    *out = {};
+    out->t = ray->tmax;
+    out->weight = {1.f, 1.f, 1.f};
+    return 0;
+}
+gl_color medium_transmittance(void*, int32_t, const gl_ray*, gl_sampler*) { return {1, 1, 1}; }
+gl_color transmittance(void* c, const gl_point* a, const gl_point* b, int32_t, gl_sampler*) {
+    float v = occluded(c, a, b) ? 0.f : 1.f;
+    return {v, v, v};
+}
+gl_color null_transmission(void*, const gl_hit*, gl_vec3) { return {0, 0, 0}; } // all diffuse
+int phase_sample(void*, int32_t, gl_vec3, float, float, float, gl_vec3*, float*) { return 0; }
+float phase_eval(void*, int32_t, gl_vec3, gl_vec3) { return 0.f; }
+
 void bounds(void*, gl_vec3* lo, gl_vec3* hi) {
     *lo = {-1, 0, -1};
     *hi = {1, 2, 1};
@@ -453,6 +474,17 @@ int main(int argc, char** argv) {
     h.aux_splat = aux_splat;
     h.report_nonfinite = report_nonfinite;
     h.surface_sample = surface_sample;
+    h.medium_count = 0;
+    h.sensor_medium = no_medium;
+    h.emitter_medium = emitter_medium;
+    h.medium_after = medium_after;
+    h.medium_flags = medium_flags;
+    h.medium_sample = medium_sample;
+    h.medium_transmittance = medium_transmittance;
+    h.transmittance = transmittance;
+    h.bsdf_null_transmission = null_transmission;
+    h.phase_sample = phase_sample;
+    h.phase_eval = phase_eval;
 
     std::string err;
     gl_error_sink sink{&err, [](void* c, const char* m) { *static_cast<std::string*>(c) = m; }};

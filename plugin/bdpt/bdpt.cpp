@@ -124,6 +124,7 @@ class Bdpt final : public Integrator {
     Bdpt(Host host, Params p)
         : host_(host), model_(host_), max_depth_(int(p.get_int("max_depth"))),
           rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {
+        refuse_media(host_, "bdpt");
         if (p.get_bool("strategy_images")) {
             int depth =
                 max_depth_ < 0 ? kStrategyImageDepth : std::min(max_depth_, kStrategyImageDepth);

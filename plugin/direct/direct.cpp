@@ -24,6 +24,7 @@ const gl_param_def kParams[] = {
 class Direct final : public Integrator {
   public:
     Direct(Host host, Params p) : host_(host), hide_emitters_(p.get_bool("hide_emitters")) {
+        refuse_media(host_, "direct");
         int shading = int(p.get_int("shading_samples"));
         n_emitter_ = int(p.get_int("emitter_samples"));
         n_bsdf_ = int(p.get_int("bsdf_samples"));

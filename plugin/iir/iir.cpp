@@ -59,7 +59,9 @@ class IncrementalIr final : public Integrator {
           max_additions_(int(p.get_int("max_additions"))),
           sm_res_(int(p.get_int("shadow_map_resolution"))),
           sm_bias_(float(p.get_float("shadow_bias"))), clamping_(float(p.get_float("clamping"))),
-          hide_emitters_(p.get_bool("hide_emitters")), seed_(uint32_t(p.get_int("seed"))) {}
+          hide_emitters_(p.get_bool("hide_emitters")), seed_(uint32_t(p.get_int("seed"))) {
+        refuse_media(host_, "iir");
+    }
 
     void preprocess() override {
         gl_vec3 lo, hi;

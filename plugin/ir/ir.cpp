@@ -42,6 +42,7 @@ class InstantRadiosity final : public Integrator {
 
   public:
     InstantRadiosity(Host host, Params p, Flavor flavor) : host_(host), flavor_(flavor) {
+        refuse_media(host_, "ir, clamped_ir and vpl");
         max_depth_ = int(p.get_int("max_depth"));
         trace_.max_depth = max_depth_;
         std::string vis = p.get_string("visibility");

@@ -2,8 +2,8 @@
 // max_depth counts path segments as Mitsuba does: 1 = emitters seen directly, 2 = direct light.
 #include "path_lanes.hpp"
 
-#include <gilab/mis.hpp>
 #include <gilab/plugin.hpp>
+#include <gilab/scatter_vertex.hpp>
 
 namespace gilab {
 namespace {
@@ -27,7 +27,10 @@ class PathTracer final : public Integrator {
     PathTracer(Host host, Params p)
         : host_(host), max_depth_(int(p.get_int("max_depth"))),
           rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")),
-          lanes_(p.get_bool("lanes") && host_.has_lanes()) {}
+          lanes_(p.get_bool("lanes") && host_.has_lanes()) {
+        // Mitsuba 3's path renders media as vacuum; gilab refuses rather than do that silently
+        refuse_media(host_, "path");
+    }
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
         if (lanes_) {
@@ -45,9 +48,7 @@ class PathTracer final : public Integrator {
     // The radiance along the camera ray `ray`, whose closest hit is given.
     Color radiance(Ray ray, gl_hit hit, bool found, gl_sampler& smp, Vec2 film) const {
         Color result(0.f), throughput(1.f);
-        float prev_pdf = 0.f;   // solid-angle pdf of the last BSDF sample
-        bool prev_delta = true; // camera rays and delta lobes: no MIS with emitter sampling
-        gl_point prev{};
+        ScatterVertex prev; // the last BSDF sample's vertex; camera rays and delta lobes: no MIS
         for (int depth = 1;; ++depth) {
             bool visible_emitter = !(depth == 1 && hide_emitters_);
             if (depth > 1) found = host_.intersect(ray, hit);
@@ -55,10 +56,7 @@ class PathTracer final : public Integrator {
                 int32_t env = -1;
                 Color le = host_.environment(ray.dir, &env);
                 if (env >= 0 && visible_emitter) {
-                    gl_point far{to_gl(to_vec(prev.p) + ray.dir), {0, 0, 0}, {0, 0, 0}};
-                    float w = prev_delta
-                                  ? 1.f
-                                  : power_heuristic(prev_pdf, host_.emitter_pdf(env, prev, far));
+                    float w = prev.environment_weight(host_, env, ray.dir);
                     result += host_.checked(throughput * le * w, film, depth, "environment");
                 }
                 break;
@@ -68,10 +66,7 @@ class PathTracer final : public Integrator {
             if (hit.emitter >= 0 && visible_emitter) {
                 Color le = host_.emitter_eval(hit, wo);
                 if (!is_black(le)) {
-                    float w =
-                        prev_delta
-                            ? 1.f
-                            : power_heuristic(prev_pdf, host_.emitter_pdf(hit.emitter, prev, here));
+                    float w = prev.emitter_hit_weight(host_, hit.emitter, here);
                     result += host_.checked(throughput * le * w, film, depth, "emitter hit");
                 }
             }
@@ -99,9 +94,7 @@ class PathTracer final : public Integrator {
             gl_bsdf_sample bs;
             if (!host_.bsdf_sample(hit, wo, u_lobe, u_dir, bs)) break;
             throughput *= to_color(bs.weight);
-            prev_pdf = bs.pdf;
-            prev_delta = (bs.flags & GL_BSDF_DELTA) != 0;
-            prev = here;
+            prev = {here, bs.pdf, (bs.flags & GL_BSDF_DELTA) != 0};
             ray = host_.spawn(hit, to_vec(bs.wi));
 
             if (depth >= rr_depth_) { // the same depth in every sample: dimensions stay aligned

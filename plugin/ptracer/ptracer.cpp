@@ -21,7 +21,9 @@ class ParticleTracer final : public Integrator {
   public:
     ParticleTracer(Host host, Params p)
         : host_(host), max_depth_(int(p.get_int("max_depth"))),
-          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {}
+          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {
+        refuse_media(host_, "ptracer");
+    }
 
     // One camera ray (emitters seen directly) and one light path per pixel sample: as many
     // light paths as the image has samples, which the film's division by the samples per pixel

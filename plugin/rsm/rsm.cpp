@@ -47,6 +47,7 @@ struct LightMap {
 class Rsm final : public Integrator {
   public:
     Rsm(Host host, Params p) : host_(host) {
+        refuse_media(host_, "rsm");
         max_depth_ = int(p.get_int("max_depth"));
         res_ = int(p.get_int("resolution"));
         gather_ = p.get_string("gather");

@@ -39,7 +39,6 @@ struct Refusal {
     const char* reason;
 };
 const Refusal kRefusals[] = {
-    {"participating media are outside what gilab renders", "media: the next issue"},
     {"shape type \"ellipsoids", "Mitsuba 3's volumetric primitives: not modelled"},
     {"polariz", "polarization: refused on purpose"},
     {"emitter type \"sunsky\"", "Mitsuba's sun and sky model: not modelled yet"},

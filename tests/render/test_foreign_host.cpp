@@ -12,12 +12,14 @@
 using namespace gilab;
 using namespace gilab::test;
 
-TEST(ForeignHost, PathPluginAgreesWithMainHost) {
+namespace {
+// The image `plugin` renders on the foreign host against the main host's `path`, z-tested.
+void agrees_with_main_host(const std::string& plugin, const std::string& integrator) {
     // Path tracing's heavy tails need many samples before variance estimates are trustworthy.
     const int res = 16, spp = 2048, depth = 6;
     std::string out = ::testing::TempDir() + "/foreign.bin";
-    std::string cmd = std::string(GILAB_FOREIGN_HOST) + " " + GILAB_PLUGIN_DIR +
-                      "/gilab_path.so path " + out + " " + std::to_string(res) + " " +
+    std::string cmd = std::string(GILAB_FOREIGN_HOST) + " " + GILAB_PLUGIN_DIR + "/" + plugin +
+                      " " + integrator + " " + out + " " + std::to_string(res) + " " +
                       std::to_string(spp) + " " + std::to_string(depth);
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     std::ifstream in(out, std::ios::binary);
@@ -49,4 +51,13 @@ TEST(ForeignHost, PathPluginAgreesWithMainHost) {
     EXPECT_GE(z.pass_fraction(), 0.9975) << z.summary();
     EXPECT_LT(std::abs(z.aggregate_z), 3.0) << z.summary();
     EXPECT_GT(z.mean_a, 0.05) << "the image should not be black";
+}
+} // namespace
+
+TEST(ForeignHost, PathPluginAgreesWithMainHost) { agrees_with_main_host("gilab_path.so", "path"); }
+
+// volpath asks interface 12's media queries, which the foreign host answers for its vacuum:
+// the image is path's.
+TEST(ForeignHost, VolpathPluginInVacuumAgreesWithMainHostsPath) {
+    agrees_with_main_host("gilab_volpath.so", "volpath");
 }

@@ -96,6 +96,10 @@ std::string required_inside(const ElementType& t) {
         if (name == "scale") return "<rgb name=\"value\" value=\"0.5\"/>";
     } else if (kind == "sensor") {
         if (name == "thinlens") return "<float name=\"aperture_radius\" value=\"0.1\"/>";
+    } else if (kind == "phase") {
+        if (name == "blendphase") return "<phase type=\"isotropic\"/><phase type=\"hg\"/>";
+    } else if (kind == "volume") {
+        if (name == "gridvolume") return str("filename", data_dir() + "/density_5x4x4.vol");
     }
     return "";
 }
@@ -133,7 +137,16 @@ std::string example(const ElementType& t) {
     if (kind == "rfilter")
         return "<sensor type=\"perspective\"><film type=\"hdrfilm\">" + element +
                "</film></sensor>";
-    if (kind == "medium" || kind == "phase") return kSensor + element;
+    // media fill a sphere; a phase function or a volume is a heterogeneous medium's
+    auto filling = [&](const std::string& medium) {
+        return kSensor + "<shape type=\"sphere\"><bsdf type=\"null\"/>" + medium + "</shape>";
+    };
+    if (kind == "medium") return filling(element.insert(self.size(), " name=\"interior\""));
+    if (kind == "phase")
+        return filling("<medium type=\"heterogeneous\" name=\"interior\">" + element + "</medium>");
+    if (kind == "volume")
+        return filling("<medium type=\"heterogeneous\" name=\"interior\">" +
+                       element.insert(self.size(), " name=\"sigma_t\"") + "</medium>");
     return "<sensor type=\"perspective\">" + film + element + "</sensor>"; // sampler
 }
 
@@ -204,7 +217,7 @@ TEST(ElementTypes, UnmodelledAndUnknownTypesAreRefusedWithWhatGilabHas) {
                                        "\" is not modelled by gilab (" + t.doc + ")");
                 ++refused;
             }
-        if (std::string(kind) != "sampler") {
+        if (std::string(kind) != "sampler" && std::string(kind) != "medium") {
             EXPECT_GT(refused, 0); // Mitsuba has more of each
         }
     }

@@ -11,16 +11,6 @@ namespace gilab {
 
 namespace {
 
-// Media are the next issue's: known, refused.
-const std::vector<ElementType> kMedia = {
-    {"medium", "homogeneous", kMediaRefused, false},
-    {"medium", "heterogeneous", kMediaRefused, false},
-    {"phase", "isotropic", kMediaRefused, false},
-    {"phase", "hg", kMediaRefused, false},
-    {"phase", "rayleigh", kMediaRefused, false},
-    {"phase", "blendphase", kMediaRefused, false},
-};
-
 template <class Load>
 void append(std::vector<const ElementType*>& out, const std::vector<Registered<Load>>& kind) {
     for (const Registered<Load>& r : kind)
@@ -39,8 +29,9 @@ const std::vector<const ElementType*>& all_types() {
         append(t, film_types());
         append(t, rfilter_types());
         append(t, sampler_types());
-        for (const ElementType& m : kMedia)
-            t.push_back(&m);
+        append(t, medium_types());
+        append(t, phase_types());
+        append(t, volume_types());
         return t;
     }();
     return all;
@@ -55,7 +46,7 @@ const std::vector<const ElementType*>& element_types() { return all_types(); }
 const std::vector<const char*>& element_kinds() {
     static const std::vector<const char*> kinds = {"bsdf",   "shape", "emitter", "texture",
                                                    "sensor", "film",  "rfilter", "sampler",
-                                                   "medium", "phase"};
+                                                   "medium", "phase", "volume"};
     return kinds;
 }
 

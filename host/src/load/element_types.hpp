@@ -59,10 +59,6 @@ inline std::vector<ElementParam> joined(std::vector<ElementParam> a,
     return a;
 }
 
-// Why a <medium>, a <phase> or a volumetric integrator is refused.
-inline constexpr const char* kMediaRefused =
-    "participating media are outside what gilab renders: surfaces only, in vacuum";
-
 // Parameters several kinds share.
 inline constexpr ElementParam kToWorldParam{"to_world", "transform", "identity", "object to world"};
 inline constexpr ElementParam kFilenameParam{

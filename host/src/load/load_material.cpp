@@ -479,6 +479,11 @@ int Loader::build_emitter(const XmlNode& node, int shape) {
     };
     EmitterBuild build{*this, node, p, e, to_world, shape, environment};
     load(build);
+    // where its light starts: an area emitter's shape's outside, else a nested <medium>
+    if (shape >= 0)
+        e.medium = scene_.shapes[size_t(shape)].exterior;
+    else
+        e.medium = nested_medium(p, "an emitter");
     finish(p);
     scene_.emitters.push_back(std::move(e));
     return int(scene_.emitters.size()) - 1;

@@ -176,6 +176,9 @@ void curves(ShapeBuild& b, Curves::Basis basis) {
 using P = ElementParam;
 const P kSilhouette{"silhouette_sampling_weight", "float", "1",
                     "accepted (only differentiable rendering samples silhouettes)"};
+// the media on either side, which make the shape a medium boundary
+const P kInterior{"interior", "medium", "(none)", "the medium inside, against the normal"};
+const P kExterior{"exterior", "medium", "(none)", "the medium outside, along the normal"};
 const std::vector<P> kMesh = {
     kFilenameParam,
     kToWorldParam,
@@ -184,9 +187,12 @@ const std::vector<P> kMesh = {
     {"max_smooth_angle", "float", "(the file's normals)",
      "0.6: smooth vertex normals, split at edges sharper than this many degrees", true},
     kFlipNormalsParam,
-    kSilhouette};
-const std::vector<P> kBuiltin = {kToWorldParam, kFlipNormalsParam, kSilhouette};
-const std::vector<P> kCurve = {kFilenameParam, kToWorldParam, kSilhouette};
+    kSilhouette,
+    kInterior,
+    kExterior};
+const std::vector<P> kBuiltin = {kToWorldParam, kFlipNormalsParam, kSilhouette, kInterior,
+                                 kExterior};
+const std::vector<P> kCurve = {kFilenameParam, kToWorldParam, kSilhouette, kInterior, kExterior};
 
 using R = Registered<ShapeLoad>;
 const std::vector<R> kShapes = {
@@ -259,6 +265,8 @@ const std::vector<R> kShapes = {
       {kFilenameParam,
        kToWorldParam,
        kSilhouette,
+       kInterior,
+       kExterior,
        {"normals", "string", "smooth", "smooth (interpolated gradient) or analytic (per voxel)"}}},
      {[](ShapeBuild& b) {
          b.s.kind = Shape::Kind::SdfGrid;
@@ -329,6 +337,13 @@ Shape Loader::make_shape(const XmlNode& node, const Properties& p, const ShapeLo
     // a curve's normal points out of its tube, an SDF's up its gradient, always
     if (s.kind != Shape::Kind::Curve && s.kind != Shape::Kind::SdfGrid)
         s.flip_normals = p.get_bool("flip_normals", false) != mirrored;
+    // the media on either side: interior against the normal, exterior along it
+    for (const ChildObject& m : p.children("medium"))
+        if (m.name != "interior" && m.name != "exterior")
+            throw SceneError(m.loc, "a shape's <medium> must be named \"interior\" or "
+                                    "\"exterior\" (the side of the surface it fills)");
+    if (auto m = p.child_named("interior")) s.interior = build_medium(*m);
+    if (auto m = p.child_named("exterior")) s.exterior = build_medium(*m);
     std::vector<ChildObject> bsdfs = p.children("bsdf");
     if (bsdfs.size() > 1) throw SceneError(bsdfs[1].loc, "a shape takes at most one <bsdf>");
     if (!bsdfs.empty()) {
@@ -412,6 +427,9 @@ int Loader::build_group(const XmlNode& node) {
                              "not supported (nor are they in Mitsuba)");
         members.push_back(int(scene_.prototypes.size()));
         scene_.prototypes.push_back(make_shape(*c.node, cp, load));
+        if (scene_.prototypes.back().medium_boundary())
+            throw SceneError(c.loc, "a shape in a <shapegroup> cannot bound a medium: instanced "
+                                    "media are not modelled");
         finish(cp);
     }
     if (members.empty()) throw SceneError(node.loc, "a <shapegroup> needs at least one <shape>");

@@ -71,23 +71,7 @@ std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) 
     return scene_.source_files.back();
 }
 
-namespace {
-// The first <medium> or <phase> anywhere in the scene, which gilab does not render.
-const XmlNode* find_medium(const XmlNode& n) {
-    if (n.tag == "medium" || n.tag == "phase") return &n;
-    for (const XmlNode& c : n.children)
-        if (const XmlNode* m = find_medium(c)) return m;
-    return nullptr;
-}
-} // namespace
-
 void Loader::run() {
-    if (const XmlNode* m = find_medium(xml_.root)) { // refused by its registry, naming its type
-        element_type(m->tag, m->attr_or("type", ""), false, m->loc);
-        // not reached while the registry refuses every medium and phase type
-        throw SceneError(m->loc,
-                         std::string(kMediaRefused) + "; this <" + m->tag + "> would need them");
-    }
     for (const XmlNode& c : xml_.root.children) {
         if (c.tag == "integrator") {
             if (have_integrator_) throw SceneError(c.loc, "the scene has a second <integrator>");
@@ -109,18 +93,20 @@ void Loader::run() {
                 continue; // built by the shape that references it
             }
             build_emitter(c, -1);
-        } else if (c.tag == "bsdf" || c.tag == "texture") {
+        } else if (c.tag == "bsdf" || c.tag == "texture" || c.tag == "medium" || c.tag == "phase" ||
+                   c.tag == "volume") {
             continue; // built on reference
         } else if (c.tag == "boolean" &&
                    c.attr_or("name", "") == "embree_use_robust_intersections") {
             // Mitsuba 3's switch for Embree's robust mode: watertight at shared edges, slower
             scene_.robust_intersections = parse_bool(c.attr("value"), c.loc);
         } else {
-            throw SceneError(c.loc,
-                             "unknown element <" + c.tag +
-                                 "> in <scene>; expected integrator, "
-                                 "sensor, shape, emitter, bsdf, texture, include, default, path or "
-                                 "<boolean name=\"embree_use_robust_intersections\">");
+            throw SceneError(
+                c.loc, "unknown element <" + c.tag +
+                           "> in <scene>; expected integrator, "
+                           "sensor, shape, emitter, bsdf, texture, medium, phase, volume, include, "
+                           "default, path or "
+                           "<boolean name=\"embree_use_robust_intersections\">");
         }
     }
     if (opts_.integrator) scene_.integrator = parse_integrator_spec(*opts_.integrator);
@@ -170,9 +156,9 @@ void Loader::build_integrator(const XmlNode& node) {
         n = child;
     }
     std::string type = n->attr_or("type", "");
-    if (type == "volpath" || type == "volpathmis" || type == "prbvolpath")
-        throw SceneError(n->loc, std::string(kMediaRefused) + "; <integrator type=\"" + type +
-                                     "\"> renders media");
+    if (type == "prbvolpath")
+        throw SceneError(n->loc, "<integrator type=\"prbvolpath\"> is Mitsuba 3's differentiable "
+                                 "volumetric path tracer; gilab renders media with volpath");
     scene_.integrator.type = n->attr("type");
     scene_.integrator.loc = n->loc;
     n->attr_or("id", "");
@@ -334,6 +320,7 @@ void Loader::build_sensor(const XmlNode& node) {
         cam.lens_radius = aperture;
         cam.focus_distance = focus;
     }
+    scene_.sensor_medium = nested_medium(p, "a sensor"); // the medium the camera is in
     finish(p);
 }
 

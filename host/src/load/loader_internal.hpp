@@ -94,6 +94,29 @@ const std::vector<Registered<FilmLoad>>& film_types();
 const std::vector<Registered<FilterDesc::Kind>>& rfilter_types();
 const std::vector<Registered<SamplerDesc::Pattern>>& sampler_types();
 
+// What a medium's, a phase function's and a volume's loaders are given (load_medium.cpp).
+struct MediumBuild {
+    Loader& loader;
+    const Properties& p;
+    Medium& m;
+};
+struct PhaseBuild {
+    Loader& loader;
+    const Properties& p;
+    PhaseFunction& f;
+};
+struct VolumeBuild {
+    Loader& loader;
+    const Properties& p;
+    Volume& v;
+};
+using MediumLoad = void (*)(MediumBuild& b);
+using PhaseLoad = void (*)(PhaseBuild& b);
+using VolumeLoad = void (*)(VolumeBuild& b);
+const std::vector<Registered<MediumLoad>>& medium_types();
+const std::vector<Registered<PhaseLoad>>& phase_types();
+const std::vector<Registered<VolumeLoad>>& volume_types();
+
 class Loader {
   public:
     Loader(const XmlScene& xml, const LoadOptions& opts, Scene& scene);
@@ -128,6 +151,15 @@ class Loader {
     void mesh_attributes_read(const XmlNode& n, std::set<std::string>& out) const;
     int build_emitter(const XmlNode& node, int shape);
     void build_sensor(const XmlNode& node);
+    // Media (load_medium.cpp): a <medium> by reference or inline, memoized; the one nested in
+    // a sensor or emitter (-1: none); a medium's phase function and volumes.
+    int build_medium(const ChildObject& obj);
+    int nested_medium(const Properties& p, const char* what);
+    std::shared_ptr<const PhaseFunction> build_phase(const Properties& medium);
+    std::shared_ptr<const PhaseFunction> phase_of(const ChildObject& obj);
+    Volume medium_volume(const Properties& p, const std::string& name, Color def,
+                         bool constant_only);
+    void grid_volume(VolumeBuild& b);
     void field_of_view(const Properties& p, float& fov, std::string& axis) const;
     void build_integrator(const XmlNode& node);
 
@@ -146,6 +178,7 @@ class Loader {
     std::map<const XmlNode*, int> bsdf_memo_;
     std::map<const XmlNode*, std::shared_ptr<const Texture>> texture_memo_;
     std::map<const XmlNode*, int> group_memo_;
+    std::map<const XmlNode*, int> medium_memo_;
     std::set<std::string> fallback_warned_;
     bool have_sensor_ = false, have_integrator_ = false;
     const XmlNode* environment_ = nullptr; // the constant or envmap emitter, if any

@@ -231,8 +231,9 @@ Color parse_color(const XmlNode& n) {
     return c;
 }
 
-const std::set<std::string> kObjectTags = {"bsdf", "emitter", "texture", "shape",      "sampler",
-                                           "film", "rfilter", "sensor",  "integrator", "ref"};
+const std::set<std::string> kObjectTags = {"bsdf",   "emitter", "texture", "shape",      "sampler",
+                                           "film",   "rfilter", "sensor",  "integrator", "ref",
+                                           "medium", "phase",   "volume"};
 
 } // namespace
 

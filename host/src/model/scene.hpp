@@ -7,6 +7,7 @@
 #include "model/curves.hpp"
 #include "model/distribution.hpp"
 #include "model/envmap.hpp"
+#include "model/medium/medium.hpp"
 #include "model/sdf_grid.hpp"
 #include "model/texture.hpp"
 #include "plugin_registry/integrator_desc.hpp"
@@ -65,6 +66,10 @@ struct Shape {
     bool flip_normals = false;
     int bsdf = -1;
     int emitter = -1;
+    // Media on either side (indices into Scene::media, -1 vacuum): interior against the
+    // normal, exterior along it. A shape with neither is no medium boundary.
+    int interior = -1, exterior = -1;
+    bool medium_boundary() const { return interior >= 0 || exterior >= 0; }
     double area = 0;
     float area_f = 0.f;                            // the same in float, for the hot sampling path
     Distribution1D triangle_area;                  // for sampling points on an emitting mesh
@@ -92,6 +97,7 @@ struct Emitter {
     float tan_x = 1.f, tan_y = 1.f;         // projector image plane half-extent at z = 1
     std::shared_ptr<const EnvMap> envmap;   // envmap
     float sampling_weight = 1.f;            // the pick probability is in proportion to it
+    int medium = -1; // where its light starts: a nested <medium>, an area emitter's exterior
     std::string name;
 };
 
@@ -130,6 +136,8 @@ struct Scene {
     std::vector<std::vector<int>> groups; // each <shapegroup>: its members' prototype indices
     std::vector<std::unique_ptr<BsdfNode>> bsdfs;
     std::vector<Emitter> emitters;
+    std::vector<std::unique_ptr<Medium>> media;
+    int sensor_medium = -1;
     Camera camera;
     FilmDesc film;
     SamplerDesc sampler;

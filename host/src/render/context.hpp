@@ -42,6 +42,9 @@ struct RenderContext {
     uint64_t nonfinite_reports = 0;
 };
 
+// gl_host_api's media entries (medium_api.cpp), for the scene's media.
+void install_medium_queries(gl_host_api& h, const Scene& scene);
+
 // Rays cast by this thread so far; the scheduler folds the deltas into the render's total.
 uint64_t& thread_ray_count();
 

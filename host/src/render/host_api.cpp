@@ -282,6 +282,7 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.report_nonfinite = report_nonfinite;
     h.surface_sample = surface_sample;
     install_lanes_queries(h);
+    install_medium_queries(h, s);
 }
 
 } // namespace gilab

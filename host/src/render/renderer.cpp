@@ -95,6 +95,13 @@ const RegisteredIntegrator& find_integrator(const Scene& scene, const PluginRegi
                              "') was built for host interface " + std::to_string(reg->api_version) +
                              ", which knows pinhole sensors only; rebuild it to render a "
                              "thinlens or orthographic sensor");
+    // Before interface 12, plugins could not see media: they would render them as vacuum.
+    if (reg->api_version < 12 && !scene.media.empty())
+        throw SceneError(scene.integrator.loc,
+                         "integrator \"" + scene.integrator.type + "\" (from '" + reg->library +
+                             "') was built for host interface " + std::to_string(reg->api_version) +
+                             ", which knows no participating media; rebuild it to render a "
+                             "scene with a <medium>");
     return *reg;
 }
 
@@ -170,9 +177,12 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
                         std::to_string(change->frame) + ": " + err.message);
     } else {
         self_ = d.create(&ctx.api, params.set(), &err.sink);
-        if (!self_)
-            throw Error("integrator '" + std::string(d.name) +
-                        "' could not be created: " + err.message);
+        if (!self_) { // located at the scene's <integrator> when the scene chose it
+            std::string m =
+                "integrator '" + std::string(d.name) + "' could not be created: " + err.message;
+            if (scene.integrator.loc.file.empty()) throw Error(m);
+            throw SceneError(scene.integrator.loc, m);
+        }
         ++g_live_instances;
         if (d.preprocess && d.preprocess(self_, &err.sink) != GL_OK)
             throw Error("integrator '" + std::string(d.name) +

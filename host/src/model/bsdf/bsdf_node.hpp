@@ -47,6 +47,10 @@ class BsdfNode {
                         float /*sin_beta*/) const {
         return -1.f;
     }
+    // What passes straight through the surface, as Mitsuba's eval_null_transmission: 1 for
+    // null, the transmitted fraction of a thin dielectric, 1 - opacity for a mask. Shadow rays
+    // in media cross such surfaces (index-matched boundaries) weighted by it.
+    virtual Color null_transmission(const ShadingPoint&, Vec3 /*wo*/) const { return Color(0.f); }
     // A diffuse-equivalent reflectance, for integrators that need one (rsm's senders).
     virtual Color albedo(const ShadingPoint& sp) const = 0;
     // The reflectance texture of a diffuse BSDF (null for others): what a scene asked for.

@@ -12,7 +12,14 @@ class Dielectric final : public BsdfNode {
     Dielectric(float eta, TexturePtr sr, TexturePtr st, Roughness r, bool thin)
         : eta_(eta), sr_(std::move(sr)), st_(std::move(st)), r_(std::move(r)), thin_(thin) {}
     uint32_t flags() const override {
+        if (thin_) return GL_BSDF_DELTA | GL_BSDF_NULL;
         return r_.rough ? GL_BSDF_GLOSSY | GL_BSDF_TRANSMISSION : GL_BSDF_DELTA;
+    }
+    // a thin sheet's transmission leaves the direction alone: media see an index-matched
+    // boundary, crossed by shadow rays with what the sheet transmits (as Mitsuba 3's)
+    Color null_transmission(const ShadingPoint& sp, Vec3 wo) const override {
+        if (!thin_) return Color(0.f);
+        return (1.f - thin_reflectance(wo)) * st_->eval(sp);
     }
     bool needs_tangents() const override { return r_.rough && r_.anisotropic(); }
 
@@ -114,18 +121,25 @@ class Dielectric final : public BsdfNode {
         return l;
     }
 
-    bool sample_thin(const ShadingPoint& sp, Vec3 wo, float u_lobe, BsdfSample& out) const {
+    // The sheet's reflectance, inter-reflections inside it included.
+    float thin_reflectance(Vec3 wo) const {
         float R = fresnel_dielectric(std::abs(wo.z), eta_), T = 1.f - R;
-        if (R < 1.f) R += T * T * R / (1.f - R * R); // inter-reflections inside the sheet
-        out.flags = GL_BSDF_DELTA;
+        if (R < 1.f) R += T * T * R / (1.f - R * R);
+        return R;
+    }
+
+    bool sample_thin(const ShadingPoint& sp, Vec3 wo, float u_lobe, BsdfSample& out) const {
+        float R = thin_reflectance(wo);
         if (u_lobe < R) {
             out.wi = reflect_z(wo);
             out.pdf = R;
             out.weight = sr_->eval(sp);
+            out.flags = GL_BSDF_DELTA;
         } else {
             out.wi = -wo;
             out.pdf = 1.f - R;
             out.weight = st_->eval(sp);
+            out.flags = GL_BSDF_DELTA | GL_BSDF_NULL;
         }
         return out.pdf > 0.f;
     }

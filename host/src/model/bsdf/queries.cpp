@@ -249,6 +249,13 @@ Color bsdf_albedo(const Scene& sc, const gl_hit& h) {
 
 uint32_t bsdf_flags(const Scene& sc, const gl_hit& h) { return node_of(sc, h).flags(); }
 
+Color bsdf_null_transmission(const Scene& sc, const gl_hit& h, Vec3 wo) {
+    const BsdfNode& b = node_of(sc, h);
+    if (!(b.flags() & GL_BSDF_NULL)) return Color(0.f);
+    ShadingPoint sp = shading_point(sc, h, b, GL_MODE_RADIANCE);
+    return b.null_transmission(sp, sp.frame.to_local(wo));
+}
+
 float bsdf_bound(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 axis, float cos_beta) {
     cos_beta = std::clamp(cos_beta, -1.f, 1.f);
     float sin_beta = sin_of(cos_beta);

@@ -36,6 +36,10 @@ class TwoSided final : public BsdfNode {
         return back_->bound(sp, flip_z(wo), flip_z(axis), cb, sb);
     }
     Color albedo(const ShadingPoint& sp) const override { return front_->albedo(sp); }
+    Color null_transmission(const ShadingPoint& sp, Vec3 wo) const override {
+        return wo.z >= 0.f ? front_->null_transmission(sp, wo)
+                           : back_->null_transmission(sp, flip_z(wo));
+    }
 
   private:
     const BsdfNode *front_, *back_;
@@ -44,7 +48,8 @@ class TwoSided final : public BsdfNode {
 // Light passes straight through: a delta lobe that does not change the direction.
 class Null final : public BsdfNode {
   public:
-    uint32_t flags() const override { return GL_BSDF_DELTA; }
+    uint32_t flags() const override { return GL_BSDF_DELTA | GL_BSDF_NULL; }
+    Color null_transmission(const ShadingPoint&, Vec3) const override { return Color(1.f); }
     Color eval(const ShadingPoint&, Vec3, Vec3) const override { return Color(0.f); }
     float bound(const ShadingPoint&, Vec3, Vec3, float, float) const override { return 0.f; }
     float pdf(const ShadingPoint&, Vec3, Vec3) const override { return 0.f; }
@@ -52,7 +57,7 @@ class Null final : public BsdfNode {
         out.wi = -wo;
         out.weight = Color(1.f);
         out.pdf = 1.f;
-        out.flags = GL_BSDF_DELTA;
+        out.flags = GL_BSDF_DELTA | GL_BSDF_NULL;
         return true;
     }
     Color albedo(const ShadingPoint&) const override { return Color(0.f); }
@@ -100,6 +105,10 @@ class Blend final : public BsdfNode {
     Color albedo(const ShadingPoint& sp) const override {
         float w = weight(sp);
         return (1.f - w) * a_->albedo(sp) + w * b_->albedo(sp);
+    }
+    Color null_transmission(const ShadingPoint& sp, Vec3 wo) const override {
+        float w = weight(sp);
+        return (1.f - w) * a_->null_transmission(sp, wo) + w * b_->null_transmission(sp, wo);
     }
 
   private:

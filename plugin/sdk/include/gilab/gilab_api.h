@@ -55,6 +55,14 @@
  *  11  camera_lanes: the first vertex of up to GL_LANES samples (gl_pixel_lanes), as the
  *      per-path sampler_start, sampler_next_2d and camera_ray make it; film_add_lanes, their
  *      values into the film in lane order. NULL when not offered.
+ *  12  participating media: medium_count, the media of the sensor, of emitters and on either
+ *      side of a surface (medium_after), distance sampling (medium_sample, delta tracking),
+ *      transmittance along a segment inside one medium and between two points through any
+ *      number of index-matched boundaries (transmittance), phase functions (phase_sample,
+ *      phase_eval), and GL_BSDF_NULL: a delta lobe that leaves the direction unchanged (null,
+ *      a thin dielectric's transmission, a mask's transparency), which shadow rays in media
+ *      cross weighted by bsdf_null_transmission. Media are handles 0..medium_count-1; -1 is
+ *      vacuum. Hosts refuse a scene with media for plugins built before 12.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -68,7 +76,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 11u
+#define GILAB_API_VERSION 12u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -145,6 +153,26 @@ enum gl_bsdf_flags {
     GL_BSDF_TRANSMISSION = 8u /* v7: a non-delta lobe transmits; not a lobe of its own */
 };
 #define GL_BSDF_SMOOTH (GL_BSDF_DIFFUSE | GL_BSDF_GLOSSY) /* lobes eval and pdf see */
+
+/* v12: a delta lobe that leaves the direction unchanged (in gl_bsdf_sample.flags and
+ * bsdf_flags, with GL_BSDF_DELTA): the surface is a boundary, not a scattering event. */
+enum gl_bsdf_flags_v12 { GL_BSDF_NULL = 16u };
+
+/* v12: what a medium is (medium_flags). */
+enum gl_medium_flags {
+    GL_MEDIUM_HOMOGENEOUS = 1u,    /* the same coefficients everywhere */
+    GL_MEDIUM_SPECTRAL = 2u,       /* extinction differs between colour channels */
+    GL_MEDIUM_SAMPLE_EMITTERS = 4u /* next-event estimation at its vertices is wanted */
+};
+
+/* v12: what medium_sample found along a ray. */
+typedef struct gl_medium_sample {
+    gl_vec3 p;         /* the scattering point (scattered) */
+    float t;           /* its ray parameter; the ray's tmax when it passed */
+    gl_color weight;   /* the throughput's factor: sigma_s Tr / pdf, or Tr / P(pass) */
+    float pdf;         /* its density where closed-form (homogeneous media), else 0 */
+    int32_t scattered; /* nonzero: a real scattering before tmax */
+} gl_medium_sample;
 
 /* v8: what the sensor's rays have in common (sensor_flags). */
 enum gl_sensor_flags {
@@ -374,6 +402,32 @@ typedef struct gl_host_api {
      * (r[i], g[i], b[i]). */
     void (*film_add_lanes)(void* ctx, const gl_tile* tile, const gl_pixel_lanes* px, const float* r,
                            const float* g, const float* b, uint32_t n);
+
+    /* v12: participating media (handles 0..medium_count-1, -1 vacuum). Queries that draw
+     * random numbers take the path's sampler and draw from it as many as they need. */
+    uint32_t medium_count;
+    int32_t (*sensor_medium)(void* ctx);
+    /* the medium light leaves `emitter` into (an area emitter: its shape's exterior) */
+    int32_t (*emitter_medium)(void* ctx, int32_t emitter);
+    /* the medium a ray leaving the hit in direction dir travels in: the shape's interior or
+     * exterior where it is a medium boundary, else `current` */
+    int32_t (*medium_after)(void* ctx, const gl_hit* hit, gl_vec3 dir, int32_t current);
+    uint32_t (*medium_flags)(void* ctx, int32_t medium);
+    /* delta tracking along ray (unit dir) from tmin to tmax inside `medium`: nonzero when it
+     * scatters before tmax (out->p, t), with the throughput's factor either way */
+    int (*medium_sample)(void* ctx, int32_t medium, const gl_ray* ray, gl_sampler* s,
+                         gl_medium_sample* out);
+    /* transmittance along ray from tmin to tmax inside `medium`, surfaces ignored */
+    gl_color (*medium_transmittance)(void* ctx, int32_t medium, const gl_ray* ray, gl_sampler* s);
+    /* transmittance from a (in `medium`) to b: through media and boundaries with a null lobe
+     * (times bsdf_null_transmission), 0 where another surface is in between */
+    gl_color (*transmittance)(void* ctx, const gl_point* a, const gl_point* b, int32_t medium,
+                              gl_sampler* s);
+    gl_color (*bsdf_null_transmission)(void* ctx, const gl_hit* hit, gl_vec3 wo);
+    /* the phase function of `medium`: a direction wi for wo (value == pdf, weight 1) */
+    int (*phase_sample)(void* ctx, int32_t medium, gl_vec3 wo, float u_lobe, float u1, float u2,
+                        gl_vec3* wi, float* pdf);
+    float (*phase_eval)(void* ctx, int32_t medium, gl_vec3 wo, gl_vec3 wi);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

@@ -115,6 +115,42 @@ class Host {
         return api_->bsdf_bound(ctx_, &h, to_gl(wo), to_gl(axis), cos_half);
     }
 
+    // v12: participating media; hosts before 12 have none (every query answers for vacuum).
+    bool has_media() const { return api_->version >= 12 && api_->medium_count > 0; }
+    int32_t sensor_medium() const { return has_media() ? api_->sensor_medium(ctx_) : -1; }
+    int32_t emitter_medium(int32_t emitter) const {
+        return has_media() ? api_->emitter_medium(ctx_, emitter) : -1;
+    }
+    // The medium a ray leaving hit h in direction dir travels in.
+    int32_t medium_after(const gl_hit& h, Vec3 dir, int32_t current) const {
+        return has_media() ? api_->medium_after(ctx_, &h, to_gl(dir), current) : current;
+    }
+    uint32_t medium_flags(int32_t medium) const {
+        return has_media() && medium >= 0 ? api_->medium_flags(ctx_, medium) : 0u;
+    }
+    bool medium_sample(int32_t medium, const Ray& r, gl_sampler& s, gl_medium_sample& out) const {
+        gl_ray ray{to_gl(r.org), to_gl(r.dir), r.tmin, r.tmax};
+        return api_->medium_sample(ctx_, medium, &ray, &s, &out) != 0;
+    }
+    // Transmittance from a, in `medium`, to b: 0 or 1 (occlusion) without media.
+    Color transmittance(const gl_point& a, const gl_point& b, int32_t medium, gl_sampler& s) const {
+        if (!has_media()) return Color(occluded(a, b) ? 0.f : 1.f);
+        return to_color(api_->transmittance(ctx_, &a, &b, medium, &s));
+    }
+    Color bsdf_null_transmission(const gl_hit& h, Vec3 wo) const {
+        if (api_->version < 12) return Color(0.f);
+        return to_color(api_->bsdf_null_transmission(ctx_, &h, to_gl(wo)));
+    }
+    bool phase_sample(int32_t medium, Vec3 wo, float u_lobe, Vec2 u, Vec3& wi, float& pdf) const {
+        gl_vec3 w;
+        if (!api_->phase_sample(ctx_, medium, to_gl(wo), u_lobe, u.x, u.y, &w, &pdf)) return false;
+        wi = to_vec(w);
+        return true;
+    }
+    float phase_eval(int32_t medium, Vec3 wo, Vec3 wi) const {
+        return api_->phase_eval(ctx_, medium, to_gl(wo), to_gl(wi));
+    }
+
     uint32_t width() const { return api_->film_width; }
     uint32_t height() const { return api_->film_height; }
     uint32_t spp() const { return api_->samples_per_pixel; }
@@ -204,6 +240,15 @@ class Host {
     const gl_host_api* api_;
     void* ctx_;
 };
+
+// For an integrator that does not render participating media: a scene with any is refused,
+// not rendered as if it were vacuum.
+inline void refuse_media(const Host& host, const char* integrator) {
+    if (host.has_media())
+        throw std::runtime_error(std::string("integrator \"") + integrator +
+                                 "\" does not render participating media, and this scene has "
+                                 "a <medium>: render it with volpath");
+}
 
 // Typed view of the parameter set the host validated against the schema.
 class Params {

@@ -1,8 +1,8 @@
 <scene version="3.0.0">
     <shape type="sphere">
-        <bsdf type="dielectric"/>
+        <bsdf type="null"/>
         <medium type="homogeneous" name="interior">
-            <rgb name="albedo" value="0.9"/>
+            <rgb name="sigma_t" value="1, -0.5, 1"/>
         </medium>
     </shape>
 </scene>

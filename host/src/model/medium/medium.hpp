@@ -1,0 +1,67 @@
+// Participating media: Mitsuba's homogeneous and heterogeneous media, with sigma_t (times
+// `scale`) and albedo as volumes and a phase function. Distances are drawn by delta tracking
+// against a majorant (null collisions where the medium is thinner than it, or where sigma_t
+// differs between colour channels); transmittance is exact in homogeneous media and estimated
+// by ratio tracking in heterogeneous ones. A heterogeneous medium keeps a coarse grid of
+// majorants, so that sparse smoke is tracked at its own density, not its densest voxel's.
+#pragma once
+
+#include "model/medium/phase.hpp"
+#include "model/medium/volume.hpp"
+
+#include <string>
+
+namespace gilab {
+
+// The uniform numbers delta and ratio tracking draw, as many as they need.
+struct MediumRng {
+    float (*next)(void* ctx) = nullptr;
+    void* ctx = nullptr;
+    float operator()() const { return next(ctx); }
+};
+
+// What delta tracking found along a ray: a scattering at t, or none before tmax.
+struct MediumEvent {
+    bool scattered = false;
+    float t = 0.f;
+    Color weight{1.f}; // the path throughput's factor: albedo and null-collision weights
+    // Its density where closed-form (homogeneous media: per unit length for a scattering, a
+    // probability for passing, averaged over the channels as drawn), else 0.
+    float pdf = 0.f;
+};
+
+class Medium {
+  public:
+    enum class Kind { Homogeneous, Heterogeneous };
+    Kind kind = Kind::Homogeneous;
+    Volume sigma_t, albedo; // sigma_t before `scale`
+    float scale = 1.f;
+    std::shared_ptr<const PhaseFunction> phase;
+    bool sample_emitters = true; // Mitsuba 3's: next-event estimation at medium vertices
+    std::string name;            // id or type, for messages
+
+    // After the fields are set: the majorants.
+    void prepare();
+    bool homogeneous() const { return kind == Kind::Homogeneous; }
+    // Extinction differs between colour channels somewhere.
+    bool spectral() const { return spectral_; }
+
+    // The first real scattering on the ray o + t d (d unit) with t in (tmin, tmax).
+    MediumEvent sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumRng& rng) const;
+    // The transmittance of that segment (an unbiased estimate in heterogeneous media).
+    Color transmittance(Vec3 o, Vec3 d, float tmin, float tmax, const MediumRng& rng) const;
+
+    Color sigma_t_at(Vec3 p) const { return scale * sigma_t.eval(p); }
+
+  private:
+    // Calls visit(t0, t1, majorant) for the pieces of (tmin, tmax) inside the medium, in
+    // order, while it returns true.
+    template <class F> void march(Vec3 o, Vec3 d, float tmin, float tmax, F&& visit) const;
+
+    bool spectral_ = false;
+    float majorant_ = 0.f;          // over the whole medium
+    glm::ivec3 cells_{1};           // heterogeneous: the majorant grid over sigma_t's region
+    std::vector<float> cell_major_; // ((z * ny + y) * nx + x)
+};
+
+} // namespace gilab

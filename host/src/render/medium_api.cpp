@@ -1,0 +1,147 @@
+// gl_host_api's participating-media entries (interface 12): the media of the sensor, emitters
+// and surfaces, delta tracking, transmittance and phase functions, over the scene's media.
+#include "model/shading.hpp"
+#include "render/context.hpp"
+#include "render/lanes_api.hpp"
+
+namespace gilab {
+
+namespace {
+
+RenderContext& C(void* ctx) { return *static_cast<RenderContext*>(ctx); }
+
+const Medium* medium_of(void* ctx, int32_t m) {
+    const Scene& sc = C(ctx).scene;
+    return m >= 0 && size_t(m) < sc.media.size() ? sc.media[size_t(m)].get() : nullptr;
+}
+
+// The path's sampler as the tracking loops' source of uniform numbers.
+struct SamplerRng {
+    const Sampler* sampler;
+    gl_sampler* s;
+    MediumRng rng() {
+        return {[](void* self) {
+                    auto* r = static_cast<SamplerRng*>(self);
+                    return r->sampler->next_1d(*r->s);
+                },
+                this};
+    }
+};
+
+int32_t sensor_medium(void* ctx) { return C(ctx).scene.sensor_medium; }
+
+int32_t emitter_medium(void* ctx, int32_t e) {
+    const Scene& sc = C(ctx).scene;
+    return e >= 0 && size_t(e) < sc.emitters.size() ? sc.emitters[size_t(e)].medium : -1;
+}
+
+int32_t after(const Scene& sc, const gl_hit& h, Vec3 dir, int32_t current) {
+    if (h.shape >= sc.shapes.size()) return current;
+    const Shape& s = sc.shapes[h.shape];
+    if (!s.medium_boundary()) return current;
+    return glm::dot(dir, to_vec(h.ng)) > 0.f ? s.exterior : s.interior;
+}
+
+int32_t medium_after(void* ctx, const gl_hit* h, gl_vec3 dir, int32_t current) {
+    return after(C(ctx).scene, *h, to_vec(dir), current);
+}
+
+uint32_t medium_flags(void* ctx, int32_t m) {
+    const Medium* md = medium_of(ctx, m);
+    if (!md) return 0u;
+    return (md->homogeneous() ? GL_MEDIUM_HOMOGENEOUS : 0u) |
+           (md->spectral() ? GL_MEDIUM_SPECTRAL : 0u) |
+           (md->sample_emitters ? GL_MEDIUM_SAMPLE_EMITTERS : 0u);
+}
+
+int medium_sample(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s, gl_medium_sample* out) {
+    const Medium* md = medium_of(ctx, m);
+    *out = {};
+    out->t = ray->tmax;
+    out->weight = {1.f, 1.f, 1.f};
+    if (!md) return 0;
+    SamplerRng r{&C(ctx).sampler, s};
+    Vec3 o = to_vec(ray->org), d = to_vec(ray->dir);
+    MediumEvent ev = md->sample(o, d, ray->tmin, ray->tmax, r.rng());
+    out->t = ev.t;
+    out->p = to_gl(o + ev.t * d);
+    out->weight = to_gl_color(ev.weight);
+    out->pdf = ev.pdf;
+    out->scattered = ev.scattered ? 1 : 0;
+    return out->scattered;
+}
+
+gl_color medium_transmittance(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s) {
+    const Medium* md = medium_of(ctx, m);
+    if (!md) return {1.f, 1.f, 1.f};
+    SamplerRng r{&C(ctx).sampler, s};
+    return to_gl_color(
+        md->transmittance(to_vec(ray->org), to_vec(ray->dir), ray->tmin, ray->tmax, r.rng()));
+}
+
+gl_color null_transmission(void* ctx, const gl_hit* h, gl_vec3 wo) {
+    return to_gl_color(bsdf_null_transmission(C(ctx).scene, *h, to_vec(wo)));
+}
+
+// From a to b, crossing boundaries with a null lobe; the medium changes where they say.
+gl_color transmittance(void* ctx, const gl_point* a, const gl_point* b, int32_t medium,
+                       gl_sampler* s) {
+    RenderContext& c = C(ctx);
+    gl_ray seg = shadow_segment(*a, *b);
+    Vec3 org = to_vec(seg.org), end = org + to_vec(seg.dir);
+    float len = glm::length(end - org);
+    if (!(len > 0.f)) return {1.f, 1.f, 1.f};
+    Vec3 d = (end - org) / len;
+    float remaining = len * kSegmentEnd;
+    SamplerRng r{&c.sampler, s};
+    Color tr(1.f);
+    for (int crossings = 0; crossings < 1024; ++crossings) {
+        gl_ray ray{to_gl(org), to_gl(d), 0.f, remaining};
+        gl_hit hit;
+        ++thread_ray_count();
+        bool found = c.accel.intersect(ray, hit);
+        float t = found ? hit.t : remaining;
+        if (const Medium* md = medium_of(ctx, medium))
+            tr *= md->transmittance(org, d, 0.f, t, r.rng());
+        if (!found) return to_gl_color(tr);
+        tr *= bsdf_null_transmission(c.scene, hit, -d);
+        if (is_black(tr)) return {0.f, 0.f, 0.f};
+        medium = after(c.scene, hit, d, medium);
+        org = offset_ray_origin(to_vec(hit.p), to_vec(hit.p_error), to_vec(hit.ng), d);
+        remaining = glm::dot(end - org, d) * kSegmentEnd;
+        if (!(remaining > 0.f)) return to_gl_color(tr);
+    }
+    return {0.f, 0.f, 0.f}; // a pathological stack of sheets: taken as opaque
+}
+
+int phase_sample(void* ctx, int32_t m, gl_vec3 wo, float u_lobe, float u1, float u2, gl_vec3* wi,
+                 float* pdf) {
+    const Medium* md = medium_of(ctx, m);
+    Vec3 w;
+    if (!md || !md->phase->sample(to_vec(wo), u_lobe, {u1, u2}, w, *pdf)) return 0;
+    *wi = to_gl(w);
+    return 1;
+}
+
+float phase_eval(void* ctx, int32_t m, gl_vec3 wo, gl_vec3 wi) {
+    const Medium* md = medium_of(ctx, m);
+    return md ? md->phase->eval(to_vec(wo), to_vec(wi)) : 0.f;
+}
+
+} // namespace
+
+void install_medium_queries(gl_host_api& h, const Scene& scene) {
+    h.medium_count = uint32_t(scene.media.size());
+    h.sensor_medium = sensor_medium;
+    h.emitter_medium = emitter_medium;
+    h.medium_after = medium_after;
+    h.medium_flags = medium_flags;
+    h.medium_sample = medium_sample;
+    h.medium_transmittance = medium_transmittance;
+    h.transmittance = transmittance;
+    h.bsdf_null_transmission = null_transmission;
+    h.phase_sample = phase_sample;
+    h.phase_eval = phase_eval;
+}
+
+} // namespace gilab

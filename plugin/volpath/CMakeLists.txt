@@ -1,0 +1,1 @@
+gilab_add_plugin(volpath volpath.cpp)

@@ -1,3 +1,0 @@
-<scene version="3.0.0">
-<integrator type="volpath"><integer name="max_depth" value="8"/></integrator>
-</scene>

@@ -1,0 +1,81 @@
+// volpath in a furnace: under a constant environment, albedo-1 media behind boundaries that
+// absorb nothing (null, a thin dielectric) leave every pixel at the environment's radiance,
+// however chromatic or heterogeneous the extinction; tested per pixel against the exact value.
+#include "render_util.hpp"
+#include "stats.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace gilab;
+using namespace gilab::test;
+
+namespace {
+
+std::string furnace(const std::string& boundary, const std::string& medium) {
+    return R"(<scene version="3.0.0">
+        <integrator type="volpath"/>
+        <sensor type="perspective">
+            <float name="fov" value="40"/>
+            <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+            <film type="hdrfilm"><integer name="width" value="12"/><integer name="height" value="12"/>
+                <rfilter type="box"/></film>
+            <sampler type="independent"><integer name="sample_count" value="256"/></sampler>
+        </sensor>
+        <emitter type="constant"><rgb name="radiance" value="0.5, 0.7, 0.9"/></emitter>
+        <shape type="cube">
+            <transform name="to_world"><scale value="0.8"/><rotate y="1" angle="30"/></transform>
+            )" +
+           boundary + R"(
+            )" +
+           medium + R"(
+        </shape>
+    </scene>)";
+}
+
+void expect_furnace(const std::string& xml) {
+    RenderResult r = render_xml(xml);
+    std::vector<float> exact;
+    for (size_t i = 0; i < r.image.data.size() / 3; ++i)
+        exact.insert(exact.end(), {0.5f, 0.7f, 0.9f});
+    std::vector<float> zero(exact.size(), 0.f);
+    ZTestResult z = z_test(r.image.data, r.variance.data, exact, zero);
+    EXPECT_EQ(z.failed, 0u) << z.summary();
+    EXPECT_LT(std::abs(z.aggregate_z), 4.0) << z.summary();
+    EXPECT_EQ(r.nonfinite, 0u);
+}
+
+} // namespace
+
+TEST(MediaRender, FurnaceChromaticHomogeneousBehindANullBoundary) {
+    expect_furnace(furnace(R"(<bsdf type="null"/>)", R"(<medium type="homogeneous" name="interior">
+        <rgb name="sigma_t" value="1.6, 0.8, 2.4"/><rgb name="albedo" value="1"/>
+        <phase type="hg"><float name="g" value="0.6"/></phase></medium>)"));
+}
+
+TEST(MediaRender, FurnaceHeterogeneousGridBehindAThinDielectric) {
+    expect_furnace(furnace(R"(<bsdf type="thindielectric"/>)",
+                           R"(<medium type="heterogeneous" name="interior">
+        <volume type="gridvolume" name="sigma_t">
+            <string name="filename" value=")" +
+                               std::string(GILAB_SOURCE_DIR) +
+                               R"(/tests/data/density_5x4x4.vol"/>
+            <transform name="to_world"><translate value="-0.5, -0.5, -0.5"/><scale value="1.6"/>
+                <rotate y="1" angle="30"/></transform>
+        </volume>
+        <float name="scale" value="3"/>
+        <rgb name="albedo" value="1"/><phase type="rayleigh"/></medium>)"));
+}
+
+// The medium can also be where the camera is: a sensor inside a fog that fills a closed room.
+TEST(MediaRender, FurnaceWithTheSensorInsideTheMedium) {
+    std::string xml = furnace(R"(<bsdf type="null"/>)", "");
+    std::string fog = R"(<medium type="homogeneous" id="fog"><rgb name="sigma_t" value="0.7"/>
+        <rgb name="albedo" value="1"/></medium>)";
+    xml.replace(xml.find("<sensor"), 0, fog);
+    xml.replace(xml.find("</sensor>"), 0, R"(<ref id="fog"/>)");
+    // the cube is the fog's outer boundary here: vacuum beyond it
+    xml.replace(xml.find(R"(<bsdf type="null"/>)"), 0, R"(<ref name="interior" id="fog"/>)");
+    const std::string outside = R"(origin="0, 0, 4")";
+    xml.replace(xml.find(outside), outside.size(), R"(origin="0, 0, 0.3")");
+    expect_furnace(xml);
+}
