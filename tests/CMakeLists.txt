@@ -28,7 +28,7 @@ set_target_properties(gilab_slow_constructor PROPERTIES PREFIX ""
 target_compile_definitions(gilab_tests PRIVATE
   GILAB_SLOW_CONSTRUCTOR="$<TARGET_FILE:gilab_slow_constructor>")
 add_dependencies(gilab_tests gilab_slow_constructor)
-add_dependencies(gilab_tests gilab gilab_path gilab_volpath gilab_bdpt gilab_ir gilab_rsm gilab_iir gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws gilab_nan_at_pixel gilab_frame_counter)
+add_dependencies(gilab_tests gilab gilab_path gilab_volpath gilab_bdpt gilab_ir gilab_rsm gilab_iir gilab_foreign_host gilab_wrong_version gilab_no_entry gilab_throws gilab_nan_at_pixel gilab_frame_counter gilab_interface_11)
 
 include(GoogleTest)
 gtest_discover_tests(gilab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

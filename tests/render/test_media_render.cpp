@@ -79,3 +79,57 @@ TEST(MediaRender, FurnaceWithTheSensorInsideTheMedium) {
     xml.replace(xml.find(outside), outside.size(), R"(origin="0, 0, 0.3")");
     expect_furnace(xml);
 }
+
+namespace {
+std::string fog_box() { return std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box-fog.xml"; }
+LoadOptions small_fog(const std::string& integrator) {
+    LoadOptions lo;
+    // max_depth 3 is in rsm's range; the integrators without it take it as unused
+    lo.defines = {{"integrator", integrator}, {"res", "4"}, {"spp", "1"}, {"max_depth", "3"}};
+    lo.allow_unused = true;
+    return lo;
+}
+} // namespace
+
+// The integrators that do not render media refuse them at the scene's <integrator>, instead of
+// rendering the fog as vacuum (Mitsuba 3's path would).
+TEST(MediaRender, IntegratorsWithoutMediaRefuseThemAtTheirElement) {
+    for (const char* name :
+         {"path", "bdpt", "direct", "ptracer", "ir", "clamped_ir", "vpl", "rsm", "iir"}) {
+        SCOPED_TRACE(name);
+        try {
+            render_file(fog_box(), small_fog(name));
+            ADD_FAILURE() << "rendered a medium";
+        } catch (const SceneError& e) {
+            EXPECT_NE(std::string(e.what()).find("does not render participating media"),
+                      std::string::npos)
+                << e.what();
+            EXPECT_NE(e.loc().file.find("cornell-box.xml"), std::string::npos) << e.what();
+            EXPECT_GT(e.loc().line, 0);
+        }
+    }
+    EXPECT_NO_THROW(render_file(fog_box(), small_fog("volpathmis")));
+}
+
+// A plugin built before interface 12 cannot see media: the host refuses it such a scene.
+TEST(MediaRender, PluginsBeforeInterface12AreRefusedAScenesMedia) {
+    PluginRegistry reg;
+    reg.load_all({std::string(GILAB_BAD_PLUGIN_DIR) + "/interface_11"});
+    ASSERT_NE(reg.find("interface_11"), nullptr);
+    Scene s = load_scene(fog_box(), small_fog("interface_11"));
+    RenderOptions ro;
+    ro.allow_unused = true; // its schema has no max_depth
+    try {
+        render(s, reg, ro);
+        ADD_FAILURE() << "rendered a medium";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("built for host interface 11, which knows no "
+                                             "participating media"),
+                  std::string::npos)
+            << e.what();
+    }
+    // the same plugin renders a scene without one
+    Scene vacuum = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml",
+                              small_fog("interface_11"));
+    EXPECT_NO_THROW(render(vacuum, reg, ro));
+}

@@ -97,7 +97,9 @@ std::string required_inside(const ElementType& t) {
     } else if (kind == "sensor") {
         if (name == "thinlens") return "<float name=\"aperture_radius\" value=\"0.1\"/>";
     } else if (kind == "phase") {
-        if (name == "blendphase") return "<phase type=\"isotropic\"/><phase type=\"hg\"/>";
+        if (name == "blendphase")
+            return "<float name=\"weight\" value=\"0.3\"/><phase type=\"isotropic\"/>"
+                   "<phase type=\"hg\"/>";
     } else if (kind == "volume") {
         if (name == "gridvolume") return str("filename", data_dir() + "/density_5x4x4.vol");
     }

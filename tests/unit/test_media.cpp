@@ -3,6 +3,7 @@
 // tracking's free-flight distribution, and the phase functions (densities that integrate to 1,
 // sampled as they evaluate, by chi-square).
 #include "model/medium/medium.hpp"
+#include "scene_helpers.hpp"
 #include "stats.hpp"
 
 #include <gtest/gtest.h>
@@ -230,4 +231,33 @@ TEST(Media, ForwardScatteringKeepsLightGoing) {
     hg.g = 0.8f;
     Vec3 wo(0, 0, 1);
     EXPECT_GT(hg.eval(wo, Vec3(0, 0, -1)), 10.f * hg.eval(wo, Vec3(0, 0, 1)));
+}
+
+// Where media go: a shape's sides, the sensor, a point light; an area light starts in its
+// shape's exterior; one medium referenced twice is one; a medium nobody holds is said.
+TEST(Media, LoaderPlacesMediaWhereTheSceneSays) {
+    WarningCapture wc;
+    Scene s = load_str(scene3(R"(
+        <medium type="homogeneous" id="fog"><rgb name="sigma_t" value="0.5"/></medium>
+        <medium type="homogeneous" id="water"><rgb name="sigma_t" value="1, 2, 3"/></medium>
+        <medium type="homogeneous" id="lost"/>
+        <sensor type="perspective"><ref id="fog"/>
+            <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film></sensor>
+        <shape type="sphere"><bsdf type="null"/>
+            <ref name="interior" id="water"/><ref name="exterior" id="fog"/>
+            <emitter type="area"/></shape>
+        <shape type="cube"><bsdf type="null"/><ref name="interior" id="fog"/></shape>
+        <emitter type="point"><ref id="water"/></emitter>)"));
+    ASSERT_EQ(s.media.size(), 2u);
+    EXPECT_EQ(s.sensor_medium, 0);
+    EXPECT_EQ(s.shapes[0].interior, 1);
+    EXPECT_EQ(s.shapes[0].exterior, 0);
+    EXPECT_EQ(s.shapes[1].interior, 0);
+    EXPECT_EQ(s.shapes[1].exterior, -1);
+    EXPECT_EQ(s.emitters[0].medium, 0); // the sphere's area light: its exterior
+    EXPECT_EQ(s.emitters[1].medium, 1);
+    EXPECT_TRUE(s.media[1]->spectral());
+    EXPECT_FALSE(s.media[0]->spectral());
+    EXPECT_EQ(s.media[0]->albedo.constant, Color(0.75f)); // Mitsuba's default
+    EXPECT_EQ(wc.count("this <medium> fills nothing"), 1u);
 }

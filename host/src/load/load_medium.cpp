@@ -38,11 +38,10 @@ void place_region(Volume& v, const glm::mat4& to_world) {
 }
 
 const P kScale{"scale", "float", "1", "multiplies sigma_t"};
+const P kSpectralExtinction{"has_spectral_extinction", "boolean", "true",
+                            "accepted; gilab finds out from sigma_t"};
 const P kSampleEmitters{"sample_emitters", "boolean", "true",
                         "next-event estimation at the medium's vertices"};
-// Mitsuba 0.6 names its media's phase functions, sizes and methods its own way.
-void read_phase(MediumBuild& b) { b.m.phase = b.loader.build_phase(b.p); }
-
 using MediumR = Registered<MediumLoad>;
 const std::vector<MediumR> kMediumTypes = {
     {{"medium",
@@ -56,7 +55,8 @@ const std::vector<MediumR> kMediumTypes = {
         "absorption, with sigma_s instead of sigma_t and albedo", true},
        {"sigma_s", "rgb or float", "(none)", "scattering, with sigma_a", true},
        kScale,
-       kSampleEmitters}},
+       kSampleEmitters,
+       kSpectralExtinction}},
      [](MediumBuild& b) {
          b.m.kind = Medium::Kind::Homogeneous;
          if (b.p.legacy() && (b.p.has("sigma_a") || b.p.has("sigma_s"))) {
@@ -78,7 +78,7 @@ const std::vector<MediumR> kMediumTypes = {
              throw SceneError(b.p.loc_of("material"),
                               "0.6's measured media (material) are not modelled; give sigma_a "
                               "and sigma_s, or sigma_t and albedo");
-         read_phase(b);
+         b.m.phase = b.loader.build_phase(b.p);
      }},
     {{"medium",
       "heterogeneous",
@@ -93,7 +93,7 @@ const std::vector<MediumR> kMediumTypes = {
         "0.6's tracking method: read; gilab always tracks by delta tracking", true},
        kScale,
        kSampleEmitters,
-       {"has_spectral_extinction", "boolean", "true", "accepted; gilab finds out from sigma_t"},
+       kSpectralExtinction,
        {"majorant_resolution_factor", "integer", "0",
         "accepted; gilab always keeps a grid of majorants of about four voxels a cell"},
        {"majorant_factor", "float", "1.01", "accepted; gilab's majorants are the exact bounds"}}},
@@ -110,12 +110,11 @@ const std::vector<MediumR> kMediumTypes = {
          b.m.sigma_t = b.loader.medium_volume(b.p, st, Color(1.f), false);
          b.m.albedo = b.loader.medium_volume(b.p, "albedo", Color(0.75f), false);
          if (!b.p.legacy()) {
-             b.p.get_bool("has_spectral_extinction", true);
              if (b.p.get_int("majorant_resolution_factor", 0) < 0)
                  throw SceneError(b.p.loc_of("majorant_resolution_factor"), "must be >= 0");
              b.p.get_float("majorant_factor", 1.01f);
          }
-         read_phase(b);
+         b.m.phase = b.loader.build_phase(b.p);
      }},
 };
 
@@ -141,9 +140,15 @@ const std::vector<PhaseR> kPhaseTypes = {
       "a mix of two nested phase functions",
       true,
       false,
-      {{"weight", "float", "0.5", "the probability of the second, in [0, 1]"}}},
+      {{"weight", "float", "(required)", "the probability of the second, in [0, 1]"}}},
      [](PhaseBuild& b) {
          b.f.kind = PhaseFunction::Kind::Blend;
+         if (b.p.child_named("weight"))
+             throw SceneError(b.p.loc_of("weight"),
+                              "a blendphase weight that varies in space is not modelled: give "
+                              "a number");
+         if (!b.p.has("weight")) // Mitsuba 3 has no default either
+             throw SceneError(b.p.loc(), "blendphase needs a weight");
          b.f.weight = b.p.get_float("weight", 0.5f);
          if (!(b.f.weight >= 0.f && b.f.weight <= 1.f))
              throw SceneError(b.p.loc_of("weight"), "weight must be in [0, 1]");
@@ -304,6 +309,7 @@ int Loader::build_medium(const ChildObject& obj) {
     m->scale = p.get_float("scale", 1.f);
     if (!(m->scale >= 0.f)) throw SceneError(p.loc_of("scale"), "scale must be >= 0");
     m->sample_emitters = p.get_bool("sample_emitters", true);
+    if (!p.legacy()) p.get_bool("has_spectral_extinction", true); // a hint gilab does not need
     MediumBuild build{*this, p, *m};
     load(build);
     finish(p);

@@ -114,6 +114,10 @@ void Loader::run() {
         warn(xml_.root.loc.str() + ": the scene has no <sensor>; using Mitsuba's default camera");
         scene_.camera.setup(glm::mat4(1.f), 45.f, "x", scene_.film.width, scene_.film.height);
     }
+    for (const XmlNode& c : xml_.root.children) // Mitsuba loads and ignores them: said once each
+        if (c.tag == "medium" && !medium_memo_.count(&c))
+            warn(c.loc.str() + ": this <medium> fills nothing: no shape names it as its interior "
+                               "or exterior, and no sensor or emitter holds it");
     if (opts_.spp) scene_.sampler.sample_count = *opts_.spp;
     if (opts_.seed) scene_.sampler.seed = *opts_.seed;
     refuse_ism_without_points();

@@ -24,10 +24,10 @@ void Medium::prepare() {
         for (size_t i = 0; i + 2 < v.size() && !spectral_; i += 3)
             spectral_ = v[i] != v[i + 1] || v[i + 1] != v[i + 2];
     }
-    majorant_ = scale * sigma_t.max_component_value() * kMajorantMargin;
-    if (kind == Kind::Homogeneous || !sigma_t.grid) {
+    if (kind == Kind::Homogeneous) return; // sampled in closed form: no majorant
+    if (!sigma_t.grid) {
         cells_ = glm::ivec3(1);
-        cell_major_.assign(1, majorant_);
+        cell_major_.assign(1, scale * max_component(sigma_t.constant) * kMajorantMargin);
         return;
     }
     // about four voxels a cell, at most 32 cells an axis
@@ -45,10 +45,6 @@ void Medium::prepare() {
 }
 
 template <class F> void Medium::march(Vec3 o, Vec3 d, float tmin, float tmax, F&& visit) const {
-    if (kind == Kind::Homogeneous) {
-        if (tmax > tmin) visit(tmin, tmax, majorant_);
-        return;
-    }
     // the region is the unit cube of sigma_t's local space, where t is the same ray parameter
     Vec3 lo = Vec3(sigma_t.to_local * glm::vec4(o, 1.f));
     Vec3 ld = Vec3(sigma_t.to_local * glm::vec4(d, 0.f));

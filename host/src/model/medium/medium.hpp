@@ -40,7 +40,7 @@ class Medium {
     bool sample_emitters = true; // Mitsuba 3's: next-event estimation at medium vertices
     std::string name;            // id or type, for messages
 
-    // After the fields are set: the majorants.
+    // After the fields are set: whether it is chromatic, and the majorants.
     void prepare();
     bool homogeneous() const { return kind == Kind::Homogeneous; }
     // Extinction differs between colour channels somewhere.
@@ -54,12 +54,11 @@ class Medium {
     Color sigma_t_at(Vec3 p) const { return scale * sigma_t.eval(p); }
 
   private:
-    // Calls visit(t0, t1, majorant) for the pieces of (tmin, tmax) inside the medium, in
-    // order, while it returns true.
+    // Heterogeneous media: calls visit(t0, t1, majorant) for the pieces of (tmin, tmax) inside
+    // the medium's region, cell by cell of the majorant grid, while it returns true.
     template <class F> void march(Vec3 o, Vec3 d, float tmin, float tmax, F&& visit) const;
 
     bool spectral_ = false;
-    float majorant_ = 0.f;          // over the whole medium
     glm::ivec3 cells_{1};           // heterogeneous: the majorant grid over sigma_t's region
     std::vector<float> cell_major_; // ((z * ny + y) * nx + x)
 };

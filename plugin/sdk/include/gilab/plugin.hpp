@@ -129,6 +129,7 @@ class Host {
         return has_media() && medium >= 0 ? api_->medium_flags(ctx_, medium) : 0u;
     }
     bool medium_sample(int32_t medium, const Ray& r, gl_sampler& s, gl_medium_sample& out) const {
+        if (!has_media()) return false;
         gl_ray ray{to_gl(r.org), to_gl(r.dir), r.tmin, r.tmax};
         return api_->medium_sample(ctx_, medium, &ray, &s, &out) != 0;
     }
@@ -142,12 +143,14 @@ class Host {
         return to_color(api_->bsdf_null_transmission(ctx_, &h, to_gl(wo)));
     }
     bool phase_sample(int32_t medium, Vec3 wo, float u_lobe, Vec2 u, Vec3& wi, float& pdf) const {
+        if (!has_media()) return false;
         gl_vec3 w;
         if (!api_->phase_sample(ctx_, medium, to_gl(wo), u_lobe, u.x, u.y, &w, &pdf)) return false;
         wi = to_vec(w);
         return true;
     }
     float phase_eval(int32_t medium, Vec3 wo, Vec3 wi) const {
+        if (!has_media()) return 0.f;
         return api_->phase_eval(ctx_, medium, to_gl(wo), to_gl(wi));
     }
 
