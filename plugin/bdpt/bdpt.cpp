@@ -2,8 +2,13 @@
 // s = 0 (the camera path hits an emitter), s = 1 (a fresh emitter sample: next-event
 // estimation), t = 1 (a light vertex connected to the camera and splatted: light tracing) and
 // all interior connections, weighted by the power heuristic (mis_weight.hpp).
+// In participating media (as Mitsuba 0.6's bdpt) both walks scatter in media by the host's
+// delta tracking, making medium vertices that every strategy connects to like surface ones,
+// with the phase function for the BSDF; walks pass null boundaries without a vertex, and each
+// connection carries the transmittance of its segment through media and null boundaries.
 #include "mis_weight.hpp"
 
+#include <gilab/media.hpp>
 #include <gilab/plugin.hpp>
 
 #include <cstdio>
@@ -28,6 +33,7 @@ const gl_param_def kParams[] = {
 
 constexpr int kMaxVertices = 1024;
 constexpr int kInitialVertices = 16;
+constexpr int kMaxNullCrossings = 256; // per walk: a stack of index-matched sheets ends it
 constexpr int kStrategyImageDepth = 6;
 
 // The densities of endpoints (emission, camera) and the conversion to area measure, answered
@@ -123,8 +129,8 @@ class Bdpt final : public Integrator {
   public:
     Bdpt(Host host, Params p)
         : host_(host), model_(host_), max_depth_(int(p.get_int("max_depth"))),
-          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {
-        refuse_media(host_, "bdpt");
+          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")),
+          media_(host_.has_media()) {
         if (p.get_bool("strategy_images")) {
             int depth =
                 max_depth_ < 0 ? kStrategyImageDepth : std::min(max_depth_, kStrategyImageDepth);
@@ -169,6 +175,7 @@ class Bdpt final : public Integrator {
         bool has_sampled = false; // s = 1 and t = 1 sample a vertex of their own
         bool test = false;        // the segment from -> to must be unoccluded
         gl_point from{}, to{};
+        int32_t medium = -1; // the medium the segment leaves `from` in
         Vertex sampled;
     };
     // Strategies are connected in batches whose shadow rays go to the host in one query.
@@ -208,19 +215,21 @@ class Bdpt final : public Integrator {
                 if (hide_emitters_ && s == 0 && t == 2) continue;
                 if (!prepare(light, cam, s, t, film, smp, sc.batch[pending])) continue;
                 if (++pending == kBatch) {
-                    finish(light, cam, sc, pending, sum);
+                    finish(light, cam, sc, pending, smp, sum);
                     pending = 0;
                 }
             }
-        finish(light, cam, sc, pending, sum);
+        finish(light, cam, sc, pending, smp, sum);
         return sum;
     }
 
-    // Tests the visibility of a batch of connections in one query, then weights them.
-    void finish(const Vertex* light, const Vertex* cam, Scratch& sc, int n, Color& sum) const {
+    // Tests the visibility of a batch of connections in one query (in media, each segment's
+    // transmittance), then weights them.
+    void finish(const Vertex* light, const Vertex* cam, Scratch& sc, int n, gl_sampler& smp,
+                Color& sum) const {
         uint32_t tests = 0;
         for (int i = 0; i < n; ++i)
-            if (sc.batch[i].test) {
+            if (sc.batch[i].test && !media_) {
                 sc.from[tests] = sc.batch[i].from;
                 sc.to[tests++] = sc.batch[i].to;
             }
@@ -228,7 +237,12 @@ class Bdpt final : public Integrator {
         uint32_t k = 0;
         for (int i = 0; i < n; ++i) {
             Connection& c = sc.batch[i];
-            if (c.test && sc.occluded[k++]) continue;
+            if (c.test && media_) {
+                c.L *= host_.transmittance(c.from, c.to, c.medium, smp);
+                if (is_black(c.L)) continue;
+            } else if (c.test && sc.occluded[k++]) {
+                continue;
+            }
             Color unweighted = c.L;
             Color v = unweighted * weight(light, cam, c);
             int depth = c.s + c.t - 1;
@@ -266,6 +280,7 @@ class Bdpt final : public Integrator {
         // An orthographic view cannot be connected to: no light-tracing strategy competes.
         c.delta = (host_.sensor_flags() & GL_SENSOR_DELTA_DIRECTION) != 0;
         c.beta = w;
+        c.medium = host_.sensor_medium();
         float pp, pdf_dir;
         host_.sensor_pdf(c.point(), ray.dir, pp, pdf_dir);
         return 1 + random_walk(ray, w, pdf_dir, smp, GL_MODE_RADIANCE, path, max_vertices - 1,
@@ -302,6 +317,7 @@ class Bdpt final : public Integrator {
         Ray ray{to_vec(er.origin.p), dir, 0.f, kInfinity};
         if (er.flags & GL_EMITTER_SURFACE)
             ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), l.ng, dir);
+        if (media_) l.medium = light_start_medium(host_, er.emitter, ray);
         float first_pdf = infinite ? er.pdf_pos : er.pdf_dir; // infinite: the disk's area density
         return 1 + random_walk(ray, to_color(er.weight), first_pdf, smp, GL_MODE_IMPORTANCE, path,
                                max_vertices - 1, infinite);
@@ -312,18 +328,38 @@ class Bdpt final : public Integrator {
     int random_walk(Ray ray, Color beta, float pdf_fwd, gl_sampler& smp, int mode,
                     std::vector<Vertex>& path, int max_new, bool from_infinity,
                     const gl_hit* first_hit = nullptr, bool first_found = false) const {
-        int n = 0;
+        int n = 0, nulls = 0;
+        int32_t medium = path[0].medium;
         while (n < max_new && !is_black(beta)) {
             if (path.size() < size_t(n) + 2) path.resize(2 * path.size());
             Vertex& prev = path[n];
             Vertex& v = path[n + 1];
-            gl_hit hit;
-            bool found;
-            if (n == 0 && first_hit) {
-                hit = *first_hit;
-                found = first_found;
-            } else {
-                found = host_.intersect(ray, hit);
+            Segment seg = trace_segment(host_, ray, medium, smp, beta, first_hit, first_found);
+            first_hit = nullptr;
+            const gl_hit& hit = seg.hit;
+            bool found = seg.found;
+            if (medium >= 0) {
+                if (seg.scattered) {
+                    reset(v);
+                    v.type = VertexType::Medium;
+                    v.p = to_vec(seg.at.p);
+                    v.wo = -ray.dir;
+                    v.medium = medium;
+                    v.beta = beta;
+                    if (!place(prev, v, pdf_fwd, from_infinity && n == 0, 1.f, n, max_new)) break;
+                    float u_lobe = host_.next_1d(smp);
+                    Vec2 u = host_.next_2d(smp);
+                    float u_rr = host_.next_1d(smp);
+                    Vec3 wi;
+                    if (!host_.phase_sample(medium, v.wo, u_lobe, u, wi, pdf_fwd) ||
+                        !(pdf_fwd > 0.f))
+                        break;
+                    prev.pdf_rev = pdf_fwd * v.to_prev; // phase functions are reciprocal
+                    ray = {v.p, wi, 0.f, kInfinity};
+                    if (!survives(beta, n, u_rr)) break;
+                    continue;
+                }
+                if (is_black(beta)) break;
             }
             if (!found) {
                 if (mode == GL_MODE_RADIANCE) { // an escaped camera path ends on the environment
@@ -342,27 +378,40 @@ class Bdpt final : public Integrator {
                 }
                 break;
             }
+            Vec3 wo = -ray.dir;
+            gl_bsdf_sample bs;
+            float u_rr = 0.f;
+            bool sampled = false;
+            auto sample_bsdf = [&] {
+                float u_lobe = host_.next_1d(smp);
+                Vec2 u = host_.next_2d(smp);
+                u_rr = host_.next_1d(smp);
+                sampled = host_.bsdf_sample(hit, wo, u_lobe, u, bs, mode) && bs.pdf > 0.f;
+            };
+            // In media the lobe is drawn first: a null one passes the boundary without a vertex.
+            // (In vacuum a null lobe is a delta vertex, and a walk's last vertex draws none.)
+            if (media_) sample_bsdf();
+            if (media_ && sampled && (bs.flags & GL_BSDF_NULL)) {
+                if (++nulls > kMaxNullCrossings) break;
+                beta *= to_color(bs.weight);
+                medium = host_.medium_after(hit, ray.dir, medium);
+                ray = host_.spawn(hit, ray.dir);
+                continue;
+            }
             reset(v);
             v.type = VertexType::Surface;
             v.hit = hit;
             v.p = to_vec(hit.p);
             v.ng = to_vec(hit.ng);
-            v.wo = -ray.dir;
+            v.wo = wo;
             v.emitter = hit.emitter;
+            v.medium = medium;
             v.beta = beta;
-            HostModel::Geometry g = model_.geometry(prev, v);
-            if (from_infinity && n == 0) g.to_b = std::abs(glm::dot(v.ng, ray.dir));
-            v.pdf_fwd = pdf_fwd * g.to_b;
-            v.to_prev = g.to_a;
             v.smooth = (host_.bsdf_flags(hit) & GL_BSDF_SMOOTH) != 0;
-            ++n;
-            if (n >= max_new) break;
-
-            float u_lobe = host_.next_1d(smp);
-            Vec2 u = host_.next_2d(smp);
-            float u_rr = host_.next_1d(smp);
-            gl_bsdf_sample bs;
-            if (!host_.bsdf_sample(hit, v.wo, u_lobe, u, bs, mode) || !(bs.pdf > 0.f)) break;
+            float cos_in = std::abs(glm::dot(v.ng, ray.dir));
+            if (!place(prev, v, pdf_fwd, from_infinity && n == 0, cos_in, n, max_new)) break;
+            if (!media_) sample_bsdf();
+            if (!sampled) break;
             Vec3 wi = to_vec(bs.wi);
             pdf_fwd = bs.pdf;
             float pdf_rev = host_.bsdf_pdf(hit, wi, v.wo);
@@ -372,14 +421,33 @@ class Bdpt final : public Integrator {
             }
             beta *= to_color(bs.weight);
             prev.pdf_rev = pdf_rev * v.to_prev;
+            medium = host_.medium_after(hit, wi, medium);
             ray = host_.spawn(hit, wi);
-            if (n >= rr_depth_) {
-                float q = std::min(max_component(beta), 0.95f);
-                if (!(u_rr < q)) break;
-                beta /= q;
-            }
+            if (!survives(beta, n, u_rr)) break;
         }
         return n;
+    }
+
+    // Gives the walk's new vertex v, reached from prev by a direction of solid-angle density
+    // pdf_fwd, its densities, and counts it in n; false when the walk has no room for more.
+    // The first vertex of a path from infinity has its ray's density on the disk, in area
+    // measure already: only the cosine at v (1 in a medium) turns it to v's measure.
+    bool place(Vertex& prev, Vertex& v, float pdf_fwd, bool first_from_infinity, float cos_at_v,
+               int& n, int max_new) const {
+        HostModel::Geometry g = model_.geometry(prev, v);
+        if (first_from_infinity) g.to_b = cos_at_v;
+        v.pdf_fwd = pdf_fwd * g.to_b;
+        v.to_prev = g.to_a;
+        return ++n < max_new;
+    }
+
+    // Russian roulette once the walk has n vertices; beta grows by the survival odds.
+    bool survives(Color& beta, int n, float u_rr) const {
+        if (n < rr_depth_) return true;
+        float q = std::min(max_component(beta), 0.95f);
+        if (!(u_rr < q)) return false;
+        beta /= q;
+        return true;
     }
 
     // f * |cos| at the surface vertex v toward `next` (the cosine included, as the host's
@@ -387,14 +455,27 @@ class Bdpt final : public Integrator {
     // area measure: v scattering to `next`, and v scattering back to its predecessor on its
     // own subpath, as if the path had arrived from `next`. One host query for all three; the
     // walk that made v measured the segment to its predecessor (Vertex::to_prev).
+    // At a medium vertex, the phase function stands for f |cos| and for both densities.
     Color scatter(const Vertex& v, const Vertex& next, int mode, float& to_next,
                   float& to_prev) const {
         HostModel::Geometry g = model_.geometry(v, next);
+        if (v.type == VertexType::Medium) {
+            float p = host_.phase_eval(v.medium, v.wo, g.w);
+            to_next = p * g.to_b;
+            to_prev = p * v.to_prev;
+            return Color(p);
+        }
         float pdf, pdf_rev;
         Color f = host_.bsdf_eval_pdf(v.hit, v.wo, g.w, mode, pdf, &pdf_rev);
         to_next = pdf * g.to_b;
         to_prev = pdf_rev * v.to_prev;
         return f;
+    }
+
+    // The medium a segment from v toward `to` starts in: a surface may be a medium boundary.
+    int32_t medium_toward(const Vertex& v, const Vertex& to) const {
+        if (!media_ || v.type != VertexType::Surface) return v.medium;
+        return host_.medium_after(v.hit, to.p - v.p, v.medium);
     }
 
     // Radiance the light vertex v emits toward `to`.
@@ -435,6 +516,7 @@ class Bdpt final : public Integrator {
                     v.beta;
                 c.from = qs.point();
                 c.to = ss.at;
+                c.medium = medium_toward(qs, v);
                 c.raster = Vec2(ss.film_x, ss.film_y);
             }
         } else if (s == 1) {
@@ -456,6 +538,7 @@ class Bdpt final : public Integrator {
                 L = pt.beta * scatter(pt, v, GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) * v.beta;
                 c.from = pt.point();
                 c.to = es.at;
+                c.medium = medium_toward(pt, v);
             }
         } else {
             const Vertex& qs = light[s - 1];
@@ -466,6 +549,7 @@ class Bdpt final : public Integrator {
                 if (!is_black(L)) L *= 1.f / glm::dot(d, d); // the cosines are inside f
                 c.from = qs.point();
                 c.to = pt.point();
+                c.medium = medium_toward(qs, pt);
             }
         }
         c.test = s > 0;
@@ -496,6 +580,7 @@ class Bdpt final : public Integrator {
     HostModel model_;
     int max_depth_, rr_depth_;
     bool hide_emitters_;
+    bool media_; // the scene has participating media
     std::vector<StrategyImage> images_;
 };
 

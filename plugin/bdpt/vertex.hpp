@@ -1,6 +1,7 @@
 // Path vertices of the bidirectional path tracer. Densities are stored in area measure (solid
 // angle for infinite lights, which have no position), forward along the subpath that created
-// the vertex and reverse, as MIS needs both.
+// the vertex and reverse, as MIS needs both. A medium vertex's densities leave out the
+// distance sampling that put it there (mis_weight.hpp says why that is unbiased).
 #pragma once
 
 #include <gilab/gilab_api.h>
@@ -10,13 +11,13 @@
 
 namespace gilab::bdpt {
 
-enum class VertexType : uint8_t { Camera, Light, Surface };
+enum class VertexType : uint8_t { Camera, Light, Surface, Medium };
 
 struct Vertex {
     VertexType type = VertexType::Surface;
     Vec3 p{0.f};
     Vec3 ng{0.f};         // geometric normal; zero off surfaces (pinhole, point light, infinity)
-    Vec3 wo{0.f};         // toward the previous vertex of this subpath (surface vertices)
+    Vec3 wo{0.f};         // toward the previous vertex of this subpath (surface and medium)
     Color beta{0.f};      // path throughput up to and including this vertex
     float pdf_fwd = 0.f;  // density of this vertex, sampled from its predecessor
     float pdf_rev = 0.f;  // density of this vertex, sampled from its successor
@@ -28,6 +29,7 @@ struct Vertex {
     double mis_sum = 0.0; // ratio sum of this vertex and those before it (mis_weight.hpp)
     uint32_t light_flags = 0; // gl_emitter_flags of a Light vertex
     int32_t emitter = -1;     // Light vertex: its emitter; Surface: the area emitter on it
+    int32_t medium = -1;      // the medium the vertex was reached in (the camera's, a light's)
     gl_hit hit{};             // Surface vertices
 
     bool on_surface() const {

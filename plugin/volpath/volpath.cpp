@@ -6,6 +6,7 @@
 // gilab's host already samples distances in chromatic media with spectral MIS (one channel's
 // exponential, weighed by the mean density of all three), which is what Mitsuba 3's
 // volpathmis adds to its volpath.
+#include <gilab/media.hpp>
 #include <gilab/plugin.hpp>
 #include <gilab/scatter_vertex.hpp>
 
@@ -69,38 +70,31 @@ class VolPath final : public Integrator {
                 throughput /= q;
             }
             if (!deeper_allowed(depth) || is_black(throughput)) break;
-            gl_hit hit;
-            bool found = host_.intersect(ray, hit);
-            if (medium >= 0) {
-                Ray seg = ray;
-                seg.tmax = found ? hit.t : kInfinity;
-                gl_medium_sample ms;
-                bool scattered = host_.medium_sample(medium, seg, smp, ms);
-                throughput *= to_color(ms.weight);
-                if (scattered) {
-                    if (!deeper_allowed(++depth)) break;
-                    Vec3 wo = -ray.dir;
-                    gl_point here{ms.p, {0.f, 0.f, 0.f}, {0.f, 0.f, 0.f}};
-                    int32_t m = medium;
-                    bool nee = host_.medium_flags(m) & GL_MEDIUM_SAMPLE_EMITTERS;
-                    if (nee)
-                        result +=
-                            host_.checked(throughput * direct(
-                                                           here, [m](Vec3) { return m; }, smp,
-                                                           [&](Vec3 wi, float& pdf) {
-                                                               pdf = host_.phase_eval(m, wo, wi);
-                                                               return Color(pdf);
-                                                           }),
-                                          film, depth + 1, "medium next-event estimation");
-                    float u_lobe = host_.next_1d(smp);
-                    Vec2 u = host_.next_2d(smp);
-                    Vec3 wi;
-                    float pdf;
-                    if (!host_.phase_sample(m, wo, u_lobe, u, wi, pdf)) break;
-                    last = {here, pdf, !nee};
-                    ray = {to_vec(ms.p), wi, 0.f, kInfinity};
-                    continue;
-                }
+            Segment seg = trace_segment(host_, ray, medium, smp, throughput);
+            const gl_hit& hit = seg.hit;
+            bool found = seg.found;
+            if (seg.scattered) {
+                if (!deeper_allowed(++depth)) break;
+                Vec3 wo = -ray.dir;
+                gl_point here = seg.at;
+                int32_t m = medium;
+                bool nee = host_.medium_flags(m) & GL_MEDIUM_SAMPLE_EMITTERS;
+                if (nee)
+                    result += host_.checked(throughput * direct(
+                                                             here, [m](Vec3) { return m; }, smp,
+                                                             [&](Vec3 wi, float& pdf) {
+                                                                 pdf = host_.phase_eval(m, wo, wi);
+                                                                 return Color(pdf);
+                                                             }),
+                                            film, depth + 1, "medium next-event estimation");
+                float u_lobe = host_.next_1d(smp);
+                Vec2 u = host_.next_2d(smp);
+                Vec3 wi;
+                float pdf;
+                if (!host_.phase_sample(m, wo, u_lobe, u, wi, pdf)) break;
+                last = {here, pdf, !nee};
+                ray = {to_vec(here.p), wi, 0.f, kInfinity};
+                continue;
             }
             bool visible = !(depth == 0 && hide_emitters_);
             if (!found) {

@@ -123,35 +123,54 @@ TEST(ExternalScenes, EveryFileRendersOrIsRefusedForAListedReason) {
 }
 
 // Mitsuba's test: spp = 2e6 / pixels, the variance the larger of Mitsuba's per-sample variance
-// over spp and the render's own variance of its mean.
+// over spp and the render's own variance of its mean. False where the scene is refused (the
+// test above lists why).
+bool passes_reference(const std::string& f, const std::string& ref_path, LoadOptions lo) {
+    std::string var_path = ref_path.substr(0, ref_path.size() - 4) + "_var.exr";
+    try {
+        load_scene(f, lo);
+    } catch (const std::exception&) {
+        return false;
+    }
+    Image ref = read_image(ref_path), ref_var = read_image(var_path);
+    lo.spp = std::max(1, int(2e6 / (double(ref.width) * ref.height)));
+    RenderResult r = render_file(f, lo);
+    EXPECT_EQ(r.image.width, ref.width) << f;
+    EXPECT_EQ(r.image.height, ref.height) << f;
+    if (r.image.data.size() != ref.data.size()) return true;
+    std::vector<float> var(ref.data.size()), zero(ref.data.size(), 0.f);
+    for (size_t i = 0; i < var.size(); ++i)
+        var[i] = std::max(r.variance.data[i], std::max(ref_var.data[i], 1e-4f) / float(r.spp_done));
+    ZTestResult z = z_test(r.image.data, var, ref.data, zero);
+    std::printf("%s with %s at %s spp: %s\n", fs::path(f).filename().c_str(), r.integrator.c_str(),
+                std::to_string(r.spp_done).c_str(), z.summary().c_str());
+    EXPECT_GE(z.pass_fraction(), 0.9975) << f << ": " << z.summary();
+    EXPECT_EQ(r.nonfinite, 0u) << f;
+    return true;
+}
+
 TEST(ExternalScenes, ScenesWithMitsubaReferencesPassItsZTest) {
     REQUIRE_CORPUS();
     int tested = 0;
     for (const std::string& f : scene_files_under(corpus_dir())) {
         std::string ref_path = reference_of(f);
-        if (ref_path.empty()) continue;
-        std::string var_path = ref_path.substr(0, ref_path.size() - 4) + "_var.exr";
-        try {
-            load_scene(f, {});
-        } catch (const std::exception&) {
-            continue; // refused: the test above lists why
-        }
-        Image ref = read_image(ref_path), ref_var = read_image(var_path);
-        LoadOptions lo;
-        lo.spp = std::max(1, int(2e6 / (double(ref.width) * ref.height)));
-        RenderResult r = render_file(f, lo);
-        ASSERT_EQ(r.image.width, ref.width) << f;
-        ASSERT_EQ(r.image.height, ref.height) << f;
-        std::vector<float> var(ref.data.size()), zero(ref.data.size(), 0.f);
-        for (size_t i = 0; i < var.size(); ++i)
-            var[i] =
-                std::max(r.variance.data[i], std::max(ref_var.data[i], 1e-4f) / float(r.spp_done));
-        ZTestResult z = z_test(r.image.data, var, ref.data, zero);
-        std::printf("%s at %s spp: %s\n", fs::path(f).filename().c_str(),
-                    std::to_string(r.spp_done).c_str(), z.summary().c_str());
-        EXPECT_GE(z.pass_fraction(), 0.9975) << f << ": " << z.summary();
-        EXPECT_EQ(r.nonfinite, 0u) << f;
-        ++tested;
+        if (!ref_path.empty()) tested += passes_reference(f, ref_path, {});
     }
     std::printf("%d corpus scenes compared with Mitsuba 3's references\n", tested);
+}
+
+// bdpt in Mitsuba 3's participating-media scenes (their files take the integrator as
+// $integrator), against the references their volpath made: medium vertices in every strategy,
+// emitters inside media and across boundaries, chromatic and heterogeneous extinction.
+TEST(ExternalScenes, BdptPassesMitsubasMediaReferences) {
+    REQUIRE_CORPUS();
+    int tested = 0;
+    for (const std::string& f : scene_files_under(corpus_dir())) {
+        std::string ref_path = reference_of(f);
+        if (ref_path.empty() || f.find("/participating_media/") == std::string::npos) continue;
+        LoadOptions lo;
+        lo.defines = {{"integrator", "bdpt"}};
+        tested += passes_reference(f, ref_path, lo);
+    }
+    EXPECT_GE(tested, 12);
 }

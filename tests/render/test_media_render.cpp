@@ -1,10 +1,15 @@
-// volpath in a furnace: under a constant environment, albedo-1 media behind boundaries that
-// absorb nothing (null, a thin dielectric) leave every pixel at the environment's radiance,
-// however chromatic or heterogeneous the extinction; tested per pixel against the exact value.
+// Media rendered by every integrator that renders them. In a furnace, under a constant
+// environment, albedo-1 media behind boundaries that absorb nothing (null, a thin dielectric)
+// leave every pixel at the environment's radiance, however chromatic or heterogeneous the
+// extinction: tested per pixel against the exact value, for volpath, bdpt and ptracer. In the
+// foggy Cornell box, bdpt, ptracer and direct agree with volpath.
 #include "render_util.hpp"
 #include "stats.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
 
 using namespace gilab;
 using namespace gilab::test;
@@ -13,13 +18,14 @@ namespace {
 
 std::string furnace(const std::string& boundary, const std::string& medium) {
     return R"(<scene version="3.0.0">
-        <integrator type="volpath"/>
+        <default name="integrator" value="volpath"/><default name="spp" value="256"/>
+        <integrator type="$integrator"/>
         <sensor type="perspective">
             <float name="fov" value="40"/>
             <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
             <film type="hdrfilm"><integer name="width" value="12"/><integer name="height" value="12"/>
                 <rfilter type="box"/></film>
-            <sampler type="independent"><integer name="sample_count" value="256"/></sampler>
+            <sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
         </sensor>
         <emitter type="constant"><rgb name="radiance" value="0.5, 0.7, 0.9"/></emitter>
         <shape type="cube">
@@ -32,16 +38,28 @@ std::string furnace(const std::string& boundary, const std::string& medium) {
     </scene>)";
 }
 
-void expect_furnace(const std::string& xml) {
-    RenderResult r = render_xml(xml);
-    std::vector<float> exact;
-    for (size_t i = 0; i < r.image.data.size() / 3; ++i)
-        exact.insert(exact.end(), {0.5f, 0.7f, 0.9f});
-    std::vector<float> zero(exact.size(), 0.f);
-    ZTestResult z = z_test(r.image.data, r.variance.data, exact, zero);
-    EXPECT_EQ(z.failed, 0u) << z.summary();
-    EXPECT_LT(std::abs(z.aggregate_z), 4.0) << z.summary();
-    EXPECT_EQ(r.nonfinite, 0u);
+// The furnace for each of `integrators`. Delta-tracked estimators are skewed (long chains are
+// rare and bright), so a pixel's own variance estimate can fall short of its tail: up to 1% of
+// the values may miss the per-pixel test, and the image mean's z, which a bias of 0.3% fails,
+// is the sharp one. (ptracer splats: its variance is the batch variance of 64 passes, hence
+// its 4x samples.)
+void expect_furnace(const std::string& xml, std::initializer_list<const char*> integrators = {
+                                                "volpath", "bdpt", "ptracer"}) {
+    for (const char* integrator : integrators) {
+        SCOPED_TRACE(integrator);
+        LoadOptions lo;
+        lo.defines = {{"integrator", integrator}};
+        if (std::string(integrator) == "ptracer") lo.defines["spp"] = "1024";
+        RenderResult r = render_xml(xml, lo);
+        std::vector<float> exact;
+        for (size_t i = 0; i < r.image.data.size() / 3; ++i)
+            exact.insert(exact.end(), {0.5f, 0.7f, 0.9f});
+        std::vector<float> zero(exact.size(), 0.f);
+        ZTestResult z = z_test(r.image.data, r.variance.data, exact, zero);
+        EXPECT_GE(z.pass_fraction(), 0.99) << z.summary();
+        EXPECT_LT(std::abs(z.aggregate_z), 4.0) << z.summary();
+        EXPECT_EQ(r.nonfinite, 0u);
+    }
 }
 
 } // namespace
@@ -63,7 +81,8 @@ TEST(MediaRender, FurnaceHeterogeneousGridBehindAThinDielectric) {
                 <rotate y="1" angle="30"/></transform>
         </volume>
         <float name="scale" value="3"/>
-        <rgb name="albedo" value="1"/><phase type="rayleigh"/></medium>)"));
+        <rgb name="albedo" value="1"/><phase type="rayleigh"/></medium>)"),
+                   {"volpath", "bdpt"}); // ptracer leaves out the sheet's mirror image
 }
 
 // The medium can also be where the camera is: a sensor inside a fog that fills a closed room.
@@ -77,11 +96,55 @@ TEST(MediaRender, FurnaceWithTheSensorInsideTheMedium) {
     xml.replace(xml.find(R"(<bsdf type="null"/>)"), 0, R"(<ref name="interior" id="fog"/>)");
     const std::string outside = R"(origin="0, 0, 4")";
     xml.replace(xml.find(outside), outside.size(), R"(origin="0, 0, 0.3")");
-    expect_furnace(xml);
+    // not ptracer: its connections to a lens inside a scattering medium have infinite variance
+    // (a 1/d^2 weight over vertices spread in volume)
+    expect_furnace(xml, {"volpath", "bdpt"});
 }
 
 namespace {
 std::string fog_box() { return std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box-fog.xml"; }
+
+// `integrator` against volpath (with `reference`'s parameters) on the foggy Cornell box, per
+// pixel and in the image's mean, each render with its own variance.
+void expect_agrees_with_volpath(const std::string& integrator, const std::string& reference,
+                                int spp, int reference_spp,
+                                const std::map<std::string, std::string>& defines = {}) {
+    LoadOptions lo;
+    lo.defines = {{"res", "20"}, {"spp", std::to_string(reference_spp)}};
+    for (const auto& [k, v] : defines)
+        lo.defines[k] = v;
+    lo.integrator = reference;
+    RenderResult ref = render_file(fog_box(), lo);
+    lo.integrator = integrator;
+    lo.defines["spp"] = std::to_string(spp);
+    RenderResult r = render_file(fog_box(), lo);
+    ZTestResult z = z_test(r.image.data, r.variance.data, ref.image.data, ref.variance.data);
+    std::printf("%s against %s in fog: %s\n", integrator.c_str(), reference.c_str(),
+                z.summary().c_str());
+    EXPECT_GE(z.pass_fraction(), 0.99) << z.summary(); // skewed tails, as in the furnaces
+    EXPECT_LT(std::abs(z.aggregate_z), 3.5) << z.summary();
+    EXPECT_EQ(r.nonfinite + ref.nonfinite, 0u);
+}
+} // namespace
+
+// bdpt's medium vertices in every strategy; a denser, forward-scattering fog than the default.
+TEST(MediaRender, BdptAgreesWithVolpathInFog) {
+    expect_agrees_with_volpath("bdpt:max_depth=6", "volpath:max_depth=6", 512, 1024,
+                               {{"sigma_t", "1"}, {"albedo", "0.9"}});
+}
+
+// Light paths that scatter in the fog, connected to the lens through it.
+TEST(MediaRender, PtracerAgreesWithVolpathInFog) {
+    expect_agrees_with_volpath("ptracer:max_depth=5", "volpath:max_depth=5", 1024, 1024);
+}
+
+// direct is volpath with max_depth 2: the camera ray's first event, in the fog or on a wall.
+TEST(MediaRender, DirectIsVolpathsDirectLightInFog) {
+    expect_agrees_with_volpath("direct", "volpath:max_depth=2", 512, 512,
+                               {{"sigma_t", "1"}, {"albedo", "0.9"}});
+}
+
+namespace {
 LoadOptions small_fog(const std::string& integrator) {
     LoadOptions lo;
     // max_depth 3 is in rsm's range; the integrators without it take it as unused
@@ -94,8 +157,7 @@ LoadOptions small_fog(const std::string& integrator) {
 // The integrators that do not render media refuse them at the scene's <integrator>, instead of
 // rendering the fog as vacuum (Mitsuba 3's path would).
 TEST(MediaRender, IntegratorsWithoutMediaRefuseThemAtTheirElement) {
-    for (const char* name :
-         {"path", "bdpt", "direct", "ptracer", "ir", "clamped_ir", "vpl", "rsm", "iir"}) {
+    for (const char* name : {"path", "ir", "clamped_ir", "vpl", "rsm", "iir"}) {
         SCOPED_TRACE(name);
         try {
             render_file(fog_box(), small_fog(name));

@@ -133,6 +133,12 @@ class Host {
         gl_ray ray{to_gl(r.org), to_gl(r.dir), r.tmin, r.tmax};
         return api_->medium_sample(ctx_, medium, &ray, &s, &out) != 0;
     }
+    // Transmittance along ray r's [tmin, tmax] inside `medium` alone (no surfaces looked at).
+    Color medium_transmittance(int32_t medium, const Ray& r, gl_sampler& s) const {
+        if (!has_media() || medium < 0) return Color(1.f);
+        gl_ray ray{to_gl(r.org), to_gl(r.dir), r.tmin, r.tmax};
+        return to_color(api_->medium_transmittance(ctx_, medium, &ray, &s));
+    }
     // Transmittance from a, in `medium`, to b: 0 or 1 (occlusion) without media.
     Color transmittance(const gl_point& a, const gl_point& b, int32_t medium, gl_sampler& s) const {
         if (!has_media()) return Color(occluded(a, b) ? 0.f : 1.f);

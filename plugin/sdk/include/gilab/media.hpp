@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: Apache-2.0
+// What integrators that render participating media need beyond the host's queries: the medium
+// a light path starts in, and the light a ray finds first, seen through media and null
+// boundaries.
+#pragma once
+
+#include "plugin.hpp"
+
+namespace gilab {
+
+// One segment of a walk through media: the ray's closest hit and, where the ray travels in a
+// medium, the host's delta tracking up to it; `beta` takes the tracking's weight either way.
+struct Segment {
+    gl_hit hit{};
+    bool found = false;     // the ray meets a surface
+    bool scattered = false; // the medium scattered it first, at `at` (its normal zero)
+    gl_point at{};
+};
+// `known`: the ray's closest hit, where the caller has traced it already (`known_found`).
+inline Segment trace_segment(const Host& host, const Ray& ray, int32_t medium, gl_sampler& smp,
+                             Color& beta, const gl_hit* known = nullptr, bool known_found = false) {
+    Segment s;
+    if (known) {
+        s.hit = *known;
+        s.found = known_found;
+    } else {
+        s.found = host.intersect(ray, s.hit);
+    }
+    if (medium < 0) return s;
+    Ray seg = ray;
+    seg.tmax = s.found ? s.hit.t : kInfinity;
+    gl_medium_sample ms;
+    s.scattered = host.medium_sample(medium, seg, smp, ms);
+    beta *= to_color(ms.weight);
+    if (s.scattered) s.at = {ms.p, {0.f, 0.f, 0.f}, {0.f, 0.f, 0.f}};
+    return s;
+}
+
+// The first light a ray finds: an area emitter's or the environment's.
+struct LightFound {
+    Color L{0.f};         // its radiance times what the ray passed (transmittance, null lobes)
+    int32_t emitter = -1; // the emitter found, -1 none
+    gl_point at{};        // where (area emitters); the ray's origin plus its direction (env)
+};
+
+// The first light along `ray`, which starts in `medium`: an emitter's radiance times the
+// transmittance of the media and the null transmission of the boundaries on the way, or
+// nothing where the ray meets a surface that is neither an emitter nor index-matched.
+// Without `look_through`, the first surface ends the search (vacuum integrators, whose
+// visibility treats null boundaries as opaque, stay consistent with themselves).
+inline LightFound first_light(const Host& host, Ray ray, int32_t medium, gl_sampler& smp,
+                              bool look_through = true) {
+    constexpr int kMaxCrossings = 256;
+    Color tr(1.f);
+    LightFound out;
+    for (int k = 0; k < kMaxCrossings; ++k) {
+        gl_hit hit;
+        bool found = host.intersect(ray, hit);
+        if (medium >= 0) {
+            Ray seg = ray;
+            seg.tmax = found ? hit.t : kInfinity;
+            tr *= host.medium_transmittance(medium, seg, smp);
+        }
+        if (is_black(tr)) return out;
+        if (!found) {
+            out.L = tr * host.environment(ray.dir, &out.emitter);
+            out.at = {to_gl(ray.org + ray.dir), {0.f, 0.f, 0.f}, {0.f, 0.f, 0.f}};
+            return out;
+        }
+        if (hit.emitter >= 0) {
+            out.L = tr * host.emitter_eval(hit, -ray.dir);
+            out.emitter = hit.emitter;
+            out.at = point_of(hit);
+            return out;
+        }
+        if (!look_through) return out;
+        tr *= host.bsdf_null_transmission(hit, -ray.dir);
+        if (is_black(tr)) return out;
+        medium = host.medium_after(hit, ray.dir, medium);
+        ray = host.spawn(hit, ray.dir);
+    }
+    return out;
+}
+
+// The medium a light path leaving `emitter` along `ray` starts in: the emitter's own where the
+// scene gives it one (a nested medium, an area emitter's exterior); otherwise the side facing
+// the ray's origin of the first medium boundary along the ray (other surfaces are passed),
+// which is where volpath, arriving along the reverse of this ray, finds the emitter: a light
+// placed inside a medium, or across a boundary, starts in the medium around each of its points.
+// Vacuum where no boundary is crossed.
+inline int32_t light_start_medium(const Host& host, int32_t emitter, Ray ray) {
+    int32_t own = host.emitter_medium(emitter);
+    if (own >= 0 || !host.has_media()) return own;
+    constexpr int kMaxSurfaces = 64;
+    constexpr int32_t kNoBoundary = -2; // medium_after answers `current` off boundaries
+    for (int k = 0; k < kMaxSurfaces; ++k) {
+        gl_hit hit;
+        if (!host.intersect(ray, hit)) return -1;
+        int32_t m = host.medium_after(hit, -ray.dir, kNoBoundary);
+        if (m != kNoBoundary) return m;
+        ray = host.spawn(hit, ray.dir);
+    }
+    return -1;
+}
+
+} // namespace gilab
