@@ -2,7 +2,8 @@
 # gilab against Mitsuba 0.6 on the same scene files, side by side in one run.
 #
 # Usage: bench/peer-mitsuba06.sh [BUILD_DIR]      (default: build)
-# Environment: ROUNDS (default 3), SPP (default 64), THREADS (default: all cores), ONLY (a
+# Environment: ROUNDS (default 3), SPP (default 64), THREADS (default: all cores), REF_SPP
+#   (default 2048: the samples of gilab's references for the media cases), ONLY (a
 #   regular expression: only the cases whose name matches, and no thread scaling),
 #   MITSUBA_DIST (default $HOME/peers/src/mitsuba/dist, where Mitsuba 0.6 built by hand from
 #   its fetched source is looked for; ../shared/peers/README.md), SHARED (default ../shared beside the checkout).
@@ -11,13 +12,17 @@
 # time of the whole command: start-up, scene load, render, writing the EXR). The images are
 # measured against peer-cbox's reference with `gilab diff`, so that the time ratio is one at
 # equal error; on the material scenes, which have no reference, gilab's image is measured
-# against Mitsuba's (the bias column says whether both rendered the same scene).
+# against Mitsuba's (the bias column says whether both rendered the same scene). The media
+# cases (scenes/peer/cbox-media.xml: homogeneous fog, heterogeneous smoke) are measured against
+# a REF_SPP-sample gilab bdpt render made once at the start, which both renderers' images
+# approach (gilab's volpath and bdpt pass Mitsuba 3's media references).
 set -euo pipefail
 
 HERE=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=$(cd "${1:-$HERE/build}" && pwd)
 SHARED=${SHARED:-$HERE/../shared}
 ROUNDS=${ROUNDS:-3}
+REF_SPP=${REF_SPP:-2048}
 SPP=${SPP:-64}
 THREADS=${THREADS:-$(nproc)}
 MTS=${MITSUBA_DIST:-$HOME/peers/src/mitsuba/dist}
@@ -46,15 +51,24 @@ echo "gilab $(git -C "$HERE" rev-parse --short HEAD 2>/dev/null || echo '?'), Mi
 echo "gilab's $("$GILAB" render "$CBOX" --allow-unused --spp 1 -o "$OUT/choice.exr" --no-png 2>&1 |
     grep -o 'ray batches.*')"
 
-# name|scene file|integrator|reference (empty: Mitsuba's image is the reference)|spp (empty:
-# $SPP; vpl: its VPL count, at Mitsuba's other parameters)
+MEDIA=$HERE/scenes/peer/cbox-media.xml
+python3 "$HERE/tools/make-smoke-vol.py" "$OUT/smoke.vol"
+FOG="-D medium=fog"
+SMOKE="-D medium=smoke -D density=$OUT/smoke.vol"
+# name|scene file|integrator|reference (empty: Mitsuba's image is the reference; "media:N": the
+# gilab reference of media case N)|spp (empty: $SPP; vpl: its VPL count, at Mitsuba's other
+# parameters)|more -D options for both renderers|more for Mitsuba alone
 CASES=(
-    "path|$CBOX|path|$REF|"
-    "bdpt|$CBOX|bdpt|$REF|"
-    "path rough conductor|$HERE/scenes/peer/cbox-rough-conductor.xml|path||"
-    "path glass sphere|$HERE/scenes/peer/cbox-glass-sphere.xml|path||"
-    "vpl, 1024 VPLs|$CBOX|vpl|$REF|1024"
-    "vpl, 4096 VPLs|$CBOX|vpl|$REF|4096"
+    "path|$CBOX|path|$REF|||"
+    "bdpt|$CBOX|bdpt|$REF|||"
+    "path rough conductor|$HERE/scenes/peer/cbox-rough-conductor.xml|path||||"
+    "path glass sphere|$HERE/scenes/peer/cbox-glass-sphere.xml|path||||"
+    "vpl, 1024 VPLs|$CBOX|vpl|$REF|1024||"
+    "vpl, 4096 VPLs|$CBOX|vpl|$REF|4096||"
+    "volpath, fog|$MEDIA|volpath|media:fog||$FOG|"
+    "bdpt, fog|$MEDIA|bdpt|media:fog||$FOG|"
+    "volpath, smoke|$MEDIA|volpath|media:smoke||$SMOKE|"
+    "bdpt, smoke|$MEDIA|bdpt|media:smoke||$SMOKE|-D method=simpson"
 )
 # Mitsuba's vpl renders with OpenGL: under xvfb-run where there is no display
 GL_WRAP=()
@@ -63,7 +77,7 @@ if [ -z "${DISPLAY:-}" ]; then
         GL_WRAP=(xvfb-run -a)
     else
         echo "peer-mitsuba06: no display and no xvfb-run (Debian: xvfb): the vpl cases are skipped"
-        CASES=("${CASES[@]:0:4}")
+        CASES=("${CASES[@]:0:4}" "${CASES[@]:6}")
     fi
 fi
 if [ -n "${ONLY:-}" ]; then
@@ -80,19 +94,33 @@ seconds() { # command... : wall seconds of the command, its output discarded
     echo "$t0 $t1" | awk '{printf "%.3f", $2 - $1}'
 }
 
+# the media cases' references: gilab's bdpt at REF_SPP samples, once
+for m in fog smoke; do
+    if printf '%s\n' "${CASES[@]}" | grep -q "|media:$m|"; then
+        defs=$FOG
+        [ $m = smoke ] && defs=$SMOKE
+        # shellcheck disable=SC2086
+        "$GILAB" render "$MEDIA" -D integrator=bdpt -D spp="$REF_SPP" $defs --allow-unused -q \
+            --no-png -o "$OUT/ref_$m.exr"
+    fi
+done
+
 declare -A T_MTS T_GL ERR_MTS ERR_GL
 for round in $(seq 1 "$ROUNDS"); do
     for c in "${CASES[@]}"; do
-        IFS='|' read -r name scene integ ref spp <<<"$c"
+        IFS='|' read -r name scene integ ref spp defs mts_defs <<<"$c"
+        [[ "$ref" == media:* ]] && ref=$OUT/ref_${ref#media:}.exr
         spp=${spp:-$SPP}
         wrap=()
         [ "$integ" = vpl ] && wrap=("${GL_WRAP[@]}")
         m=$OUT/mts.exr g=$OUT/gilab.exr
         rm -f "$m" "$g"
+        # shellcheck disable=SC2086
         tm=$(cd "$OUT" && LD_LIBRARY_PATH=$MTS seconds "${wrap[@]}" "$MTS/mitsuba" -q \
-            -p "$THREADS" -D integrator="$integ" -D spp="$spp" -o "$m" "$scene")
+            -p "$THREADS" -D integrator="$integ" -D spp="$spp" $defs $mts_defs -o "$m" "$scene")
         [ -f "$m" ] || { echo "Mitsuba wrote no image for $name" >&2; exit 1; }
-        tg=$(seconds "$GILAB" render "$scene" -D integrator="$integ" -D spp="$spp" \
+        # shellcheck disable=SC2086
+        tg=$(seconds "$GILAB" render "$scene" -D integrator="$integ" -D spp="$spp" $defs \
             --allow-unused --threads "$THREADS" -q --no-png -o "$g")
         if [ -n "$ref" ]; then
             em=$("$GILAB" diff "$m" "$ref" | awk '{print $2}')
@@ -112,7 +140,7 @@ echo
 echo "summary (wall seconds over the rounds; speed-up = Mitsuba's time / gilab's, per round)"
 printf "  %-22s %-16s %-16s %-13s %s\n" case Mitsuba gilab speed-up "relMSE Mitsuba / gilab"
 for c in "${CASES[@]}"; do
-    IFS='|' read -r name _ _ ref _ <<<"$c"
+    IFS='|' read -r name _ _ ref _ _ _ <<<"$c"
     read -ra a <<<"${T_MTS[$name]}"
     read -ra b <<<"${T_GL[$name]}"
     range() { printf '%s\n' "$@" | sort -n | awk 'NR==1{lo=$1} {hi=$1} END{printf "%.2f-%.2f", lo, hi}'; }

@@ -2,7 +2,8 @@
 <!-- The default Cornell box (cornell-box.xml) filled with a light fog: a homogeneous medium
      inside a null-bounded cube just within the walls, so that rays and shadow rays enter and
      leave it freely and the light shines inside it. -D sigma_t=, albedo=, g= (Henyey-Greenstein)
-     change the fog; integrators that render media: volpath, volpathmis. -->
+     change the fog; integrators that render media: volpath, volpathmis, bdpt, direct, ptracer,
+     ir, clamped_ir, vpl (the last three with visibility=ray and gather=all). -->
 <scene version="3.0.0">
     <default name="integrator" value="volpath"/>
     <default name="sigma_t" value="0.3"/>

@@ -131,8 +131,9 @@ class IncrementalIr final : public Integrator {
                     Ray ray;
                     // direct light at every smooth vertex of the camera path; the VPLs (one
                     // bounce: paths of 3 segments) at its first, deferred to the loop below
-                    auto smooth = [&](const gl_hit& hit, Vec3 wo, int segments, Color w,
+                    auto smooth = [&](const vpl::Site& at, Vec3 wo, int segments, Color w,
                                       gl_sampler& sm) {
+                        const gl_hit& hit = at.hit; // iir renders no media: always a surface
                         if (segments + 1 > kMaxDepth) return Color(0.f);
                         if (segments == 1) {
                             Receiver r = vpl::make_receiver(host_, hit, wo, 1);

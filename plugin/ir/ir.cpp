@@ -4,6 +4,10 @@
 // the area emitters), and the sum over VPLs of their light, every VPL or a lightcut, with
 // visibility by batched shadow rays or by per-VPL shadow maps. clamped_ir bounds each VPL's
 // geometry term (eq. 12) and can recover the clamped energy (Kollig & Keller 2004) without bias.
+// In participating media VPLs sit on medium points too, camera paths gather at them, every
+// connection carries its transmittance, and clamping bounds G fr with the phase functions in
+// place of the cosine-weighted BSDFs (gather.hpp); visibility by shadow maps and lightcuts do
+// not model transmittance and are refused there.
 #include "../vpl/camera_path.hpp"
 #include "../vpl/clamp_distance.hpp"
 #include "../vpl/gather.hpp"
@@ -41,8 +45,8 @@ class InstantRadiosity final : public Integrator {
     };
 
   public:
-    InstantRadiosity(Host host, Params p, Flavor flavor) : host_(host), flavor_(flavor) {
-        refuse_media(host_, "ir, clamped_ir and vpl");
+    InstantRadiosity(Host host, Params p, Flavor flavor)
+        : host_(host), flavor_(flavor), media_(host_.has_media()) {
         max_depth_ = int(p.get_int("max_depth"));
         trace_.max_depth = max_depth_;
         std::string vis = p.get_string("visibility");
@@ -88,6 +92,15 @@ class InstantRadiosity final : public Integrator {
             cut_error_ = float(p.get_float("error"));
             max_cut_ = uint32_t(p.get_int("max_cut"));
         }
+        if (media_ && shadow_maps_)
+            throw std::runtime_error("visibility=" + vis +
+                                     " does not carry the transmittance of "
+                                     "participating media, and this scene has a <medium>: use "
+                                     "visibility=ray");
+        if (media_ && lightcuts_)
+            throw std::runtime_error("gather=lightcuts does not carry the transmittance of "
+                                     "participating media, and this scene has a <medium>: use "
+                                     "gather=all");
         if (flavor == Flavor::Clamped) {
             clamp_ = float(p.get_float("clamp"));
             clamping_ = clamp_ > 0.f ? 0.f : float(p.get_float("clamping"));
@@ -217,46 +230,46 @@ class InstantRadiosity final : public Integrator {
         Vpl sender; // y as a VPL lighting x: what clamping measures of it
     };
 
-    using Path = CameraPath<std::function<Color(const gl_hit&, Vec3, int, Color, gl_sampler&)>>;
+    using Smooth = std::function<Color(const Site&, Vec3, int, Color, gl_sampler&)>;
+    using Path = CameraPath<Smooth>;
 
     Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film, Tally& tally,
                    Deferred* deferred) const {
         const Path* self = nullptr;
-        std::function<Color(const gl_hit&, Vec3, int, Color, gl_sampler&)> smooth =
-            [&](const gl_hit& hit, Vec3 wo, int segments, Color w, gl_sampler& s) {
-                return reflected(*self, hit, wo, s, tally, segments, nullptr, w, deferred);
-            };
+        Smooth smooth = [&](const Site& at, Vec3 wo, int segments, Color w, gl_sampler& s) {
+            return reflected(*self, at, wo, s, tally, segments, nullptr, w, deferred);
+        };
         Path path(host_, max_depth_, hide_emitters_, smooth);
         self = &path;
         return host_.checked(path.incident(ray, 1, Color(1.f), smp), film, -1, "camera path");
     }
 
-    // Light leaving `hit` toward wo through its smooth lobes: direct light, VPLs and bias
-    // compensation; `segments` counts the path from the camera to hit. toward: weighted for a
+    // Light leaving `at` toward wo through its smooth lobes: direct light, VPLs and bias
+    // compensation; `segments` counts the path from the camera to `at`. toward: weighted for a
     // compensation (above). deferred: the VPL sum is left to the tile-wide gather.
-    Color reflected(const Path& path, const gl_hit& hit, Vec3 wo, gl_sampler& smp, Tally& tally,
+    Color reflected(const Path& path, const Site& at, Vec3 wo, gl_sampler& smp, Tally& tally,
                     int segments, const Toward* toward, Color throughput,
                     Deferred* deferred) const {
         Color L(0.f);
         if (max_depth_ >= 0 && segments + 1 > max_depth_) return L;
         if (direct_vpl_) {
-            L += direct_rest(hit, wo, smp, toward);
+            L += direct_rest(at, wo, smp, toward);
         } else {
             Vec3 wl; // the point-like emitters in the light tree are gathered with the VPLs
             uint32_t skip = tree_lights_.empty() ? 0u : uint32_t(GL_EMITTER_DELTA_POSITION);
             Color d =
-                direct_light(host_, hit, wo, smp, shadow_maps_ ? &cubes_ : nullptr, &wl, 0, skip);
+                direct_light(host_, at, wo, smp, shadow_maps_ ? &cubes_ : nullptr, &wl, 0, skip);
             if (!is_black(d)) L += d * weight(toward, wl);
         }
         if (deferred && !toward) {
-            Receiver r = receiver(hit, wo, segments);
+            Receiver r = receiver(at, wo, segments);
             if (r.reflects) deferred->push(r, throughput);
         } else {
-            L += gather(hit, wo, segments, tally, toward, luminance(L));
+            L += gather(at, wo, segments, tally, toward, luminance(L), smp);
         }
         if (compensate_ && segments < compensation_depth_) {
             Vec3 wc;
-            Color c = compensation(path, hit, wo, smp, tally, segments, throughput, wc);
+            Color c = compensation(path, at, wo, smp, tally, segments, throughput, wc);
             if (!is_black(c)) L += c * weight(toward, wc);
         }
         return L;
@@ -278,9 +291,9 @@ class InstantRadiosity final : public Integrator {
     }
     float residual(float q, float d2) const { return residual(q, d2, dmin2_); }
 
-    Receiver receiver(const gl_hit& hit, Vec3 wo, int segments) const {
+    Receiver receiver(const Site& at, Vec3 wo, int segments) const {
         // VPL at bounce b: light -> y (b segments) -> x -> camera (segments)
-        return make_receiver(host_, hit, wo, max_depth_ < 0 ? 1 << 30 : max_depth_ - segments - 1);
+        return make_receiver(host_, at, wo, max_depth_ < 0 ? 1 << 30 : max_depth_ - segments - 1);
     }
 
     // VPL k's light at r, clamped, before visibility; false when it sends none.
@@ -307,13 +320,14 @@ class InstantRadiosity final : public Integrator {
     // or a lightcut, whose error is relative to the point's whole light (`known`: what it
     // already has, its direct light); each term weighted for a compensation's receiver when
     // `toward` is given.
-    Color gather(const gl_hit& hit, Vec3 wo, int segments, Tally& tally, const Toward* toward,
-                 float known) const {
-        Receiver r = receiver(hit, wo, segments);
+    Color gather(const Site& at, Vec3 wo, int segments, Tally& tally, const Toward* toward,
+                 float known, gl_sampler& smp) const {
+        const gl_hit& hit = at.hit; // lightcuts, below, are vacuum's: a surface hit
+        Receiver r = receiver(at, wo, segments);
         if (!r.reflects) return Color(0.f);
         if (tally.subsets > 1) // vpl's pixel_samples
-            return gather_each(AllVpls{vpls_.size(), tally.subset, tally.subsets}, r, point_of(hit),
-                               tally, toward) *
+            return gather_each(AllVpls{vpls_.size(), tally.subset, tally.subsets}, r, at.point(),
+                               tally, toward, smp) *
                    float(tally.subsets);
         // the tree holds VPLs of every bounce: a point behind a specular chain, which takes only
         // the lower ones, gathers them all; so does one whose BSDF the host cannot bound
@@ -326,9 +340,9 @@ class InstantRadiosity final : public Integrator {
                 if (light_term(light, hit, wo, toward, t) && !host_.occluded(point_of(hit), t.to))
                     lights += t.t;
             }
-            return lights + gather_each(all_vpls(), r, point_of(hit), tally, toward);
+            return lights + gather_each(all_vpls(), r, at.point(), tally, toward, smp);
         }
-        Color L = gather_each(tree_.singles(), r, point_of(hit), tally, toward);
+        Color L = gather_each(tree_.singles(), r, point_of(hit), tally, toward, smp);
         CutReceiver cr;
         cr.x = r.x;
         cr.frame = Frame(r.ns);
@@ -367,10 +381,11 @@ class InstantRadiosity final : public Integrator {
         return L + cut.L;
     }
 
-    // The sum over the VPLs `which` (indices) at r.
+    // The sum over the VPLs `which` (indices) at r: shadow rays in batches, or in media each
+    // segment's transmittance.
     template <class Indices>
     Color gather_each(const Indices& which, const Receiver& r, gl_point here, Tally& tally,
-                      const Toward* toward) const {
+                      const Toward* toward, gl_sampler& smp) const {
         constexpr uint32_t kBatch = 128;
         gl_point from[kBatch], to[kBatch];
         Color terms[kBatch];
@@ -398,8 +413,12 @@ class InstantRadiosity final : public Integrator {
                 continue;
             }
             const Vpl& v = vpls_[k];
+            if (media_) {
+                L += t * host_.transmittance(here, v.point(), r.medium_toward(host_, wi), smp);
+                continue;
+            }
             from[n] = here;
-            to[n] = {to_gl(v.p), to_gl(v.n), to_gl(v.p_error)};
+            to[n] = v.point();
             terms[n] = t;
             if (++n == kBatch) flush();
         }
@@ -506,43 +525,48 @@ class InstantRadiosity final : public Integrator {
 
     // Kollig & Keller: sample a direction wc at x; where the clamp removed part of the light
     // that point y sends to x, add that part, computing y's reflected light the same way, with
-    // the light y gets through delta lobes further on.
-    Color compensation(const Path& path, const gl_hit& hit, Vec3 wo, gl_sampler& smp, Tally& tally,
+    // the light y gets through delta lobes further on. In media y is where the host's delta
+    // tracking stops the ray: a medium point, or a surface.
+    Color compensation(const Path& path, const Site& at, Vec3 wo, gl_sampler& smp, Tally& tally,
                        int segments, Color throughput, Vec3& wc) const {
         float u_lobe = host_.next_1d(smp);
         Vec2 u = host_.next_2d(smp);
         wc = Vec3(0.f);
-        gl_bsdf_sample bs;
-        if (!host_.bsdf_sample(hit, wo, u_lobe, u, bs) || (bs.flags & GL_BSDF_DELTA))
-            return Color(0.f);
-        Vec3 wi = to_vec(bs.wi);
-        gl_hit next;
-        if (!host_.intersect(host_.spawn(hit, wi), next)) return Color(0.f);
+        Vec3 wi;
+        Color w;
+        Ray ray;
+        if (!at.sample_smooth(host_, wo, u_lobe, u, wi, w, ray)) return Color(0.f);
+        int32_t medium = at.medium_toward(host_, wi);
+        Segment seg = trace_segment(host_, ray, medium, smp, w);
+        if (!seg.found && !seg.scattered) return Color(0.f);
+        Site y =
+            seg.scattered ? Site::medium_point(seg.at, medium) : Site::surface(seg.hit, medium);
         wc = wi; // what a compensation above this one weighs whatever is returned by
         Toward t;
         t.wx = -wi;
-        Vec3 d = to_vec(next.p) - to_vec(hit.p);
+        Vec3 d = to_vec(y.hit.p) - to_vec(at.hit.p);
         t.d2 = glm::dot(d, d);
         if (clamp_ <= 0.f && !(t.d2 < dmin2_)) return Color(0.f); // distance clamping only
-        t.fx = max_component(host_.bsdf_eval(hit, wo, wi));
-        Color w = to_color(bs.weight);
+        t.fx = max_component(at.scatter(host_, wo, wi));
+        const gl_hit& next = y.hit;
         // direct=vpl: the emitter VPLs' light was clamped too; its residual is y's emission
         Color emitted(0.f);
-        if (direct_vpl_ && next.emitter >= 0) {
+        if (direct_vpl_ && !y.in_medium && next.emitter >= 0) {
             Vec3 ng = to_vec(next.ng);
             float cos_y = std::abs(glm::dot(ng, t.wx));
             Color le = to_color(
                 host_.api()->emitter_eval(host_.api()->ctx, next.emitter, &next, to_gl(t.wx)));
             emitted = w * le * residual(t.fx * cos_y / t.d2, t.d2);
         }
-        if (!(host_.bsdf_flags(next) & GL_BSDF_SMOOTH)) return emitted;
-        t.sender = vpl_at(host_, next, t.wx, 1); // next as a VPL lighting x
+        if (!y.in_medium && !(host_.bsdf_flags(next) & GL_BSDF_SMOOTH)) return emitted;
+        // y as a VPL lighting x
+        t.sender = y.in_medium ? medium_vpl_at(to_vec(next.p), medium, t.wx, 1)
+                               : vpl_at(host_, next, t.wx, 1);
         // a Lambertian y: the weight is one number, and often zero
         if (t.sender.lambert() && !(weight(&t, Vec3(0.f)) > 0.f)) return emitted;
-        Color Lr =
-            reflected(path, next, t.wx, smp, tally, segments + 1, &t, throughput * w, nullptr);
+        Color Lr = reflected(path, y, t.wx, smp, tally, segments + 1, &t, throughput * w, nullptr);
         Vec3 w_caustic;
-        Color c = path.caustic(next, t.wx, segments + 1, throughput * w, smp, &w_caustic);
+        Color c = path.caustic(y, t.wx, segments + 1, throughput * w, smp, &w_caustic);
         if (!is_black(c)) Lr += c * weight(&t, w_caustic);
         return emitted + w * Lr;
     }
@@ -595,24 +619,26 @@ class InstantRadiosity final : public Integrator {
     // direct=vpl: the light of the emitters that the VPLs do not carry. A point-like emitter's
     // sample is deterministic, so each is taken exactly (picked at the middle of its interval of
     // the host's pick, its pmf taken out again); the infinite ones by one sample.
-    Color direct_rest(const gl_hit& hit, Vec3 wo, gl_sampler& smp, const Toward* toward) const {
+    Color direct_rest(const Site& at, Vec3 wo, gl_sampler& smp, const Toward* toward) const {
         Color L(0.f);
+        gl_point here = at.point();
         for (const auto& [emitter, u_pick] : point_emitters_) {
             gl_emitter_sample ls;
-            if (!host_.sample_emitter(point_of(hit), u_pick, Vec2(0.5f), ls) ||
-                ls.emitter != emitter || !(ls.pdf > 0.f))
+            if (!host_.sample_emitter(here, u_pick, Vec2(0.5f), ls) || ls.emitter != emitter ||
+                !(ls.pdf > 0.f))
                 continue;
             Vec3 wl = to_vec(ls.wi);
-            Color f = host_.bsdf_eval(hit, wo, wl);
+            Color f = at.scatter(host_, wo, wl);
             if (is_black(f)) continue;
             const DepthCube* cube =
                 shadow_maps_ && size_t(emitter) < cubes_.size() ? cubes_[emitter].get() : nullptr;
-            if (cube ? cube->visible(to_vec(hit.p)) : !host_.occluded(point_of(hit), ls.at))
-                L += f * to_color(ls.weight) * ls.pdf * weight(toward, wl);
+            Color seen = cube ? Color(cube->visible(to_vec(here.p)) ? 1.f : 0.f)
+                              : host_.transmittance(here, ls.at, at.medium_toward(host_, wl), smp);
+            L += f * seen * to_color(ls.weight) * ls.pdf * weight(toward, wl);
         }
         if (infinite_emitters_) {
             Vec3 wl;
-            Color d = direct_light(host_, hit, wo, smp, nullptr, &wl, GL_EMITTER_INFINITE);
+            Color d = direct_light(host_, at, wo, smp, nullptr, &wl, GL_EMITTER_INFINITE);
             if (!is_black(d)) L += d * weight(toward, wl);
         }
         return L;
@@ -674,6 +700,7 @@ class InstantRadiosity final : public Integrator {
 
     Host host_;
     Flavor flavor_;
+    bool media_; // the scene has participating media
     TraceParams trace_;
     int max_depth_ = 5;
     uint32_t seed_ = 0;

@@ -185,7 +185,8 @@ class Rsm final : public Integrator {
     // The camera path goes on through delta lobes (camera_path.hpp); at a smooth vertex: direct
     // light, and at the first one, where a path has room for it, the one indirect bounce.
     Color radiance(const Ray& ray, gl_sampler& smp, Vec2 film) const {
-        auto smooth = [&](const gl_hit& hit, Vec3 wo, int segments, Color, gl_sampler& s) {
+        auto smooth = [&](const Site& at, Vec3 wo, int segments, Color, gl_sampler& s) {
+            const gl_hit& hit = at.hit; // rsm renders no media: always a surface
             if (segments + 1 > max_depth_) return Color(0.f);
             Color L = direct_light(host_, hit, wo, s);
             if (segments > 1 || max_depth_ < 3) return L;

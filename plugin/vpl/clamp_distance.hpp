@@ -25,12 +25,15 @@ inline void set_clamp_distances(const Host& host, std::vector<Vpl>& vpls, float 
     host.parallel_for(vpls.size(), [&](uint64_t b, uint64_t e) {
         for (uint64_t k = b; k < e; ++k) {
             Vpl& v = vpls[k];
-            Frame frame(v.n);
+            Frame frame(v.in_medium() ? Vec3(0.f, 0.f, 1.f) : v.n);
             float near = kInfinity, far = -kInfinity;
             for (uint32_t i = 0; i < 250; ++i) {
                 Vec2 u = scrambled_sobol_2d(i, 0, 0); // unscrambled
-                Vec3 dir = frame.to_world(square_to_cosine_hemisphere(u));
-                Ray ray{offset_ray_origin(v.p, v.p_error, v.n, dir), dir, 0.f, kInfinity};
+                // a medium VPL lights every direction: the sphere's, uniformly
+                Vec3 dir = v.in_medium() ? square_to_uniform_sphere(u)
+                                         : frame.to_world(square_to_cosine_hemisphere(u));
+                Ray ray{v.in_medium() ? v.p : offset_ray_origin(v.p, v.p_error, v.n, dir), dir, 0.f,
+                        kInfinity};
                 float travelled = 0.f;
                 bool hit_opaque = false;
                 for (int it = 0; it < 5; ++it) {

@@ -5,10 +5,13 @@
 // Lambertian surface that is Phi rho / pi cos_y, so `intensity` stores Phi rho / pi and the
 // contribution at x is intensity * cos_y * f(x) cos_x / d^2, with no BSDF query; on any other
 // surface the VPL keeps the hit and wl, `intensity` stores Phi, and the host evaluates its BSDF
-// in importance mode (gather.hpp).
+// in importance mode (gather.hpp). In participating media the particles scatter by the host's
+// delta tracking too, and every scattering point in a medium leaves a VPL that sends Phi
+// p(wl -> x) by the medium's phase function; they pass null boundaries without a VPL.
 #pragma once
 
 #include <gilab/low_discrepancy.hpp>
+#include <gilab/media.hpp>
 #include <gilab/plugin.hpp>
 
 #include <memory>
@@ -24,7 +27,7 @@ namespace gilab::vpl {
 struct SenderBsdf {
     gl_hit hit{};
     Vec3 wl{0.f};
-    float lobe_norm = kInvPi;
+    float lobe_norm = kInvPi; // a medium VPL's: the isotropic phase function's 1 / (4 pi)
 };
 
 struct Vpl {
@@ -32,14 +35,29 @@ struct Vpl {
     Vec3 p_error{0.f};
     Color intensity{0.f}; // Lambertian: Phi * rho / pi; otherwise Phi
     Color albedo{0.f};
-    int bounce = 1; // surface hits from the light: the path through it has bounce + 2 segments
-    float clamp_dist2 = 0.f;          // vpl (Mitsuba 0.6): its own clamping distance, squared
+    int bounce = 1;          // scattering events from the light: its paths have bounce + 2 segments
+    float clamp_dist2 = 0.f; // vpl (Mitsuba 0.6): its own clamping distance, squared
     std::shared_ptr<SenderBsdf> bsdf; // null: Lambertian
+    int32_t medium = -1;              // >= 0: a point in this medium, sending by its phase function
     bool lambert() const { return !bsdf; }
+    bool in_medium() const { return medium >= 0; }
+    gl_point point() const { return {to_gl(p), to_gl(n), to_gl(p_error)}; }
 };
 
 inline void set_flux(Vpl& v, Color flux) {
     v.intensity = v.lambert() ? flux * v.albedo * kInvPi : flux;
+}
+
+// A VPL at the point `at` of `medium`, lit from direction wl (its flux not yet set): it has no
+// normal, and no albedo but the medium's (what it sends is the flux the walk gave it).
+inline Vpl medium_vpl_at(Vec3 at, int32_t medium, Vec3 wl, int bounce) {
+    Vpl v;
+    v.p = at;
+    v.medium = medium;
+    v.bounce = bounce;
+    v.albedo = Color(1.f);
+    v.bsdf = std::make_shared<SenderBsdf>(SenderBsdf{{}, wl, kInvFourPi});
+    return v;
 }
 
 // A VPL at hit lit from direction wl (its flux not yet set).
@@ -93,6 +111,8 @@ class PathSampler {
         float a = next();
         return {a, next()};
     }
+    // The independent stream, for the host's queries that draw their own numbers (media).
+    gl_sampler& stream() { return smp_; }
 
   private:
     const Host& host_;
@@ -180,11 +200,42 @@ inline void trace_path(const Host& host, const TraceParams& tp, const ScrambledH
     Ray ray{to_vec(er.origin.p), to_vec(er.dir), 0.f, kInfinity};
     if ((er.flags & GL_EMITTER_SURFACE) && glm::dot(n0, n0) > 0.f)
         ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), n0, ray.dir);
-    for (int bounce = 1; bounce <= mb && !is_black(flux); ++bounce) {
-        gl_hit hit;
-        if (!host.intersect(ray, hit)) break;
+    const bool media = host.has_media();
+    int32_t medium = media ? light_start_medium(host, er.emitter, ray) : -1;
+    for (int bounce = 1, nulls = 0; bounce <= mb && !is_black(flux);) {
+        Color before = flux;
+        Segment seg = trace_segment(host, ray, medium, ps.stream(), flux);
         Vec3 wo = -ray.dir;
         size_t first = out.size();
+        if (seg.scattered) { // a medium VPL; the scattering weight (albedo) is in flux already
+            Vpl v = medium_vpl_at(to_vec(seg.at.p), medium, wo, bounce);
+            float u_rr = ps.next();
+            float u_lobe = ps.next();
+            Vec2 u = ps.next_2d();
+            float q = std::min(max_component(flux) / std::max(max_component(before), 1e-30f),
+                               tp.roulette_first ? 0.95f : 1.f);
+            if (tp.roulette_first) { // as at surfaces: only a survivor leaves its VPL
+                if (!(u_rr < q)) break;
+                flux /= q;
+            }
+            v.intensity = flux;
+            if (!is_black(flux) && is_finite(flux)) {
+                out.push_back(v);
+                keep(first);
+            }
+            Vec3 wi;
+            float pdf;
+            if (!host.phase_sample(medium, wo, u_lobe, u, wi, pdf)) break;
+            if (!tp.roulette_first) { // survival by the albedo, as a surface's
+                if (!(u_rr < q)) break;
+                flux /= q;
+            }
+            ray = {v.p, wi, 0.f, kInfinity};
+            ++bounce;
+            continue;
+        }
+        if (!seg.found) break;
+        const gl_hit& hit = seg.hit;
         if (!tp.roulette_first) {
             add_vpls(host, hit, wo, flux, bounce, out);
             keep(first);
@@ -208,6 +259,13 @@ inline void trace_path(const Host& host, const TraceParams& tp, const ScrambledH
             flux *= w / q;
         }
         ray = host.spawn(hit, to_vec(bs.wi));
+        medium = host.medium_after(hit, to_vec(bs.wi), medium);
+        // a null boundary in a medium scene is no bounce: the segment goes on through it
+        if (media && (bs.flags & GL_BSDF_NULL)) {
+            if (++nulls > 256) break;
+            continue;
+        }
+        ++bounce;
     }
 }
 

@@ -54,18 +54,22 @@ inline double mean_variance(const RenderResult& r) {
 struct SeedStats {
     double mean = 0, var_of_mean = 0;
 };
+inline SeedStats seed_stats(const std::vector<double>& m) {
+    SeedStats st;
+    double n = double(m.size());
+    for (double x : m)
+        st.mean += x / n;
+    for (double x : m)
+        st.var_of_mean += (x - st.mean) * (x - st.mean) / (n - 1) / n;
+    return st;
+}
 inline SeedStats over_seeds(const std::string& integrator, int seeds, int res, int spp,
                             const std::string& scene = "cornell-box.xml") {
     std::vector<double> m;
     for (int s = 0; s < seeds; ++s)
         m.push_back(mean(
             box(integrator + ",seed=" + std::to_string(s), res, spp, uint64_t(s), scene).image));
-    SeedStats st;
-    for (double x : m)
-        st.mean += x / seeds;
-    for (double x : m)
-        st.var_of_mean += (x - st.mean) * (x - st.mean) / (seeds - 1) / seeds;
-    return st;
+    return seed_stats(m);
 }
 
 // Per block of the image (blocks x blocks of them, each channel apart): an integrator's mean

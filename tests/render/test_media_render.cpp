@@ -104,23 +104,28 @@ TEST(MediaRender, FurnaceWithTheSensorInsideTheMedium) {
 namespace {
 std::string fog_box() { return std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box-fog.xml"; }
 
-// `integrator` against volpath (with `reference`'s parameters) on the foggy Cornell box, per
-// pixel and in the image's mean, each render with its own variance.
+std::string liquid_box() {
+    return std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box-liquid.xml";
+}
+
+// `integrator` against volpath (with `reference`'s parameters) on the foggy Cornell box (or
+// `scene`), per pixel and in the image's mean, each render with its own variance.
 void expect_agrees_with_volpath(const std::string& integrator, const std::string& reference,
                                 int spp, int reference_spp,
-                                const std::map<std::string, std::string>& defines = {}) {
+                                const std::map<std::string, std::string>& defines = {},
+                                const std::string& scene = fog_box()) {
     LoadOptions lo;
     lo.defines = {{"res", "20"}, {"spp", std::to_string(reference_spp)}};
     for (const auto& [k, v] : defines)
         lo.defines[k] = v;
     lo.integrator = reference;
-    RenderResult ref = render_file(fog_box(), lo);
+    RenderResult ref = render_file(scene, lo);
     lo.integrator = integrator;
     lo.defines["spp"] = std::to_string(spp);
-    RenderResult r = render_file(fog_box(), lo);
+    RenderResult r = render_file(scene, lo);
     ZTestResult z = z_test(r.image.data, r.variance.data, ref.image.data, ref.variance.data);
-    std::printf("%s against %s in fog: %s\n", integrator.c_str(), reference.c_str(),
-                z.summary().c_str());
+    std::printf("%s against %s in %s: %s\n", integrator.c_str(), reference.c_str(),
+                scene.substr(scene.rfind('/') + 1).c_str(), z.summary().c_str());
     EXPECT_GE(z.pass_fraction(), 0.99) << z.summary(); // skewed tails, as in the furnaces
     EXPECT_LT(std::abs(z.aggregate_z), 3.5) << z.summary();
     EXPECT_EQ(r.nonfinite + ref.nonfinite, 0u);
@@ -131,6 +136,13 @@ void expect_agrees_with_volpath(const std::string& integrator, const std::string
 TEST(MediaRender, BdptAgreesWithVolpathInFog) {
     expect_agrees_with_volpath("bdpt:max_depth=6", "volpath:max_depth=6", 512, 1024,
                                {{"sigma_t", "1"}, {"albedo", "0.9"}});
+}
+
+// Smooth dielectric boundaries around an absorbing, faintly scattering liquid: delta vertices
+// at the boundaries, media between them, and the coloured caustic under the glass.
+TEST(MediaRender, BdptAgreesWithVolpathThroughAGlassOfLiquid) {
+    expect_agrees_with_volpath("bdpt:max_depth=8", "volpath:max_depth=8", 512, 1024, {},
+                               liquid_box());
 }
 
 // Light paths that scatter in the fog, connected to the lens through it.
@@ -157,7 +169,7 @@ LoadOptions small_fog(const std::string& integrator) {
 // The integrators that do not render media refuse them at the scene's <integrator>, instead of
 // rendering the fog as vacuum (Mitsuba 3's path would).
 TEST(MediaRender, IntegratorsWithoutMediaRefuseThemAtTheirElement) {
-    for (const char* name : {"path", "ir", "clamped_ir", "vpl", "rsm", "iir"}) {
+    for (const char* name : {"path", "rsm", "iir"}) {
         SCOPED_TRACE(name);
         try {
             render_file(fog_box(), small_fog(name));

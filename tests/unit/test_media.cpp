@@ -3,6 +3,7 @@
 // tracking's free-flight distribution, and the phase functions (densities that integrate to 1,
 // sampled as they evaluate, by chi-square).
 #include "model/medium/medium.hpp"
+#include "model/shading.hpp"
 #include "scene_helpers.hpp"
 #include "stats.hpp"
 
@@ -260,4 +261,35 @@ TEST(Media, LoaderPlacesMediaWhereTheSceneSays) {
     EXPECT_FALSE(s.media[0]->spectral());
     EXPECT_EQ(s.media[0]->albedo.constant, Color(0.75f)); // Mitsuba's default
     EXPECT_EQ(wc.count("this <medium> fills nothing"), 1u);
+}
+
+// A shape without a <bsdf> takes Mitsuba's default: in a 0.x file a medium boundary is
+// index-matched (0.6's null BSDF), in a 3.x file it is diffuse as every other shape (Mitsuba 3);
+// an emitting shape reflects nothing in either.
+TEST(Media, ShapesWithoutABsdfTakeMitsubasDefault) {
+    const std::string body = R"(
+        <medium type="homogeneous" id="fog"/>
+        <shape type="cube"><ref name="interior" id="fog"/></shape>
+        <shape type="sphere"><emitter type="area"/></shape>
+        <shape type="sphere"/>)";
+    for (const char* version : {"0.6.0", "3.0.0"}) {
+        SCOPED_TRACE(version);
+        Scene s = load_str(scene3(body, version));
+        ASSERT_EQ(s.shapes.size(), 3u);
+        bool legacy = std::string(version) == "0.6.0";
+        if (legacy) {
+            ASSERT_GE(s.shapes[0].bsdf, 0);
+            EXPECT_EQ(s.bsdfs[size_t(s.shapes[0].bsdf)]->flags(), GL_BSDF_DELTA | GL_BSDF_NULL);
+        } else {
+            EXPECT_EQ(s.shapes[0].bsdf, -1); // the diffuse default
+        }
+        ASSERT_GE(s.shapes[1].bsdf, 0);
+        EXPECT_EQ(s.bsdfs[size_t(s.shapes[1].bsdf)]->flags(), uint32_t(GL_BSDF_DIFFUSE));
+        gl_hit h{};
+        h.shape = 1;
+        h.bsdf = s.shapes[1].bsdf;
+        h.ng = h.ns = {0.f, 0.f, 1.f};
+        EXPECT_EQ(bsdf_albedo(s, h), Color(0.f));
+        EXPECT_EQ(s.shapes[2].bsdf, -1);
+    }
 }

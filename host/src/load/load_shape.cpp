@@ -493,6 +493,20 @@ void Loader::build_shape(const XmlNode& node) {
         int e = build_emitter(*emitters[0].node, shape_index);
         scene_.shapes[shape_index].emitter = e;
     }
+    // Without a <bsdf>, Mitsuba's defaults: an emitter reflects nothing (0.6 and 3); in a 0.x
+    // file a medium boundary is index-matched (0.6's null); anything else is diffuse 0.5.
+    Shape& s = scene_.shapes[shape_index];
+    if (p.children("bsdf").empty() && s.kind != Shape::Kind::Instance) {
+        std::unique_ptr<BsdfNode> b;
+        if (s.emitter >= 0)
+            b = make_diffuse(Texture::constant(Color(0.f)));
+        else if (p.legacy() && s.medium_boundary())
+            b = make_null();
+        if (b) {
+            s.bsdf = int(scene_.bsdfs.size());
+            scene_.bsdfs.push_back(std::move(b));
+        }
+    }
     finish(p);
 }
 

@@ -24,6 +24,7 @@ using Color = glm::vec3;
 
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;
+constexpr float kInvFourPi = 0.07957747154594766788f;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 inline Vec3 to_vec(gl_vec3 v) { return {v.x, v.y, v.z}; }

@@ -36,6 +36,18 @@ inline Segment trace_segment(const Host& host, const Ray& ray, int32_t medium, g
     return s;
 }
 
+// The ray's closest hit (false: none), its transmittance up to it in `medium` multiplied into tr.
+inline bool intersect_through(const Host& host, const Ray& ray, int32_t medium, gl_sampler& smp,
+                              gl_hit& hit, Color& tr) {
+    bool found = host.intersect(ray, hit);
+    if (medium >= 0) {
+        Ray seg = ray;
+        seg.tmax = found ? hit.t : kInfinity;
+        tr *= host.medium_transmittance(medium, seg, smp);
+    }
+    return found;
+}
+
 // The first light a ray finds: an area emitter's or the environment's.
 struct LightFound {
     Color L{0.f};         // its radiance times what the ray passed (transmittance, null lobes)
@@ -55,12 +67,7 @@ inline LightFound first_light(const Host& host, Ray ray, int32_t medium, gl_samp
     LightFound out;
     for (int k = 0; k < kMaxCrossings; ++k) {
         gl_hit hit;
-        bool found = host.intersect(ray, hit);
-        if (medium >= 0) {
-            Ray seg = ray;
-            seg.tmax = found ? hit.t : kInfinity;
-            tr *= host.medium_transmittance(medium, seg, smp);
-        }
+        bool found = intersect_through(host, ray, medium, smp, hit, tr);
         if (is_black(tr)) return out;
         if (!found) {
             out.L = tr * host.environment(ray.dir, &out.emitter);
