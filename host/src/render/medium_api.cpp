@@ -15,14 +15,18 @@ const Medium* medium_of(void* ctx, int32_t m) {
     return m >= 0 && size_t(m) < sc.media.size() ? sc.media[size_t(m)].get() : nullptr;
 }
 
-// The path's sampler as the tracking loops' source of uniform numbers.
+// The tracking loops' uniform numbers: one dimension of the path's sampler keys a splitmix64
+// stream, so that a ray with many tentative collisions draws each number in a few
+// instructions rather than by the sampler's own call (the path's later dimensions do not
+// move with the collision count either).
 struct SamplerRng {
-    const Sampler* sampler;
-    gl_sampler* s;
+    uint64_t state;
+    SamplerRng(const Sampler&, gl_sampler* s) : state(draw_hash(*s, s->words[2]++)) {}
     MediumRng rng() {
         return {[](void* self) {
-                    auto* r = static_cast<SamplerRng*>(self);
-                    return r->sampler->next_1d(*r->s);
+                    uint64_t& st = static_cast<SamplerRng*>(self)->state;
+                    st += 0x9e3779b97f4a7c15ull;
+                    return high_unit(mix64(st));
                 },
                 this};
     }
@@ -60,7 +64,7 @@ int medium_sample(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s, gl_med
     out->t = ray->tmax;
     out->weight = {1.f, 1.f, 1.f};
     if (!md) return 0;
-    SamplerRng r{&C(ctx).sampler, s};
+    SamplerRng r(C(ctx).sampler, s);
     Vec3 o = to_vec(ray->org), d = to_vec(ray->dir);
     MediumEvent ev = md->sample(o, d, ray->tmin, ray->tmax, r.rng());
     out->t = ev.t;
@@ -74,7 +78,7 @@ int medium_sample(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s, gl_med
 gl_color medium_transmittance(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s) {
     const Medium* md = medium_of(ctx, m);
     if (!md) return {1.f, 1.f, 1.f};
-    SamplerRng r{&C(ctx).sampler, s};
+    SamplerRng r(C(ctx).sampler, s);
     return to_gl_color(
         md->transmittance(to_vec(ray->org), to_vec(ray->dir), ray->tmin, ray->tmax, r.rng()));
 }
@@ -93,7 +97,7 @@ gl_color transmittance(void* ctx, const gl_point* a, const gl_point* b, int32_t 
     if (!(len > 0.f)) return {1.f, 1.f, 1.f};
     Vec3 d = (end - org) / len;
     float remaining = len * kSegmentEnd;
-    SamplerRng r{&c.sampler, s};
+    SamplerRng r(c.sampler, s);
     Color tr(1.f);
     for (int crossings = 0; crossings < 1024; ++crossings) {
         gl_ray ray{to_gl(org), to_gl(d), 0.f, remaining};

@@ -6,6 +6,10 @@ namespace {
 
 float mean(Color c) { return (c.x + c.y + c.z) * (1.f / 3.f); }
 
+// log(1 - u) for a uniform u in [0, 1): minus a unit exponential. The host's numbers are
+// multiples of 2^-24, so 1 - u is exact and logf serves (log1pf costs twice as much).
+float log_uniform(const MediumRng& rng) { return std::log(1.f - std::min(rng(), 0x1.fffffep-1f)); }
+
 // Majorants are a hair above the largest value: interpolation rounding never exceeds them.
 constexpr float kMajorantMargin = 1.0001f;
 // Tentative collisions one tracking call may take: a ray through a cell whose majorant is
@@ -103,7 +107,7 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumR
     MediumEvent ev;
     if (kind == Kind::Homogeneous && !spectral_) { // the exponential, drawn exactly
         float st = scale * sigma_t.constant.x;
-        float t = tmin - std::log1p(-std::min(rng(), 0x1.fffffep-1f)) / st;
+        float t = tmin - log_uniform(rng) / st;
         if (st > 0.f && t < tmax) {
             ev.scattered = true;
             ev.t = t;
@@ -119,7 +123,7 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumR
         Kind::Homogeneous) { // chromatic: spectral MIS over the three channels' exponentials
         Color st = scale * sigma_t.constant;
         float sc = st[std::min(int(rng() * 3.f), 2)];
-        float t = tmin - std::log1p(-std::min(rng(), 0x1.fffffep-1f)) / sc;
+        float t = tmin - log_uniform(rng) / sc;
         if (sc > 0.f && t < tmax) {
             Color tr = glm::exp(-st * (t - tmin));
             ev.scattered = true;
@@ -136,7 +140,7 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumR
     }
     // delta tracking with null collisions: a tentative collision at the majorant's rate is
     // real with probability mean(sigma_t) / majorant
-    float tau = -std::log1p(-std::min(rng(), 0x1.fffffep-1f));
+    float tau = -log_uniform(rng);
     Color w(1.f);
     int collisions = 0;
     march(o, d, tmin, tmax, [&](float t0, float t1, float m) {
@@ -161,7 +165,7 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumR
             }
             w *= glm::max(Color(m) - st, Color(0.f)) / (m * (1.f - p_real));
             t0 = t;
-            tau = -std::log1p(-std::min(rng(), 0x1.fffffep-1f));
+            tau = -log_uniform(rng);
         }
         return true;
     });
@@ -185,8 +189,7 @@ Color Medium::transmittance(Vec3 o, Vec3 d, float tmin, float tmax, const Medium
     int collisions = 0;
     march(o, d, tmin, tmax, [&](float t0, float t1, float m) {
         if (!(m > 0.f)) return true;
-        for (float t = t0 - std::log1p(-std::min(rng(), 0x1.fffffep-1f)) / m; t < t1;
-             t -= std::log1p(-std::min(rng(), 0x1.fffffep-1f)) / m) {
+        for (float t = t0 - log_uniform(rng) / m; t < t1; t -= log_uniform(rng) / m) {
             if (++collisions > kMaxCollisions) {
                 tr = Color(0.f);
                 return false;
