@@ -317,10 +317,12 @@ class Bdpt final : public Integrator {
         Ray ray{to_vec(er.origin.p), dir, 0.f, kInfinity};
         if (er.flags & GL_EMITTER_SURFACE)
             ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), l.ng, dir);
-        if (media_) l.medium = light_start_medium(host_, er.emitter, ray);
+        LightStart start;
+        if (media_) start = light_start_medium(host_, er.emitter, ray);
+        l.medium = start.medium;
         float first_pdf = infinite ? er.pdf_pos : er.pdf_dir; // infinite: the disk's area density
         return 1 + random_walk(ray, to_color(er.weight), first_pdf, smp, GL_MODE_IMPORTANCE, path,
-                               max_vertices - 1, infinite);
+                               max_vertices - 1, infinite, start.known(), start.found);
     }
 
     // Extends path[0] by up to max_new vertices; returns how many were added.
@@ -338,29 +340,26 @@ class Bdpt final : public Integrator {
             first_hit = nullptr;
             const gl_hit& hit = seg.hit;
             bool found = seg.found;
-            if (medium >= 0) {
-                if (seg.scattered) {
-                    reset(v);
-                    v.type = VertexType::Medium;
-                    v.p = to_vec(seg.at.p);
-                    v.wo = -ray.dir;
-                    v.medium = medium;
-                    v.beta = beta;
-                    if (!place(prev, v, pdf_fwd, from_infinity && n == 0, 1.f, n, max_new)) break;
-                    float u_lobe = host_.next_1d(smp);
-                    Vec2 u = host_.next_2d(smp);
-                    float u_rr = host_.next_1d(smp);
-                    Vec3 wi;
-                    if (!host_.phase_sample(medium, v.wo, u_lobe, u, wi, pdf_fwd) ||
-                        !(pdf_fwd > 0.f))
-                        break;
-                    prev.pdf_rev = pdf_fwd * v.to_prev; // phase functions are reciprocal
-                    ray = {v.p, wi, 0.f, kInfinity};
-                    if (!survives(beta, n, u_rr)) break;
-                    continue;
-                }
-                if (is_black(beta)) break;
+            if (seg.scattered) {
+                reset(v);
+                v.type = VertexType::Medium;
+                v.p = to_vec(seg.at.p);
+                v.wo = -ray.dir;
+                v.medium = medium;
+                v.beta = beta;
+                if (!place(prev, v, pdf_fwd, from_infinity && n == 0, 1.f, n, max_new)) break;
+                float u_lobe = host_.next_1d(smp);
+                Vec2 u = host_.next_2d(smp);
+                float u_rr = host_.next_1d(smp);
+                Vec3 wi;
+                if (!host_.phase_sample(medium, v.wo, u_lobe, u, wi, pdf_fwd) || !(pdf_fwd > 0.f))
+                    break;
+                prev.pdf_rev = pdf_fwd * v.to_prev; // phase functions are reciprocal
+                ray = {v.p, wi, 0.f, kInfinity};
+                if (!survives(beta, n, u_rr)) break;
+                continue;
             }
+            if (is_black(beta)) break;
             if (!found) {
                 if (mode == GL_MODE_RADIANCE) { // an escaped camera path ends on the environment
                     int32_t env = -1;

@@ -55,12 +55,16 @@ class ParticleTracer final : public Integrator {
         Vec3 n0 = to_vec(er.origin.n);
         if ((er.flags & GL_EMITTER_SURFACE) && glm::dot(n0, n0) > 0.f)
             ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), n0, ray.dir);
-        int32_t medium = media_ ? light_start_medium(host_, er.emitter, ray) : -1;
+        LightStart start;
+        if (media_) start = light_start_medium(host_, er.emitter, ray);
+        int32_t medium = start.medium;
+        const gl_hit* known = start.known(); // the first segment's hit, where it was traced
         int nulls = 0;
         // a connection at the depth-th vertex makes a path of depth + 1 segments
         for (int depth = 1; max_depth_ < 0 || depth < max_depth_;) {
             if (is_black(beta)) break;
-            Segment seg = trace_segment(host_, ray, medium, smp, beta);
+            Segment seg = trace_segment(host_, ray, medium, smp, beta, known, start.found);
+            known = nullptr;
             const gl_hit& hit = seg.hit;
             Vec3 wo = -ray.dir;
             if (seg.scattered) {

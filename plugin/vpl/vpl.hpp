@@ -201,10 +201,14 @@ inline void trace_path(const Host& host, const TraceParams& tp, const ScrambledH
     if ((er.flags & GL_EMITTER_SURFACE) && glm::dot(n0, n0) > 0.f)
         ray.org = offset_ray_origin(ray.org, to_vec(er.origin.p_error), n0, ray.dir);
     const bool media = host.has_media();
-    int32_t medium = media ? light_start_medium(host, er.emitter, ray) : -1;
+    LightStart start;
+    if (media) start = light_start_medium(host, er.emitter, ray);
+    int32_t medium = start.medium;
+    const gl_hit* known = start.known(); // the first segment's hit, where it was traced
     for (int bounce = 1, nulls = 0; bounce <= mb && !is_black(flux);) {
         Color before = flux;
-        Segment seg = trace_segment(host, ray, medium, ps.stream(), flux);
+        Segment seg = trace_segment(host, ray, medium, ps.stream(), flux, known, start.found);
+        known = nullptr;
         Vec3 wo = -ray.dir;
         size_t first = out.size();
         if (seg.scattered) { // a medium VPL; the scattering weight (albedo) is in flux already

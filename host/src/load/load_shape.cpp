@@ -496,7 +496,7 @@ void Loader::build_shape(const XmlNode& node) {
     // Without a <bsdf>, Mitsuba's defaults: an emitter reflects nothing (0.6 and 3); in a 0.x
     // file a medium boundary is index-matched (0.6's null); anything else is diffuse 0.5.
     Shape& s = scene_.shapes[shape_index];
-    if (p.children("bsdf").empty() && s.kind != Shape::Kind::Instance) {
+    if (s.bsdf < 0) {
         std::unique_ptr<BsdfNode> b;
         if (s.emitter >= 0)
             b = make_diffuse(Texture::constant(Color(0.f)));

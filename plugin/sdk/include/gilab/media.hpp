@@ -94,20 +94,38 @@ inline LightFound first_light(const Host& host, Ray ray, int32_t medium, gl_samp
 // the ray's origin of the first medium boundary along the ray (other surfaces are passed),
 // which is where volpath, arriving along the reverse of this ray, finds the emitter: a light
 // placed inside a medium, or across a boundary, starts in the medium around each of its points.
-// Vacuum where no boundary is crossed.
-inline int32_t light_start_medium(const Host& host, int32_t emitter, Ray ray) {
-    int32_t own = host.emitter_medium(emitter);
-    if (own >= 0 || !host.has_media()) return own;
+// Vacuum where no boundary is crossed. Where it had to look, the ray's closest hit is kept, for
+// the walk's first segment (trace_segment's `known`), which then casts no ray of its own.
+struct LightStart {
+    int32_t medium = -1;
+    bool traced = false; // `hit` and `found` are the ray's closest hit
+    bool found = false;
+    gl_hit hit{};
+    const gl_hit* known() const { return traced ? &hit : nullptr; }
+};
+inline LightStart light_start_medium(const Host& host, int32_t emitter, Ray ray) {
+    LightStart out;
+    out.medium = host.emitter_medium(emitter);
+    if (out.medium >= 0 || !host.has_media()) return out;
     constexpr int kMaxSurfaces = 64;
     constexpr int32_t kNoBoundary = -2; // medium_after answers `current` off boundaries
     for (int k = 0; k < kMaxSurfaces; ++k) {
         gl_hit hit;
-        if (!host.intersect(ray, hit)) return -1;
+        bool found = host.intersect(ray, hit);
+        if (k == 0) {
+            out.traced = true;
+            out.found = found;
+            out.hit = hit;
+        }
+        if (!found) return out;
         int32_t m = host.medium_after(hit, -ray.dir, kNoBoundary);
-        if (m != kNoBoundary) return m;
+        if (m != kNoBoundary) {
+            out.medium = m;
+            return out;
+        }
         ray = host.spawn(hit, ray.dir);
     }
-    return -1;
+    return out;
 }
 
 } // namespace gilab
