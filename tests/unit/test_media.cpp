@@ -16,13 +16,10 @@ using namespace gilab::test;
 
 namespace {
 
+// One stream for a whole test, as MediumRng is drawn from by the renderer (one per query).
 struct Rng {
-    std::mt19937_64 gen{12345};
-    std::uniform_real_distribution<float> u{0.f, 1.f};
-    MediumRng medium() {
-        return {[](void* self) { return static_cast<Rng*>(self)->u(static_cast<Rng*>(self)->gen); },
-                this};
-    }
+    MediumRng stream{12345};
+    MediumRng& medium() { return stream; }
 };
 
 Medium homogeneous(Color sigma_t, Color albedo, float scale = 1.f) {

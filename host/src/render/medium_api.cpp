@@ -15,22 +15,11 @@ const Medium* medium_of(void* ctx, int32_t m) {
     return m >= 0 && size_t(m) < sc.media.size() ? sc.media[size_t(m)].get() : nullptr;
 }
 
-// The tracking loops' uniform numbers: one dimension of the path's sampler keys a splitmix64
-// stream, so that a ray with many tentative collisions draws each number in a few
-// instructions rather than by the sampler's own call (the path's later dimensions do not
-// move with the collision count either).
-struct SamplerRng {
-    uint64_t state;
-    SamplerRng(const Sampler&, gl_sampler* s) : state(draw_hash(*s, s->words[2]++)) {}
-    MediumRng rng() {
-        return {[](void* self) {
-                    uint64_t& st = static_cast<SamplerRng*>(self)->state;
-                    st += 0x9e3779b97f4a7c15ull;
-                    return high_unit(mix64(st));
-                },
-                this};
-    }
-};
+// The tracking loops' uniform numbers: one dimension of the path's sampler keys a stream, so
+// that a ray with many tentative collisions draws each number in a few instructions rather
+// than by the sampler's own call (the path's later dimensions do not move with the collision
+// count either).
+MediumRng tracking_rng(gl_sampler* s) { return {draw_hash(*s, s->words[2]++)}; }
 
 int32_t sensor_medium(void* ctx) { return C(ctx).scene.sensor_medium; }
 
@@ -53,9 +42,9 @@ int32_t medium_after(void* ctx, const gl_hit* h, gl_vec3 dir, int32_t current) {
 uint32_t medium_flags(void* ctx, int32_t m) {
     const Medium* md = medium_of(ctx, m);
     if (!md) return 0u;
-    return (md->homogeneous() ? GL_MEDIUM_HOMOGENEOUS : 0u) |
-           (md->spectral() ? GL_MEDIUM_SPECTRAL : 0u) |
-           (md->sample_emitters ? GL_MEDIUM_SAMPLE_EMITTERS : 0u);
+    return (md->homogeneous() ? uint32_t(GL_MEDIUM_HOMOGENEOUS) : 0u) |
+           (md->spectral() ? uint32_t(GL_MEDIUM_SPECTRAL) : 0u) |
+           (md->sample_emitters ? uint32_t(GL_MEDIUM_SAMPLE_EMITTERS) : 0u);
 }
 
 int medium_sample(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s, gl_medium_sample* out) {
@@ -64,9 +53,9 @@ int medium_sample(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s, gl_med
     out->t = ray->tmax;
     out->weight = {1.f, 1.f, 1.f};
     if (!md) return 0;
-    SamplerRng r(C(ctx).sampler, s);
+    MediumRng rng = tracking_rng(s);
     Vec3 o = to_vec(ray->org), d = to_vec(ray->dir);
-    MediumEvent ev = md->sample(o, d, ray->tmin, ray->tmax, r.rng());
+    MediumEvent ev = md->sample(o, d, ray->tmin, ray->tmax, rng);
     out->t = ev.t;
     out->p = to_gl(o + ev.t * d);
     out->weight = to_gl_color(ev.weight);
@@ -78,9 +67,9 @@ int medium_sample(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s, gl_med
 gl_color medium_transmittance(void* ctx, int32_t m, const gl_ray* ray, gl_sampler* s) {
     const Medium* md = medium_of(ctx, m);
     if (!md) return {1.f, 1.f, 1.f};
-    SamplerRng r(C(ctx).sampler, s);
+    MediumRng rng = tracking_rng(s);
     return to_gl_color(
-        md->transmittance(to_vec(ray->org), to_vec(ray->dir), ray->tmin, ray->tmax, r.rng()));
+        md->transmittance(to_vec(ray->org), to_vec(ray->dir), ray->tmin, ray->tmax, rng));
 }
 
 gl_color null_transmission(void* ctx, const gl_hit* h, gl_vec3 wo) {
@@ -97,7 +86,7 @@ gl_color transmittance(void* ctx, const gl_point* a, const gl_point* b, int32_t 
     if (!(len > 0.f)) return {1.f, 1.f, 1.f};
     Vec3 d = (end - org) / len;
     float remaining = len * kSegmentEnd;
-    SamplerRng r(c.sampler, s);
+    MediumRng rng = tracking_rng(s);
     Color tr(1.f);
     for (int crossings = 0; crossings < 1024; ++crossings) {
         gl_ray ray{to_gl(org), to_gl(d), 0.f, remaining};
@@ -105,8 +94,7 @@ gl_color transmittance(void* ctx, const gl_point* a, const gl_point* b, int32_t 
         ++thread_ray_count();
         bool found = c.accel.intersect(ray, hit);
         float t = found ? hit.t : remaining;
-        if (const Medium* md = medium_of(ctx, medium))
-            tr *= md->transmittance(org, d, 0.f, t, r.rng());
+        if (const Medium* md = medium_of(ctx, medium)) tr *= md->transmittance(org, d, 0.f, t, rng);
         if (!found) return to_gl_color(tr);
         tr *= bsdf_null_transmission(c.scene, hit, -d);
         if (is_black(tr)) return {0.f, 0.f, 0.f};
@@ -116,6 +104,24 @@ gl_color transmittance(void* ctx, const gl_point* a, const gl_point* b, int32_t 
         if (!(remaining > 0.f)) return to_gl_color(tr);
     }
     return {0.f, 0.f, 0.f}; // a pathological stack of sheets: taken as opaque
+}
+
+// transmittance for scenes without a null lobe anywhere: any surface between a and b blocks
+// the light, so one occlusion query and the medium's own transmittance give what the general
+// loop gives (the same numbers, drawn from the same stream), without its closest hits.
+gl_color transmittance_opaque_surfaces(void* ctx, const gl_point* a, const gl_point* b,
+                                       int32_t medium, gl_sampler* s) {
+    RenderContext& c = C(ctx);
+    gl_ray seg = shadow_segment(*a, *b);
+    Vec3 org = to_vec(seg.org), d = to_vec(seg.dir);
+    float len = glm::length(d);
+    if (!(len > 0.f)) return {1.f, 1.f, 1.f};
+    MediumRng rng = tracking_rng(s); // keyed where the general loop keys it
+    ++thread_ray_count();
+    if (c.accel.occluded(org, d, kSegmentEnd)) return {0.f, 0.f, 0.f};
+    const Medium* md = medium_of(ctx, medium);
+    if (!md) return {1.f, 1.f, 1.f};
+    return to_gl_color(md->transmittance(org, d / len, 0.f, len * kSegmentEnd, rng));
 }
 
 int phase_sample(void* ctx, int32_t m, gl_vec3 wo, float u_lobe, float u1, float u2, gl_vec3* wi,
@@ -142,7 +148,10 @@ void install_medium_queries(gl_host_api& h, const Scene& scene) {
     h.medium_flags = medium_flags;
     h.medium_sample = medium_sample;
     h.medium_transmittance = medium_transmittance;
-    h.transmittance = transmittance;
+    bool null_lobes = false;
+    for (const std::unique_ptr<BsdfNode>& b : scene.bsdfs)
+        null_lobes = null_lobes || (b->flags() & GL_BSDF_NULL);
+    h.transmittance = null_lobes ? transmittance : transmittance_opaque_surfaces;
     h.bsdf_null_transmission = null_transmission;
     h.phase_sample = phase_sample;
     h.phase_eval = phase_eval;

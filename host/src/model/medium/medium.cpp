@@ -8,7 +8,7 @@ float mean(Color c) { return (c.x + c.y + c.z) * (1.f / 3.f); }
 
 // log(1 - u) for a uniform u in [0, 1): minus a unit exponential. The host's numbers are
 // multiples of 2^-24, so 1 - u is exact and logf serves (log1pf costs twice as much).
-float log_uniform(const MediumRng& rng) { return std::log(1.f - std::min(rng(), 0x1.fffffep-1f)); }
+float log_uniform(MediumRng& rng) { return std::log(1.f - std::min(rng(), 0x1.fffffep-1f)); }
 
 // Majorants are a hair above the largest value: interpolation rounding never exceeds them.
 constexpr float kMajorantMargin = 1.0001f;
@@ -34,9 +34,10 @@ void Medium::prepare() {
         cell_major_.assign(1, scale * max_component(sigma_t.constant) * kMajorantMargin);
         return;
     }
-    // about four voxels a cell, at most 32 cells an axis
+    // about eight voxels a cell, at most 32 cells an axis: in the peer smoke (48^3) the cell
+    // walk costs more than the null collisions that finer cells save (4 voxels: 5 % slower)
     const VoxelGrid& g = *sigma_t.grid;
-    cells_ = glm::clamp((g.res + 3) / 4, glm::ivec3(1), glm::ivec3(32));
+    cells_ = glm::clamp((g.res + 7) / 8, glm::ivec3(1), glm::ivec3(32));
     cell_major_.resize(size_t(cells_.x) * cells_.y * cells_.z);
     Vec3 size = 1.f / Vec3(cells_);
     for (int z = 0; z < cells_.z; ++z)
@@ -48,10 +49,8 @@ void Medium::prepare() {
             }
 }
 
-template <class F> void Medium::march(Vec3 o, Vec3 d, float tmin, float tmax, F&& visit) const {
-    // the region is the unit cube of sigma_t's local space, where t is the same ray parameter
-    Vec3 lo = Vec3(sigma_t.to_local * glm::vec4(o, 1.f));
-    Vec3 ld = Vec3(sigma_t.to_local * glm::vec4(d, 0.f));
+template <class F> void Medium::march(const LocalRay& r, float tmin, float tmax, F&& visit) const {
+    const Vec3 &lo = r.o, &ld = r.d;
     float t0 = tmin, t1 = tmax;
     for (int a = 0; a < 3; ++a) {
         if (ld[a] == 0.f) {
@@ -103,7 +102,7 @@ template <class F> void Medium::march(Vec3 o, Vec3 d, float tmin, float tmax, F&
     }
 }
 
-MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumRng& rng) const {
+MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng) const {
     MediumEvent ev;
     if (kind == Kind::Homogeneous && !spectral_) { // the exponential, drawn exactly
         float st = scale * sigma_t.constant.x;
@@ -143,7 +142,8 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumR
     float tau = -log_uniform(rng);
     Color w(1.f);
     int collisions = 0;
-    march(o, d, tmin, tmax, [&](float t0, float t1, float m) {
+    LocalRay lr = local(o, d);
+    march(lr, tmin, tmax, [&](float t0, float t1, float m) {
         while (m > 0.f) {
             if (++collisions > kMaxCollisions) {
                 w = Color(0.f);
@@ -154,13 +154,12 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumR
                 tau -= m * (t1 - t0);
                 return true;
             }
-            Vec3 x = o + t * d;
-            Color st = sigma_t_at(x);
+            Color st = sigma_t_local(lr.o + t * lr.d);
             float p_real = std::clamp(mean(st) / m, 0.f, 1.f);
             if (rng() < p_real) {
                 ev.scattered = true;
                 ev.t = t;
-                ev.weight = w * st * albedo.eval(x) / mean(st);
+                ev.weight = w * st * albedo.eval(o + t * d) / mean(st);
                 return false;
             }
             w *= glm::max(Color(m) - st, Color(0.f)) / (m * (1.f - p_real));
@@ -176,7 +175,7 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumR
     return ev;
 }
 
-Color Medium::transmittance(Vec3 o, Vec3 d, float tmin, float tmax, const MediumRng& rng) const {
+Color Medium::transmittance(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng) const {
     if (kind == Kind::Homogeneous) {
         if (!(tmax > tmin)) return Color(1.f);
         Color st = scale * sigma_t.constant;
@@ -187,14 +186,15 @@ Color Medium::transmittance(Vec3 o, Vec3 d, float tmin, float tmax, const Medium
     // ratio tracking: the product of the null fractions at tentative collisions
     Color tr(1.f);
     int collisions = 0;
-    march(o, d, tmin, tmax, [&](float t0, float t1, float m) {
+    LocalRay lr = local(o, d);
+    march(lr, tmin, tmax, [&](float t0, float t1, float m) {
         if (!(m > 0.f)) return true;
         for (float t = t0 - log_uniform(rng) / m; t < t1; t -= log_uniform(rng) / m) {
             if (++collisions > kMaxCollisions) {
                 tr = Color(0.f);
                 return false;
             }
-            tr *= glm::max(Color(m) - sigma_t_at(o + t * d), Color(0.f)) / m;
+            tr *= glm::max(Color(m) - sigma_t_local(lr.o + t * lr.d), Color(0.f)) / m;
             float big = max_component(tr);
             if (big < 0.1f) { // Russian roulette on what is left
                 if (rng() >= big) {

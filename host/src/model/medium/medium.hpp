@@ -9,15 +9,21 @@
 #include "model/medium/phase.hpp"
 #include "model/medium/volume.hpp"
 
+#include <gilab/hash.hpp>
+
 #include <string>
 
 namespace gilab {
 
-// The uniform numbers delta and ratio tracking draw, as many as they need.
+// The uniform numbers delta and ratio tracking draw, as many as they need: a splitmix64
+// stream from a key (the renderer's: one dimension of the path's sampler), inline, since a
+// ray with many tentative collisions draws numbers by the dozen.
 struct MediumRng {
-    float (*next)(void* ctx) = nullptr;
-    void* ctx = nullptr;
-    float operator()() const { return next(ctx); }
+    uint64_t state = 0;
+    float operator()() {
+        state += 0x9e3779b97f4a7c15ull;
+        return float(uint32_t(mix64(state) >> 40)) * 0x1p-24f; // 24 bits: [0, 1)
+    }
 };
 
 // What delta tracking found along a ray: a scattering at t, or none before tmax.
@@ -47,16 +53,28 @@ class Medium {
     bool spectral() const { return spectral_; }
 
     // The first real scattering on the ray o + t d (d unit) with t in (tmin, tmax).
-    MediumEvent sample(Vec3 o, Vec3 d, float tmin, float tmax, const MediumRng& rng) const;
+    MediumEvent sample(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng) const;
     // The transmittance of that segment (an unbiased estimate in heterogeneous media).
-    Color transmittance(Vec3 o, Vec3 d, float tmin, float tmax, const MediumRng& rng) const;
+    Color transmittance(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng) const;
 
     Color sigma_t_at(Vec3 p) const { return scale * sigma_t.eval(p); }
 
   private:
+    // A ray in the unit cube of sigma_t's region (the same parameter t as in the world).
+    struct LocalRay {
+        Vec3 o, d;
+    };
+    LocalRay local(Vec3 o, Vec3 d) const {
+        return {Vec3(sigma_t.to_local * glm::vec4(o, 1.f)),
+                Vec3(sigma_t.to_local * glm::vec4(d, 0.f))};
+    }
+    // sigma_t at unit-cube point u of its region: the tracking loops' lookup, with no transform.
+    Color sigma_t_local(Vec3 u) const {
+        return scale * (sigma_t.grid ? sigma_t.grid->lookup(u) : sigma_t.constant);
+    }
     // Heterogeneous media: calls visit(t0, t1, majorant) for the pieces of (tmin, tmax) inside
     // the medium's region, cell by cell of the majorant grid, while it returns true.
-    template <class F> void march(Vec3 o, Vec3 d, float tmin, float tmax, F&& visit) const;
+    template <class F> void march(const LocalRay& r, float tmin, float tmax, F&& visit) const;
 
     bool spectral_ = false;
     glm::ivec3 cells_{1};           // heterogeneous: the majorant grid over sigma_t's region

@@ -22,15 +22,21 @@ Color VoxelGrid::lookup(Vec3 u) const {
         glm::ivec3 i = glm::ivec3(glm::floor(x + 0.5f));
         return voxel(i.x, i.y, i.z);
     }
-    glm::ivec3 i0 = glm::min(glm::ivec3(glm::floor(x)), res - 1);
+    // x >= 0: truncation is the floor. The eight corners by offsets from one index, the upper
+    // ones clamped to the grid (where their weight is zero anyway).
+    glm::ivec3 i0 = glm::min(glm::ivec3(x), res - 1);
+    glm::ivec3 i1 = glm::min(i0 + 1, res - 1);
     Vec3 f = x - Vec3(i0);
-    Color c(0.f);
-    for (int k = 0; k < 8; ++k) {
-        glm::ivec3 o((k & 1), (k >> 1) & 1, (k >> 2) & 1);
-        float w = (o.x ? f.x : 1.f - f.x) * (o.y ? f.y : 1.f - f.y) * (o.z ? f.z : 1.f - f.z);
-        if (w > 0.f) c += w * voxel(i0.x + o.x, i0.y + o.y, i0.z + o.z);
-    }
-    return c;
+    size_t c = size_t(channels), sy = size_t(res.x) * c, sz = sy * size_t(res.y);
+    size_t x0 = size_t(i0.x) * c, x1 = size_t(i1.x) * c;
+    size_t y0 = size_t(i0.y) * sy, y1 = size_t(i1.y) * sy;
+    size_t z0 = size_t(i0.z) * sz, z1 = size_t(i1.z) * sz;
+    const float* v = values.data();
+    auto at = [&](size_t o) { return c == 1 ? Color(v[o]) : Color(v[o], v[o + 1], v[o + 2]); };
+    auto along_x = [&](size_t yz) { return glm::mix(at(yz + x0), at(yz + x1), f.x); };
+    Color c0 = glm::mix(along_x(y0 + z0), along_x(y1 + z0), f.y);
+    Color c1 = glm::mix(along_x(y0 + z1), along_x(y1 + z1), f.y);
+    return glm::mix(c0, c1, f.z);
 }
 
 float VoxelGrid::max_over(Vec3 lo, Vec3 hi) const {
