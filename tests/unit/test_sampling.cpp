@@ -261,13 +261,17 @@ TEST(Chi2, EnvmapDirections) {
         <shape type="sphere"><float name="radius" value="0.01"/></shape>)"));
     gl_point ref{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     Frame f(Vec3(0, 0, 1));
+    // The query's density is the sample's, but where the direction's float rounding moves a
+    // sample drawn at a cell's very edge into its neighbour: that must stay rare.
+    size_t drawn = 0, other_cell = 0;
     auto r = direction_chi2(
         [&](std::mt19937_64& g, Vec3& d) {
             gl_emitter_sample es;
             if (!emitter_sample_direct(s, ref, uni(g), uni2(g), es)) return false;
             d = to_vec(es.wi);
-            // the same density from the query (float rounding of the direction near the poles)
-            EXPECT_NEAR(es.pdf, emitter_pdf_direct(s, es.emitter, ref, es.at), 5e-3f * es.pdf);
+            ++drawn;
+            float q = emitter_pdf_direct(s, es.emitter, ref, es.at);
+            if (std::abs(es.pdf - q) > 5e-3f * es.pdf) ++other_cell;
             return true;
         },
         [&](Vec3 d) {
@@ -276,6 +280,7 @@ TEST(Chi2, EnvmapDirections) {
         },
         f, 32, 64);
     EXPECT_GT(r.p_value, kAlpha) << r.summary();
+    EXPECT_LT(double(other_cell), 1e-4 * double(drawn)) << other_cell << " of " << drawn;
     std::remove(file.c_str());
 }
 

@@ -1,6 +1,7 @@
 // Mitsuba's `envmap`: a latitude-longitude image of the radiance arriving from infinity, y up
 // in its own frame (u = atan2(x, -z) / 2 pi, v = acos(y) / pi), bilinear and periodic in u,
-// with rows at the poles, importance-sampled by luminance times sin(theta).
+// with rows at the poles, importance-sampled by a bilinear density over its texels, of
+// luminance times sin(theta).
 #pragma once
 
 #include "model/texture.hpp"
@@ -26,9 +27,15 @@ class EnvMap {
     Texture image_;
     float scale_;
     glm::mat3 to_world_, to_local_;
-    int cols_ = 0, rows_ = 0;                // the sampling grid over uv
-    std::vector<float> cdf_rows_, cdf_cols_; // marginal over rows; conditional per row
-    std::vector<float> pdf_cells_;           // density over uv per cell (integrates to 1)
+    // The sampling density: bilinear over vertices at the texels (cols_ periodic in u, vrows_
+    // from pole to pole), patches picked by a marginal over patch rows and a conditional per row.
+    float vertex(int c, int r) const; // c taken modulo cols_
+    float patch_mean(int c, int r) const;
+    float density_uv(int c, int r, float s, float t) const; // at (s, t) in patch (c, r)
+    int cols_ = 0, vrows_ = 0;
+    std::vector<float> vertex_;              // luminance * sin(theta), floored
+    std::vector<float> cdf_rows_, cdf_cols_; // marginal over patch rows; conditional per row
+    float inv_integral_ = 0.f;               // 1 / the integral of the bilinear over uv
 };
 
 } // namespace gilab
