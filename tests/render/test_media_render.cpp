@@ -76,7 +76,9 @@ void expect_furnace(const std::string& xml,
             exact.insert(exact.end(), {0.5f, 0.7f, 0.9f});
         std::vector<float> zero(exact.size(), 0.f);
         ZTestResult z = z_test(mean, var, exact, zero);
-        if (!heavy_tails) EXPECT_EQ(z.failed, 0u) << z.summary();
+        if (!heavy_tails) {
+            EXPECT_EQ(z.failed, 0u) << z.summary();
+        }
         EXPECT_LT(std::abs(z.aggregate_z), 4.0) << z.summary();
         EXPECT_EQ(r.nonfinite, 0u);
     }

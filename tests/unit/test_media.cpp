@@ -276,7 +276,8 @@ TEST(Media, ShapesWithoutABsdfTakeMitsubasDefault) {
         bool legacy = std::string(version) == "0.6.0";
         if (legacy) {
             ASSERT_GE(s.shapes[0].bsdf, 0);
-            EXPECT_EQ(s.bsdfs[size_t(s.shapes[0].bsdf)]->flags(), GL_BSDF_DELTA | GL_BSDF_NULL);
+            EXPECT_EQ(s.bsdfs[size_t(s.shapes[0].bsdf)]->flags(),
+                      uint32_t(GL_BSDF_DELTA) | uint32_t(GL_BSDF_NULL));
         } else {
             EXPECT_EQ(s.shapes[0].bsdf, -1); // the diffuse default
         }
