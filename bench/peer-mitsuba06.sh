@@ -3,7 +3,8 @@
 #
 # Usage: bench/peer-mitsuba06.sh [BUILD_DIR]      (default: build)
 # Environment: ROUNDS (default 3), SPP (default 64), THREADS (default: all cores), REF_SPP
-#   (default 2048: the samples of gilab's references for the media cases), ONLY (a
+#   (default 2048: the samples of gilab's references for the media cases), KITCHEN_REF_SPP
+#   (default 1024: the textured kitchen's), ONLY (a
 #   regular expression: only the cases whose name matches, and no thread scaling),
 #   MITSUBA_DIST (default $HOME/peers/src/mitsuba/dist, where Mitsuba 0.6 built by hand from
 #   its fetched source is looked for; ../shared/peers/README.md), SHARED (default ../shared beside the checkout).
@@ -55,9 +56,9 @@ MEDIA=$HERE/scenes/peer/cbox-media.xml
 python3 "$HERE/tools/make-smoke-vol.py" "$OUT/smoke.vol"
 FOG="-D medium=fog"
 SMOKE="-D medium=smoke -D density=$OUT/smoke.vol"
-# name|scene file|integrator|reference (empty: Mitsuba's image is the reference; "media:N": the
-# gilab reference of media case N)|spp (empty: $SPP; vpl: its VPL count, at Mitsuba's other
-# parameters)|more -D options for both renderers|more for Mitsuba alone
+# name|scene file|integrator|reference (empty: Mitsuba's image is the reference; "gilab:N": gilab's
+# reference N, fog, smoke or kitchen, rendered below)|spp (empty: $SPP; vpl: its VPL count, at
+# Mitsuba's other parameters)|more options for both renderers|more for Mitsuba alone
 CASES=(
     "path|$CBOX|path|$REF|||"
     "bdpt|$CBOX|bdpt|$REF|||"
@@ -65,11 +66,22 @@ CASES=(
     "path glass sphere|$HERE/scenes/peer/cbox-glass-sphere.xml|path||||"
     "vpl, 1024 VPLs|$CBOX|vpl|$REF|1024||"
     "vpl, 4096 VPLs|$CBOX|vpl|$REF|4096||"
-    "volpath, fog|$MEDIA|volpath|media:fog||$FOG|"
-    "bdpt, fog|$MEDIA|bdpt|media:fog||$FOG|"
-    "volpath, smoke|$MEDIA|volpath|media:smoke||$SMOKE|"
-    "bdpt, smoke|$MEDIA|bdpt|media:smoke||$SMOKE|-D method=simpson"
+    "volpath, fog|$MEDIA|volpath|gilab:fog||$FOG|"
+    "bdpt, fog|$MEDIA|bdpt|gilab:fog||$FOG|"
+    "volpath, smoke|$MEDIA|volpath|gilab:smoke||$SMOKE|"
+    "bdpt, smoke|$MEDIA|bdpt|gilab:smoke||$SMOKE|-D method=simpson"
 )
+# The textured production scene: Bitterli's kitchen (a 0.5 file, OBJ meshes, JPEG and PNG
+# textures with trilinear filtering, bump maps), where tools/layout-external-scenes.sh has laid
+# it out, made comparable as tests/mitsuba06/compare.py makes it (path at depth 8, a constant
+# sky for its sunsky, 350 x 200); measured against a KITCHEN_REF_SPP-sample gilab path render.
+KITCHEN_DIR=$(python3 -c "import sys; sys.path.insert(0, sys.argv[1]); import compare
+k = compare.kitchen(sys.argv[2]); print(k[1] if k else '')" "$HERE/tests/mitsuba06" "$OUT")
+if [ -n "$KITCHEN_DIR" ]; then
+    CASES+=("path, textured kitchen|$OUT/kitchen-compared.xml|path|gilab:kitchen|16|-a $KITCHEN_DIR|")
+else
+    echo "peer-mitsuba06: the kitchen is not laid out (tools/layout-external-scenes.sh); its case is skipped"
+fi
 # Mitsuba's vpl renders with OpenGL: under xvfb-run where there is no display
 GL_WRAP=()
 if [ -z "${DISPLAY:-}" ]; then
@@ -94,13 +106,16 @@ seconds() { # command... : wall seconds of the command, its output discarded
     echo "$t0 $t1" | awk '{printf "%.3f", $2 - $1}'
 }
 
-# the media cases' references: gilab's bdpt at REF_SPP samples, once
-for m in fog smoke; do
-    if printf '%s\n' "${CASES[@]}" | grep -q "|media:$m|"; then
-        defs=$FOG
+# the references rendered by gilab, once: the media cases' by bdpt at REF_SPP samples, the
+# kitchen's by path at KITCHEN_REF_SPP
+for m in fog smoke kitchen; do
+    if printf '%s\n' "${CASES[@]}" | grep -q "|gilab:$m|"; then
+        scene=$MEDIA integ=bdpt spp=$REF_SPP defs=$FOG
         [ $m = smoke ] && defs=$SMOKE
+        [ $m = kitchen ] && scene=$OUT/kitchen-compared.xml integ=path \
+            spp=${KITCHEN_REF_SPP:-1024} defs="-a $KITCHEN_DIR"
         # shellcheck disable=SC2086
-        "$GILAB" render "$MEDIA" -D integrator=bdpt -D spp="$REF_SPP" $defs --allow-unused -q \
+        "$GILAB" render "$scene" -D integrator=$integ -D spp="$spp" $defs --allow-unused -q \
             --no-png -o "$OUT/ref_$m.exr"
     fi
 done
@@ -109,7 +124,7 @@ declare -A T_MTS T_GL ERR_MTS ERR_GL
 for round in $(seq 1 "$ROUNDS"); do
     for c in "${CASES[@]}"; do
         IFS='|' read -r name scene integ ref spp defs mts_defs <<<"$c"
-        [[ "$ref" == media:* ]] && ref=$OUT/ref_${ref#media:}.exr
+        [[ "$ref" == gilab:* ]] && ref=$OUT/ref_${ref#gilab:}.exr
         spp=${spp:-$SPP}
         wrap=()
         [ "$integ" = vpl ] && wrap=("${GL_WRAP[@]}")
