@@ -29,7 +29,11 @@ import time
 
 import numpy as np
 
-import gilab
+try:
+    import gilab
+except ImportError:
+    sys.exit("variance-vs-mitsuba3: the gilab Python module is not on the path "
+             "(PYTHONPATH=BUILD/python)")
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.environ.get("SHARED", os.path.join(HERE, "..", "shared"))
