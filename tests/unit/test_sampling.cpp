@@ -234,24 +234,10 @@ TEST(Chi2, AreaEmitterDiskSolidAngle) {
 }
 
 // The envmap's importance sampling: directions from emitter_sample_direct follow the solid-angle
-// density emitter_pdf_direct reports (the pdf path's MIS and bdpt use), on a map with a bright
-// spot, a dark band and black texels, rotated by its to_world.
-TEST(Chi2, EnvmapDirections) {
-    Image img;
-    img.width = 32;
-    img.height = 16;
-    img.data.assign(size_t(img.width) * img.height * 3, 0.f);
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
-            float v = 0.2f + 0.1f * float(x % 5);
-            if (x >= 5 && x < 8 && y >= 3 && y < 6) v = 40.f; // the sun
-            if (y == 11) v = 0.f;                             // a black row
-            float* p = img.at(x, y);
-            p[0] = v;
-            p[1] = 0.5f * v;
-            p[2] = 0.25f * v;
-        }
-    std::string file = ::testing::TempDir() + "/gilab_envmap_chi2.exr";
+// density emitter_pdf_direct reports (the pdf path's MIS and bdpt use), for a map rotated by
+// its to_world.
+void envmap_chi2(const Image& img, const std::string& name) {
+    std::string file = ::testing::TempDir() + "/gilab_envmap_chi2_" + name + ".exr";
     ExrOptions eo;
     eo.half = false;
     write_exr(file, img, eo);
@@ -262,7 +248,7 @@ TEST(Chi2, EnvmapDirections) {
     gl_point ref{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     Frame f(Vec3(0, 0, 1));
     // The query's density is the sample's, but where the direction's float rounding moves a
-    // sample drawn at a cell's very edge into its neighbour: that must stay rare.
+    // sample drawn at a patch's very edge into its neighbour: that must stay rare.
     size_t drawn = 0, other_cell = 0;
     auto r = direction_chi2(
         [&](std::mt19937_64& g, Vec3& d) {
@@ -279,9 +265,45 @@ TEST(Chi2, EnvmapDirections) {
             return double(emitter_pdf_direct(s, 0, ref, at));
         },
         f, 32, 64);
-    EXPECT_GT(r.p_value, kAlpha) << r.summary();
+    EXPECT_GT(r.p_value, kAlpha) << name << ": " << r.summary();
     EXPECT_LT(double(other_cell), 1e-4 * double(drawn)) << other_cell << " of " << drawn;
     std::remove(file.c_str());
+}
+
+Image envmap_image(int w, int h) {
+    Image img;
+    img.width = w;
+    img.height = h;
+    img.data.assign(size_t(w) * h * 3, 0.f);
+    return img;
+}
+
+// A map with a bright spot, a dark band and black texels.
+TEST(Chi2, EnvmapDirections) {
+    Image img = envmap_image(32, 16);
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            float v = 0.2f + 0.1f * float(x % 5);
+            if (x >= 5 && x < 8 && y >= 3 && y < 6) v = 40.f; // the sun
+            if (y == 11) v = 0.f;                             // a black row
+            float* p = img.at(x, y);
+            p[0] = v;
+            p[1] = 0.5f * v;
+            p[2] = 0.25f * v;
+        }
+    envmap_chi2(img, "spot");
+}
+
+// Maps of one texel, one row and three by two: the bilinear density's grid at its smallest
+// (one column wraps onto itself; one row is both poles).
+TEST(Chi2, TinyEnvmapDirections) {
+    for (auto [w, h] : {std::pair{1, 1}, std::pair{4, 1}, std::pair{3, 2}}) {
+        Image img = envmap_image(w, h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                img.at(x, y)[0] = img.at(x, y)[1] = img.at(x, y)[2] = 1.f + float(3 * x + 5 * y);
+        envmap_chi2(img, std::to_string(w) + "x" + std::to_string(h));
+    }
 }
 
 TEST(Chi2, UniformAreaSamplingOfAMesh) {

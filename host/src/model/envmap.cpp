@@ -24,8 +24,13 @@ EnvMap::EnvMap(Texture image, float scale, const glm::mat3& to_world)
     : image_(std::move(image)), scale_(scale), to_world_(to_world),
       to_local_(glm::inverse(to_world)) {
     cols_ = std::max(1, image_.width);
-    vrows_ = std::max(2, image_.height); // a one-row map: the same row at either pole
-    int patch_rows = vrows_ - 1;
+    // At least 16 patch rows, the texel rows among their vertices (the radiance is linear in v
+    // between those, so the finer rows hold the same bilinear radiance): sin(theta) then
+    // shapes a small map's density too, instead of a density uniform in v, infinite per solid
+    // angle at the poles. A one-row map is constant in v.
+    int h = image_.height;
+    int patch_rows = h >= 2 ? (h - 1) * std::max(1, (16 + h - 2) / (h - 1)) : 16;
+    vrows_ = patch_rows + 1;
     vertex_.assign(size_t(cols_) * vrows_, 0.f);
     double total = 0.0;
     for (int r = 0; r < vrows_; ++r) {
