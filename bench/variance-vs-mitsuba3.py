@@ -13,9 +13,9 @@ BATCH_SPP samples each (the variance of a batch mean times BATCH_SPP).
 
 Each scene is rendered with the files' settings (max_depth 2). The table gives, over the lit
 pixels with noise (Mitsuba's mean above 0.01 in some channel, its per-sample standard
-deviation above a tenth of the mean: below, its float rounding), the median of gilab's per-sample variance
-over Mitsuba's, pixel by pixel with the three channels summed, and in brackets the 2.5-97.5 %
-range of that median over pixel bootstraps, the estimate's own spread. A ratio of 1.3 means
+deviation above a tenth of the mean: below, its float rounding), the median of gilab's
+per-sample variance over Mitsuba's, pixel by pixel with the three channels summed, and in
+brackets the 2.5-97.5 % range of that median over pixel bootstraps, the estimate's own spread. A ratio of 1.3 means
 1.3x Mitsuba's variance, that is 1.3x the time to equal error at equal speed.
 
 Usage: PYTHONPATH=BUILD/python bench/variance-vs-mitsuba3.py [INTEGRATOR ...] (default path)

@@ -2,7 +2,10 @@
 // m3-test-bsdf-spheres), each with Mitsuba's mean and per-sample variance images. Mitsuba's
 // criterion: spp = 2e6 / pixels, per-pixel z with Sidak correction at alpha = 0.01, at least
 // 99.75 % of the values passing; the variance of a value is Mitsuba's per-sample variance
-// (floored at 1e-4) over our spp, or our own estimate where our estimator is the noisier one.
+// (floored at 1e-4) over our spp, or our own estimate where that is the larger. Mitsuba's file
+// holds its XYZ variances put through the XYZ-to-RGB matrix, not per-channel RGB variances
+// (bench/variance-vs-mitsuba3.py compares them as they are); our own RGB variance in the
+// maximum keeps each value's z honest where the file's channel falls short.
 // The scenes' integrator is path (max_depth 2, inside Mitsuba's `moment` wrapper); bdpt
 // renders the same light transport and passes the same test.
 #include "io/image_io.hpp"

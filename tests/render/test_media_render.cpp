@@ -230,3 +230,37 @@ TEST(MediaRender, PluginsBeforeInterface12AreRefusedAScenesMedia) {
                               small_fog("interface_11"));
     EXPECT_NO_THROW(render(vacuum, reg, ro));
 }
+
+// Where no surface has a null lobe, the host answers transmittance with one occlusion ray and
+// the medium's own transmittance instead of its loop of closest hits through null boundaries.
+// The two must give the same numbers: a box in fog, rendered with and without a null-BSDF
+// sphere outside it, which no ray reaches but which makes the host install the general loop.
+TEST(MediaRender, OcclusionTransmittanceIsTheGeneralLoopsWithoutNullLobes) {
+    auto box = [](const std::string& extra) {
+        return R"(<scene version="3.0.0">
+            <medium type="homogeneous" id="fog"><rgb name="sigma_t" value="0.8"/>
+                <rgb name="albedo" value="0.7"/><phase type="hg"><float name="g" value="0.3"/></phase></medium>
+            <sensor type="perspective"><float name="fov" value="60"/>
+                <transform name="to_world"><lookat origin="0, 0, 0.8" target="0, 0, 0" up="0, 1, 0"/></transform>
+                <film type="hdrfilm"><integer name="width" value="12"/><integer name="height" value="12"/>
+                    <rfilter type="box"/></film>
+                <sampler type="independent"><integer name="sample_count" value="16"/></sampler>
+                <ref id="fog"/></sensor>
+            <integrator type="volpath"><integer name="max_depth" value="6"/></integrator>
+            <emitter type="point"><point name="position" x="0.3" y="0.5" z="0"/><rgb name="intensity" value="3"/></emitter>
+            <shape type="cube"><bsdf type="twosided"><bsdf type="diffuse"/></bsdf></shape>
+            <shape type="sphere"><point name="center" x="0.4" y="0.2" z="-0.3"/><float name="radius" value="0.2"/>
+                <bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.3, 0.2"/></bsdf></shape>)" +
+               extra + "</scene>";
+    };
+    RenderResult occlusion = render_xml(box(""));
+    RenderResult loop =
+        render_xml(box(R"(<shape type="sphere"><point name="center" x="5" y="0" z="0"/>
+        <float name="radius" value="0.5"/><bsdf type="null"/></shape>)"));
+    ASSERT_EQ(occlusion.image.data.size(), loop.image.data.size());
+    EXPECT_EQ(occlusion.image.data, loop.image.data);
+    double sum = 0.0;
+    for (float v : occlusion.image.data)
+        sum += v;
+    EXPECT_GT(sum, 0.0); // the fog and the walls are lit: the comparison is not of black images
+}

@@ -78,7 +78,8 @@ EnvMap::EnvMap(Texture image, float scale, const glm::mat3& to_world)
 }
 
 float EnvMap::vertex(int c, int r) const {
-    return vertex_[size_t(r) * cols_ + size_t(((c % cols_) + cols_) % cols_)];
+    int col = c < 0 ? c + cols_ : (c >= cols_ ? c - cols_ : c); // c is in [-1, cols_]
+    return vertex_[size_t(r) * cols_ + size_t(col)];
 }
 
 float EnvMap::patch_mean(int c, int r) const {

@@ -29,7 +29,7 @@ class EnvMap {
     glm::mat3 to_world_, to_local_;
     // The sampling density: bilinear over vertices at the texels (cols_ periodic in u, vrows_
     // from pole to pole), patches picked by a marginal over patch rows and a conditional per row.
-    float vertex(int c, int r) const; // c taken modulo cols_
+    float vertex(int c, int r) const; // c in [-1, cols_], wrapped
     float patch_mean(int c, int r) const;
     float density_uv(int c, int r, float s, float t) const; // at (s, t) in patch (c, r)
     int cols_ = 0, vrows_ = 0;
