@@ -5,8 +5,10 @@
 #include "compare/metrics.hpp"
 #include "io/image_io.hpp"
 #include "load/loader.hpp"
+#include "load/scene_export.hpp"
 #include "plugin_registry/registry.hpp"
 #include "render/renderer.hpp"
+#include "scene_dict.hpp"
 #include "util/error.hpp"
 
 #include <pybind11/numpy.h>
@@ -19,6 +21,7 @@
 #include <chrono>
 #include <filesystem>
 #include <future>
+#include <mutex>
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -48,7 +51,7 @@ std::vector<std::string> plugin_dirs(const std::vector<std::string>& extra) {
 }
 
 struct PyScene {
-    std::string path;
+    std::string path; // the file, or "dict" for a scene built by load_dict
     LoadOptions options;
     std::shared_ptr<const Scene> scene;
 };
@@ -83,28 +86,119 @@ PyScene py_load(const std::string& path, const std::map<std::string, std::string
     return s;
 }
 
+DictContext dict_context(const std::vector<std::string>& search_dirs,
+                         const std::vector<std::string>& plugin_path) {
+    DictContext cx;
+    cx.search_dirs = search_dirs;
+    registry().load_all(plugin_dirs(plugin_path));
+    for (const RegisteredIntegrator& r : registry().integrators())
+        cx.integrators.insert(r.desc->name);
+    return cx;
+}
+
+PyScene py_load_dict(const py::dict& d, bool allow_unused,
+                     const std::vector<std::string>& search_dirs, bool approximate_unsupported,
+                     const std::vector<std::string>& plugin_path) {
+    PyScene s;
+    s.path = "dict";
+    s.options.allow_unused = allow_unused;
+    s.options.search_dirs = search_dirs;
+    s.options.approximate_unsupported = approximate_unsupported;
+    XmlScene tree = scene_tree_from_dict(d, dict_context(search_dirs, plugin_path));
+    s.scene = std::make_shared<Scene>(load_scene_tree(tree, s.path, s.options));
+    return s;
+}
+
+// Written as Mitsuba 3 XML, meshes as PLY beside it; loaded first, so that a scene gilab
+// would refuse is refused here and not written.
+void py_dict_to_xml(const py::dict& d, const std::string& path, bool allow_unused,
+                    const std::vector<std::string>& search_dirs,
+                    const std::vector<std::string>& plugin_path) {
+    XmlScene tree = scene_tree_from_dict(d, dict_context(search_dirs, plugin_path));
+    LoadOptions o;
+    o.allow_unused = allow_unused;
+    o.search_dirs = search_dirs;
+    load_scene_tree(tree, "dict", o);
+    export_scene(tree.root, path);
+}
+
 // Renders on a worker thread while this one, holding the GIL only to look, watches for
 // Python's signals: Ctrl-C (KeyboardInterrupt) cancels the render, which ends within a tile.
 py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrator,
                    std::optional<int> spp, std::optional<double> time, int threads,
-                   std::optional<uint64_t> seed, const std::vector<std::string>& plugin_path) {
-    std::shared_ptr<const Scene> scene = ps.scene;
-    if (integrator || spp || seed) { // the executable's --integrator, --spp, --seed
-        LoadOptions o = ps.options;
-        if (integrator) o.integrator = *integrator;
-        if (spp) o.spp = *spp;
-        if (seed) o.seed = *seed;
-        scene = std::make_shared<Scene>(load_scene(ps.path, o));
+                   std::optional<uint64_t> seed, const std::vector<std::string>& plugin_path,
+                   const py::object& progress, double progress_interval) {
+    const Scene& scene = *ps.scene;
+    // The executable's --integrator, --spp and --seed, applied to the loaded scene
+    std::optional<IntegratorDesc> chosen;
+    if (integrator) {
+        chosen = parse_integrator_spec(*integrator);
+        check_integrator_fits(scene, *chosen);
     }
-    registry().find_or_load(scene->integrator.type, plugin_dirs(plugin_path));
+    if (spp && (*spp < 1 || *spp > (1 << 30))) throw py::value_error("spp must be in [1, 2^30]");
+    registry().find_or_load(chosen ? chosen->type : scene.integrator.type,
+                            plugin_dirs(plugin_path));
     std::atomic<bool> cancel{false};
     RenderOptions ro;
     ro.threads = threads;
     ro.allow_unused = ps.options.allow_unused;
     ro.cancel = &cancel;
     ro.time_budget = time.value_or(0.0);
+    ro.integrator = chosen ? &*chosen : nullptr;
+    ro.spp = spp;
+    ro.seed = seed;
+    // Passes are reported to `progress` from this thread: the worker leaves the newest one
+    // (developed at most every progress_interval seconds) for the watch loop to hand over.
+    struct Pass {
+        uint32_t done = 0, total = 0;
+        std::optional<Image> image;
+        bool fresh = false;
+    };
+    std::mutex pass_mutex;
+    Pass pass;
+    auto last_develop = std::chrono::steady_clock::now() - std::chrono::hours(1);
+    if (!progress.is_none())
+        ro.on_pass = [&](uint32_t done, uint32_t total, const std::function<Image()>& develop) {
+            auto now = std::chrono::steady_clock::now();
+            bool want_image =
+                now - last_develop >= std::chrono::duration<double>(progress_interval);
+            std::optional<Image> img;
+            if (want_image) {
+                img = develop();
+                last_develop = now;
+            }
+            std::lock_guard<std::mutex> lock(pass_mutex);
+            pass.done = done;
+            pass.total = total;
+            if (img) pass.image = std::move(img);
+            pass.fresh = true;
+        };
+    std::optional<py::error_already_set> callback_error;
+    // Hands the newest pass to `progress` (with the GIL held); false when the callback raised.
+    auto report_pass = [&] {
+        Pass p;
+        {
+            std::lock_guard<std::mutex> lock(pass_mutex);
+            if (!pass.fresh) return true;
+            p.done = pass.done;
+            p.total = pass.total;
+            p.image = std::move(pass.image);
+            pass.image.reset();
+            pass.fresh = false;
+        }
+        try { // a true result, or an exception, cancels the render
+            py::object stop =
+                progress(p.done, p.total, p.image ? py::object(to_array(*p.image)) : py::none());
+            if (PyObject_IsTrue(stop.ptr()) == 1) cancel = true;
+        } catch (py::error_already_set& e) {
+            callback_error = std::move(e);
+            cancel = true;
+            return false;
+        }
+        return true;
+    };
     std::future<RenderResult> job =
-        std::async(std::launch::async, [&] { return gilab::render(*scene, registry(), ro); });
+        std::async(std::launch::async, [&] { return gilab::render(scene, registry(), ro); });
     bool interrupted = false;
     {
         py::gil_scoped_release unlocked;
@@ -115,11 +209,15 @@ py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrat
                 cancel = true;
                 break;
             }
+            if (progress.is_none()) continue;
+            if (!report_pass()) break;
         }
         job.wait();
     }
+    if (!interrupted && !callback_error && !progress.is_none()) report_pass(); // the last one
     RenderResult r = job.get(); // rethrows the render's error, after the worker has finished
     if (interrupted) throw py::error_already_set();
+    if (callback_error) throw std::move(*callback_error);
     py::dict stats;
     stats["integrator"] = r.integrator;
     py::dict params;
@@ -130,6 +228,7 @@ py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrat
     stats["rays"] = r.rays;
     stats["spp"] = r.spp_done;
     stats["nonfinite"] = r.nonfinite;
+    stats["cancelled"] = r.cancelled;
     for (const auto& [k, v] : r.stats)
         stats[py::str(k)] = v;
     py::dict out;
@@ -238,12 +337,33 @@ PYBIND11_MODULE(gilab, m) {
           py::arg("allow_unused") = false, py::arg("search_dirs") = std::vector<std::string>{},
           py::arg("approximate_unsupported") = false,
           "Load a Mitsuba scene file (-D defines as a dict of strings).");
+    m.def("load_dict", &py_load_dict, py::arg("scene"), py::arg("allow_unused") = false,
+          py::arg("search_dirs") = std::vector<std::string>{},
+          py::arg("approximate_unsupported") = false,
+          py::arg("plugin_path") = std::vector<std::string>{},
+          "Build a scene from Python values, as Mitsuba 3's load_dict: {'type': 'scene', "
+          "key: object...}, each object a dict with a 'type' (a top-level key is its id), "
+          "parameters as bool, int, float, str, 3-vectors (points), 4x4 matrices (row-major "
+          "to_world), {'type': 'rgb', 'value': [r, g, b]}, {'type': 'spectrum', 'value': ...}, "
+          "{'type': 'ref', 'id': ...} or nested objects. A mesh in memory is {'type': 'mesh', "
+          "'vertex_positions': (n, 3), 'faces': (m, 3), optional 'vertex_normals': (n, 3) and "
+          "'vertex_texcoords': (n, 2) with v down the image, as Mitsuba's}.");
+    m.def("dict_to_xml", &py_dict_to_xml, py::arg("scene"), py::arg("path"),
+          py::arg("allow_unused") = false, py::arg("search_dirs") = std::vector<std::string>{},
+          py::arg("plugin_path") = std::vector<std::string>{},
+          "Write a load_dict scene as Mitsuba 3 XML, its meshes as binary PLY files in "
+          "PATHSTEM-meshes/ beside it. The scene is loaded first (a scene gilab refuses is not "
+          "written); files appear whole or not at all.");
     m.def("render", &py_render, py::arg("scene"), py::arg("integrator") = py::none(),
           py::arg("spp") = py::none(), py::arg("time") = py::none(), py::arg("threads") = 0,
           py::arg("seed") = py::none(), py::arg("plugin_path") = std::vector<std::string>{},
+          py::arg("progress") = py::none(), py::arg("progress_interval") = 1.0,
           "Render a scene. integrator: 'type[:k=v,...]' (the scene's own by default); time: a "
-          "budget in seconds instead of spp. Returns a dict: image and variance (float32 "
-          "arrays of shape (height, width, 3)) and stats. Ctrl-C cancels it.");
+          "budget in seconds instead of spp. progress(done, total, image): called on this thread "
+          "after passes (total 0 under a time budget; image, the render so far, at most every "
+          "progress_interval seconds, else None); it cancels the render by returning True. "
+          "Returns a dict: image and variance (float32 arrays of shape (height, width, 3)) and "
+          "stats (stats['cancelled'] tells a cancelled render). Ctrl-C cancels it.");
     m.def("metrics", &py_metrics, py::arg("image"), py::arg("reference"),
           py::arg("reference_variance") = py::none(),
           "gilab compare's metrics: rel_mse (eps 1e-2), rmse, bias, ssim, z_fail (with the "

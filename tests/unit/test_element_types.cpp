@@ -152,6 +152,17 @@ std::string example(const ElementType& t) {
     return "<sensor type=\"perspective\">" + film + element + "</sensor>"; // sampler
 }
 
+// A scene whose <shape type="mesh"> is handed a triangle in memory, as load_dict hands it.
+void load_with_memory_mesh(const std::string& xml) {
+    XmlScene tree = load_xml_scene_string(xml, virtual_path(), {});
+    auto tri = std::make_shared<Mesh>();
+    tri->p = {Vec3(0.f), Vec3(1.f, 0.f, 0.f), Vec3(0.f, 1.f, 0.f)};
+    tri->tris = {glm::uvec3(0, 1, 2)};
+    for (XmlNode& n : tree.root.children)
+        if (n.tag == "shape") n.mesh = tri;
+    load_scene_tree(tree, virtual_path(), {});
+}
+
 std::set<std::string> listed(const ElementType& t, bool with_legacy) {
     std::set<std::string> names;
     for (const ElementParam& p : t.params)
@@ -185,7 +196,10 @@ TEST(ElementTypes, EveryTypeLoadsAndTheLoaderReadsTheParametersListed) {
                 continue;
             }
             try {
-                load_str(xml);
+                if (t.name == std::string("mesh"))
+                    load_with_memory_mesh(xml);
+                else
+                    load_str(xml);
             } catch (const Error& e) {
                 ADD_FAILURE() << version << " example fails to load: " << e.what() << "\n" << xml;
                 continue;

@@ -1,6 +1,7 @@
 #include "compare/report.hpp"
 
 #include "util/error.hpp"
+#include "util/markup.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -37,28 +38,7 @@ void write_text_atomic(const fs::path& path, const std::string& text) {
     fs::rename(tmp, path);
 }
 
-std::string html_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        switch (c) {
-        case '&':
-            o += "&amp;";
-            break;
-        case '<':
-            o += "&lt;";
-            break;
-        case '>':
-            o += "&gt;";
-            break;
-        case '"':
-            o += "&quot;";
-            break;
-        default:
-            o += c;
-        }
-    }
-    return o;
-}
+std::string html_escape(const std::string& s) { return markup_escaped(s); }
 
 std::string csv_field(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;

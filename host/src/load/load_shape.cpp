@@ -162,6 +162,51 @@ void mesh_from_file(ShapeBuild& b, MeshFile format) {
             uv.y = 1.f - uv.y;
 }
 
+// A mesh handed over in memory (gilab.load_dict): positions, triangles, and optional normals
+// and uv in Mitsuba's convention (v runs down the image, as a PLY file's). Checked as a file's
+// mesh is checked, since it comes from a program rather than a reader.
+void mesh_from_memory(ShapeBuild& b) {
+    const Properties& p = b.p;
+    if (!b.node.mesh)
+        throw SceneError(b.node.loc, "<shape type=\"mesh\"> holds geometry handed over in memory "
+                                     "(gilab.load_dict); a scene file names a ply, obj or "
+                                     "serialized file instead");
+    Mesh m = *b.node.mesh;
+    const size_t n = m.p.size();
+    if (n == 0 || m.tris.empty())
+        throw SceneError(b.node.loc, "the mesh has no vertices or no triangles");
+    if (!m.n.empty() && m.n.size() != n)
+        throw SceneError(b.node.loc, "the mesh has " + std::to_string(m.n.size()) +
+                                         " vertex normals for " + std::to_string(n) + " vertices");
+    if (!m.uv.empty() && m.uv.size() != n)
+        throw SceneError(b.node.loc, "the mesh has " + std::to_string(m.uv.size()) +
+                                         " texture coordinates for " + std::to_string(n) +
+                                         " vertices");
+    for (size_t t = 0; t < m.tris.size(); ++t)
+        for (int c = 0; c < 3; ++c)
+            if (m.tris[t][c] >= n)
+                throw SceneError(b.node.loc, "triangle " + std::to_string(t) + " names vertex " +
+                                                 std::to_string(m.tris[t][c]) + " of " +
+                                                 std::to_string(n));
+    auto finite = [](const auto& v) {
+        for (int i = 0; i < v.length(); ++i)
+            if (!std::isfinite(v[i])) return false;
+        return true;
+    };
+    for (size_t i = 0; i < n; ++i)
+        if (!finite(m.p[i]) || (!m.n.empty() && !finite(m.n[i])) ||
+            (!m.uv.empty() && !finite(m.uv[i])))
+            throw SceneError(b.node.loc, "vertex " + std::to_string(i) + " is not finite");
+    b.s.name = p.id().empty() ? "mesh" : p.id();
+    if (p.get_bool("face_normals", false))
+        m.n.clear();
+    else if (m.n.empty())
+        b.smooth_angle = 180.f; // none given: Mitsuba's smooth normals
+    for (Vec2& uv : m.uv)
+        uv.y = 1.f - uv.y; // gilab's v runs up
+    b.s.mesh = std::move(m);
+}
+
 void curves(ShapeBuild& b, Curves::Basis basis) {
     const Properties& p = b.p;
     if (!p.has("filename"))
@@ -206,6 +251,18 @@ const std::vector<R> kShapes = {
     {{"shape", "serialized", "Mitsuba's serialized mesh", true, false,
       joined(kMesh, {{"shape_index", "integer", "0", "which mesh of the file"}})},
      {[](ShapeBuild& b) { mesh_from_file(b, MeshFile::Serialized); }}},
+    {{"shape",
+      "mesh",
+      "a mesh handed over in memory (gilab.load_dict); exported as ply",
+      true,
+      false,
+      {kToWorldParam,
+       {"face_normals", "boolean", "false", "flat shading: drop the given vertex normals"},
+       kFlipNormalsParam,
+       kSilhouette,
+       kInterior,
+       kExterior}},
+     {mesh_from_memory}},
     {{"shape", "rectangle", "the square [-1, 1]^2 at z = 0, facing +z", true, false, kBuiltin},
      {[](ShapeBuild& b) { b.s.mesh = make_rectangle(); }}},
     {{"shape", "cube", "the cube [-1, 1]^3", true, false, kBuiltin},

@@ -120,21 +120,21 @@ void Loader::run() {
                                "or exterior, and no sensor or emitter holds it");
     if (opts_.spp) scene_.sampler.sample_count = *opts_.spp;
     if (opts_.seed) scene_.sampler.seed = *opts_.seed;
-    refuse_ism_without_points();
+    check_integrator_fits(scene_, scene_.integrator);
     scene_.finalize();
 }
 
 // Imperfect shadow maps splat points drawn on every surface in proportion to area; an SDF grid
 // has no area to draw from (none in Mitsuba 3 either), so its shadows would silently be missing.
-void Loader::refuse_ism_without_points() const {
+void check_integrator_fits(const Scene& scene, const IntegratorDesc& integrator) {
     bool sdf = false;
-    for (const std::vector<Shape>* list : {&scene_.shapes, &scene_.prototypes})
+    for (const std::vector<Shape>* list : {&scene.shapes, &scene.prototypes})
         for (const Shape& s : *list)
             sdf = sdf || s.kind == Shape::Kind::SdfGrid;
     if (!sdf) return;
-    for (const auto& [name, prop] : scene_.integrator.params)
+    for (const auto& [name, prop] : integrator.params)
         if (name == "visibility" && prop.kind == ParamValue::Kind::String && prop.s == "ism")
-            throw SceneError(prop.loc.file.empty() ? scene_.integrator.loc : prop.loc,
+            throw SceneError(prop.loc.file.empty() ? integrator.loc : prop.loc,
                              "visibility=ism draws its points on the scene's surfaces, and an "
                              "sdfgrid offers none (it has no area): use visibility=ray or "
                              "shadowmap with SDF grids");
@@ -415,6 +415,13 @@ Scene load_scene_string(const std::string& text, const std::string& virtual_path
     Scene scene;
     scene.path = virtual_path;
     Loader(xml, opts, scene).run();
+    return scene;
+}
+
+Scene load_scene_tree(const XmlScene& tree, const std::string& name, const LoadOptions& opts) {
+    Scene scene;
+    scene.path = name;
+    Loader(tree, opts, scene).run();
     return scene;
 }
 

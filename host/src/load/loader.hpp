@@ -26,6 +26,13 @@ struct LoadOptions {
 Scene load_scene(const std::string& path, const LoadOptions& options);
 Scene load_scene_string(const std::string& xml, const std::string& virtual_path,
                         const LoadOptions& options);
+// A scene from a node tree built in memory (the Python module's load_dict): phase 3 alone.
+// `options.defines` do not apply: nothing is substituted in a tree.
+Scene load_scene_tree(const XmlScene& tree, const std::string& name, const LoadOptions& options);
+
+// What no integrator may do to a scene, checked where an integrator is chosen: by the scene,
+// by --integrator, or by a render's override (a located SceneError).
+void check_integrator_fits(const Scene& scene, const IntegratorDesc& integrator);
 
 // -D name=value options as a map (the later of two equal names wins); throws Error naming a
 // malformed one.

@@ -133,7 +133,6 @@ class Loader {
         return p.legacy() ? Texture::AsNumber::ChannelMean : Texture::AsNumber::Luminance;
     }
     std::unique_ptr<BsdfNode> build_principled(const Properties& p, bool thin);
-    void refuse_ism_without_points() const;
     std::shared_ptr<SdfGrid> sdf_grid(const XmlNode& node, const Properties& p,
                                       const glm::mat4& to_world);
     HairParams hair_params(const Properties& p);

@@ -5,11 +5,14 @@
 #include "util/error.hpp"
 
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace gilab {
+
+struct Mesh;
 
 struct XmlNode {
     std::string tag;
@@ -18,6 +21,9 @@ struct XmlNode {
     SourceLoc loc;
     mutable std::vector<bool> attr_used; // whitelisting: every attribute must be read
     bool legacy = false; // written in a 0.x file (upgraded on load): 0.6's own defaults apply
+    // The geometry of a <shape type="mesh">, which only a scene built in memory has (the
+    // Python module's load_dict); a file names its meshes' files instead.
+    std::shared_ptr<const Mesh> mesh;
 
     const std::string* find_attr(const std::string& name) const;
     // Attribute that must be present; marks it used.

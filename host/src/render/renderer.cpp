@@ -76,29 +76,29 @@ class Progress {
     Clock::time_point start_ = Clock::now(), last_ = Clock::now() - std::chrono::seconds(1);
 };
 
-const RegisteredIntegrator& find_integrator(const Scene& scene, const PluginRegistry& plugins) {
-    const RegisteredIntegrator* reg = plugins.find(scene.integrator.type);
+const RegisteredIntegrator& find_integrator(const Scene& scene, const IntegratorDesc& integrator,
+                                            const PluginRegistry& plugins) {
+    const RegisteredIntegrator* reg = plugins.find(integrator.type);
     if (!reg) {
         std::string names;
         for (const RegisteredIntegrator& r : plugins.integrators())
             names += std::string(names.empty() ? "" : ", ") + r.desc->name;
-        throw SceneError(scene.integrator.loc,
-                         "integrator \"" + scene.integrator.type +
-                             "\" is not provided by any plugin (found: " +
-                             (names.empty() ? "none; check --plugin-path" : names) +
-                             "); --integrator TYPE overrides the scene's choice");
+        throw SceneError(integrator.loc, "integrator \"" + integrator.type +
+                                             "\" is not provided by any plugin (found: " +
+                                             (names.empty() ? "none; check --plugin-path" : names) +
+                                             "); --integrator TYPE overrides the scene's choice");
     }
     // Before interface 8, plugins took every sensor for a pinhole.
     if (reg->api_version < 8 && scene.camera.kind != Camera::Kind::Perspective)
-        throw SceneError(scene.integrator.loc,
-                         "integrator \"" + scene.integrator.type + "\" (from '" + reg->library +
+        throw SceneError(integrator.loc,
+                         "integrator \"" + integrator.type + "\" (from '" + reg->library +
                              "') was built for host interface " + std::to_string(reg->api_version) +
                              ", which knows pinhole sensors only; rebuild it to render a "
                              "thinlens or orthographic sensor");
     // Before interface 12, plugins could not see media: they would render them as vacuum.
     if (reg->api_version < 12 && !scene.media.empty())
-        throw SceneError(scene.integrator.loc,
-                         "integrator \"" + scene.integrator.type + "\" (from '" + reg->library +
+        throw SceneError(integrator.loc,
+                         "integrator \"" + integrator.type + "\" (from '" + reg->library +
                              "') was built for host interface " + std::to_string(reg->api_version) +
                              ", which knows no participating media; rebuild it to render a "
                              "scene with a <medium>");
@@ -133,8 +133,9 @@ void RenderSession::destroy_instance() {
 }
 
 RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* change) {
-    const RegisteredIntegrator& reg = find_integrator(scene, plugins_);
-    ParamBlock params(*reg.desc, scene.integrator, opts_.allow_unused);
+    const IntegratorDesc& integrator = opts_.integrator ? *opts_.integrator : scene.integrator;
+    const RegisteredIntegrator& reg = find_integrator(scene, integrator, plugins_);
+    ParamBlock params(*reg.desc, integrator, opts_.allow_unused);
 
     double need = Film::bytes_needed(scene.film);
     if (need > 0.8 * available_memory_bytes())
@@ -158,8 +159,11 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
     ctx_ = nullptr;
     accel_ = std::make_unique<Accel>(scene);
     film_ = std::make_unique<Film>(scene.film);
-    sampler_ = std::make_unique<Sampler>(scene.sampler);
-    uint32_t spp = uint32_t(scene.sampler.sample_count);
+    SamplerDesc sampling = scene.sampler;
+    if (opts_.spp) sampling.sample_count = *opts_.spp;
+    if (opts_.seed) sampling.seed = *opts_.seed;
+    sampler_ = std::make_unique<Sampler>(sampling);
+    uint32_t spp = uint32_t(sampling.sample_count);
     static_assert(sizeof(RenderContext) <= sizeof(ctx_storage_));
     ctx_ = new (ctx_storage_) RenderContext(scene, *accel_, *film_, *sampler_, spp, opts_.cancel);
     RenderContext& ctx = *ctx_;
@@ -180,8 +184,8 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
         if (!self_) { // located at the scene's <integrator> when the scene chose it
             std::string m =
                 "integrator '" + std::string(d.name) + "' could not be created: " + err.message;
-            if (scene.integrator.loc.file.empty()) throw Error(m);
-            throw SceneError(scene.integrator.loc, m);
+            if (integrator.loc.file.empty()) throw Error(m);
+            throw SceneError(integrator.loc, m);
         }
         ++g_live_instances;
         if (d.preprocess && d.preprocess(self_, &err.sink) != GL_OK)
@@ -260,6 +264,8 @@ RenderResult RenderSession::render_frame(const Scene& scene, const SceneChange* 
         progress.pass_done();
         done += count;
         ++res.passes;
+        if (opts.on_pass && !cluster)
+            opts.on_pass(done, timed ? 0 : spp, [&] { return film.develop(done); });
         if (may_lengthen) {
             may_lengthen = false;
             bool splats = film.splats_used();

@@ -7,6 +7,7 @@
 #include "render/film.hpp"
 
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -31,6 +32,15 @@ struct RenderOptions {
     // that does not splat renders in fewer, longer passes (the splats' batch variance needs
     // 64), and a distributed render with splats skips the reduction at rank 0 after every pass.
     bool variance = true;
+    // What a caller renders differently from the scene, without loading it again (the Python
+    // module): the integrator (checked by the caller with check_integrator_fits), spp, seed.
+    const IntegratorDesc* integrator = nullptr;
+    std::optional<int> spp;
+    std::optional<uint64_t> seed;
+    // Called on the rendering thread after each pass of a render in one process: the spp done,
+    // the spp asked for (0 under a time budget) and a function that develops the image so far.
+    std::function<void(uint32_t done, uint32_t total, const std::function<Image()>& develop)>
+        on_pass;
 };
 
 struct RenderResult {

@@ -1,0 +1,25 @@
+// Scenes built from Python values, in the form of Mitsuba 3's load_dict: a dict of objects,
+// each a dict with a "type", turned into the node tree a scene file gives, so that the loader,
+// its checks and its error messages are the file's. Meshes come as arrays ({"type": "mesh"}).
+#pragma once
+
+#include "load/xml.hpp"
+
+#include <pybind11/pybind11.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+namespace gilab {
+
+struct DictContext {
+    std::vector<std::string> search_dirs; // for relative file names, after the working folder
+    std::set<std::string> integrators;    // the types the plugins found provide
+};
+
+// The tree of `scene` ({"type": "scene", ...}). Errors are SceneErrors located as
+// dict['key']['key'].
+XmlScene scene_tree_from_dict(const pybind11::dict& scene, const DictContext& context);
+
+} // namespace gilab
