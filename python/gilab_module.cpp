@@ -127,7 +127,7 @@ void py_dict_to_xml(const py::dict& d, const std::string& path, bool allow_unuse
 py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrator,
                    std::optional<int> spp, std::optional<double> time, int threads,
                    std::optional<uint64_t> seed, const std::vector<std::string>& plugin_path,
-                   const py::object& progress, double progress_interval) {
+                   const py::object& progress, double progress_interval, bool variance) {
     const Scene& scene = *ps.scene;
     // The executable's --integrator, --spp and --seed, applied to the loaded scene
     std::optional<IntegratorDesc> chosen;
@@ -147,6 +147,7 @@ py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrat
     ro.integrator = chosen ? &*chosen : nullptr;
     ro.spp = spp;
     ro.seed = seed;
+    ro.variance = variance;
     // Passes are reported to `progress` from this thread: the worker leaves the newest one
     // (developed at most every progress_interval seconds) for the watch loop to hand over.
     struct Pass {
@@ -233,7 +234,8 @@ py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrat
         stats[py::str(k)] = v;
     py::dict out;
     out["image"] = to_array(r.image);
-    out["variance"] = to_array(r.variance);
+    out["variance"] =
+        r.variance.data.empty() ? py::object(py::none()) : py::object(to_array(r.variance));
     out["stats"] = stats;
     return out;
 }
@@ -358,10 +360,13 @@ PYBIND11_MODULE(gilab, m) {
           py::arg("spp") = py::none(), py::arg("time") = py::none(), py::arg("threads") = 0,
           py::arg("seed") = py::none(), py::arg("plugin_path") = std::vector<std::string>{},
           py::arg("progress") = py::none(), py::arg("progress_interval") = 1.0,
+          py::arg("variance") = true,
           "Render a scene. integrator: 'type[:k=v,...]' (the scene's own by default); time: a "
           "budget in seconds instead of spp. progress(done, total, image): called on this thread "
           "after passes (total 0 under a time budget; image, the render so far, at most every "
           "progress_interval seconds, else None); it cancels the render by returning True. "
+          "variance=False leaves result['variance'] empty and renders in the passes `gilab "
+          "render` takes without --variance, so that the image is that command's to the bit. "
           "Returns a dict: image and variance (float32 arrays of shape (height, width, 3)) and "
           "stats (stats['cancelled'] tells a cancelled render). Ctrl-C cancels it.");
     m.def("metrics", &py_metrics, py::arg("image"), py::arg("reference"),

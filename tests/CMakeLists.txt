@@ -137,6 +137,26 @@ if(TARGET gilab_python)
   endif()
 endif()
 
+# The Blender add-on inside Debian's Blender, headless (tests/blender); skipped where Blender
+# is not installed (README command 2's set-up installs it).
+if(TARGET gilab_python)
+  find_program(GILAB_BLENDER blender)
+  if(GILAB_BLENDER)
+    add_test(NAME blender_addon
+             COMMAND ${GILAB_BLENDER} -b --factory-startup --python-exit-code 1
+                     --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.py)
+    set_tests_properties(blender_addon PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender-scripts;GILAB_PYTHONPATH=${CMAKE_BINARY_DIR}/python;GILAB_BINARY=$<TARGET_FILE:gilab>;GILAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  else()
+    add_test(NAME blender_addon COMMAND sh -c "echo 'blender is not installed: skipped'; exit 77")
+  endif()
+  set_tests_properties(blender_addon PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME blender_addon_zip
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/blender/check-zip.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(blender_addon_zip PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+
 # gilab against Mitsuba 0.6, side by side on 0.6 scenes of this project's (tests/mitsuba06),
 # where Mitsuba 0.6 has been built by hand at $MITSUBA_DIST; skipped otherwise.
 if(TARGET gilab_python)

@@ -4,7 +4,8 @@
 #   sh tools/setup-debian.sh --test   also what the test suite uses: headless Chromium for the
 #                                     compare report, clang with libFuzzer and the sanitizers,
 #                                     libabigail for the plugin ABI check, pybind11, NumPy and
-#                                     pytest for the Python module (matplotlib for its example)
+#                                     pytest for the Python module (matplotlib for its example),
+#                                     Blender for the add-on's headless tests
 set -eu
 PACKAGES="g++ make cmake binutils pkg-config
   libembree-dev libopenimageio-dev libopencolorio-dev libtinyxml2-dev libglm-dev libtbb-dev
@@ -12,7 +13,7 @@ PACKAGES="g++ make cmake binutils pkg-config
   libopenmpi-dev openmpi-bin"
 if [ "${1:-}" = "--test" ]; then
   PACKAGES="$PACKAGES chromium clang libclang-rt-14-dev abigail-tools
-    pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
+    pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib blender"
 fi
 missing=""
 for p in $PACKAGES; do

@@ -51,7 +51,8 @@ def scene(spp=16):
         "sensor": {
             "type": "perspective", "fov": 50.0,
             "to_world": look_at([0, 1.6, 2.8], [0, 0.2, -0.3], [0, 1, 0]),
-            "film": {"type": "hdrfilm", "width": 40, "height": 30, "rfilter": {"type": "box"}},
+            "film": {"type": "hdrfilm", "width": 40, "height": 30, "rfilter": {"type": "box"},
+                     "component_format": "float32"},
             "sampler": {"type": "independent", "sample_count": spp},
         },
         "checker": {"type": "diffuse",
@@ -78,18 +79,18 @@ def test_load_dict_reads_every_kind_of_value():
 
 def test_the_exported_xml_renders_the_same_image_bit_for_bit(tmp_path):
     d = scene()
-    r = gilab.render(gilab.load_dict(d), spp=32, seed=7)
+    r = gilab.render(gilab.load_dict(d), spp=32, seed=7, variance=False)
+    assert r["variance"] is None
     out = tmp_path / "exported.xml"
     gilab.dict_to_xml(d, str(out))
     assert sorted(os.listdir(tmp_path / "exported-meshes")) == ["floor.ply", "lamp.ply", "strip.ply"]
-    r2 = gilab.render(gilab.load(str(out)), spp=32, seed=7)
+    r2 = gilab.render(gilab.load(str(out)), spp=32, seed=7, variance=False)
     assert r["image"].max() > 0 and np.array_equal(r["image"], r2["image"])
-    # and through the executable, as a user renders the exported file
+    # and through the executable, as a user renders the exported file (float32 film)
     exr = tmp_path / "exe.exr"
     subprocess.run([GILAB, "render", str(out), "--spp", "32", "--seed", "7", "--no-png", "-q",
                     "-o", str(exr)], check=True)
-    assert np.array_equal(r["image"].astype(np.float16).astype(np.float32),
-                          gilab.read_image(str(exr)))
+    assert np.array_equal(r["image"], gilab.read_image(str(exr)))
 
 
 def test_uv_and_normals_reach_the_image():

@@ -1,0 +1,94 @@
+"""The render engine GILAB: the evaluated scene, translated in memory (translate.py), rendered by
+gilab's Python module on Blender's render thread, the image shown as passes finish, Esc
+cancelling within a tile, and what did not convert in the render's report."""
+import numpy as np
+
+import bpy
+
+from . import locate, properties, translate
+
+missing_reason = ""  # why gilab cannot render, shown in the Render properties
+
+
+def gilab_or_none():
+    global missing_reason
+    try:
+        g = locate.gilab_module()
+        missing_reason = ""
+        return g
+    except ImportError as e:
+        missing_reason = str(e)
+        return None
+
+
+def stop_requested(render_engine):
+    """Esc in Blender's render window (a function of its own, so that headless tests can press it)."""
+    return render_engine.test_break()
+
+
+def render_size(scene):
+    r = scene.render
+    return (max(1, r.resolution_x * r.resolution_percentage // 100),
+            max(1, r.resolution_y * r.resolution_percentage // 100))
+
+
+def build_scene(depsgraph, report):
+    """The gilab scene dict of the depsgraph, with the Render properties' integrator."""
+    s = depsgraph.scene.gilab
+    return translate.scene_dict(depsgraph, properties.integrator_dict(s), s.spp, s.seed, report)
+
+
+class GilabRenderEngine(bpy.types.RenderEngine):
+    bl_idname = "GILAB"
+    bl_label = "gilab"
+    bl_use_preview = False
+    bl_use_postprocess = True
+
+    def show(self, image, w, h):
+        """Writes a (h, w, 3) image into Blender's render result (rows bottom-up, RGBA)."""
+        rgba = np.ones((h, w, 4), np.float32)
+        rgba[:, :, :3] = np.nan_to_num(image[::-1], nan=0.0, posinf=0.0, neginf=0.0)
+        result = self.begin_result(0, 0, w, h)
+        result.layers[0].passes["Combined"].rect = rgba.reshape(-1, 4)
+        self.end_result(result)
+
+    def render(self, depsgraph):
+        gilab = gilab_or_none()
+        if gilab is None:
+            self.report({"ERROR"}, missing_reason)
+            return
+        try:
+            self.render_with(gilab, depsgraph)
+        except Exception as e:  # a scene error, or a bug of the add-on: said, never a crash
+            known = isinstance(e, (gilab.Error, ValueError))
+            self.report({"ERROR"}, "gilab: %s" % (e if known else "%s: %s" % (type(e).__name__, e)))
+
+    def render_with(self, gilab, depsgraph):
+        scene = depsgraph.scene
+        settings = scene.gilab
+        w, h = render_size(scene)
+        notes = []
+        d = build_scene(depsgraph, notes.append)
+        for n in notes:
+            self.report({"WARNING"}, "gilab: " + n)
+        loaded = gilab.load_dict(d)
+
+        def progress(done, total, image):
+            if total:
+                self.update_progress(done / total)
+            self.update_stats("", "gilab %s: %d%s spp" % (settings.integrator, done,
+                                                       "/%d" % total if total else ""))
+            if image is not None:
+                self.show(image, w, h)
+            return stop_requested(self)
+
+        budget = settings.time_budget
+        r = gilab.render(loaded, spp=settings.spp, seed=settings.seed, variance=False,
+                         time=budget if budget > 0 else None, threads=settings.threads,
+                         progress=progress, progress_interval=settings.update_interval)
+        self.show(r["image"], w, h)
+        st = r["stats"]
+        self.report({"INFO"}, "gilab %s: %d spp in %.2f s, %.1f Mrays/s%s" % (
+            st["integrator"], st["spp"], st["seconds"],
+            st["rays"] / max(st["seconds"], 1e-9) * 1e-6,
+            ", cancelled" if st["cancelled"] else ""))

@@ -1,0 +1,332 @@
+"""The gilab add-on inside Blender (headless): the engine renders what `gilab render` renders
+of the exported XML, to the bit; the Render properties come from the plugins' schemas; a
+cancelled render leaves nothing behind; the command line renders; lights, world and camera
+convert to Cycles' units and framing, measured against Cycles itself."""
+import math
+import os
+import subprocess
+
+import bpy
+import numpy as np
+import pytest
+
+import scene_kit as kit
+from gilab_blender import engine, materials, properties
+
+GILAB = os.environ.get("GILAB_BINARY", "gilab")
+gilab = engine.gilab_or_none()
+
+
+def read(path):
+    return gilab.read_image(str(path))
+
+
+def cli_render(xml, out, spp, seed, integrator=None):
+    cmd = [GILAB, "render", str(xml), "--spp", str(spp), "--seed", str(seed), "--no-png", "-q",
+           "-o", str(out)]
+    if integrator:
+        cmd += ["--integrator", integrator]
+    subprocess.run(cmd, check=True)
+    return read(out)
+
+
+def test_the_module_is_found_and_the_engine_registered():
+    assert gilab is not None, engine.missing_reason
+    assert "GILAB" in {e.bl_idname for e in bpy.types.RenderEngine.__subclasses__()}
+
+
+def test_render_properties_are_the_plugins_schemas():
+    s = bpy.context.scene.gilab
+    plugins = gilab.plugins()
+    items = {i.identifier for i in s.bl_rna.properties["integrator"].enum_items}
+    assert items == {p["name"] for p in plugins}
+    for p in plugins:
+        group = getattr(s, "params_" + p["name"])
+        for q in p["parameters"]:
+            rna = group.bl_rna.properties[q["name"]]
+            assert rna.description == q["doc"]
+            if q["type"] == "int" and q["max"] < 2**31 - 1:
+                assert rna.hard_max == int(q["max"])
+            if q["type"] == "float" and q["min"] > -3e38:
+                assert rna.hard_min == pytest.approx(q["min"])
+    # only what the user changed reaches the integrator
+    s.integrator = "path"
+    assert properties.integrator_dict(s) == {"type": "path"}
+    s.params_path.max_depth = 5
+    assert properties.integrator_dict(s) == {"type": "path", "max_depth": 5}
+
+
+@pytest.mark.parametrize("integrator, params", [("path", {}), ("bdpt", {"max_depth": 6})])
+def test_engine_render_equals_gilab_render_of_the_exported_xml(tmp_path, integrator, params):
+    kit.cornell_box()
+    kit.settings(integrator, spp=16, seed=5, **params)
+    image = read(kit.render_to(tmp_path / "blender.exr"))
+    xml = tmp_path / "box.xml"
+    assert bpy.ops.export_scene.gilab_mitsuba(filepath=str(xml)) == {"FINISHED"}
+    exe = cli_render(xml, tmp_path / "exe.exr", 16, 5)
+    assert image.shape == (36, 48, 3) and image.mean() > 0.01
+    if integrator == "path":
+        assert np.array_equal(image, exe)
+    else:  # light paths splat into pixels in the order threads finish: the last bits vary
+        assert np.allclose(image, exe, rtol=1e-5, atol=1e-7)
+
+
+def test_cancel_mid_render_then_render_again(tmp_path):
+    kit.cornell_box()
+    kit.settings("path", spp=4096, seed=1)
+    calls = []
+
+    def cancel_soon(render_engine):
+        calls.append(1)
+        return len(calls) > 1
+
+    pressed, engine.stop_requested = engine.stop_requested, cancel_soon
+    try:
+        bpy.ops.render.render()
+    finally:
+        engine.stop_requested = pressed
+    assert len(calls) >= 2 and gilab._live_instances() == {"sessions": 0, "instances": 0}
+    kit.settings("path", spp=8, seed=1)
+    image = read(kit.render_to(tmp_path / "again.exr"))
+    xml = tmp_path / "again.xml"
+    bpy.ops.export_scene.gilab_mitsuba(filepath=str(xml))
+    assert np.array_equal(image, cli_render(xml, tmp_path / "exe.exr", 8, 1))
+
+
+def test_command_line_render_of_a_blend_file(tmp_path):
+    kit.cornell_box()
+    kit.settings("path", spp=8, seed=2)
+    blend = tmp_path / "box.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    xml = tmp_path / "box.xml"
+    bpy.ops.export_scene.gilab_mitsuba(filepath=str(xml))
+    env = dict(os.environ)
+    subprocess.run([bpy.app.binary_path, "-b", str(blend), "--addons", "gilab_blender",
+                    "-o", str(tmp_path / "frame_#"), "-F", "OPEN_EXR", "-f", "1"],
+                   check=True, env=env, stdout=subprocess.DEVNULL)
+    frame = tmp_path / "frame_1.exr"
+    assert frame.exists()
+    assert np.array_equal(read(frame), cli_render(xml, tmp_path / "exe.exr", 8, 2))
+
+
+def test_unconvertible_material_is_reported_once(tmp_path):
+    kit.cornell_box()
+    m, _ = kit.material("toon", "ShaderNodeBsdfToon")
+    bpy.data.objects["floor"].data.materials[0] = m
+    notes = []
+    d = engine.build_scene(bpy.context.evaluated_depsgraph_get(), notes.append)
+    said = [n for n in notes if "toon" in n]
+    assert said == ["material 'toon': the Toon BSDF shader is not converted: rendered as grey diffuse"]
+    assert d["mat:toon"] == {"type": "twosided", "bsdf": materials.GREY}
+
+
+# Blender 3.4's Principled BSDF defaults, as gilab's principled parameters
+DEFAULTS = {"base_color": [0.8, 0.8, 0.8], "metallic": 0.0, "roughness": 0.5, "anisotropic": 0.0,
+            "spec_tint": 0.0, "sheen": 0.0, "sheen_tint": 0.5, "clearcoat": 0.0, "spec_trans": 0.0,
+            "specular": 0.5}
+PRESETS = {  # the material-conversion table of docs/blender.md, row by row
+    "plastic": ({"Base Color": (0.8, 0.1, 0.1, 1), "Roughness": 0.4, "Specular": 0.3},
+                {"base_color": [0.8, 0.1, 0.1], "roughness": 0.4, "specular": 0.3}),
+    "metal": ({"Base Color": (0.9, 0.6, 0.2, 1), "Metallic": 1.0, "Roughness": 0.2,
+               "Anisotropic": 0.5},
+              {"base_color": [0.9, 0.6, 0.2], "metallic": 1.0, "roughness": 0.2, "anisotropic": 0.5}),
+    "glass": ({"Transmission": 1.0, "IOR": 1.45, "Roughness": 0.0},
+              {"spec_trans": 1.0, "eta": 1.45, "roughness": 0.0, "specular": None}),
+    "sheen": ({"Sheen": 0.7, "Sheen Tint": 0.3, "Specular Tint": 0.4},
+              {"sheen": 0.7, "sheen_tint": 0.3, "spec_tint": 0.4}),
+    "clearcoat": ({"Clearcoat": 0.8, "Clearcoat Roughness": 0.1},
+                  {"clearcoat": 0.8, "clearcoat_gloss": 0.9}),
+}
+
+
+def plain(v):
+    return v["value"] if isinstance(v, dict) else v
+
+
+@pytest.mark.parametrize("preset", sorted(PRESETS))
+def test_principled_presets_convert_to_gilabs_principled(tmp_path, preset):
+    inputs, changes = PRESETS[preset]
+    expected = {k: v for k, v in dict(DEFAULTS, **changes).items() if v is not None}
+    m, _ = kit.material(preset, "ShaderNodeBsdfPrincipled", **inputs)
+    bsdf, radiance = materials.material_bsdf(m, materials.Conversion(lambda mat, msg: None))
+    transmissive = preset == "glass"
+    assert bsdf["type"] == ("principled" if transmissive else "twosided") and radiance is None
+    inner = bsdf if transmissive else bsdf["bsdf"]
+    got = {k: plain(v) for k, v in inner.items() if k != "type"}
+    assert got.keys() == expected.keys()
+    for k, v in expected.items():
+        assert np.allclose(got[k], v, atol=1e-6), (k, got[k], v)
+    # and gilab renders it (the parameters are all ones it takes)
+    kit.cornell_box()
+    bpy.data.objects["Cube"].data.materials[0] = m
+    kit.settings("path", spp=2, seed=1, width=16, height=12)
+    d = engine.build_scene(bpy.context.evaluated_depsgraph_get(), lambda n: None)
+    assert gilab.render(gilab.load_dict(d))["image"].mean() > 0
+
+
+# --- against Cycles: units of lights and the world, the environment's orientation, framing ---
+
+def cycles(path, spp=256, bounces=0):
+    sc = bpy.context.scene
+    sc.render.engine = "CYCLES"
+    sc.cycles.samples = spp
+    sc.cycles.use_denoising = False
+    sc.cycles.max_bounces = bounces
+    sc.cycles.device = "CPU"
+    sc.view_settings.view_transform = "Standard"
+    return read(kit.render_to(path))
+
+
+def lit_plane(setup):
+    m, _ = kit.material("grey", **{"Color": (0.5, 0.5, 0.5, 1)})
+    kit.plane("ground", 20, (0, 0, 0), (0, 0, 0), m)
+    kit.camera((0, 0, 10), (0, 0, 0), lens=200)
+    kit.world(color=(0, 0, 0), strength=0.0)
+    setup()
+    bpy.context.scene.render.resolution_x = bpy.context.scene.render.resolution_y = 32
+
+
+LIGHTS = {
+    "point": lambda: kit.light("POINT", (0, 0, 4), 1000.0, shadow_soft_size=0.0),
+    "sun": lambda: setattr(kit.light("SUN", (0, 0, 4), 2.0, angle=0.0), "rotation_euler", (0.3, 0, 0)),
+    "square area": lambda: kit.light("AREA", (0.3, 0, 4), 1000.0, size=1.0),
+    "rectangle area": lambda: kit.light("AREA", (0, 0, 3), 800.0, shape="RECTANGLE", size=1.5,
+                                        size_y=0.5),
+    "disk area": lambda: kit.light("AREA", (0, 0.2, 4), 1000.0, shape="DISK", size=1.0),
+    "world colour": lambda: kit.world(color=(0.6, 0.8, 1.0), strength=1.5),
+    "emission shader": lambda: (bpy.ops.mesh.primitive_plane_add(size=0.5, location=(0, 0, 2),
+                                                                 rotation=(math.pi, 0, 0)),
+                                bpy.context.object.data.materials.append(
+                                    kit.material("lamp", "ShaderNodeEmission",
+                                                 **{"Strength": 30.0})[0])),
+}
+
+
+@pytest.mark.parametrize("name", sorted(LIGHTS))
+def test_lights_and_world_give_cycles_radiance(tmp_path, name):
+    """Direct light on a grey plane, seen from above: gilab's conversion of each light's power
+    (point, sun, area, the world's colour, an emitting mesh) against Cycles' own render, within
+    1 % over the middle of the image. A wrong unit (pi, 4 pi, a side's area) is 20 % or more."""
+    lit_plane(LIGHTS[name])
+    ref = cycles(tmp_path / "cycles.exr", bounces=1 if name == "world colour" else 0)
+    kit.settings("path", spp=256, seed=1, width=32, height=32, max_depth=3)
+    img = read(kit.render_to(tmp_path / "gilab.exr"))
+    mid = (slice(8, 24), slice(8, 24))
+    ratio = img[mid].mean() / ref[mid].mean()
+    assert ref[mid].mean() > 0.01 and abs(ratio - 1) < 0.01, ratio
+
+
+def test_environment_map_orientation_matches_cycles(tmp_path):
+    """An equirectangular map with a colour per direction, seen by a wide camera: gilab's envmap
+    frame puts every colour where Cycles puts it: the mean error of each of four views is below
+    2 % of the image's mean (0.3-0.7 % measured; a frame turned by a quarter gave 25 %)."""
+    h, w = 32, 64
+    v, u = np.meshgrid(np.linspace(0, 1, h), np.linspace(0, 1, w), indexing="ij")
+    env = np.stack([0.2 + u, 0.2 + v, 0.2 + 0.5 * (1 + np.sin(4 * np.pi * u))], axis=2)
+    path = str(tmp_path / "env.exr")
+    gilab.write_exr(path, env.astype(np.float32))
+    for k, target in enumerate([(1, 0, 0), (0, 1, 0.3), (-1, -0.4, -0.2), (0.2, 0.1, 1)]):
+        kit.fresh()
+        kit.world(image=path)
+        kit.camera((0, 0, 0), target, lens=12)
+        bpy.context.scene.render.resolution_x, bpy.context.scene.render.resolution_y = 32, 24
+        ref = cycles(tmp_path / ("c%d.exr" % k), spp=16)
+        kit.settings("path", spp=16, seed=1, width=32, height=24)
+        img = read(kit.render_to(tmp_path / ("g%d.exr" % k)))
+        err = np.abs(img - ref).mean() / ref.mean()
+        assert err < 0.02, (target, err)
+
+
+@pytest.mark.parametrize("kind, width, height", [("PERSP", 40, 24), ("PERSP", 24, 40),
+                                                 ("ORTHO", 40, 24), ("ORTHO", 24, 40)])
+def test_camera_frames_what_cycles_frames(tmp_path, kind, width, height):
+    """A smoothly textured plane under a sun, landscape and portrait, perspective and
+    orthographic: the same picture as Cycles' within 2 % on average (0.1-0.8 % measured)."""
+    tex = str(tmp_path / "smooth.exr")
+    y, x = np.meshgrid(np.linspace(0, 1, 8), np.linspace(0, 1, 8), indexing="ij")
+    gilab.write_exr(tex, np.stack([x, y, 1 - x * y], axis=2).astype(np.float32) * 0.8 + 0.1)
+    m = kit.textured("smooth", tex)
+    m.node_tree.nodes["Image Texture"].image.colorspace_settings.name = "Linear"
+    kit.plane("ground", 4, (0, 0, 0), (0, 0, 0.3), m)
+    cam = kit.camera((0.5, -3, 2.5), (0, 0, 0), lens=30, kind=kind)
+    cam.data.ortho_scale = 3.0
+    sun = kit.light("SUN", (0, 0, 5), 3.0, angle=0.0)
+    sun.rotation_euler = (0.2, 0.1, 0)
+    kit.world(color=(0, 0, 0), strength=0.0)
+    sc = bpy.context.scene
+    sc.render.resolution_x, sc.render.resolution_y = width, height
+    ref = cycles(tmp_path / "cycles.exr", spp=64)
+    kit.settings("path", spp=64, seed=1, width=width, height=height, max_depth=2)
+    img = read(kit.render_to(tmp_path / "gilab.exr"))
+    assert np.abs(img - ref).mean() / ref.mean() < 0.02
+
+
+def test_depth_of_field_blurs_as_cycles_blurs(tmp_path):
+    """A checkerboard seen through a wide-open lens focused before it: the blur, about 4 pixels
+    wide, matches Cycles' (aperture radius = focal length / 2 f-stops) within 2 % on average,
+    where the render without depth of field is 14 % away. At 1024 spp Cycles is 1.5 % from
+    itself with another seed, and gilab 1.5 % from Cycles at the f-stop given, 2.2 % at 5 % less
+    (the scan in docs/blender.md)."""
+    checks = str(tmp_path / "checks.exr")  # 4 x 4 squares, black and white
+    gilab.write_exr(checks, np.repeat(np.kron(np.indices((4, 4)).sum(0) % 2, np.ones((8, 8)))
+                                      [:, :, None], 3, axis=2).astype(np.float32) * 0.8 + 0.1)
+    m = kit.textured("checker", checks)
+    tex = m.node_tree.nodes["Image Texture"]
+    tex.interpolation = "Closest"
+    tex.image.colorspace_settings.name = "Linear"
+    kit.plane("ground", 4, (0, 0, 0), (0, 0, 0.3), m)
+    cam = kit.camera((0.5, -3, 2.5), (0, 0, 0), lens=40)
+    cam.data.dof.use_dof = True
+    cam.data.dof.focus_distance = 1.5  # the plane is 4 away: a blur of about 4 pixels
+    cam.data.dof.aperture_fstop = 0.2
+    sun = kit.light("SUN", (0, 0, 5), 3.0, angle=0.0)
+    sun.rotation_euler = (0.2, 0.1, 0)
+    kit.world(color=(0, 0, 0), strength=0.0)
+    sc = bpy.context.scene
+    sc.render.resolution_x, sc.render.resolution_y = 40, 30
+    ref = cycles(tmp_path / "cycles.exr", spp=1024)
+    kit.settings("path", spp=1024, seed=1, width=40, height=30, max_depth=2)
+    img = read(kit.render_to(tmp_path / "gilab.exr"))
+    cam.data.dof.use_dof = False
+    sharp = read(kit.render_to(tmp_path / "sharp.exr"))
+    err, err_sharp = (np.abs(x - ref).mean() / ref.mean() for x in (img, sharp))
+    assert err < 0.02 and err_sharp > 0.1, (err, err_sharp)
+
+
+def test_linked_duplicates_become_instances_of_one_shapegroup(tmp_path):
+    kit.cornell_box()
+    ball = bpy.data.objects["Sphere"]
+    for k, x in enumerate((0.2, 0.5)):
+        dup = ball.copy()  # a linked duplicate (Alt-D): the same mesh data
+        dup.location = (x, -0.4, 0.2 + 0.3 * k)
+        bpy.context.scene.collection.objects.link(dup)
+    kit.settings("path", spp=8, seed=4)
+    d = engine.build_scene(bpy.context.evaluated_depsgraph_get(), lambda n: None)
+    groups = [k for k, v in d.items() if isinstance(v, dict) and v.get("type") == "shapegroup"]
+    instances = [v for v in d.values() if isinstance(v, dict) and v.get("type") == "instance"]
+    assert len(groups) == 1 and len(instances) == 3
+    assert all(i["group"] == {"type": "ref", "id": groups[0]} for i in instances)
+    image = read(kit.render_to(tmp_path / "blender.exr"))
+    xml = tmp_path / "dups.xml"
+    bpy.ops.export_scene.gilab_mitsuba(filepath=str(xml))
+    assert 'type="shapegroup"' in xml.read_text()
+    assert np.array_equal(image, cli_render(xml, tmp_path / "exe.exr", 8, 4))
+
+
+def test_compare_integrators_from_python(tmp_path):
+    """The side-by-side comparison of the Render properties' button, called from Python: the
+    frame is exported into the report, and gilab compare's report measures each configuration
+    against a reference (relMSE below 1 for both at these budgets: each sees the box)."""
+    from gilab_blender import compare
+    kit.cornell_box()
+    kit.settings("path", spp=4, seed=1, width=32, height=24)
+    out = tmp_path / "report"
+    res = compare.compare(bpy.context, ["path", "bdpt:max_depth=4"], str(out),
+                          reference_integrator="bdpt", reference_time=2.0, time_budgets="0.3")
+    rows = res["results"]
+    assert sorted(r["integrator"] for r in rows) == ["bdpt:max_depth=4", "path"]
+    assert all(r["status"] == "ok" and 0 < r["error"]["rel_mse"] < 1 for r in rows), rows
+    assert all((out / r["error_image"]).exists() for r in rows)
+    assert (out / "report.html").exists() and (out / "scene" / "scene.xml").exists()
+    with pytest.raises(ValueError, match="no integrator configuration"):
+        compare.compare(bpy.context, [" "], str(out))
