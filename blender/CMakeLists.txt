@@ -1,8 +1,8 @@
 # The Blender add-on: installed beside the Python module it drives (lib/gilab/blender), and as
 # a zip for Blender's add-on installer (share/gilab/gilab_blender.zip) that records where the
 # module was installed. The build tree links it where the tests' Blender looks for add-ons.
-set(GILAB_ADDON_SOURCES __init__.py compare.py engine.py export.py locate.py materials.py
-                        properties.py translate.py)
+set(GILAB_ADDON_SOURCES __init__.py compare.py engine.py export.py importer.py locate.py
+                        materials.py properties.py translate.py)
 list(TRANSFORM GILAB_ADDON_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/gilab_blender/)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/blender-scripts/addons)
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/gilab_blender

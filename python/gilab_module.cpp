@@ -122,6 +122,14 @@ void py_dict_to_xml(const py::dict& d, const std::string& path, bool allow_unuse
     export_scene(tree.root, path);
 }
 
+py::dict py_xml_to_dict(const std::string& path, const std::map<std::string, std::string>& defines,
+                        const std::vector<std::string>& search_dirs, bool meshes) {
+    XmlOptions o;
+    o.defines = defines;
+    o.search_dirs = search_dirs;
+    return dict_from_scene_tree(load_xml_scene(path, o), meshes);
+}
+
 // Renders on a worker thread while this one, holding the GIL only to look, watches for
 // Python's signals: Ctrl-C (KeyboardInterrupt) cancels the render, which ends within a tile.
 py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrator,
@@ -356,6 +364,13 @@ PYBIND11_MODULE(gilab, m) {
           "Write a load_dict scene as Mitsuba 3 XML, its meshes as binary PLY files in "
           "PATHSTEM-meshes/ beside it. The scene is loaded first (a scene gilab refuses is not "
           "written); files appear whole or not at all.");
+    m.def("xml_to_dict", &py_xml_to_dict, py::arg("path"),
+          py::arg("defines") = std::map<std::string, std::string>{},
+          py::arg("search_dirs") = std::vector<std::string>{}, py::arg("meshes") = true,
+          "A scene file as load_dict's dict (for importers): includes merged, 0.x upgraded, "
+          "defaults substituted; colours as {'type': 'rgb'}, transforms as 4x4 arrays; with "
+          "meshes, ply, obj and serialized shapes as {'type': 'mesh'} of their geometry (uv "
+          "in Mitsuba's convention). Unnamed objects are keyed TAG_N.");
     m.def("render", &py_render, py::arg("scene"), py::arg("integrator") = py::none(),
           py::arg("spp") = py::none(), py::arg("time") = py::none(), py::arg("threads") = 0,
           py::arg("seed") = py::none(), py::arg("plugin_path") = std::vector<std::string>{},

@@ -1,12 +1,18 @@
 #include "scene_dict.hpp"
 
 #include "load/element_types.hpp"
+#include "load/mesh_io.hpp"
+#include "load/properties.hpp"
 #include "model/scene.hpp"
 
 #include <pybind11/numpy.h>
+#include <pybind11/stl.h>
 
 #include <charconv>
+#include <cstring>
 #include <filesystem>
+#include <functional>
+#include <map>
 
 namespace py = pybind11;
 
@@ -233,6 +239,155 @@ XmlScene scene_tree_from_dict(const py::dict& scene, const DictContext& cx) {
     for (const std::string& d : cx.search_dirs)
         s.search_dirs.push_back(d);
     return s;
+}
+
+namespace {
+
+py::array_t<float> float_rows(const float* data, size_t rows, size_t cols) {
+    py::array_t<float> a({py::ssize_t(rows), py::ssize_t(cols)});
+    std::memcpy(a.mutable_data(), data, rows * cols * sizeof(float));
+    return a;
+}
+
+// The geometry of a ply, obj or serialized shape, as load_dict's mesh arrays.
+void read_mesh_into(py::dict& d, const XmlNode& n, const std::string& type, const XmlScene& tree) {
+    std::string file;
+    bool flip = type == "obj"; // Mitsuba flips an OBJ's v unless told not to, a PLY's if told
+    int64_t index = 0;
+    for (const XmlNode& c : n.children) {
+        std::string name = c.attr_or("name", "");
+        if (name == "filename") file = c.attr("value");
+        if (name == "flip_tex_coords") flip = parse_bool(c.attr("value"), c.loc);
+        if (name == "shape_index") index = parse_int(c.attr("value"), c.loc);
+    }
+    if (file.empty()) throw SceneError(n.loc, "<shape type=\"" + type + "\"> needs a filename");
+    std::string path = find_scene_file(file, n.loc.file, tree.search_dirs, n.loc);
+    bool flat = false;
+    Mesh m = type == "obj"   ? load_obj(path, n.loc)
+             : type == "ply" ? load_ply(path, n.loc)
+                             : load_serialized(path, int(index), n.loc, &flat);
+    if (type == "serialized") flip = false;
+    for (Vec2& uv : m.uv) // to Mitsuba's convention, v down the image, as a PLY file keeps it
+        if (flip) uv.y = 1.f - uv.y;
+    d["vertex_positions"] = float_rows(&m.p[0].x, m.p.size(), 3);
+    py::array_t<int64_t> faces({py::ssize_t(m.tris.size()), py::ssize_t(3)});
+    for (size_t i = 0; i < m.tris.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            faces.mutable_data()[i * 3 + c] = int64_t(m.tris[i][c]);
+    d["faces"] = faces;
+    if (!m.n.empty()) d["vertex_normals"] = float_rows(&m.n[0].x, m.n.size(), 3);
+    if (!m.uv.empty()) d["vertex_texcoords"] = float_rows(&m.uv[0].x, m.uv.size(), 2);
+    if (flat) d["face_normals"] = true;
+}
+
+py::object value_of(const XmlNode& c) {
+    const std::string& t = c.tag;
+    if (t == "boolean") return py::bool_(parse_bool(c.attr("value"), c.loc));
+    if (t == "integer") return py::int_(parse_int(c.attr("value"), c.loc));
+    if (t == "float") return py::float_(parse_float(c.attr("value"), c.loc));
+    if (t == "string") return py::str(c.attr("value"));
+    if (t == "point" || t == "vector") {
+        if (const std::string* v = c.find_attr("value")) {
+            std::vector<double> f = parse_float_list(*v, c.loc);
+            if (f.size() == 1) f.assign(3, f[0]);
+            return py::cast(f);
+        }
+        std::vector<double> f(3, 0.0);
+        const char* axes[3] = {"x", "y", "z"};
+        for (int i = 0; i < 3; ++i)
+            if (const std::string* a = c.find_attr(axes[i])) f[size_t(i)] = parse_float(*a, c.loc);
+        return py::cast(f);
+    }
+    if (t == "rgb" || t == "srgb" || t == "spectrum") {
+        py::dict d;
+        d["type"] = "rgb";
+        std::vector<double> f;
+        if (t == "rgb") f = parse_float_list(c.attr("value"), c.loc); // as written
+        if (f.size() != 3) {
+            Color col = parse_color(c);
+            f = {col.x, col.y, col.z};
+        }
+        d["value"] = f;
+        return py::object(std::move(d));
+    }
+    if (t == "transform") {
+        if (c.children.size() == 1 && c.children[0].tag == "matrix") { // its numbers, as written
+            std::vector<double> f = parse_float_list(c.children[0].attr("value"), c.loc);
+            if (f.size() == 16) {
+                parse_transform(c); // refused where a file would be: singular, not finite
+                py::array_t<double> a({4, 4});
+                std::memcpy(a.mutable_data(), f.data(), sizeof(double) * 16);
+                return py::object(std::move(a));
+            }
+        }
+        glm::mat4 m = parse_transform(c);
+        py::array_t<double> a({4, 4});
+        for (int r = 0; r < 4; ++r)
+            for (int k = 0; k < 4; ++k)
+                a.mutable_data()[r * 4 + k] = m[k][r]; // row-major, as Mitsuba writes it
+        return py::object(std::move(a));
+    }
+    throw SceneError(c.loc, "<" + t + "> has no load_dict form");
+}
+
+using TagsOfIds = std::map<std::string, std::string>;
+
+py::dict object_dict(const XmlNode& n, const XmlScene& tree, bool meshes, const TagsOfIds& tags) {
+    py::dict d;
+    std::string type = n.attr_or("type", "");
+    if (n.tag == "ref") {
+        d["type"] = "ref";
+        d["id"] = n.attr("id");
+        return d;
+    }
+    const bool mesh_file =
+        meshes && n.tag == "shape" && (type == "ply" || type == "obj" || type == "serialized");
+    d["type"] = mesh_file ? "mesh" : type;
+    if (mesh_file) read_mesh_into(d, n, type, tree);
+    int unnamed = 0;
+    for (const XmlNode& c : n.children) {
+        std::string name = c.attr_or("name", "");
+        if (mesh_file && (name == "filename" || name == "flip_tex_coords" || name == "shape_index"))
+            continue;
+        if (name.empty()) { // an unnamed nested object: keyed by its tag (a ref by its target's)
+            std::string tag = c.tag;
+            if (c.tag == "ref")
+                if (auto it = tags.find(c.attr_or("id", "")); it != tags.end()) tag = it->second;
+            name = d.contains(tag) ? tag + "_" + std::to_string(unnamed++) : tag;
+        }
+        bool object = c.tag == "ref" || c.find_attr("type") ||
+                      (c.tag != "rgb" && c.tag != "srgb" && c.tag != "spectrum" &&
+                       c.tag != "transform" && !c.find_attr("value") && c.children.size());
+        d[py::str(name)] = object ? py::object(object_dict(c, tree, meshes, tags)) : value_of(c);
+    }
+    return d;
+}
+
+} // namespace
+
+py::dict dict_from_scene_tree(const XmlScene& tree, bool meshes) {
+    TagsOfIds tags;
+    std::function<void(const XmlNode&)> collect = [&](const XmlNode& n) {
+        for (const XmlNode& c : n.children) {
+            if (c.tag != "ref")
+                if (const std::string* id = c.find_attr("id")) tags[*id] = c.tag;
+            collect(c);
+        }
+    };
+    collect(tree.root);
+    py::dict d;
+    d["type"] = "scene";
+    int unnamed = 0;
+    for (const XmlNode& c : tree.root.children) {
+        std::string id = c.attr_or("id", "");
+        if (id.empty()) id = c.tag + "_" + std::to_string(unnamed++);
+        if (c.tag == "boolean") {
+            d[py::str(c.attr("name"))] = value_of(c);
+            continue;
+        }
+        d[py::str(id)] = object_dict(c, tree, meshes, tags);
+    }
+    return d;
 }
 
 } // namespace gilab

@@ -22,4 +22,11 @@ struct DictContext {
 // dict['key']['key'].
 XmlScene scene_tree_from_dict(const pybind11::dict& scene, const DictContext& context);
 
+// The inverse, for importers: a scene file's tree (includes merged, 0.x upgraded, defaults
+// substituted) as such a dict. Colours become {"type": "rgb"} (sRGB and spectra converted),
+// transforms 4x4 arrays, points lists; with `meshes`, each ply, obj and serialized shape becomes
+// a {"type": "mesh"} of the file's geometry (uv in Mitsuba's convention, the normals the file
+// has), its to_world and other parameters kept.
+pybind11::dict dict_from_scene_tree(const XmlScene& tree, bool meshes);
+
 } // namespace gilab

@@ -5,14 +5,14 @@ bl_info = {
     "author": "gilab",
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
-    "location": "Render properties > Render Engine > gilab; File > Export",
+    "location": "Render properties > Render Engine > gilab; File > Import, File > Export",
     "description": "Render with gilab's light-transport integrators (BDPT, instant radiosity, ...)",
     "category": "Render",
 }
 
 import bpy
 
-from . import compare, engine, export, properties
+from . import compare, engine, export, importer, properties
 
 # Blender's own panels that also serve gilab (materials, lights, world, camera, output)
 _PANEL_PREFIXES = ("MATERIAL_PT_", "DATA_PT_", "WORLD_PT_", "RENDER_PT_format",
@@ -37,7 +37,9 @@ def register():
     bpy.utils.register_class(properties.GILAB_PT_render)
     bpy.utils.register_class(export.GILAB_OT_export)
     bpy.utils.register_class(compare.GILAB_OT_compare)
+    bpy.utils.register_class(importer.GILAB_OT_import)
     bpy.types.TOPBAR_MT_file_export.append(export.menu)
+    bpy.types.TOPBAR_MT_file_import.append(importer.menu)
     _share_panels()
 
 
@@ -45,7 +47,9 @@ def unregister():
     for cls in _shared_panels:
         cls.COMPAT_ENGINES.discard("GILAB")
     _shared_panels.clear()
+    bpy.types.TOPBAR_MT_file_import.remove(importer.menu)
     bpy.types.TOPBAR_MT_file_export.remove(export.menu)
+    bpy.utils.unregister_class(importer.GILAB_OT_import)
     bpy.utils.unregister_class(compare.GILAB_OT_compare)
     bpy.utils.unregister_class(export.GILAB_OT_export)
     bpy.utils.unregister_class(properties.GILAB_PT_render)

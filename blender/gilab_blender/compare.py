@@ -92,7 +92,7 @@ class GILAB_OT_compare(bpy.types.Operator):
                           s.compare_time_budgets, s.spp,
                           report=lambda m: self.report({"WARNING"}, "gilab: " + m))
         except Exception as e:
-            self.report({"ERROR"}, "gilab: %s" % e)
+            self.report({"ERROR"}, engine.error_text(gilab, e))
             return {"CANCELLED"}
         self._output = output
         self._process = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,

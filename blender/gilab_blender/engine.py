@@ -21,6 +21,13 @@ def gilab_or_none():
         return None
 
 
+def error_text(gilab, e):
+    """What an error says in Blender's report: gilab's own and a ValueError as they are, any
+    other (an add-on bug) with its type."""
+    known = (gilab.Error, ValueError) if gilab is not None else (ValueError,)
+    return "gilab: %s" % (e if isinstance(e, known) else "%s: %s" % (type(e).__name__, e))
+
+
 def stop_requested(render_engine):
     """Esc in Blender's render window (a function of its own, so that headless tests can press it)."""
     return render_engine.test_break()
@@ -35,7 +42,8 @@ def render_size(scene):
 def build_scene(depsgraph, report):
     """The gilab scene dict of the depsgraph, with the Render properties' integrator."""
     s = depsgraph.scene.gilab
-    return translate.scene_dict(depsgraph, properties.integrator_dict(s), s.spp, s.seed, report)
+    return translate.scene_dict(depsgraph, properties.integrator_dict(s), s.spp, s.seed, report,
+                                s.rfilter)
 
 
 class GilabRenderEngine(bpy.types.RenderEngine):
@@ -60,8 +68,7 @@ class GilabRenderEngine(bpy.types.RenderEngine):
         try:
             self.render_with(gilab, depsgraph)
         except Exception as e:  # a scene error, or a bug of the add-on: said, never a crash
-            known = isinstance(e, (gilab.Error, ValueError))
-            self.report({"ERROR"}, "gilab: %s" % (e if known else "%s: %s" % (type(e).__name__, e)))
+            self.report({"ERROR"}, error_text(gilab, e))
 
     def render_with(self, gilab, depsgraph):
         scene = depsgraph.scene

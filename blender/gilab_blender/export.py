@@ -22,8 +22,8 @@ class GILAB_OT_export(bpy.types.Operator, ExportHelper):
         try:
             d = engine.build_scene(context.evaluated_depsgraph_get(), notes.append)
             gilab.dict_to_xml(d, self.filepath)
-        except (gilab.Error, ValueError) as e:
-            self.report({"ERROR"}, "gilab: %s" % e)
+        except Exception as e:
+            self.report({"ERROR"}, engine.error_text(gilab, e))
             return {"CANCELLED"}
         for n in notes:
             self.report({"WARNING"}, "gilab: " + n)

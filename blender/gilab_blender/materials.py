@@ -7,6 +7,7 @@ import os
 import bpy
 
 GREY = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.8, 0.8, 0.8]}}
+BLACK = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.0, 0.0, 0.0]}}
 
 
 class Conversion:
@@ -16,6 +17,15 @@ class Conversion:
 
     def warn(self, material, message):
         self.report(material, message)
+
+
+class Emitted:
+    """What a material emits: radiance, from both faces (Cycles' emission) or the front alone
+    (a Mix Shader by Geometry > Backfacing with nothing emitted behind, as Mitsuba emits)."""
+
+    def __init__(self, radiance, two_sided=True):
+        self.radiance = radiance
+        self.two_sided = two_sided
 
 
 def rgb(v):
@@ -182,14 +192,14 @@ def with_normals(bsdf, node, conv, material):
 
 
 def shader(node, conv, material):
-    """(bsdf, radiance): the BSDF of a shader node, and the emitted radiance where it emits."""
+    """(bsdf, Emitted or None): the BSDF of a shader node, and what it emits."""
     kind = node.bl_idname
     if kind == "ShaderNodeBsdfPrincipled":
         em = node.inputs["Emission"]
         strength = float(node.inputs["Emission Strength"].default_value)
         radiance = None
         if strength > 0 and (em.is_linked or max(em.default_value[:3]) > 0):
-            radiance = [float(c) * strength for c in em.default_value[:3]]
+            radiance = Emitted([float(c) * strength for c in em.default_value[:3]])
             if em.is_linked:
                 conv.warn(material, "a textured emission is rendered with the socket's colour")
         return principled(node, conv, material), radiance
@@ -224,8 +234,33 @@ def shader(node, conv, material):
         if c.is_linked:
             conv.warn(material, "a textured emission is rendered with the socket's colour")
         s = float(node.inputs["Strength"].default_value)
-        return {"type": "diffuse", "reflectance": rgb((0, 0, 0))}, \
-            [float(x) * s for x in c.default_value[:3]]
+        return BLACK, Emitted([float(x) * s for x in c.default_value[:3]])
+    if kind == "ShaderNodeMixShader" and node.inputs["Fac"].is_linked and \
+            node.inputs["Fac"].links[0].from_node.bl_idname == "ShaderNodeNewGeometry" and \
+            node.inputs["Fac"].links[0].from_socket.name == "Backfacing":
+        # front faces take the first shader, back faces the second: a one-sided emitter
+        front, back = linked_node(node.inputs[1]), linked_node(node.inputs[2])
+        (bf, ef), (bb, eb) = (shader(n, conv, material) if n else (BLACK, None)
+                              for n in (front, back))
+        if bb != bf and bb != BLACK:
+            conv.warn(material, "back faces shade as the front (Mitsuba's surfaces have one BSDF)")
+        if eb is not None:
+            conv.warn(material, "emission of back faces chosen by Backfacing is not converted")
+        if ef is not None:
+            ef.two_sided = False
+        return bf, ef
+    if kind == "ShaderNodeAddShader":
+        a, b = linked_node(node.inputs[0]), linked_node(node.inputs[1])
+        (ba, ea), (bb, eb) = (shader(n, conv, material) if n else (BLACK, None) for n in (a, b))
+        if ea is not None and eb is not None:
+            conv.warn(material, "an Add Shader of two emissions: the first is converted")
+        emitted = ea or eb
+        if ea is not None and ba == BLACK:  # Emission + BSDF: the BSDF, emitting
+            return bb, emitted
+        if eb is not None and bb == BLACK:
+            return ba, emitted
+        conv.warn(material, "an Add Shader of two BSDFs is converted as their even blend")
+        return {"type": "blendbsdf", "weight": 0.5, "bsdf_0": ba, "bsdf_1": bb}, emitted
     if kind == "ShaderNodeMixShader":
         a, b = linked_node(node.inputs[1]), linked_node(node.inputs[2])
         if node.inputs["Fac"].is_linked:
@@ -240,7 +275,7 @@ def shader(node, conv, material):
 
 
 def material_bsdf(mat, conv):
-    """(bsdf dict, radiance or None) of a Blender material; a grey diffuse for none."""
+    """(bsdf dict, Emitted or None) of a Blender material; a grey diffuse for none."""
     if mat is None:
         return GREY, None
     name = mat.name

@@ -87,6 +87,11 @@ def register(plugins):
         "time_budget": bpy.props.FloatProperty(
             name="Time budget", description="Seconds to render passes for, instead of a sample "
             "count (0: render the samples)", default=0.0, min=0.0, unit="TIME_ABSOLUTE"),
+        "rfilter": bpy.props.EnumProperty(
+            name="Pixel filter", description="The film's reconstruction filter (Mitsuba's "
+            "rfilter, at its default width)", default="gaussian",
+            items=[("gaussian", "Gaussian", "Mitsuba's default: standard deviation 0.5 pixel"),
+                   ("box", "Box", "one pixel"), ("tent", "Tent", "radius 1 pixel")]),
         "threads": bpy.props.IntProperty(name="Threads", description="0: every core",
                                          default=0, min=0, max=1024),
         "seed": bpy.props.IntProperty(name="Seed", description="The sampler's seed",
@@ -162,6 +167,7 @@ class GILAB_PT_render(bpy.types.Panel):
         layout.prop(s, "time_budget")
         layout.prop(s, "threads")
         layout.prop(s, "seed")
+        layout.prop(s, "rfilter")
         layout.prop(s, "update_interval")
         box = layout.box()
         box.label(text="Compare integrators (gilab compare)")

@@ -130,10 +130,13 @@ class Translator:
             shared = obj.type == "MESH" and not obj.original.modifiers and data is not None
             k = ("data", data.original.name) if shared else ("object", obj.original.name)
             placed.setdefault(k, []).append((obj, inst.matrix_world.copy()))
-        for k, uses in placed.items():
+        # in the order of names, not of creation: an exported, imported and again exported
+        # scene is written in the same order
+        for k in sorted(placed, key=lambda k: min(o.name for o, _ in placed[k])):
+            uses = sorted(placed[k], key=lambda u: u[0].name)
             obj = uses[0][0]
             parts = self.mesh_parts(obj)
-            emits = any(self.material(mat)[1] for mat, _ in parts)
+            emits = any(self.material(mat)[1] is not None for mat, _ in parts)
             if len(uses) > 1 and not emits:  # emitters cannot be instanced (as in Mitsuba)
                 group = {"type": "shapegroup"}
                 for i, (mat, d) in enumerate(parts):
@@ -148,25 +151,24 @@ class Translator:
                 continue
             for o, m in uses:
                 for mat, d in parts:
-                    bsdf_id, radiance = self.material(mat)
+                    bsdf_id, emitted = self.material(mat)
                     shape = dict(d, to_world=matrix(m), bsdf={"type": "ref", "id": bsdf_id})
                     self.out[self.key("mesh:" + o.name)] = shape
-                    if radiance and max(radiance) > 0:
-                        # Cycles' emission leaves both sides of a face; a Mitsuba area emitter
-                        # the front: a second, turned copy emits from the back
-                        shape["emitter"] = {"type": "area", "radiance": rgb(radiance)}
-                        self.out[self.key("mesh:" + o.name + ":back")] = dict(
-                            shape, flip_normals=True,
-                            emitter={"type": "area", "radiance": rgb(radiance)})
+                    if emitted is not None and max(emitted.radiance) > 0:
+                        shape["emitter"] = {"type": "area", "radiance": rgb(emitted.radiance)}
+                        if emitted.two_sided:
+                            # Cycles' emission leaves both sides of a face, a Mitsuba area
+                            # emitter the front: a second, turned copy emits from the back
+                            self.out[self.key("mesh:" + o.name + ":back")] = dict(
+                                shape, flip_normals=True,
+                                emitter={"type": "area", "radiance": rgb(emitted.radiance)})
 
     # --- lights ----------------------------------------------------------------------------
     def lights(self):
-        for inst in self.depsgraph.object_instances:
-            obj = inst.object
-            if obj.type != "LIGHT":
-                continue
+        lights = [(i.object, i.matrix_world.copy()) for i in self.depsgraph.object_instances
+                  if i.object.type == "LIGHT"]
+        for obj, m in sorted(lights, key=lambda u: u[0].name):
             L = obj.data
-            m = inst.matrix_world
             color = L.color
             name = self.key("light:" + obj.name)
             if L.type in {"POINT", "SPOT"}:
@@ -245,7 +247,7 @@ class Translator:
                                  "to_world": matrix(ENVMAP_FRAME)}
 
     # --- camera, film, sampler, integrator -------------------------------------------------
-    def sensor(self, integrator, spp, seed):
+    def sensor(self, integrator, spp, seed, rfilter):
         r = self.scene.render
         w = max(1, r.resolution_x * r.resolution_percentage // 100)
         h = max(1, r.resolution_y * r.resolution_percentage // 100)
@@ -259,7 +261,8 @@ class Translator:
         if cam.shift_x or cam.shift_y:
             self.say("camera: lens shift is not converted")
         to_world = cam_obj.matrix_world.normalized() @ CAMERA_FLIP
-        film = {"type": "hdrfilm", "width": w, "height": h, "component_format": "float32"}
+        film = {"type": "hdrfilm", "width": w, "height": h, "component_format": "float32",
+                "rfilter": {"type": rfilter}}
         sensor = {"near_clip": float(cam.clip_start), "far_clip": float(cam.clip_end),
                   "film": film,
                   "sampler": {"type": "independent", "sample_count": spp, "seed": seed}}
@@ -290,14 +293,14 @@ class Translator:
         self.out["integrator"] = integrator
         self.out["sensor"] = sensor
 
-    def run(self, integrator, spp, seed):
-        self.sensor(integrator, spp, seed)
+    def run(self, integrator, spp, seed, rfilter):
+        self.sensor(integrator, spp, seed, rfilter)
         self.world()
         self.lights()
         self.meshes()
         return self.out
 
 
-def scene_dict(depsgraph, integrator, spp, seed, report):
+def scene_dict(depsgraph, integrator, spp, seed, report, rfilter="gaussian"):
     """The gilab scene dict of the evaluated depsgraph; report(message) hears what does not map."""
-    return Translator(depsgraph, report).run(integrator, spp, seed)
+    return Translator(depsgraph, report).run(integrator, spp, seed, rfilter)

@@ -330,3 +330,95 @@ def test_compare_integrators_from_python(tmp_path):
     assert (out / "report.html").exists() and (out / "scene" / "scene.xml").exists()
     with pytest.raises(ValueError, match="no integrator configuration"):
         compare.compare(bpy.context, [" "], str(out))
+
+
+# --- import ---------------------------------------------------------------------------------
+
+def xml_tree(path):
+    import xml.etree.ElementTree as ET
+    return ET.parse(str(path)).getroot()
+
+
+def same_xml(a, b, where="scene"):
+    """The same elements, attributes and values; numbers equal to float precision (Blender keeps
+    float32, and a light's colour and power are one product in the file); mesh file names
+    equal but for their folder, which is named after the scene file."""
+    assert a.tag == b.tag, where
+    assert sorted(a.attrib) == sorted(b.attrib), (where, a.attrib, b.attrib)
+    for k, va in a.attrib.items():
+        vb = b.attrib[k]
+        if k == "value" and a.attrib.get("name") == "filename":
+            assert va.split("/", 1)[-1] == vb.split("/", 1)[-1], (where, va, vb)
+            continue
+        try:
+            fa = [float(x) for x in va.replace(",", " ").split()]
+            fb = [float(x) for x in vb.replace(",", " ").split()]
+        except ValueError:
+            assert va == vb, (where, k, va, vb)
+            continue
+        assert len(fa) == len(fb) and np.allclose(fa, fb, rtol=2e-6, atol=1e-6), (where, va, vb)
+    assert len(a) == len(b), (where, [c.attrib for c in a], [c.attrib for c in b])
+    for ca, cb in zip(a, b):
+        same_xml(ca, cb, where + "/" + ca.tag + ":" + ca.attrib.get("name", ca.attrib.get("id", "")))
+
+
+def corners(ply):
+    """A PLY mesh written by the export, per triangle corner: positions, normals, uv."""
+    d = gilab.xml_to_dict  # (the module reads PLY for us through a one-shape scene)
+    scene = ply.with_suffix(".probe.xml")
+    scene.write_text('<scene version="3.0.0"><shape type="ply" id="m"><string name="filename" '
+                     'value="%s"/></shape></scene>' % ply)
+    m = d(str(scene))["m"]
+    f = np.asarray(m["faces"]).ravel()
+    return [np.asarray(m[k])[f] for k in ("vertex_positions", "vertex_normals", "vertex_texcoords")
+            if k in m]
+
+
+def test_export_import_export_gives_the_same_scene(tmp_path):
+    kit.cornell_box()
+    ball = bpy.data.objects["Sphere"]
+    dup = ball.copy()
+    dup.location = (0.3, -0.5, 0.3)
+    bpy.context.scene.collection.objects.link(dup)
+    glass, _ = kit.material("glass", "ShaderNodeBsdfGlass", **{"IOR": 1.33, "Roughness": 0.2})
+    bpy.data.objects["right"].data.materials[0] = glass
+    kit.settings("bdpt", spp=8, seed=3, max_depth=7)
+    first = tmp_path / "first.xml"
+    bpy.ops.export_scene.gilab_mitsuba(filepath=str(first))
+    kit.fresh()
+    assert bpy.ops.import_scene.gilab_mitsuba(filepath=str(first)) == {"FINISHED"}
+    sc = bpy.context.scene
+    assert (sc.gilab.integrator, sc.gilab.spp, sc.gilab.params_bdpt.max_depth) == ("bdpt", 8, 7)
+    second = tmp_path / "second.xml"
+    bpy.ops.export_scene.gilab_mitsuba(filepath=str(second))
+    same_xml(xml_tree(first), xml_tree(second))
+    plys = sorted(p.name for p in (tmp_path / "first-meshes").iterdir() if p.suffix == ".ply")
+    assert plys == sorted(p.name for p in (tmp_path / "second-meshes").iterdir()
+                          if p.suffix == ".ply")
+    for name in plys:  # the same triangles; normals as Blender keeps custom ones
+        a, b = corners(tmp_path / "first-meshes" / name), corners(tmp_path / "second-meshes" / name)
+        assert len(a) == len(b) and np.array_equal(a[0], b[0]), name
+        if len(a) > 1:
+            assert np.abs(a[1] - b[1]).max() < 2e-3, name
+        if len(a) > 2:
+            assert np.array_equal(a[2], b[2]), name
+
+
+def test_import_of_a_scene_written_by_hand_renders_as_the_file(tmp_path):
+    """The bundled Cornell box (rectangles, cubes, a one-sided area light, a box filter): the
+    imported scene, rendered by the engine, is the file's render: the light's pixels and the
+    rest of the image agree in the mean to 0.1 % (1e-6 measured: the transforms come back as
+    float32). Made two-sided, the light put 10 % more on the rest. A one-sided emitter becomes
+    a Mix Shader by Backfacing, which the export reads back as one."""
+    box = os.path.join(kit.SOURCE, "scenes", "cornell-box.xml")
+    from gilab_blender import importer
+    said = importer.import_file(bpy.context, box, lambda m: None)
+    assert not any("emission" in s for s in said), said
+    assert bpy.context.scene.gilab.rfilter == "box"
+    kit.settings("path", spp=256, seed=1, width=48, height=48)
+    img = read(kit.render_to(tmp_path / "imported.exr"))
+    ref = gilab.render(gilab.load(box, defines={"res": "48"}), spp=256, seed=1)["image"]
+    light = ref.mean(axis=2) > 2
+    for part in (light, ~light):
+        assert abs(img[part].mean() / ref[part].mean() - 1) < 1e-3, (img[part].mean(),
+                                                                     ref[part].mean())

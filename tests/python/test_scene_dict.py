@@ -186,3 +186,57 @@ def test_overrides_do_not_reload_the_scene(tmp_path):
     r = gilab.render(s, integrator="bdpt:max_depth=3", spp=4, seed=9)
     assert r["stats"]["integrator"] == "bdpt" and r["stats"]["spp"] == 4
     assert r["stats"]["parameters"]["max_depth"] == "3"
+
+
+OBJ = """v -1 0 -1
+v 1 0 -1
+v 1 0 1
+v -1 0 1
+vt 0 0
+vt 1 0
+vt 1 0.7
+vt 0 1
+vn 0 1 0
+f 1/1/1 3/3/1 2/2/1
+f 1/1/1 4/4/1 3/3/1
+"""
+
+
+@pytest.mark.parametrize("flip", [None, "true", "false"])
+def test_xml_to_dict_renders_as_the_file(tmp_path, flip):
+    """A file read back as a dict (meshes read into arrays, uv turned to Mitsuba's convention
+    whatever flip_tex_coords says) renders as the file does, to the bit: an OBJ quad with a
+    texture, the bundled box (built-in shapes, refs, a lookat) and a PLY sphere."""
+    (tmp_path / "quad.obj").write_text(OBJ)
+    flip_xml = '<boolean name="flip_tex_coords" value="%s"/>' % flip if flip else ""
+    f = tmp_path / "quad.xml"
+    f.write_text("""<scene version="3.0.0">
+  <sensor type="perspective"><float name="fov" value="60"/>
+    <transform name="to_world"><lookat origin="0, 2, 2" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="16"/>
+      <string name="component_format" value="float32"/></film></sensor>
+  <shape type="obj"><string name="filename" value="quad.obj"/>%s
+    <bsdf type="diffuse"><texture type="bitmap" name="reflectance">
+      <string name="filename" value="%s"/><string name="filter_type" value="nearest"/>
+    </texture></bsdf></shape>
+  <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+</scene>""" % (flip_xml, CHECKER))
+    box = os.path.join(SOURCE, "scenes", "cornell-box.xml")
+    smooth = os.path.join(SOURCE, "scenes", "cornell-box-smooth.xml")
+    for path, defines in ((str(f), {}), (box, {"res": "16"}), (smooth, {"res": "16"})):
+        d = gilab.xml_to_dict(path, defines=defines)
+        assert all(v.get("type") not in {"obj", "ply", "serialized"}
+                   for v in d.values() if isinstance(v, dict))
+        a = gilab.render(gilab.load(path, defines=defines), spp=4, seed=3)["image"]
+        b = gilab.render(gilab.load_dict(d, search_dirs=[os.path.dirname(path)]), spp=4,
+                         seed=3)["image"]
+        assert a.max() > 0 and np.array_equal(a, b), path
+
+
+def test_xml_to_dict_keys_unnamed_objects_by_their_tag():
+    d = gilab.xml_to_dict(os.path.join(SOURCE, "scenes", "cornell-box.xml"), meshes=False)
+    shapes = [v for v in d.values() if isinstance(v, dict) and v.get("type") == "rectangle"]
+    assert shapes and all(s["bsdf"]["type"] in {"ref", "diffuse"} for s in shapes)
+    light = next(s for s in shapes if "emitter" in s)
+    assert light["emitter"]["radiance"] == {"type": "rgb", "value": [17.0, 12.0, 4.0]}
+    assert np.asarray(light["to_world"]).shape == (4, 4)

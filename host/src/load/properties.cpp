@@ -190,6 +190,8 @@ glm::mat4 transform_step(const XmlNode& c) {
                                 ">; expected translate, rotate, scale, matrix or lookat");
 }
 
+} // namespace
+
 Color parse_color(const XmlNode& n) {
     const std::string& value = n.attr("value");
     if (n.tag == "spectrum" && value.find(':') != std::string::npos) {
@@ -230,6 +232,8 @@ Color parse_color(const XmlNode& n) {
     if (n.tag == "srgb") c = Color(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z));
     return c;
 }
+
+namespace {
 
 const std::set<std::string> kObjectTags = {"bsdf",   "emitter", "texture", "shape",      "sampler",
                                            "film",   "rfilter", "sensor",  "integrator", "ref",

@@ -101,5 +101,7 @@ int64_t parse_int(const std::string& s, const SourceLoc& loc);
 bool parse_bool(const std::string& s, const SourceLoc& loc);
 std::vector<double> parse_float_list(const std::string& s, const SourceLoc& loc);
 glm::mat4 parse_transform(const XmlNode& node);
+// The linear RGB of an <rgb>, <srgb> or <spectrum value="..."> element.
+Color parse_color(const XmlNode& node);
 
 } // namespace gilab
