@@ -2,6 +2,7 @@
 // the metrics of `gilab compare`, write them with the executable's colour management. Built
 // on the same host library as the executable, so that a render equals `gilab render`'s for the
 // same scene, integrator, spp and seed.
+#include "animate/animate.hpp"
 #include "compare/metrics.hpp"
 #include "io/image_io.hpp"
 #include "load/loader.hpp"
@@ -132,101 +133,60 @@ py::dict py_xml_to_dict(const std::string& path, const std::map<std::string, std
 
 // Renders on a worker thread while this one, holding the GIL only to look, watches for
 // Python's signals: Ctrl-C (KeyboardInterrupt) cancels the render, which ends within a tile.
-py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrator,
-                   std::optional<int> spp, std::optional<double> time, int threads,
-                   std::optional<uint64_t> seed, const std::vector<std::string>& plugin_path,
-                   const py::object& progress, double progress_interval, bool variance) {
-    const Scene& scene = *ps.scene;
-    // The executable's --integrator, --spp and --seed, applied to the loaded scene
-    std::optional<IntegratorDesc> chosen;
-    if (integrator) {
-        chosen = parse_integrator_spec(*integrator);
-        check_integrator_fits(scene, *chosen);
+// The options gilab.render and gilab.Session share: the executable's --integrator, --spp,
+// --seed, --time and --threads, applied to the loaded scene.
+struct RenderRequest {
+    std::optional<IntegratorDesc> integrator;
+    RenderOptions options;
+
+    RenderRequest(const std::optional<std::string>& spec, std::optional<int> spp,
+                  std::optional<double> time, int threads, std::optional<uint64_t> seed,
+                  bool variance) {
+        if (spec) integrator = parse_integrator_spec(*spec);
+        if (spp && (*spp < 1 || *spp > (1 << 30)))
+            throw py::value_error("spp must be in [1, 2^30]");
+        options.threads = threads;
+        options.time_budget = time.value_or(0.0);
+        options.spp = spp;
+        options.seed = seed;
+        options.variance = variance;
     }
-    if (spp && (*spp < 1 || *spp > (1 << 30))) throw py::value_error("spp must be in [1, 2^30]");
-    registry().find_or_load(chosen ? chosen->type : scene.integrator.type,
-                            plugin_dirs(plugin_path));
-    std::atomic<bool> cancel{false};
-    RenderOptions ro;
-    ro.threads = threads;
-    ro.allow_unused = ps.options.allow_unused;
-    ro.cancel = &cancel;
-    ro.time_budget = time.value_or(0.0);
-    ro.integrator = chosen ? &*chosen : nullptr;
-    ro.spp = spp;
-    ro.seed = seed;
-    ro.variance = variance;
-    // Passes are reported to `progress` from this thread: the worker leaves the newest one
-    // (developed at most every progress_interval seconds) for the watch loop to hand over.
-    struct Pass {
-        uint32_t done = 0, total = 0;
-        std::optional<Image> image;
-        bool fresh = false;
-    };
-    std::mutex pass_mutex;
-    Pass pass;
-    auto last_develop = std::chrono::steady_clock::now() - std::chrono::hours(1);
-    if (!progress.is_none())
-        ro.on_pass = [&](uint32_t done, uint32_t total, const std::function<Image()>& develop) {
-            auto now = std::chrono::steady_clock::now();
-            bool want_image =
-                now - last_develop >= std::chrono::duration<double>(progress_interval);
-            std::optional<Image> img;
-            if (want_image) {
-                img = develop();
-                last_develop = now;
-            }
-            std::lock_guard<std::mutex> lock(pass_mutex);
-            pass.done = done;
-            pass.total = total;
-            if (img) pass.image = std::move(img);
-            pass.fresh = true;
-        };
-    std::optional<py::error_already_set> callback_error;
-    // Hands the newest pass to `progress` (with the GIL held); false when the callback raised.
-    auto report_pass = [&] {
-        Pass p;
-        {
-            std::lock_guard<std::mutex> lock(pass_mutex);
-            if (!pass.fresh) return true;
-            p.done = pass.done;
-            p.total = pass.total;
-            p.image = std::move(pass.image);
-            pass.image.reset();
-            pass.fresh = false;
-        }
-        try { // a true result, or an exception, cancels the render
-            py::object stop =
-                progress(p.done, p.total, p.image ? py::object(to_array(*p.image)) : py::none());
-            if (PyObject_IsTrue(stop.ptr()) == 1) cancel = true;
-        } catch (py::error_already_set& e) {
-            callback_error = std::move(e);
-            cancel = true;
-            return false;
-        }
-        return true;
-    };
-    std::future<RenderResult> job =
-        std::async(std::launch::async, [&] { return gilab::render(scene, registry(), ro); });
-    bool interrupted = false;
-    {
-        py::gil_scoped_release unlocked;
-        while (job.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
-            py::gil_scoped_acquire locked;
-            if (PyErr_CheckSignals() != 0) {
-                interrupted = true;
-                cancel = true;
-                break;
-            }
-            if (progress.is_none()) continue;
-            if (!report_pass()) break;
-        }
-        job.wait();
+    RenderRequest(const RenderRequest&) = delete;
+    // The scene's plugin loaded and the override checked against the scene.
+    void prepare(const Scene& scene, const std::vector<std::string>& plugin_path) const {
+        if (integrator) check_integrator_fits(scene, *integrator);
+        registry().find_or_load(integrator ? integrator->type : scene.integrator.type,
+                                plugin_dirs(plugin_path));
     }
-    if (!interrupted && !callback_error && !progress.is_none()) report_pass(); // the last one
-    RenderResult r = job.get(); // rethrows the render's error, after the worker has finished
-    if (interrupted) throw py::error_already_set();
-    if (callback_error) throw std::move(*callback_error);
+};
+
+// Passes reported from the rendering thread, handed to Python on the watching one: the
+// worker leaves the newest (its image developed at most every `interval` seconds).
+struct PassMailbox {
+    double interval = 1.0;
+    std::mutex mutex;
+    uint32_t done = 0, total = 0;
+    std::optional<Image> image;
+    bool fresh = false;
+    std::chrono::steady_clock::time_point last_develop =
+        std::chrono::steady_clock::now() - std::chrono::hours(1);
+
+    void post(uint32_t d, uint32_t t, const std::function<Image()>& develop) {
+        auto now = std::chrono::steady_clock::now();
+        std::optional<Image> img;
+        if (now - last_develop >= std::chrono::duration<double>(interval)) {
+            img = develop();
+            last_develop = now;
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        done = d;
+        total = t;
+        if (img) image = std::move(img);
+        fresh = true;
+    }
+};
+
+py::dict result_dict(const RenderResult& r) {
     py::dict stats;
     stats["integrator"] = r.integrator;
     py::dict params;
@@ -247,6 +207,128 @@ py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrat
     out["stats"] = stats;
     return out;
 }
+
+// Runs `job` on a worker thread while this one, holding the GIL only to look, watches for
+// Python's signals (Ctrl-C cancels the render, which ends within a tile) and hands passes to
+// `progress` (a true result, or an exception, cancels it too).
+RenderResult watched(const std::function<RenderResult()>& job, std::atomic<bool>& cancel,
+                     PassMailbox& mailbox, const py::object& progress) {
+    cancel = false;
+    std::optional<py::error_already_set> callback_error;
+    auto report_pass = [&] { // false when the callback raised
+        uint32_t done, total;
+        std::optional<Image> image;
+        {
+            std::lock_guard<std::mutex> lock(mailbox.mutex);
+            if (!mailbox.fresh) return true;
+            done = mailbox.done;
+            total = mailbox.total;
+            image = std::move(mailbox.image);
+            mailbox.image.reset();
+            mailbox.fresh = false;
+        }
+        try {
+            py::object stop =
+                progress(done, total, image ? py::object(to_array(*image)) : py::none());
+            if (PyObject_IsTrue(stop.ptr()) == 1) cancel = true;
+        } catch (py::error_already_set& e) {
+            callback_error = std::move(e);
+            cancel = true;
+            return false;
+        }
+        return true;
+    };
+    std::future<RenderResult> worker = std::async(std::launch::async, job);
+    bool interrupted = false;
+    {
+        py::gil_scoped_release unlocked;
+        while (worker.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+            py::gil_scoped_acquire locked;
+            if (PyErr_CheckSignals() != 0) {
+                interrupted = true;
+                cancel = true;
+                break;
+            }
+            if (progress.is_none()) continue;
+            if (!report_pass()) break;
+        }
+        worker.wait();
+    }
+    if (!interrupted && !callback_error && !progress.is_none()) report_pass(); // the last one
+    RenderResult r = worker.get(); // rethrows the render's error, after the worker has finished
+    if (interrupted) throw py::error_already_set();
+    if (callback_error) throw std::move(*callback_error);
+    return r;
+}
+
+py::dict py_render(const PyScene& ps, const std::optional<std::string>& integrator,
+                   std::optional<int> spp, std::optional<double> time, int threads,
+                   std::optional<uint64_t> seed, const std::vector<std::string>& plugin_path,
+                   const py::object& progress, double progress_interval, bool variance) {
+    RenderRequest req(integrator, spp, time, threads, seed, variance);
+    const Scene& scene = *ps.scene;
+    req.prepare(scene, plugin_path);
+    std::atomic<bool> cancel{false};
+    PassMailbox mailbox;
+    mailbox.interval = progress_interval;
+    RenderOptions ro = req.options;
+    ro.allow_unused = ps.options.allow_unused;
+    ro.cancel = &cancel;
+    ro.integrator = req.integrator ? &*req.integrator : nullptr;
+    if (!progress.is_none())
+        ro.on_pass = [&](uint32_t d, uint32_t t, const std::function<Image()>& develop) {
+            mailbox.post(d, t, develop);
+        };
+    return result_dict(
+        watched([&] { return gilab::render(scene, registry(), ro); }, cancel, mailbox, progress));
+}
+
+// An integrator instance kept across the frames of an animation, as `gilab animate` keeps it:
+// a frame that differs from the one before in its emitters alone is told to the instance
+// (incremental IR updates its VPLs), anything else starts a new one.
+class PySession {
+  public:
+    PySession(const std::optional<std::string>& integrator, std::optional<int> spp,
+              std::optional<double> time, int threads, std::optional<uint64_t> seed, bool variance,
+              std::vector<std::string> plugin_path)
+        : req_(integrator, spp, time, threads, seed, variance),
+          plugin_path_(std::move(plugin_path)) {
+        RenderOptions ro = req_.options;
+        ro.cancel = &cancel_;
+        ro.integrator = req_.integrator ? &*req_.integrator : nullptr;
+        ro.on_pass = [this](uint32_t d, uint32_t t, const std::function<Image()>& develop) {
+            if (reporting_) mailbox_.post(d, t, develop);
+        };
+        ro.allow_unused = true;
+        session_ = std::make_unique<RenderSession>(registry(), ro);
+    }
+
+    py::dict render(const PyScene& ps, const py::object& progress, double progress_interval) {
+        req_.prepare(*ps.scene, plugin_path_);
+        std::optional<SceneChange> change;
+        if (previous_) change = emitters_only_change(*previous_, *ps.scene);
+        if (change) change->frame = ++frame_;
+        mailbox_.interval = progress_interval;
+        reporting_ = !progress.is_none();
+        std::shared_ptr<const Scene> scene = ps.scene;
+        py::dict out = result_dict(
+            watched([&] { return session_->render_frame(*scene, change ? &*change : nullptr); },
+                    cancel_, mailbox_, progress));
+        previous_ = scene; // kept alive: the next frame is compared with it
+        out["stats"]["kept_instance"] = session_->kept_instance();
+        return out;
+    }
+
+  private:
+    RenderRequest req_;
+    std::vector<std::string> plugin_path_;
+    std::atomic<bool> cancel_{false};
+    PassMailbox mailbox_;
+    bool reporting_ = false;
+    std::unique_ptr<RenderSession> session_;
+    std::shared_ptr<const Scene> previous_;
+    uint32_t frame_ = 0;
+};
 
 py::dict py_metrics(const py::handle& image, const py::handle& reference,
                     const py::handle& reference_variance) {
@@ -384,6 +466,19 @@ PYBIND11_MODULE(gilab, m) {
           "render` takes without --variance, so that the image is that command's to the bit. "
           "Returns a dict: image and variance (float32 arrays of shape (height, width, 3)) and "
           "stats (stats['cancelled'] tells a cancelled render). Ctrl-C cancels it.");
+    py::class_<PySession>(m, "Session",
+                          "An integrator instance kept across the frames of an animation")
+        .def(py::init<const std::optional<std::string>&, std::optional<int>, std::optional<double>,
+                      int, std::optional<uint64_t>, bool, std::vector<std::string>>(),
+             py::arg("integrator") = py::none(), py::arg("spp") = py::none(),
+             py::arg("time") = py::none(), py::arg("threads") = 0, py::arg("seed") = py::none(),
+             py::arg("variance") = true, py::arg("plugin_path") = std::vector<std::string>{},
+             "The options of gilab.render, for every frame.")
+        .def("render", &PySession::render, py::arg("scene"), py::arg("progress") = py::none(),
+             py::arg("progress_interval") = 1.0,
+             "Render the next frame. Where it differs from the frame before in its emitters "
+             "alone, the instance is told what moved and keeps its state (incremental IR "
+             "updates its VPLs); stats['kept_instance'] says whether it did.");
     m.def("metrics", &py_metrics, py::arg("image"), py::arg("reference"),
           py::arg("reference_variance") = py::none(),
           "gilab compare's metrics: rel_mse (eps 1e-2), rmse, bias, ssim, z_fail (with the "

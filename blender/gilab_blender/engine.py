@@ -8,6 +8,10 @@ import bpy
 from . import locate, properties, translate
 
 missing_reason = ""  # why gilab cannot render, shown in the Render properties
+# The session of the frames being rendered one after the other (an animation): its settings,
+# the frame it rendered last, and what each frame did with the integrator instance.
+_animation = {"key": None, "session": None, "frame": None}
+frame_log = []  # (frame, kept_instance), for the report and for tests
 
 
 def gilab_or_none():
@@ -89,13 +93,34 @@ class GilabRenderEngine(bpy.types.RenderEngine):
                 self.show(image, w, h)
             return stop_requested(self)
 
+        # In an animation, the next frame of the same settings goes to the same session, so
+        # that an integrator that can be told what moved (incremental IR) keeps its state; a
+        # still, a cancelled frame and the last frame leave nothing alive.
         budget = settings.time_budget
-        r = gilab.render(loaded, spp=settings.spp, seed=settings.seed, variance=False,
-                         time=budget if budget > 0 else None, threads=settings.threads,
-                         progress=progress, progress_interval=settings.update_interval)
-        self.show(r["image"], w, h)
+        options = dict(spp=settings.spp, seed=settings.seed, variance=False,
+                       time=budget if budget > 0 else None, threads=settings.threads)
+        key = (scene.name, repr(sorted(properties.integrator_dict(settings).items())),
+               repr(sorted(options.items())))
+        a = _animation
+        if not self.is_animation:
+            a.update(key=None, session=None, frame=None)
+            session = gilab.Session(**options)
+        else:
+            if a["key"] != key or a["frame"] is None or scene.frame_current != a["frame"] + 1:
+                a.update(key=key, session=gilab.Session(**options))
+            session = a["session"]
+        a["frame"] = None  # until this frame is whole
+        r = session.render(loaded, progress=progress, progress_interval=settings.update_interval)
+        del session
         st = r["stats"]
-        self.report({"INFO"}, "gilab %s: %d spp in %.2f s, %.1f Mrays/s%s" % (
+        if self.is_animation and not st["cancelled"] and scene.frame_current < scene.frame_end:
+            a["frame"] = scene.frame_current
+        else:
+            a.update(key=None, session=None, frame=None)
+        frame_log.append((scene.frame_current, st["kept_instance"]))
+        self.show(r["image"], w, h)
+        self.report({"INFO"}, "gilab %s: %d spp in %.2f s, %.1f Mrays/s%s%s" % (
             st["integrator"], st["spp"], st["seconds"],
             st["rays"] / max(st["seconds"], 1e-9) * 1e-6,
-            ", cancelled" if st["cancelled"] else ""))
+            ", cancelled" if st["cancelled"] else "",
+            ", the instance kept from the frame before" if st["kept_instance"] else ""))

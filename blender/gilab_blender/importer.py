@@ -63,8 +63,10 @@ class Importer:
         node = nt.nodes.new("ShaderNodeTexImage")
         node.image = bpy.data.images.load(tex["filename"], check_existing=True)
         node.interpolation = "Closest" if tex.get("filter_type") == "nearest" else "Linear"
-        node.extension = {"repeat": "REPEAT", "mirror": "MIRROR", "clamp": "EXTEND"}.get(
-            tex.get("wrap_mode", "repeat"), "REPEAT")
+        wrap = tex.get("wrap_mode", "repeat")
+        node.extension = {"clamp": "EXTEND"}.get(wrap, "REPEAT")
+        if wrap not in {"repeat", "clamp"}:
+            self.say("%s: Blender 3.4's images do not wrap by %s: repeated" % (where, wrap))
         if raw or tex.get("raw"):
             node.image.colorspace_settings.name = "Non-Color"
         if "to_uv" in tex:

@@ -75,7 +75,7 @@ def image_texture(node, conv, material, raw):
         "filename": path,
         "filter_type": "nearest" if node.interpolation == "Closest" else "bilinear",
         "wrap_mode": {"REPEAT": "repeat", "CLIP": "clamp", "EXTEND": "clamp",
-                      "MIRROR": "mirror"}.get(extension, "repeat"),
+                      "MIRROR": "mirror"}.get(extension, "repeat"),  # (MIRROR: Blender 3.5+)
     }
     if node.interpolation in {"Cubic", "Smart"}:
         conv.warn(material, "image '%s': %s interpolation is rendered bilinear"

@@ -59,6 +59,10 @@ def test_render_properties_are_the_plugins_schemas():
 @pytest.mark.parametrize("integrator, params", [("path", {}), ("bdpt", {"max_depth": 6})])
 def test_engine_render_equals_gilab_render_of_the_exported_xml(tmp_path, integrator, params):
     kit.cornell_box()
+    sky = str(tmp_path / "sky.exr")  # an environment map, seen through the open front
+    v, u = np.meshgrid(np.linspace(0, 1, 16), np.linspace(0, 1, 32), indexing="ij")
+    gilab.write_exr(sky, np.stack([0.3 + 0.2 * u, 0.3 * v, 0.2 + 0 * u], axis=2).astype(np.float32))
+    kit.world(image=sky, strength=0.8)
     kit.settings(integrator, spp=16, seed=5, **params)
     image = read(kit.render_to(tmp_path / "blender.exr"))
     xml = tmp_path / "box.xml"
@@ -422,3 +426,203 @@ def test_import_of_a_scene_written_by_hand_renders_as_the_file(tmp_path):
     for part in (light, ~light):
         assert abs(img[part].mean() / ref[part].mean() - 1) < 1e-3, (img[part].mean(),
                                                                      ref[part].mean())
+
+
+def test_animation_keeps_incremental_ir_when_only_lights_move(tmp_path):
+    """Frames 1-3 with the area light moving: the incremental IR instance of frame 1 is kept for
+    frames 2 and 3 (told what moved); moving a mesh too starts a new one. Each kept frame's left
+    and right halves are a new render's of that frame within 3 % in the mean (the kept VPLs are
+    another sample of the same estimator; 0.1-0.9 % measured), where frame 1's image is 66 % or
+    more away."""
+    kit.cornell_box()
+    for name in ("point", "spot", "sun"):  # incremental IR takes one area light
+        bpy.data.objects.remove(bpy.data.objects[name])
+    kit.world(color=(0, 0, 0), strength=0.0)
+    lamp = bpy.data.objects["area"]
+    sc = bpy.context.scene
+    for f, x in ((1, -0.4), (3, 0.4)):
+        lamp.location = (x, 0.0, 1.98)
+        lamp.keyframe_insert("location", frame=f)
+    cube = bpy.data.objects["Cube"]
+    cube.keyframe_insert("location", frame=3)
+    cube.location.z += 0.1
+    cube.keyframe_insert("location", frame=4)
+    kit.settings("iir", spp=8, seed=1, width=32, height=24)
+    sc.frame_start, sc.frame_end = 1, 4
+    sc.render.image_settings.file_format = "OPEN_EXR"
+    sc.render.filepath = str(tmp_path / "f_")
+    engine.frame_log.clear()
+    bpy.ops.render.render(animation=True)
+    assert engine.frame_log == [(1, False), (2, True), (3, True), (4, False)], engine.frame_log
+    def halves(img):
+        return np.array([img[:, :16].mean(), img[:, 16:].mean()])
+
+    for f in (2, 3):
+        sc.frame_set(f)
+        d = engine.build_scene(bpy.context.evaluated_depsgraph_get(), lambda n: None)
+        fresh = halves(gilab.render(gilab.load_dict(d), spp=8, seed=1)["image"])
+        kept = halves(read(tmp_path / ("f_%04d.exr" % f)))
+        stale = halves(read(tmp_path / "f_0001.exr"))  # what a light that did not move gives
+        assert np.all(np.abs(kept / fresh - 1) < 0.03), (f, kept, fresh)
+        assert np.all(np.abs(stale / fresh - 1) > 0.3), (f, stale, fresh)
+
+
+def node_material(name, build):
+    """A material whose node tree `build(nodes, links, output)` makes."""
+    m = bpy.data.materials.new(name)
+    m.use_nodes = True
+    nt = m.node_tree
+    nt.nodes.clear()
+    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    build(nt.nodes, nt.links, out)
+    return m
+
+
+def one(kind, **inputs):
+    def build(nodes, links, out):
+        n = nodes.new(kind)
+        for k, v in inputs.items():
+            n.inputs[k].default_value = v
+        links.new(n.outputs[0], out.inputs["Surface"])
+    return build
+
+
+def mix_by_backfacing(nodes, links, out):
+    mix, geo = nodes.new("ShaderNodeMixShader"), nodes.new("ShaderNodeNewGeometry")
+    em, dif = nodes.new("ShaderNodeEmission"), nodes.new("ShaderNodeBsdfDiffuse")
+    em.inputs["Strength"].default_value = 2.0
+    add = nodes.new("ShaderNodeAddShader")
+    links.new(em.outputs[0], add.inputs[0])
+    links.new(dif.outputs[0], add.inputs[1])
+    links.new(geo.outputs["Backfacing"], mix.inputs["Fac"])
+    links.new(add.outputs[0], mix.inputs[1])
+    links.new(dif.outputs[0], mix.inputs[2])
+    links.new(mix.outputs[0], out.inputs["Surface"])
+
+
+def mixed(nodes, links, out):
+    mix = nodes.new("ShaderNodeMixShader")
+    mix.inputs["Fac"].default_value = 0.25
+    a, b = nodes.new("ShaderNodeBsdfDiffuse"), nodes.new("ShaderNodeBsdfGlossy")
+    b.inputs["Roughness"].default_value = 0.0
+    links.new(a.outputs[0], mix.inputs[1])
+    links.new(b.outputs[0], mix.inputs[2])
+    links.new(mix.outputs[0], out.inputs["Surface"])
+
+
+def checker(nodes):
+    tex = nodes.new("ShaderNodeTexImage")
+    tex.image = bpy.data.images.load(kit.CHECKER, check_existing=True)
+    return tex
+
+
+def on_normal(nodes, links, out, shader, kind, socket, **inputs):
+    """shader's Normal from a `kind` node (Normal Map, Bump) fed by the checker at `socket`."""
+    node = nodes.new(kind)
+    for k, v in inputs.items():
+        node.inputs[k].default_value = v
+    links.new(checker(nodes).outputs["Color"], node.inputs[socket])
+    links.new(node.outputs["Normal"], shader.inputs["Normal"])
+    links.new(shader.outputs[0], out.inputs["Surface"])
+
+
+def textured_maps(nodes, links, out):
+    dif = nodes.new("ShaderNodeBsdfDiffuse")
+    tex = checker(nodes)
+    tex.interpolation, tex.extension = "Closest", "EXTEND"
+    links.new(tex.outputs["Color"], dif.inputs["Color"])
+    on_normal(nodes, links, out, dif, "ShaderNodeNormalMap", "Color")
+
+
+def bumped(nodes, links, out):
+    g = nodes.new("ShaderNodeBsdfGlossy")
+    g.inputs["Roughness"].default_value = 0.5
+    on_normal(nodes, links, out, g, "ShaderNodeBump", "Height", Strength=0.3)
+
+
+def rgbv(*c):
+    return {"type": "rgb", "value": list(c)}
+
+
+def bitmap(**kw):
+    return dict({"type": "bitmap", "filename": os.path.normpath(kit.CHECKER),
+                 "filter_type": "bilinear", "wrap_mode": "repeat"}, **kw)
+
+
+MATERIAL_ROWS = {  # docs/blender.md's table, row by row: (node tree, BSDF, emission)
+    "diffuse": (one("ShaderNodeBsdfDiffuse", **{"Color": (0.2, 0.4, 0.6, 1)}),
+                {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": rgbv(0.2, 0.4, 0.6)}},
+                None),
+    "glossy": (one("ShaderNodeBsdfGlossy", **{"Roughness": 0.5, "Color": (0.9, 0.8, 0.7, 1)}),
+               {"type": "twosided", "bsdf": {"type": "roughconductor", "distribution": "ggx",
+                                             "alpha": 0.25,
+                                             "specular_reflectance": rgbv(0.9, 0.8, 0.7)}}, None),
+    "mirror": (one("ShaderNodeBsdfGlossy", **{"Roughness": 0.0}),
+               {"type": "twosided", "bsdf": {"type": "conductor",
+                                             "specular_reflectance": rgbv(0.8, 0.8, 0.8)}}, None),
+    "glass": (one("ShaderNodeBsdfGlass", **{"IOR": 1.33}),
+              {"type": "dielectric", "int_ior": 1.33, "ext_ior": 1.0}, None),
+    "rough glass": (one("ShaderNodeBsdfGlass", **{"IOR": 1.5, "Roughness": 0.4,
+                                                  "Color": (0.9, 1, 1, 1)}),
+                    {"type": "roughdielectric", "distribution": "ggx", "alpha": 0.16,
+                     "int_ior": 1.5, "ext_ior": 1.0, "specular_transmittance": rgbv(0.9, 1, 1)},
+                    None),
+    "transparent": (one("ShaderNodeBsdfTransparent"), {"type": "null"}, None),
+    "emission": (one("ShaderNodeEmission", **{"Strength": 3.0, "Color": (1, 0.5, 0.25, 1)}),
+                 {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": rgbv(0, 0, 0)}},
+                 ([3.0, 1.5, 0.75], True)),
+    "one-sided emission": (mix_by_backfacing,
+                           {"type": "twosided", "bsdf": {"type": "diffuse",
+                                                         "reflectance": rgbv(0.8, 0.8, 0.8)}},
+                           ([2.0, 2.0, 2.0], False)),
+    "mix": (mixed, {"type": "twosided", "bsdf": {
+        "type": "blendbsdf", "weight": 0.25,
+        "bsdf_0": {"type": "diffuse", "reflectance": rgbv(0.8, 0.8, 0.8)},
+        "bsdf_1": {"type": "conductor", "specular_reflectance": rgbv(0.8, 0.8, 0.8)}}}, None),
+    "image and normal map": (textured_maps, {"type": "twosided", "bsdf": {
+        "type": "normalmap", "normalmap": bitmap(raw=True),
+        "bsdf": {"type": "diffuse", "reflectance": bitmap(filter_type="nearest",
+                                                          wrap_mode="clamp")}}}, None),
+    "bump": (bumped, {"type": "twosided", "bsdf": {
+        "type": "bumpmap", "scale": 0.3, "texture": bitmap(raw=True),
+        "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.25,
+                 "specular_reflectance": rgbv(0.8, 0.8, 0.8)}}}, None),
+}
+
+
+def close(a, b, where=""):
+    """Dicts equal, floats to float32 precision (Blender's sockets hold float32)."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and a.keys() == b.keys(), (where, a, b)
+        for k in a:
+            close(a[k], b[k], where + "/" + k)
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), (where, a, b)
+        for x, y in zip(a, b):
+            close(x, y, where)
+    elif isinstance(a, float) or isinstance(b, float):
+        assert abs(a - b) <= 1e-6 * max(1.0, abs(b)), (where, a, b)
+    else:
+        assert a == b, (where, a, b)
+
+
+@pytest.mark.parametrize("row", sorted(MATERIAL_ROWS))
+def test_material_table_rows(tmp_path, row):
+    """Each node setup of the table converts to exactly the BSDF and emission listed, says
+    nothing, and renders."""
+    build, bsdf, emission = MATERIAL_ROWS[row]
+    m = node_material(row, build)
+    said = []
+    got, emitted = materials.material_bsdf(m, materials.Conversion(lambda mat, msg: said.append(msg)))
+    close(got, bsdf)
+    if emission is None:
+        assert emitted is None
+    else:
+        close(emitted.radiance, emission[0])
+        assert emitted.two_sided == emission[1]
+    assert said == []
+    kit.cornell_box()
+    bpy.data.objects["Cube"].data.materials[0] = m
+    kit.settings("path", spp=2, seed=1, width=16, height=12)
+    d = engine.build_scene(bpy.context.evaluated_depsgraph_get(), lambda n: None)
+    assert gilab.render(gilab.load_dict(d))["image"].mean() > 0
