@@ -626,3 +626,19 @@ def test_material_table_rows(tmp_path, row):
     kit.settings("path", spp=2, seed=1, width=16, height=12)
     d = engine.build_scene(bpy.context.evaluated_depsgraph_get(), lambda n: None)
     assert gilab.render(gilab.load_dict(d))["image"].mean() > 0
+
+
+def test_modifiers_are_applied(tmp_path):
+    """A Subdivision Surface modifier on the cube: what is rendered and exported is the
+    evaluated mesh (12 triangles become 12 x 4^2), and the engine still equals gilab render."""
+    kit.cornell_box()
+    cube = bpy.data.objects["Cube"]
+    cube.modifiers.new("subdivide", "SUBSURF").levels = 2
+    cube.modifiers["subdivide"].render_levels = 2
+    kit.settings("path", spp=4, seed=2, width=24, height=18)
+    d = engine.build_scene(bpy.context.evaluated_depsgraph_get(), lambda n: None)
+    assert len(d["mesh:Cube"]["faces"]) == 12 * 16
+    image = read(kit.render_to(tmp_path / "blender.exr"))
+    xml = tmp_path / "sub.xml"
+    bpy.ops.export_scene.gilab_mitsuba(filepath=str(xml))
+    assert np.array_equal(image, cli_render(xml, tmp_path / "exe.exr", 4, 2))

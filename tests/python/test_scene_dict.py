@@ -240,3 +240,25 @@ def test_xml_to_dict_keys_unnamed_objects_by_their_tag():
     light = next(s for s in shapes if "emitter" in s)
     assert light["emitter"]["radiance"] == {"type": "rgb", "value": [17.0, 12.0, 4.0]}
     assert np.asarray(light["to_world"]).shape == (4, 4)
+
+
+def test_session_keeps_the_instance_as_gilab_animate_does(tmp_path):
+    """Three frames of the bundled box with its light moving, rendered by one gilab.Session with
+    incremental IR: frames 2 and 3 keep the instance, and every frame is `gilab animate`'s to
+    the bit; a frame whose geometry changes (another resolution: a new film) starts anew."""
+    box = os.path.join(SOURCE, "scenes", "cornell-box.xml")
+    fixed = {"res": "24", "component_format": "float32", "spp": "8"}
+    subprocess.run([GILAB, "animate", box, "--frames", "3", "-D", "light_x=-0.5:0.5",
+                    "--integrator", "iir", "--no-png", "-q", "-o", str(tmp_path / "f_#.exr")]
+                   + [x for k, v in fixed.items() for x in ("-D", "%s=%s" % (k, v))], check=True)
+    session = gilab.Session(integrator="iir", variance=False)
+    kept = []
+    for f, x in enumerate(["-0.5", "0", "0.5"]):
+        r = session.render(gilab.load(box, defines=dict(fixed, light_x=x)))
+        kept.append(r["stats"]["kept_instance"])
+        assert np.array_equal(r["image"], gilab.read_image(str(tmp_path / ("f_%d.exr" % f)))), f
+    assert kept == [False, True, True]
+    r = session.render(gilab.load(box, defines=dict(fixed, res="16")))
+    assert not r["stats"]["kept_instance"] and r["image"].shape == (16, 16, 3)
+    del session
+    assert gilab._live_instances() == {"sessions": 0, "instances": 0}
