@@ -95,6 +95,9 @@ class GILAB_OT_compare(bpy.types.Operator):
             self.report({"ERROR"}, engine.error_text(gilab, e))
             return {"CANCELLED"}
         self._output = output
+        if bpy.app.background:  # blender -b: no event loop to watch it from, so wait
+            done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            return self.finish(done.returncode, done.stdout)
         self._process = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                          text=True)
         self._timer = context.window_manager.event_timer_add(0.5, window=context.window)
@@ -113,8 +116,10 @@ class GILAB_OT_compare(bpy.types.Operator):
         if event.type != "TIMER" or self._process.poll() is None:
             return {"PASS_THROUGH"}
         context.window_manager.event_timer_remove(self._timer)
-        log = self._process.stdout.read()
-        if self._process.returncode != 0:
+        return self.finish(self._process.returncode, self._process.stdout.read())
+
+    def finish(self, code, log):
+        if code != 0:
             self.report({"ERROR"}, "gilab compare failed: %s" % log.strip()[-500:])
             return {"CANCELLED"}
         rows = results(self._output).get("results", [])

@@ -1,7 +1,6 @@
 """Blender shader node trees as gilab BSDFs (Mitsuba 3's names). Each conversion is exact or it is
 reported: what a material uses that gilab does not model is said once per material, and the
 material renders without it, never as something else silently."""
-import math
 import os
 
 import bpy

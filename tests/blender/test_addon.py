@@ -334,6 +334,13 @@ def test_compare_integrators_from_python(tmp_path):
     assert (out / "report.html").exists() and (out / "scene" / "scene.xml").exists()
     with pytest.raises(ValueError, match="no integrator configuration"):
         compare.compare(bpy.context, [" "], str(out))
+    # the Render properties' button, headless: it waits for the comparison
+    s = bpy.context.scene.gilab
+    s.compare_configurations, s.compare_time_budgets = "clamped_ir", "0.2"
+    s.compare_reference_time, s.compare_output = 1.0, str(tmp_path / "button")
+    assert bpy.ops.gilab.compare_integrators() == {"FINISHED"}
+    rows = compare.results(str(tmp_path / "button"))["results"]
+    assert [r["integrator"] for r in rows] == ["clamped_ir"] and rows[0]["status"] == "ok"
 
 
 # --- import ---------------------------------------------------------------------------------
