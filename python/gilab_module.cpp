@@ -290,7 +290,7 @@ class PySession {
   public:
     PySession(const std::optional<std::string>& integrator, std::optional<int> spp,
               std::optional<double> time, int threads, std::optional<uint64_t> seed, bool variance,
-              std::vector<std::string> plugin_path)
+              std::vector<std::string> plugin_path, bool allow_unused)
         : req_(integrator, spp, time, threads, seed, variance),
           plugin_path_(std::move(plugin_path)) {
         RenderOptions ro = req_.options;
@@ -299,7 +299,7 @@ class PySession {
         ro.on_pass = [this](uint32_t d, uint32_t t, const std::function<Image()>& develop) {
             if (reporting_) mailbox_.post(d, t, develop);
         };
-        ro.allow_unused = true;
+        ro.allow_unused = allow_unused; // integrator parameters unknown to the plugin: warnings
         session_ = std::make_unique<RenderSession>(registry(), ro);
     }
 
@@ -469,11 +469,13 @@ PYBIND11_MODULE(gilab, m) {
     py::class_<PySession>(m, "Session",
                           "An integrator instance kept across the frames of an animation")
         .def(py::init<const std::optional<std::string>&, std::optional<int>, std::optional<double>,
-                      int, std::optional<uint64_t>, bool, std::vector<std::string>>(),
+                      int, std::optional<uint64_t>, bool, std::vector<std::string>, bool>(),
              py::arg("integrator") = py::none(), py::arg("spp") = py::none(),
              py::arg("time") = py::none(), py::arg("threads") = 0, py::arg("seed") = py::none(),
              py::arg("variance") = true, py::arg("plugin_path") = std::vector<std::string>{},
-             "The options of gilab.render, for every frame.")
+             py::arg("allow_unused") = false,
+             "The options of gilab.render, for every frame (allow_unused: integrator "
+             "parameters the plugin does not have are warned of instead of refused).")
         .def("render", &PySession::render, py::arg("scene"), py::arg("progress") = py::none(),
              py::arg("progress_interval") = 1.0,
              "Render the next frame. Where it differs from the frame before in its emitters "

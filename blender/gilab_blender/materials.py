@@ -6,13 +6,16 @@ import os
 import bpy
 
 GREY = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.8, 0.8, 0.8]}}
+# Blender's Bump and Mitsuba's bumpmap differentiate the height differently (Blender in object
+# space, with its Strength a blend of normals; Mitsuba over uv, its scale on the height)
+BUMP_NOTE = ("a Bump node is converted as Mitsuba's bumpmap of scale Strength x Distance: the two "
+             "differentiate the height differently, so the relief differs")
 BLACK = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.0, 0.0, 0.0]}}
 
 
 class Conversion:
     def __init__(self, report):
         self.report = report  # report(material_name, message), once per message and material
-        self.textures = {}
 
     def warn(self, material, message):
         self.report(material, message)
@@ -27,8 +30,8 @@ class Emitted:
         self.two_sided = two_sided
 
 
-def rgb(v):
-    return {"type": "rgb", "value": [float(v[0]), float(v[1]), float(v[2])]}
+def rgb(v, scale=1.0):
+    return {"type": "rgb", "value": [float(v[0]) * scale, float(v[1]) * scale, float(v[2]) * scale]}
 
 
 def linked_node(socket):
@@ -111,6 +114,13 @@ def constant(socket):
     return None if socket.is_linked else socket.default_value
 
 
+def number(socket, conv, material):
+    """A socket gilab takes as a plain number: its own value, said where something drives it."""
+    if socket.is_linked:
+        conv.warn(material, "a node drives '%s': gilab takes the socket's own value" % socket.name)
+    return float(socket.default_value)
+
+
 def alpha_of(socket, conv, material):
     """Blender's roughness r as Mitsuba's microfacet alpha, r squared (as Cycles squares it)."""
     node = linked_node(socket)
@@ -122,10 +132,10 @@ def alpha_of(socket, conv, material):
 
 def principled(node, conv, material):
     inp = node.inputs
-    for name, ignored in (("Subsurface", 0.0), ("Sheen Tint", None), ("Emission Strength", None),
-                          ("Anisotropic Rotation", 0.0), ("Transmission Roughness", 0.0)):
+    for name, ignored in (("Subsurface", 0.0), ("Anisotropic Rotation", 0.0),
+                          ("Transmission Roughness", 0.0)):
         v = constant(inp[name])
-        if ignored is not None and (v is None or abs(v - ignored) > 1e-6):
+        if v is None or abs(v - ignored) > 1e-6:
             conv.warn(material, "Principled BSDF '%s' is not modelled: rendered as %g"
                       % (name, ignored))
     if inp["Alpha"].is_linked or inp["Alpha"].default_value < 1.0:
@@ -140,21 +150,21 @@ def principled(node, conv, material):
         "anisotropic": value_of(inp["Anisotropic"], conv, material, "float"),
         "spec_tint": value_of(inp["Specular Tint"], conv, material, "float"),
         "sheen": value_of(inp["Sheen"], conv, material, "float"),
-        "sheen_tint": float(inp["Sheen Tint"].default_value),
+        "sheen_tint": value_of(inp["Sheen Tint"], conv, material, "float"),
         "clearcoat": value_of(inp["Clearcoat"], conv, material, "float"),
         "spec_trans": value_of(inp["Transmission"], conv, material, "float"),
     }
     cc = constant(inp["Clearcoat"])
     if cc is None or cc > 0:
         # Disney's gloss runs the other way from Blender's clear-coat roughness
-        d["clearcoat_gloss"] = 1.0 - float(inp["Clearcoat Roughness"].default_value)
+        d["clearcoat_gloss"] = 1.0 - number(inp["Clearcoat Roughness"], conv, material)
         conv.warn(material, "Principled BSDF clear coat: 'Clearcoat Roughness' r is taken as "
                             "Disney's clearcoat_gloss 1 - r")
     st = constant(inp["Transmission"])
     if st is None or st > 0:
-        d["eta"] = float(inp["IOR"].default_value)  # transmission refracts by the IOR
+        d["eta"] = number(inp["IOR"], conv, material)  # transmission refracts by the IOR
     else:
-        d["specular"] = float(inp["Specular"].default_value)
+        d["specular"] = number(inp["Specular"], conv, material)
     return with_normals(d, node, conv, material)
 
 
@@ -184,8 +194,10 @@ def with_normals(bsdf, node, conv, material):
         tex = image_texture(tex_node, conv, material, raw=True)
         if tex is None:
             return bsdf
-        return {"type": "bumpmap", "scale": float(src.inputs["Strength"].default_value),
-                "texture": tex, "bsdf": bsdf}
+        scale = number(src.inputs["Strength"], conv, material) * \
+            number(src.inputs["Distance"], conv, material) * (-1.0 if src.invert else 1.0)
+        conv.warn(material, BUMP_NOTE)
+        return {"type": "bumpmap", "scale": scale, "texture": tex, "bsdf": bsdf}
     conv.warn(material, "a %s node on 'Normal' is not converted" % src.bl_label)
     return bsdf
 
@@ -195,7 +207,7 @@ def shader(node, conv, material):
     kind = node.bl_idname
     if kind == "ShaderNodeBsdfPrincipled":
         em = node.inputs["Emission"]
-        strength = float(node.inputs["Emission Strength"].default_value)
+        strength = number(node.inputs["Emission Strength"], conv, material)
         radiance = None
         if strength > 0 and (em.is_linked or max(em.default_value[:3]) > 0):
             radiance = Emitted([float(c) * strength for c in em.default_value[:3]])
@@ -217,7 +229,7 @@ def shader(node, conv, material):
         return with_normals(d, node, conv, material), None
     if kind == "ShaderNodeBsdfGlass":
         alpha = alpha_of(node.inputs["Roughness"], conv, material)
-        ior = float(node.inputs["IOR"].default_value)
+        ior = number(node.inputs["IOR"], conv, material)
         d = {"type": "dielectric", "int_ior": ior, "ext_ior": 1.0}
         if alpha > 0:
             d = {"type": "roughdielectric", "distribution": "ggx", "alpha": alpha,
@@ -232,7 +244,7 @@ def shader(node, conv, material):
         c = node.inputs["Color"]
         if c.is_linked:
             conv.warn(material, "a textured emission is rendered with the socket's colour")
-        s = float(node.inputs["Strength"].default_value)
+        s = number(node.inputs["Strength"], conv, material)
         return BLACK, Emitted([float(x) * s for x in c.default_value[:3]])
     if kind == "ShaderNodeMixShader" and node.inputs["Fac"].is_linked and \
             node.inputs["Fac"].links[0].from_node.bl_idname == "ShaderNodeNewGeometry" and \

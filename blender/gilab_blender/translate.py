@@ -7,6 +7,7 @@ import numpy as np
 from mathutils import Matrix, Vector
 
 from . import materials
+from .materials import rgb
 
 # Mitsuba's camera looks along +z with +x to the left; Blender's along -z with +x to the right.
 CAMERA_FLIP = Matrix.Rotation(math.pi, 4, "Y")
@@ -20,10 +21,6 @@ ENVMAP_FRAME = Matrix(((0, 0, 1, 0), (1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 0, 1)))
 
 def matrix(m):
     return np.array(m, dtype=float)
-
-
-def rgb(v, scale=1.0):
-    return {"type": "rgb", "value": [float(v[0]) * scale, float(v[1]) * scale, float(v[2]) * scale]}
 
 
 class Translator:

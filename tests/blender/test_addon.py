@@ -616,7 +616,7 @@ def close(a, b, where=""):
 @pytest.mark.parametrize("row", sorted(MATERIAL_ROWS))
 def test_material_table_rows(tmp_path, row):
     """Each node setup of the table converts to exactly the BSDF and emission listed, says
-    nothing, and renders."""
+    nothing (the Bump node its one approximation), and renders."""
     build, bsdf, emission = MATERIAL_ROWS[row]
     m = node_material(row, build)
     said = []
@@ -627,7 +627,7 @@ def test_material_table_rows(tmp_path, row):
     else:
         close(emitted.radiance, emission[0])
         assert emitted.two_sided == emission[1]
-    assert said == []
+    assert said == ([materials.BUMP_NOTE] if row == "bump" else [])
     kit.cornell_box()
     bpy.data.objects["Cube"].data.materials[0] = m
     kit.settings("path", spp=2, seed=1, width=16, height=12)
@@ -649,3 +649,19 @@ def test_modifiers_are_applied(tmp_path):
     xml = tmp_path / "sub.xml"
     bpy.ops.export_scene.gilab_mitsuba(filepath=str(xml))
     assert np.array_equal(image, cli_render(xml, tmp_path / "exe.exr", 4, 2))
+
+
+def test_bad_files_are_reported_with_their_location(tmp_path):
+    """Import of a file gilab refuses, and export into a folder that does not exist: an error
+    in Blender's report naming the place, nothing imported, nothing written."""
+    bad = tmp_path / "bad.xml"
+    bad.write_text('<scene version="3.0.0">\n  <shape type="sphere"><float name="radius" '
+                   'value="big"/></shape>\n</scene>\n')
+    before = len(bpy.data.objects)
+    with pytest.raises(RuntimeError, match="bad.xml:2"):
+        bpy.ops.import_scene.gilab_mitsuba(filepath=str(bad))
+    assert len(bpy.data.objects) == before
+    kit.cornell_box()
+    with pytest.raises(RuntimeError, match="folder does not exist"):
+        bpy.ops.export_scene.gilab_mitsuba(filepath=str(tmp_path / "missing" / "box.xml"))
+    assert not (tmp_path / "missing").exists()

@@ -140,6 +140,12 @@ def test_a_refused_scene_is_not_exported_and_the_earlier_export_stays(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["s-meshes", "s.xml"]  # no temporary file left
 
 
+def test_export_into_a_missing_folder_is_refused(tmp_path):
+    with pytest.raises(gilab.Error, match="folder does not exist"):
+        gilab.dict_to_xml(scene(), str(tmp_path / "missing" / "s.xml"))
+    assert not (tmp_path / "missing").exists()
+
+
 def test_a_mesh_shape_in_a_file_is_refused(tmp_path):
     f = tmp_path / "m.xml"
     f.write_text('<scene version="3.0.0">\n<shape type="mesh"/>\n</scene>\n')
@@ -262,3 +268,9 @@ def test_session_keeps_the_instance_as_gilab_animate_does(tmp_path):
     assert not r["stats"]["kept_instance"] and r["image"].shape == (16, 16, 3)
     del session
     assert gilab._live_instances() == {"sessions": 0, "instances": 0}
+    # a parameter the plugin does not have is refused, as by gilab.render, unless allowed
+    small = gilab.load(box, defines=dict(fixed, res="8"))
+    with pytest.raises(gilab.Error, match="max_dept"):
+        gilab.Session(integrator="path:max_dept=3").render(small)
+    r = gilab.Session(integrator="path:max_dept=3", allow_unused=True).render(small)
+    assert r["image"].shape == (8, 8, 3)

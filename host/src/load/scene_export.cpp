@@ -31,7 +31,8 @@ void write_node(std::ostringstream& o, const XmlNode& n, int depth,
     }
     o << ">\n";
     if (memory_mesh)
-        o << pad << "    <string name=\"filename\" value=\"" << markup_escaped(mesh_file(n)) << "\"/>\n";
+        o << pad << "    <string name=\"filename\" value=\"" << markup_escaped(mesh_file(n))
+          << "\"/>\n";
     for (const XmlNode& c : n.children)
         write_node(o, c, depth + 1, mesh_file);
     o << pad << "</" << n.tag << ">\n";
