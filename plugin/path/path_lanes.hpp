@@ -10,11 +10,6 @@
 
 namespace gilab {
 
-struct PathSettings {
-    int max_depth, rr_depth;
-    bool hide_emitters;
-};
-
 class PathLanes {
     struct State;
 
@@ -28,17 +23,7 @@ class PathLanes {
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) {
         Scratch::Lease state = scratch_.take();
         State& s = *state;
-        uint32_t n = 0;
-        for (uint32_t y = tile.y0; y < tile.y1; ++y)
-            for (uint32_t x = tile.x0; x < tile.x1; ++x)
-                for (uint32_t k = first; k < first + count; ++k) {
-                    s.pix.x[n] = x, s.pix.y[n] = y, s.pix.index[n] = k;
-                    if (++n == GL_LANES) {
-                        batch(s, tile, n);
-                        n = 0;
-                    }
-                }
-        if (n > 0) batch(s, tile, n);
+        for_each_lane_batch(tile, first, count, s.pix, [&](uint32_t n) { batch(s, tile, n); });
     }
 
   private:
@@ -71,7 +56,7 @@ class PathLanes {
                 add(s, n, s.query, depth, "emitter hit");
             }
             if (p_.max_depth >= 0 && depth >= p_.max_depth) break;
-            if (!any(l.active, n)) break;
+            if (!any_lane(l.active, n)) break;
 
             // Next-event estimation, with the per-path draws: u_pick, then u_light.
             q_.next_1d(s.smp, l.active, n, s.u0);
@@ -85,7 +70,7 @@ class PathLanes {
                     q_.bsdf_eval_pdf(l, s.ls.wix, s.ls.wiy, s.ls.wiz, GL_MODE_RADIANCE, s.f, s.pdf);
                 });
                 for (uint32_t i = 0; i < n; ++i)
-                    s.query[i] &= not_black(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
+                    s.query[i] &= lane_not_black(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
                 with_active(l, s.query, n, [&] { q_.occluded(l, s.ls, s.occ); });
                 for (uint32_t i = 0; i < n; ++i)
                     s.query[i] &= s.occ[i] == 0 ? 1 : 0;
@@ -102,7 +87,7 @@ class PathLanes {
                 q_.next_1d(s.smp, l.active, n, s.u0);
                 roulette(s, n);
             }
-            if (!any(l.active, n)) break;
+            if (!any_lane(l.active, n)) break;
         }
         film(s, tile, n);
     }
@@ -168,7 +153,7 @@ class PathLanes {
         for (uint32_t i = 0; i < n; ++i) {
             float ler = s.f[3 * i], leg = s.f[3 * i + 1], leb = s.f[3 * i + 2];
             int on = (s.l.active[i] != 0) & (s.l.emitter[i] >= 0);
-            on = on & not_black(ler, leg, leb);
+            on = on & lane_not_black(ler, leg, leb);
             float w = s.prev_delta[i] ? 1.f : power_heuristic_lanes(s.prev_pdf[i], s.pdf[i]);
             s.cr[i] = s.tr[i] * ler * w, s.cg[i] = s.tg[i] * leg * w, s.cb[i] = s.tb[i] * leb * w;
             s.query[i] = on;
@@ -228,7 +213,7 @@ class PathLanes {
             l.ox[i] = o.x, l.oy[i] = o.y, l.oz[i] = o.z;
             l.dx[i] = b.wix[i], l.dy[i] = b.wiy[i], l.dz[i] = b.wiz[i];
             l.tmin[i] = 0.f, l.tmax[i] = kInfinity;
-            l.active[i] = on & not_black(s.tr[i], s.tg[i], s.tb[i]);
+            l.active[i] = on & lane_not_black(s.tr[i], s.tg[i], s.tb[i]);
         }
     }
 
@@ -241,26 +226,8 @@ class PathLanes {
             l.active[i] = on;
             float inv = on ? 1.f / qq : 1.f;
             s.tr[i] *= inv, s.tg[i] *= inv, s.tb[i] *= inv;
-            l.active[i] = on & not_black(s.tr[i], s.tg[i], s.tb[i]);
+            l.active[i] = on & lane_not_black(s.tr[i], s.tg[i], s.tb[i]);
         }
-    }
-
-    static int not_black(float r, float g, float b) {
-        return (r != 0.f ? 1 : 0) | (g != 0.f ? 1 : 0) | (b != 0.f ? 1 : 0);
-    }
-    static bool any(const int32_t* a, uint32_t n) {
-        int on = 0;
-        for (uint32_t i = 0; i < n; ++i)
-            on |= a[i];
-        return on != 0;
-    }
-    // A query over the lanes of `mask` only: the lanes' active mask swapped for it meanwhile.
-    template <class F> static void with_active(gl_lanes& l, int32_t* mask, uint32_t n, F&& query) {
-        for (uint32_t i = 0; i < n; ++i)
-            std::swap(l.active[i], mask[i]);
-        query();
-        for (uint32_t i = 0; i < n; ++i)
-            std::swap(l.active[i], mask[i]);
     }
 
     const Host& host_;

@@ -6,6 +6,8 @@
 // gilab's host already samples distances in chromatic media with spectral MIS (one channel's
 // exponential, weighed by the mean density of all three), which is what Mitsuba 3's
 // volpathmis adds to its volpath.
+#include "volpath_lanes.hpp"
+
 #include <gilab/media.hpp>
 #include <gilab/plugin.hpp>
 #include <gilab/scatter_vertex.hpp>
@@ -21,15 +23,25 @@ const gl_param_def kParams[] = {
      "Scattering events after which Russian roulette starts to terminate paths."},
     {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1,
      "Hide emitters that the camera sees directly (through null boundaries too)."},
+    {"lanes", GL_PARAM_BOOL, "true", 0, 1,
+     "Trace a tile's samples in batches of 256 paths that step together, through the host's "
+     "lanes queries (interfaces 10 to 13), where the host offers them; false: path by path. "
+     "The image is the same to float rounding."},
 };
 
 class VolPath final : public Integrator {
   public:
     VolPath(Host host, Params p)
         : host_(host), max_depth_(int(p.get_int("max_depth"))),
-          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")) {}
+          rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")),
+          lanes_(p.get_bool("lanes") && host_.has_medium_lanes()) {}
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) override {
+        if (lanes_) {
+            VolPathLanes(host_, {max_depth_, rr_depth_, hide_emitters_}, lane_scratch_)
+                .render_tile(tile, first, count);
+            return;
+        }
         render_pixels(host_, tile, first, count, [&](const Ray& ray, gl_sampler& smp, Vec2 film) {
             return radiance(ray, smp, film);
         });
@@ -145,7 +157,8 @@ class VolPath final : public Integrator {
 
     Host host_;
     int max_depth_, rr_depth_;
-    bool hide_emitters_;
+    bool hide_emitters_, lanes_;
+    VolPathLanes::Scratch lane_scratch_;
 };
 
 } // namespace

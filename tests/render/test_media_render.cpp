@@ -264,3 +264,64 @@ TEST(MediaRender, OcclusionTransmittanceIsTheGeneralLoopsWithoutNullLobes) {
         sum += v;
     EXPECT_GT(sum, 0.0); // the fog and the walls are lit: the comparison is not of black images
 }
+
+// volpath over lanes (interface 13: a batch's medium, phase-function and transmittance queries
+// answered together) renders the per-path image to float rounding: the lanes draw the same
+// numbers in the same order. Homogeneous fog (the host's streamed transmittance), a glass of
+// liquid (dielectric and null boundaries: the general loop), a chromatic medium behind a null
+// boundary, a heterogeneous grid, and a camera inside a medium with hide_emitters; unbounded
+// paths (Russian roulette, and lanes packed as they end) and bounded ones.
+TEST(MediaRender, LanesRenderThePerPathImage) {
+    std::string sensor_in_fog = furnace(R"(<bsdf type="null"/>)", "");
+    sensor_in_fog.replace(sensor_in_fog.find("<sensor"), 0,
+                          R"(<medium type="homogeneous" id="fog"><rgb name="sigma_t" value="0.7"/>
+        <rgb name="albedo" value="0.8"/></medium>)");
+    sensor_in_fog.replace(sensor_in_fog.find("</sensor>"), 0, R"(<ref id="fog"/>)");
+    sensor_in_fog.replace(sensor_in_fog.find(R"(<bsdf type="null"/>)"), 0,
+                          R"(<ref name="interior" id="fog"/>)");
+    sensor_in_fog.replace(sensor_in_fog.find(R"(origin="0, 0, 4")"), 16, R"(origin="0, 0, 0.3")");
+    struct Case {
+        const char* name;
+        std::string file, xml;
+    };
+    const Case cases[] = {
+        {"fog box", fog_box(), ""},
+        {"liquid", liquid_box(), ""},
+        {"chromatic furnace", "",
+         furnace(R"(<bsdf type="null"/>)", R"(<medium type="homogeneous" name="interior">
+            <rgb name="sigma_t" value="1.6, 0.8, 2.4"/><rgb name="albedo" value="0.9"/>
+            <phase type="hg"><float name="g" value="0.6"/></phase></medium>)")},
+        {"grid", "",
+         furnace(R"(<bsdf type="thindielectric"/>)",
+                 R"(<medium type="heterogeneous" name="interior">
+            <volume type="gridvolume" name="sigma_t"><string name="filename" value=")" +
+                     std::string(GILAB_SOURCE_DIR) + R"(/tests/data/density_5x4x4.vol"/>
+                <transform name="to_world"><translate value="-0.5, -0.5, -0.5"/><scale value="1.6"/></transform>
+            </volume><float name="scale" value="3"/><rgb name="albedo" value="0.95"/>
+            <phase type="rayleigh"/></medium>)")},
+        {"camera in fog, emitters hidden", "", sensor_in_fog},
+    };
+    for (const Case& c : cases)
+        for (const char* depth : {"max_depth=-1,rr_depth=2", "max_depth=6,rr_depth=3"}) {
+            SCOPED_TRACE(std::string(c.name) + ", " + depth);
+            Image img[2];
+            for (int lanes = 0; lanes < 2; ++lanes) {
+                LoadOptions lo;
+                lo.defines = {{"res", "24"}, {"spp", "8"}};
+                lo.allow_unused = true;
+                lo.integrator = std::string("volpath:") + depth +
+                                ",lanes=" + (lanes ? "true" : "false") +
+                                (c.xml.empty() ? "" : ",hide_emitters=true");
+                img[lanes] =
+                    (c.xml.empty() ? render_file(c.file, lo) : render_xml(c.xml, lo)).image;
+            }
+            double worst = 0, sum = 0;
+            for (size_t i = 0; i < img[0].data.size(); ++i) {
+                worst = std::max(worst, std::abs(double(img[0].data[i]) - img[1].data[i]) /
+                                            std::max(1e-3, std::abs(double(img[0].data[i]))));
+                sum += img[0].data[i];
+            }
+            EXPECT_GT(sum, 0.0); // something was rendered
+            EXPECT_LE(worst, 1e-4);
+        }
+}

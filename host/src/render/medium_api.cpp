@@ -1,8 +1,12 @@
 // gl_host_api's participating-media entries (interface 12): the media of the sensor, emitters
-// and surfaces, delta tracking, transmittance and phase functions, over the scene's media.
+// and surfaces, delta tracking, transmittance and phase functions, over the scene's media; and
+// the same over lanes (interface 13), each lane answered as the per-path entry answers it.
 #include "model/shading.hpp"
+#include "render/accel.hpp"
 #include "render/context.hpp"
 #include "render/lanes_api.hpp"
+
+#include <gilab/lanes.hpp>
 
 namespace gilab {
 
@@ -138,6 +142,111 @@ float phase_eval(void* ctx, int32_t m, gl_vec3 wo, gl_vec3 wi) {
     return md ? md->phase->eval(to_vec(wo), to_vec(wi)) : 0.f;
 }
 
+// ---- interface 13: the same queries over lanes ----
+
+Vec3 lane_dir(const gl_lanes& l, uint32_t i) { return Vec3(l.dx[i], l.dy[i], l.dz[i]); }
+
+void medium_sample_lanes(void* ctx, const gl_lanes* l, gl_sampler* s, gl_medium_lanes* m) {
+    for (uint32_t i = 0; i < l->n; ++i) {
+        if (!l->active[i]) continue;
+        m->scattered[i] = 0;
+        m->wr[i] = m->wg[i] = m->wb[i] = 1.f;
+        m->pdf[i] = 0.f;
+        float tmax = l->found[i] ? l->t[i] : kInfinity;
+        m->t[i] = tmax;
+        const Medium* md = medium_of(ctx, m->medium[i]);
+        if (!md) continue;
+        MediumRng rng = tracking_rng(&s[i]);
+        Vec3 o(l->ox[i], l->oy[i], l->oz[i]), d = lane_dir(*l, i);
+        MediumEvent ev = md->sample(o, d, l->tmin[i], tmax, rng);
+        Vec3 p = o + ev.t * d;
+        m->scattered[i] = ev.scattered ? 1 : 0;
+        m->t[i] = ev.t;
+        m->px[i] = p.x, m->py[i] = p.y, m->pz[i] = p.z;
+        m->wr[i] = ev.weight.x, m->wg[i] = ev.weight.y, m->wb[i] = ev.weight.z;
+        m->pdf[i] = ev.pdf;
+    }
+}
+
+void phase_sample_lanes(void* ctx, const gl_lanes* at, const gl_medium_lanes* m,
+                        const float* u_lobe, const float* u1, const float* u2, gl_bsdf_lanes* out) {
+    for (uint32_t i = 0; i < at->n; ++i) {
+        if (!at->active[i]) continue;
+        out->ok[i] = 0;
+        const Medium* md = medium_of(ctx, m->medium[i]);
+        Vec3 w;
+        float pdf = 0.f;
+        if (!md || !md->phase->sample(-lane_dir(*at, i), u_lobe[i], {u1[i], u2[i]}, w, pdf))
+            continue;
+        out->ok[i] = 1;
+        out->wix[i] = w.x, out->wiy[i] = w.y, out->wiz[i] = w.z;
+        out->pdf[i] = pdf;
+        out->wr[i] = out->wg[i] = out->wb[i] = 1.f;
+        out->flags[i] = 0u;
+    }
+}
+
+void phase_eval_lanes(void* ctx, const gl_lanes* at, const gl_medium_lanes* m, const float* wix,
+                      const float* wiy, const float* wiz, float* value) {
+    for (uint32_t i = 0; i < at->n; ++i) {
+        if (!at->active[i]) continue;
+        const Medium* md = medium_of(ctx, m->medium[i]);
+        value[i] = md ? md->phase->eval(-lane_dir(*at, i), Vec3(wix[i], wiy[i], wiz[i])) : 0.f;
+    }
+}
+
+gl_point lane_point(const gl_lanes& l, uint32_t i) {
+    return {
+        {l.px[i], l.py[i], l.pz[i]}, {l.ngx[i], l.ngy[i], l.ngz[i]}, {l.ex[i], l.ey[i], l.ez[i]}};
+}
+gl_point light_point(const gl_light_lanes& l, uint32_t i) {
+    return {{l.px[i], l.py[i], l.pz[i]}, {l.nx[i], l.ny[i], l.nz[i]}, {l.ex[i], l.ey[i], l.ez[i]}};
+}
+void put_color(float* rgb, uint32_t i, Color c) {
+    rgb[3 * i] = c.x, rgb[3 * i + 1] = c.y, rgb[3 * i + 2] = c.z;
+}
+
+// Scenes with a null lobe somewhere: the general loop, lane by lane.
+void transmittance_lanes(void* ctx, const gl_lanes* from, const gl_light_lanes* to,
+                         const int32_t* medium, gl_sampler* s, float* tr) {
+    for (uint32_t i = 0; i < from->n; ++i) {
+        if (!from->active[i]) continue;
+        gl_point a = lane_point(*from, i), b = light_point(*to, i);
+        gl_color c = transmittance(ctx, &a, &b, medium[i], &s[i]);
+        put_color(tr, i, {c.r, c.g, c.b});
+    }
+}
+
+// Scenes without one: transmittance_opaque_surfaces over the lanes, its occlusion queries
+// streamed as occluded_lanes streams them (the same segments, the same numbers).
+void transmittance_opaque_surfaces_lanes(void* ctx, const gl_lanes* from, const gl_light_lanes* to,
+                                         const int32_t* medium, gl_sampler* s, float* tr) {
+    RenderContext& c = C(ctx);
+    const uint32_t n = from->n;
+    SegmentLanes seg;
+    shadow_segment_lanes(*from, *to, seg);
+    MediumRng rng[GL_LANES];
+    float len[GL_LANES];
+    int32_t on[GL_LANES]; // the lanes with a segment: a zero-length one passes untraced
+    for (uint32_t i = 0; i < n; ++i) {
+        len[i] = glm::length(Vec3(seg.dx[i], seg.dy[i], seg.dz[i]));
+        on[i] = from->active[i] && len[i] > 0.f;
+        if (on[i]) rng[i] = tracking_rng(&s[i]); // keyed where the per-path query keys it
+    }
+    int32_t occ[GL_LANES];
+    thread_ray_count() += c.accel.occluded_lanes(seg, on, n, occ);
+    for (uint32_t i = 0; i < n; ++i) {
+        if (!from->active[i]) continue;
+        Color t(on[i] && occ[i] ? 0.f : 1.f);
+        const Medium* md = medium_of(ctx, medium[i]);
+        if (on[i] && !occ[i] && md) {
+            Vec3 org(seg.ox[i], seg.oy[i], seg.oz[i]), d(seg.dx[i], seg.dy[i], seg.dz[i]);
+            t = md->transmittance(org, d / len[i], 0.f, len[i] * kSegmentEnd, rng[i]);
+        }
+        put_color(tr, i, t);
+    }
+}
+
 } // namespace
 
 void install_medium_queries(gl_host_api& h, const Scene& scene) {
@@ -152,6 +261,10 @@ void install_medium_queries(gl_host_api& h, const Scene& scene) {
     for (const std::unique_ptr<BsdfNode>& b : scene.bsdfs)
         null_lobes = null_lobes || (b->flags() & GL_BSDF_NULL);
     h.transmittance = null_lobes ? transmittance : transmittance_opaque_surfaces;
+    h.medium_sample_lanes = medium_sample_lanes;
+    h.phase_sample_lanes = phase_sample_lanes;
+    h.phase_eval_lanes = phase_eval_lanes;
+    h.transmittance_lanes = null_lobes ? transmittance_lanes : transmittance_opaque_surfaces_lanes;
     h.bsdf_null_transmission = null_transmission;
     h.phase_sample = phase_sample;
     h.phase_eval = phase_eval;

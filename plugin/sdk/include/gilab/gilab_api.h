@@ -63,6 +63,10 @@
  *      a thin dielectric's transmission, a mask's transparency), which shadow rays in media
  *      cross weighted by bsdf_null_transmission. Media are handles 0..medium_count-1; -1 is
  *      vacuum. Hosts refuse a scene with media for plugins built before 12.
+ *  13  media over lanes: medium_sample_lanes, phase_sample_lanes, phase_eval_lanes and
+ *      transmittance_lanes answer lane i as medium_sample, phase_sample, phase_eval and
+ *      transmittance answer one path (gl_medium_lanes), so that volumetric paths step in
+ *      lockstep as surface paths do. NULL when not offered.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -76,7 +80,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 12u
+#define GILAB_API_VERSION 13u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -255,6 +259,15 @@ typedef struct gl_pixel_lanes {
     float wr[GL_LANES], wg[GL_LANES], wb[GL_LANES];     /* out: 0 where no ray leaves */
 } gl_pixel_lanes;
 
+/* v13: per lane, the medium a lane's ray travels in (in) and what medium_sample_lanes found
+ * along it (out), as gl_medium_sample holds it. */
+typedef struct gl_medium_lanes {
+    int32_t medium[GL_LANES]; /* in: the medium handle, -1 vacuum */
+    int32_t scattered[GL_LANES];
+    float t[GL_LANES], px[GL_LANES], py[GL_LANES], pz[GL_LANES];
+    float wr[GL_LANES], wg[GL_LANES], wb[GL_LANES], pdf[GL_LANES];
+} gl_medium_lanes;
+
 typedef struct gl_host_api {
     uint32_t version; /* GILAB_API_VERSION of the host */
     uint32_t struct_size;
@@ -428,6 +441,24 @@ typedef struct gl_host_api {
     int (*phase_sample)(void* ctx, int32_t medium, gl_vec3 wo, float u_lobe, float u1, float u2,
                         gl_vec3* wi, float* pdf);
     float (*phase_eval)(void* ctx, int32_t medium, gl_vec3 wo, gl_vec3 wi);
+
+    /* v13: the media queries over lanes; each answers the active lanes of `l` or `at`, with
+     * lane i's sampler s[i], as the per-path query answers it. The media are m->medium[i]
+     * (medium_sample_lanes, phase_*_lanes) or medium[i] (transmittance_lanes).
+     * medium_sample_lanes: delta tracking along lane i's ray from tmin to its hit t where
+     *   found[i], else to infinity, into m; lanes in vacuum pass with weight 1.
+     * phase_sample_lanes, phase_eval_lanes: the phase function at lane i for wo = -dir (into
+     *   out's wi, pdf, ok, with weight 1; into value[i]).
+     * transmittance_lanes: transmittance from lane i's point (px, py, pz with ng, p_error; a
+     *   medium point has both zero) to the emitter point of `to`, into tr_rgb[3 * i]. */
+    void (*medium_sample_lanes)(void* ctx, const gl_lanes* l, gl_sampler* s, gl_medium_lanes* m);
+    void (*phase_sample_lanes)(void* ctx, const gl_lanes* at, const gl_medium_lanes* m,
+                               const float* u_lobe, const float* u1, const float* u2,
+                               gl_bsdf_lanes* out);
+    void (*phase_eval_lanes)(void* ctx, const gl_lanes* at, const gl_medium_lanes* m,
+                             const float* wix, const float* wiy, const float* wiz, float* value);
+    void (*transmittance_lanes)(void* ctx, const gl_lanes* from, const gl_light_lanes* to,
+                                const int32_t* medium, gl_sampler* s, float* tr_rgb);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// The lanes queries of interface v10 for plugins: up to GL_LANES paths in lockstep, their state
-// as structure of arrays, each query answered over all active lanes at once.
+// The lanes queries of interfaces v10 to v13 for plugins: up to GL_LANES paths in lockstep, their
+// state as structure of arrays, each query answered over all active lanes at once.
 #pragma once
 
 #include "plugin.hpp"
+
+#include <utility>
 
 namespace gilab {
 
@@ -48,10 +50,70 @@ class LaneQueries {
         a_.occluded_lanes(ctx_, &from, &to, occ);
     }
 
+    // v13: media (Host::has_medium_lanes).
+    void medium_sample(const gl_lanes& l, gl_sampler* s, gl_medium_lanes& m) const {
+        a_.medium_sample_lanes(ctx_, &l, s, &m);
+    }
+    void phase_sample(const gl_lanes& at, const gl_medium_lanes& m, const float* u_lobe,
+                      const float* u1, const float* u2, gl_bsdf_lanes& out) const {
+        a_.phase_sample_lanes(ctx_, &at, &m, u_lobe, u1, u2, &out);
+    }
+    void phase_eval(const gl_lanes& at, const gl_medium_lanes& m, const float* wix,
+                    const float* wiy, const float* wiz, float* value) const {
+        a_.phase_eval_lanes(ctx_, &at, &m, wix, wiy, wiz, value);
+    }
+    void transmittance(const gl_lanes& from, const gl_light_lanes& to, const int32_t* medium,
+                       gl_sampler* s, float* tr_rgb) const {
+        a_.transmittance_lanes(ctx_, &from, &to, medium, s, tr_rgb);
+    }
+
   private:
     const gl_host_api& a_;
     void* ctx_;
 };
+
+// What the path-tracing lanes walks (path's, volpath's) take from their integrator's parameters.
+struct PathSettings {
+    int max_depth, rr_depth;
+    bool hide_emitters;
+};
+
+// The samples `first` to `first + count` of every pixel of `tile`, in batches of up to GL_LANES:
+// each batch's pixels and sample indices into px, then batch(n) (the integrators' lanes walks).
+template <class F>
+void for_each_lane_batch(const gl_tile& tile, uint32_t first, uint32_t count, gl_pixel_lanes& px,
+                         F&& batch) {
+    uint32_t n = 0;
+    for (uint32_t y = tile.y0; y < tile.y1; ++y)
+        for (uint32_t x = tile.x0; x < tile.x1; ++x)
+            for (uint32_t k = first; k < first + count; ++k) {
+                px.x[n] = x, px.y[n] = y, px.index[n] = k;
+                if (++n == GL_LANES) {
+                    batch(n);
+                    n = 0;
+                }
+            }
+    if (n > 0) batch(n);
+}
+
+// 1 where a colour is not black, without a branch (for loops the compiler vectorizes).
+inline int lane_not_black(float r, float g, float b) {
+    return (r != 0.f ? 1 : 0) | (g != 0.f ? 1 : 0) | (b != 0.f ? 1 : 0);
+}
+inline bool any_lane(const int32_t* a, uint32_t n) {
+    int on = 0;
+    for (uint32_t i = 0; i < n; ++i)
+        on |= a[i];
+    return on != 0;
+}
+// A query over the lanes of `mask` only: the lanes' active mask swapped for it meanwhile.
+template <class F> void with_active(gl_lanes& l, int32_t* mask, uint32_t n, F&& query) {
+    for (uint32_t i = 0; i < n; ++i)
+        std::swap(l.active[i], mask[i]);
+    query();
+    for (uint32_t i = 0; i < n; ++i)
+        std::swap(l.active[i], mask[i]);
+}
 
 // Lane i's hit record as gl_hit, and its point (for the per-path queries a lane falls back to).
 inline gl_hit lane_hit(const gl_lanes& l, uint32_t i) {

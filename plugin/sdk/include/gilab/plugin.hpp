@@ -235,6 +235,11 @@ class Host {
         return api_->version >= 11 && api_->trace_lanes && api_->camera_lanes &&
                api_->film_add_lanes;
     }
+    // v13: the media queries over lanes, with those of 10 and 11.
+    bool has_medium_lanes() const {
+        return has_lanes() && api_->version >= 13 && api_->medium_sample_lanes &&
+               api_->phase_sample_lanes && api_->phase_eval_lanes && api_->transmittance_lanes;
+    }
     void* ctx() const { return ctx_; }
 
     // A contribution on its way to the film: reported with its depth and term when it is not
