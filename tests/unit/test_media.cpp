@@ -1,11 +1,14 @@
 // Participating media against analytic answers: Beer-Lambert transmittance through a
 // homogeneous slab, a grid's transmittance against quadrature of its optical depth, delta
 // tracking's free-flight distribution, and the phase functions (densities that integrate to 1,
-// sampled as they evaluate, by chi-square).
+// sampled as they evaluate, by chi-square), and the lanes' Henyey-Greenstein kernels against them.
 #include "model/medium/medium.hpp"
 #include "model/shading.hpp"
+#include "render/lanes_api.hpp"
 #include "scene_helpers.hpp"
 #include "stats.hpp"
+
+#include <gilab/sampling.hpp>
 
 #include <gtest/gtest.h>
 
@@ -289,5 +292,45 @@ TEST(Media, ShapesWithoutABsdfTakeMitsubasDefault) {
         h.ng = h.ns = {0.f, 0.f, 1.f};
         EXPECT_EQ(bsdf_albedo(s, h), Color(0.f));
         EXPECT_EQ(s.shapes[2].bsdf, -1);
+    }
+}
+
+// The lanes' kernels for Henyey-Greenstein (and isotropic, g = 0) phase functions answer as
+// PhaseFunction::sample and eval do: the same directions and densities to float rounding (their
+// azimuth's sine and cosine are polynomials).
+TEST(Media, HenyeyGreensteinLaneKernelsAnswerAsThePhaseFunction) {
+    std::mt19937 gen(7);
+    std::uniform_real_distribution<float> uni(0.f, 1.f);
+    for (float g : {0.f, 0.4f, -0.7f, 0.95f}) {
+        SCOPED_TRACE(g);
+        PhaseFunction ph;
+        ph.kind = g == 0.f ? PhaseFunction::Kind::Isotropic : PhaseFunction::Kind::HenyeyGreenstein;
+        ph.g = g;
+        auto l = std::make_unique<gl_lanes>();
+        auto out = std::make_unique<gl_bsdf_lanes>();
+        float u1[GL_LANES], u2[GL_LANES], value[GL_LANES];
+        l->n = GL_LANES;
+        for (uint32_t i = 0; i < GL_LANES; ++i) {
+            Vec3 d = square_to_uniform_sphere({uni(gen), uni(gen)});
+            l->dx[i] = d.x, l->dy[i] = d.y, l->dz[i] = d.z, l->active[i] = 1;
+            u1[i] = uni(gen), u2[i] = i == 0 ? 0.f : i == 1 ? 0x1.fffffep-1f : uni(gen);
+        }
+        hg_phase_sample_lanes(g, *l, u1, u2, *out);
+        hg_phase_eval_lanes(g, *l, out->wix, out->wiy, out->wiz, value);
+        for (uint32_t i = 0; i < GL_LANES; ++i) {
+            Vec3 wo(-l->dx[i], -l->dy[i], -l->dz[i]), wi;
+            float pdf = 0.f;
+            ASSERT_TRUE(ph.sample(wo, 0.5f, {u1[i], u2[i]}, wi, pdf));
+            ASSERT_TRUE(out->ok[i]);
+            Vec3 lane(out->wix[i], out->wiy[i], out->wiz[i]);
+            // (the inversion for mu cancels digits at large g, and FMA contractions differ)
+            EXPECT_LT(glm::length(lane - wi), 2e-5f) << i;
+            // HG's relative slope in mu is 3 g / d: near a sharp peak (g = 0.95, d down to
+            // (1 - g)^2) a rounding of mu by 3e-6 moves the density by up to 0.3 %
+            float mu = glm::dot(-wi, wo), d = 1.f + g * g - 2.f * g * mu;
+            float tol = 1e-5f + 3.f * std::abs(g) / d * 3e-6f;
+            EXPECT_NEAR(out->pdf[i], pdf, tol * pdf) << i;
+            EXPECT_NEAR(value[i], ph.eval(wo, lane), tol * value[i]) << i;
+        }
     }
 }

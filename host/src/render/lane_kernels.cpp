@@ -7,6 +7,7 @@
 // (polynomials) and the selects that replace its branches: every test is a minimum of floats
 // or an integer mask, compared once, because chains of bools keep GCC from vectorizing.
 #include "model/camera.hpp"
+#include "model/medium/phase.hpp"
 #include "render/accel.hpp"
 #include "render/lanes_api.hpp"
 #include "render/sampler.hpp"
@@ -272,6 +273,41 @@ GILAB_LANES_CLONES void shadow_segment_lanes(const gl_lanes& __restrict a,
                   ax, ay, az, bx, by, bz);
         s.ox[i] = ax, s.oy[i] = ay, s.oz[i] = az;
         s.dx[i] = bx - ax, s.dy[i] = by - ay, s.dz[i] = bz - az;
+    }
+}
+
+// PhaseFunction::eval of a Henyey-Greenstein phase function (isotropic: g = 0, the same
+// value) at every lane's medium point for wo = -dir.
+GILAB_LANES_CLONES void hg_phase_eval_lanes(float g, const gl_lanes& __restrict l,
+                                            const float* __restrict wix,
+                                            const float* __restrict wiy,
+                                            const float* __restrict wiz, float* __restrict value) {
+    const uint32_t n = l.n;
+    for (uint32_t i = 0; i < n; ++i)
+        value[i] = henyey_greenstein(g, wix[i] * l.dx[i] + wiy[i] * l.dy[i] + wiz[i] * l.dz[i]);
+}
+
+// PhaseFunction::sample of the same: the turn's cosine by inversion, its azimuth 2 pi u2 (by
+// the quarter polynomials), about wo = -dir; wi is the reverse of the turned direction.
+GILAB_LANES_CLONES void hg_phase_sample_lanes(float g, const gl_lanes& __restrict l,
+                                              const float* __restrict u1,
+                                              const float* __restrict u2,
+                                              gl_bsdf_lanes& __restrict out) {
+    const uint32_t n = l.n;
+    for (uint32_t i = 0; i < n; ++i) {
+        float mu = sample_hg_cosine(g, u1[i]), s = std::sqrt(std::max(0.f, 1.f - mu * mu));
+        float c, sn;
+        cos_sin_turn(u2[i], c, sn);
+        float wx, wy, wz;
+        frame_to_world_lanes(-l.dx[i], -l.dy[i], -l.dz[i], s * c, s * sn, mu, wx, wy, wz);
+        float inv = -1.f / std::sqrt(wx * wx + wy * wy + wz * wz);
+        wx *= inv, wy *= inv, wz *= inv;
+        float pdf = henyey_greenstein(g, wx * l.dx[i] + wy * l.dy[i] + wz * l.dz[i]);
+        out.ok[i] = pdf > 0.f ? 1 : 0;
+        out.wix[i] = wx, out.wiy[i] = wy, out.wiz[i] = wz;
+        out.pdf[i] = pdf;
+        out.wr[i] = out.wg[i] = out.wb[i] = 1.f;
+        out.flags[i] = 0u;
     }
 }
 

@@ -54,6 +54,11 @@ void shadow_segment_lanes(const gl_lanes& from, const gl_light_lanes& to, Segmen
 void shadow_segment_points(const gl_point* a, const gl_point* b, uint32_t n, SegmentLanes& s);
 void mesh_light_hit_lanes(const LaneTables& t, const gl_lanes& l, const float* prev_x,
                           const float* prev_y, const float* prev_z, float* le, float* pdf);
+// Henyey-Greenstein (isotropic: g = 0) phase functions at the lanes' medium points.
+void hg_phase_eval_lanes(float g, const gl_lanes& l, const float* wix, const float* wiy,
+                         const float* wiz, float* value);
+void hg_phase_sample_lanes(float g, const gl_lanes& l, const float* u1, const float* u2,
+                           gl_bsdf_lanes& out);
 void mesh_light_lanes(const LaneTables& t, const gl_lanes& l, const float* u_pick, const float* u1,
                       const float* u2, gl_light_lanes& out, int32_t* other);
 

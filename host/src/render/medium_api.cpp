@@ -8,6 +8,8 @@
 
 #include <gilab/lanes.hpp>
 
+#include <limits>
+
 namespace gilab {
 
 namespace {
@@ -168,8 +170,30 @@ void medium_sample_lanes(void* ctx, const gl_lanes* l, gl_sampler* s, gl_medium_
     }
 }
 
+// The Henyey-Greenstein parameter where every active lane is in one medium whose phase function
+// is Henyey-Greenstein or isotropic (the kernels' case), else NaN.
+float one_hg(void* ctx, const gl_lanes& l, const gl_medium_lanes& m) {
+    const float none = std::numeric_limits<float>::quiet_NaN();
+    int32_t first = -1;
+    for (uint32_t i = 0; i < l.n; ++i) {
+        if (!l.active[i]) continue;
+        if (first < 0) first = m.medium[i];
+        if (m.medium[i] != first) return none;
+    }
+    const Medium* md = medium_of(ctx, first);
+    if (!md) return none;
+    const PhaseFunction& ph = *md->phase;
+    if (ph.kind == PhaseFunction::Kind::Isotropic) return 0.f;
+    return ph.kind == PhaseFunction::Kind::HenyeyGreenstein ? ph.g : none;
+}
+
 void phase_sample_lanes(void* ctx, const gl_lanes* at, const gl_medium_lanes* m,
                         const float* u_lobe, const float* u1, const float* u2, gl_bsdf_lanes* out) {
+    float g = one_hg(ctx, *at, *m);
+    if (g == g) {
+        hg_phase_sample_lanes(g, *at, u1, u2, *out);
+        return;
+    }
     for (uint32_t i = 0; i < at->n; ++i) {
         if (!at->active[i]) continue;
         out->ok[i] = 0;
@@ -188,6 +212,11 @@ void phase_sample_lanes(void* ctx, const gl_lanes* at, const gl_medium_lanes* m,
 
 void phase_eval_lanes(void* ctx, const gl_lanes* at, const gl_medium_lanes* m, const float* wix,
                       const float* wiy, const float* wiz, float* value) {
+    float g = one_hg(ctx, *at, *m);
+    if (g == g) {
+        hg_phase_eval_lanes(g, *at, wix, wiy, wiz, value);
+        return;
+    }
     for (uint32_t i = 0; i < at->n; ++i) {
         if (!at->active[i]) continue;
         const Medium* md = medium_of(ctx, m->medium[i]);

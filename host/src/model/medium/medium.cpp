@@ -106,12 +106,13 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rn
     MediumEvent ev;
     if (kind == Kind::Homogeneous && !spectral_) { // the exponential, drawn exactly
         float st = scale * sigma_t.constant.x;
-        float t = tmin - log_uniform(rng) / st;
+        float one_minus_u = 1.f - std::min(rng(), 0x1.fffffep-1f); // exp(-st (t - tmin))
+        float t = tmin - std::log(one_minus_u) / st;
         if (st > 0.f && t < tmax) {
             ev.scattered = true;
             ev.t = t;
             ev.weight = albedo.eval(o + t * d);
-            ev.pdf = st * std::exp(-st * (t - tmin));
+            ev.pdf = st * one_minus_u;
         } else {
             ev.t = tmax;
             ev.pdf = std::isfinite(tmax) ? std::exp(-st * (tmax - tmin)) : 0.f;
@@ -181,6 +182,7 @@ Color Medium::transmittance(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& r
         Color st = scale * sigma_t.constant;
         if (!std::isfinite(tmax))
             return {st.x > 0.f ? 0.f : 1.f, st.y > 0.f ? 0.f : 1.f, st.z > 0.f ? 0.f : 1.f};
+        if (!spectral_) return Color(std::exp(-st.x * (tmax - tmin))); // one exponential
         return glm::exp(-st * (tmax - tmin));
     }
     // ratio tracking: the product of the null fractions at tentative collisions

@@ -2,21 +2,9 @@
 
 namespace gilab {
 
-float henyey_greenstein(float g, float mu) {
-    float d = 1.f + g * g - 2.f * g * mu;
-    return (1.f - g * g) / (4.f * kPi * d * std::sqrt(std::max(d, 1e-12f)));
-}
-
 float rayleigh(float mu) { return 3.f / (16.f * kPi) * (1.f + mu * mu); }
 
 namespace {
-
-// The cosine of a Henyey-Greenstein turn for uniform u, by inversion of its distribution.
-float sample_hg_cosine(float g, float u) {
-    if (std::abs(g) < 1e-3f) return 1.f - 2.f * u;
-    float s = (1.f - g * g) / (1.f + g - 2.f * g * u);
-    return std::clamp((1.f + g * g - s * s) / (2.f * g), -1.f, 1.f);
-}
 
 // The cosine of a Rayleigh turn: the real root of mu^3 + 3 mu = 4 (2u - 1) (Cardano).
 float sample_rayleigh_cosine(float u) {

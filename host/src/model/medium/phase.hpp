@@ -6,6 +6,8 @@
 
 #include <gilab/math.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 namespace gilab {
@@ -23,8 +25,18 @@ struct PhaseFunction {
     bool sample(Vec3 wo, float u_lobe, Vec2 u, Vec3& wi, float& pdf) const;
 };
 
-// The density of a turn whose cosine (between the propagation directions) is mu.
-float henyey_greenstein(float g, float mu);
+// The density of a turn whose cosine (between the propagation directions) is mu (inline: the
+// lanes' kernels vectorize it).
+inline float henyey_greenstein(float g, float mu) {
+    float d = 1.f + g * g - 2.f * g * mu;
+    return (1.f - g * g) / (4.f * kPi * d * std::sqrt(std::max(d, 1e-12f)));
+}
+// The cosine of a Henyey-Greenstein turn for uniform u, by inversion of its distribution.
+inline float sample_hg_cosine(float g, float u) {
+    if (std::abs(g) < 1e-3f) return 1.f - 2.f * u;
+    float s = (1.f - g * g) / (1.f + g - 2.f * g * u);
+    return std::clamp((1.f + g * g - s * s) / (2.f * g), -1.f, 1.f);
+}
 float rayleigh(float mu);
 
 } // namespace gilab

@@ -19,6 +19,17 @@ inline float cos_quarter(float a) {
     return 1.f + a2 * (-0.5f + a2 * (1.f / 24 + a2 * (-1.f / 720 + a2 * (1.f / 40320))));
 }
 
+// cos and sin of the angle 2 pi u, u in [0, 1], by the quarter polynomials: the quadrant k
+// of u + 1/8 and the angle within it, in [-pi/4, pi/4], give them by a swap and signs.
+inline void cos_sin_turn(float u, float& c, float& s) {
+    float q = 4.f * u + 0.5f, k = std::floor(q);
+    float a = (q - k - 0.5f) * (kPi / 2.f), ca = cos_quarter(a), sa = sin_quarter(a);
+    int quadrant = int(k) & 3;
+    bool odd = (quadrant & 1) != 0, neg_c = quadrant == 1 || quadrant == 2, neg_s = quadrant >= 2;
+    float cc = odd ? sa : ca, ss = odd ? ca : sa;
+    c = neg_c ? -cc : cc, s = neg_s ? -ss : ss;
+}
+
 // Shirley and Chiu's concentric map from the square to the unit disk, on plain floats with
 // selects for its branches, so that loops over lanes vectorize it. The angle within the
 // wedge is in [-pi/4, pi/4]; the other wedge pair swaps sin and cos.
