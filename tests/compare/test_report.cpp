@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -66,6 +67,14 @@ TEST(CompareReport, JsonAndCsvHoldEveryConfiguration) {
         << rows[4]["failure"];
     EXPECT_EQ(j["reference"]["source"], "rendered");
     EXPECT_EQ(j["reference"]["has_variance"], true);
+    // the reference draws other samples than the runs (the box's seed, 0): sharing theirs, it
+    // would be correlated with them and understate their error
+    EXPECT_EQ(j["reference"]["seed"], 1000003);
+    std::map<std::string, std::string> meta;
+    fs::path bdpt_exr = kReport / rows[3]["image"].get<std::string>();
+    bdpt_exr.replace_extension(".exr");
+    gilab::read_image(bdpt_exr.string(), &meta);
+    EXPECT_EQ(meta["seed"], "0");
     EXPECT_FALSE(j["equal_error"]["summary"].empty());
 
     std::vector<std::string> csv = lines(kReport / "results.csv");

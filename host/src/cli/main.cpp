@@ -135,6 +135,7 @@ void write_outputs(const std::string& base, const RenderResult& r, const Scene& 
     eo.metadata = {{"integrator", r.integrator},
                    {"parameters", join_params(r)},
                    {"spp", std::to_string(r.spp_done)},
+                   {"seed", std::to_string(scene.sampler.seed)},
                    {"seconds", std::to_string(r.seconds)},
                    {"rays", std::to_string(r.rays)},
                    {"nonfinite_samples", std::to_string(r.nonfinite)},

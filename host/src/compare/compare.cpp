@@ -73,15 +73,20 @@ class RunProgress {
     bool quiet_, tty_;
 };
 
-// The arguments every child render shares.
-std::vector<std::string> common_render_args(const CompareArgs& a) {
+// How far the reference's seed is from the measured renders': a reference that shared their
+// samples would be correlated with them and understate their error (bdpt in the fog at 64
+// spp against a 1024-spp reference of the same seed: by 15 %).
+constexpr uint64_t kReferenceSeedOffset = 1000003;
+
+// The arguments every child render shares (the seed: the runs'; the reference adds its own).
+std::vector<std::string> common_render_args(const CompareArgs& a, bool with_seed = true) {
     std::vector<std::string> v = {"render", a.scene, "-q"};
     for (const std::string& d : a.defines)
         v.insert(v.end(), {"-D", d});
     for (const std::string& d : a.search_dirs)
         v.insert(v.end(), {"-a", d});
     if (a.threads > 0) v.insert(v.end(), {"--threads", std::to_string(a.threads)});
-    if (a.seed >= 0) v.insert(v.end(), {"--seed", std::to_string(a.seed)});
+    if (a.seed >= 0 && with_seed) v.insert(v.end(), {"--seed", std::to_string(a.seed)});
     for (const std::string& p : a.plugin_paths)
         v.insert(v.end(), {"--plugin-path", p});
     if (!a.display.config.empty()) v.insert(v.end(), {"--ocio-config", a.display.config});
@@ -108,8 +113,11 @@ ReferenceInfo obtain_reference(const CompareArgs& a, const Scene& scene, const f
     } else {
         fs::path dir = a.cache_dir.empty() ? fs::path(default_cache_dir()) : fs::path(a.cache_dir);
         fs::create_directories(dir);
-        std::string key = reference_cache_key(scene.source_files, parse_defines(a.defines),
-                                              a.reference_integrator, a.reference_time);
+        uint64_t seed =
+            (a.seed >= 0 ? uint64_t(a.seed) : scene.sampler.seed) + kReferenceSeedOffset;
+        std::string key = reference_cache_key(
+            scene.source_files, parse_defines(a.defines),
+            a.reference_integrator + " seed " + std::to_string(seed), a.reference_time);
         fs::path exr = dir / ("reference-" + key + ".exr");
         fs::path var = dir / ("reference-" + key + ".variance.exr");
         ref.path = exr.string();
@@ -120,10 +128,11 @@ ReferenceInfo obtain_reference(const CompareArgs& a, const Scene& scene, const f
             ref.source = "rendered";
             info("compare: rendering the reference (" + a.reference_integrator + ", " +
                  format_seconds(a.reference_time) + "); it is cached as " + exr.string());
-            std::vector<std::string> args = common_render_args(a);
+            std::vector<std::string> args = common_render_args(a, false);
             args.insert(args.end(),
-                        {"--integrator", a.reference_integrator, "--time",
-                         std::to_string(a.reference_time), "--no-png", "-o", exr.string()});
+                        {"--seed", std::to_string(seed), "--integrator", a.reference_integrator,
+                         "--time", std::to_string(a.reference_time), "--no-png", "-o",
+                         exr.string()});
             ChildResult c = run_self(args, (out / "logs" / "reference.log").string());
             if (c.exit_code != 0)
                 throw Error("the reference render failed: " + c.last_error +
@@ -138,6 +147,7 @@ ReferenceInfo obtain_reference(const CompareArgs& a, const Scene& scene, const f
         ref.integrator += ":" + meta["parameters"];
     ref.seconds = meta.count("seconds") ? std::stod(meta["seconds"]) : 0;
     ref.spp = meta.count("spp") ? std::stoull(meta["spp"]) : 0;
+    ref.seed = meta.count("seed") ? std::stoll(meta["seed"]) : -1;
     if (image.width != scene.film.width || image.height != scene.film.height)
         throw Error("the reference is " + std::to_string(image.width) + "x" +
                     std::to_string(image.height) + ", the scene renders " +

@@ -63,6 +63,7 @@ struct ReferenceInfo {
     std::string integrator;
     double seconds = 0;
     uint64_t spp = 0;
+    int64_t seed = -1; // its sampler's (-1: not recorded); never the measured renders'
     bool has_variance = false;
 };
 

@@ -86,6 +86,7 @@ std::string json(const CompareReport& r) {
                       {"integrator", r.reference.integrator},
                       {"seconds", r.reference.seconds},
                       {"spp", r.reference.spp},
+                      {"seed", r.reference.seed},
                       {"has_variance", r.reference.has_variance}};
     j["results"] = nlohmann::json::array();
     for (const CompareRow& x : r.rows) {
