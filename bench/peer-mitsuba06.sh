@@ -21,29 +21,17 @@ set -euo pipefail
 
 HERE=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=$(cd "${1:-$HERE/build}" && pwd)
-SHARED=${SHARED:-$HERE/../shared}
-ROUNDS=${ROUNDS:-3}
+NAME=peer-mitsuba06
+# shellcheck source=bench/peer-common.sh
+. "$HERE/bench/peer-common.sh"
 REF_SPP=${REF_SPP:-2048}
-SPP=${SPP:-64}
-THREADS=${THREADS:-$(nproc)}
 MTS=${MITSUBA_DIST:-$HOME/peers/src/mitsuba/dist}
-GILAB=$BUILD/gilab
 
 if [ ! -x "$MTS/mitsuba" ]; then
     echo "peer-mitsuba06: Mitsuba 0.6 not found at $MTS (build it by hand from its fetched" \
         "source, or set MITSUBA_DIST); skipped"
     exit 0
 fi
-CBOX=$SHARED/scenes/peer-cbox/cbox.xml
-REF=$SHARED/scenes/peer-cbox/refs/path_maxdepth5_16384spp.exr
-if [ ! -f "$CBOX" ]; then
-    echo "peer-mitsuba06: $CBOX not found (../shared is absent); skipped"
-    exit 0
-fi
-[ -x "$GILAB" ] || { echo "peer-mitsuba06: no $GILAB (build first)" >&2; exit 1; }
-
-OUT=$(mktemp -d)
-trap 'rm -rf "$OUT"' EXIT
 
 echo "peer-mitsuba06: $(date -u +%F), $(lscpu | sed -n 's/^Model name: *//p' | head -1)," \
     "$(nproc) cores, $THREADS threads, $SPP spp, $ROUNDS rounds"
@@ -98,14 +86,6 @@ if [ -n "${ONLY:-}" ]; then
     CASES=("${kept[@]}")
 fi
 
-seconds() { # command... : wall seconds of the command, its output discarded
-    local t0 t1
-    t0=$(date +%s.%N)
-    "$@" >"$OUT/log" 2>&1 || { cat "$OUT/log" >&2; return 1; }
-    t1=$(date +%s.%N)
-    echo "$t0 $t1" | awk '{printf "%.3f", $2 - $1}'
-}
-
 # the references rendered by gilab, once: the media cases' by bdpt at REF_SPP samples, the
 # kitchen's by path at KITCHEN_REF_SPP
 for m in fog smoke kitchen; do
@@ -158,12 +138,9 @@ echo "summary (wall seconds over the rounds; speed-up = Mitsuba's time / gilab's
 printf "  %-22s %-16s %-16s %-13s %s\n" case Mitsuba gilab speed-up "relMSE Mitsuba / gilab"
 for c in "${CASES[@]}"; do
     IFS='|' read -r name _ _ ref _ _ _ <<<"$c"
-    read -ra a <<<"${T_MTS[$name]}"
-    read -ra b <<<"${T_GL[$name]}"
-    range() { printf '%s\n' "$@" | sort -n | awk 'NR==1{lo=$1} {hi=$1} END{printf "%.2f-%.2f", lo, hi}'; }
-    ratios=$(for i in "${!a[@]}"; do echo "${a[$i]} ${b[$i]}" | awk '{print $1 / $2}'; done)
-    printf "  %-22s %-16s %-16s %-13s %s / %s\n" "$name" "$(range "${a[@]}")" "$(range "${b[@]}")" \
-        "$(range $ratios)x" "${ERR_MTS[$name]}" "${ERR_GL[$name]}"
+    read -r tm tg speedup <<<"$(time_columns "${T_MTS[$name]}" "${T_GL[$name]}")"
+    printf "  %-22s %-16s %-16s %-13s %s / %s\n" "$name" "$tm" "$tg" "$speedup" \
+        "${ERR_MTS[$name]}" "${ERR_GL[$name]}"
 done
 
 [ -n "${ONLY:-}" ] && exit 0
