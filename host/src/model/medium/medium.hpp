@@ -65,9 +65,9 @@ class Medium {
         Vec3 o, d;
     };
     LocalRay local(Vec3 o, Vec3 d) const {
-        return {Vec3(sigma_t.to_local * glm::vec4(o, 1.f)),
-                Vec3(sigma_t.to_local * glm::vec4(d, 0.f))};
+        return {transformed(sigma_t.to_local, o, 1.f), transformed(sigma_t.to_local, d, 0.f)};
     }
+
     // sigma_t at unit-cube point u of its region: the tracking loops' lookup, with no transform.
     Color sigma_t_local(Vec3 u) const {
         return scale * (sigma_t.grid ? sigma_t.grid->lookup(u) : sigma_t.constant);

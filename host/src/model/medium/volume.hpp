@@ -32,6 +32,14 @@ struct VoxelGrid {
     Vec3 to_voxel(Vec3 u) const;
 };
 
+// The first three rows of m (v, w), written out: glm's mat4 product stayed a call in the
+// tracking queries, two a query, and took 9 % of volpath in the peer smoke.
+inline Vec3 transformed(const glm::mat4& m, Vec3 v, float w) {
+    return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z + m[3][0] * w,
+            m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z + m[3][1] * w,
+            m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z + m[3][2] * w};
+}
+
 struct Volume {
     Color constant{0.f};                   // where there is no grid
     std::shared_ptr<const VoxelGrid> grid; // may be null
@@ -40,7 +48,7 @@ struct Volume {
 
     Color eval(Vec3 p) const {
         if (!grid) return constant;
-        return grid->lookup(Vec3(to_local * glm::vec4(p, 1.f)));
+        return grid->lookup(transformed(to_local, p, 1.f));
     }
     float max_component_value() const; // over the whole region
 };
