@@ -113,8 +113,9 @@ ReferenceInfo obtain_reference(const CompareArgs& a, const Scene& scene, const f
     } else {
         fs::path dir = a.cache_dir.empty() ? fs::path(default_cache_dir()) : fs::path(a.cache_dir);
         fs::create_directories(dir);
-        uint64_t seed =
-            (a.seed >= 0 ? uint64_t(a.seed) : scene.sampler.seed) + kReferenceSeedOffset;
+        uint64_t base = a.seed >= 0 ? uint64_t(a.seed) : scene.sampler.seed;
+        // within --seed's range (an int), and never the runs' own
+        uint64_t seed = (base + kReferenceSeedOffset) % (uint64_t(INT32_MAX) + 1);
         std::string key = reference_cache_key(
             scene.source_files, parse_defines(a.defines),
             a.reference_integrator + " seed " + std::to_string(seed), a.reference_time);

@@ -86,11 +86,9 @@ void emitter_sample_lanes(void* ctx, const gl_lanes* at, const float* u_pick, co
     for (uint32_t i = 0; i < at->n; ++i) {
         if (!per_hit[i]) continue;
         out->ok[i] = 0;
-        gl_point ref{{at->px[i], at->py[i], at->pz[i]},
-                     {at->ngx[i], at->ngy[i], at->ngz[i]},
-                     {at->ex[i], at->ey[i], at->ez[i]}};
         gl_emitter_sample s;
-        if (!emitter_sample_direct(sc, ref, u_pick[i], {u1[i], u2[i]}, s) || !(s.pdf > 0.f))
+        if (!emitter_sample_direct(sc, lane_point(*at, i), u_pick[i], {u1[i], u2[i]}, s) ||
+            !(s.pdf > 0.f))
             continue;
         out->ok[i] = 1;
         out->wix[i] = s.wi.x, out->wiy[i] = s.wi.y, out->wiz[i] = s.wi.z;

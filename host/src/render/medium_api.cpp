@@ -224,10 +224,6 @@ void phase_eval_lanes(void* ctx, const gl_lanes* at, const gl_medium_lanes* m, c
     }
 }
 
-gl_point lane_point(const gl_lanes& l, uint32_t i) {
-    return {
-        {l.px[i], l.py[i], l.pz[i]}, {l.ngx[i], l.ngy[i], l.ngz[i]}, {l.ex[i], l.ey[i], l.ez[i]}};
-}
 gl_point light_point(const gl_light_lanes& l, uint32_t i) {
     return {{l.px[i], l.py[i], l.pz[i]}, {l.nx[i], l.ny[i], l.nz[i]}, {l.ex[i], l.ey[i], l.ez[i]}};
 }

@@ -6,9 +6,11 @@ namespace {
 
 float mean(Color c) { return (c.x + c.y + c.z) * (1.f / 3.f); }
 
-// log(1 - u) for a uniform u in [0, 1): minus a unit exponential. The host's numbers are
-// multiples of 2^-24, so 1 - u is exact and logf serves (log1pf costs twice as much).
-float log_uniform(MediumRng& rng) { return std::log(1.f - std::min(rng(), 0x1.fffffep-1f)); }
+// 1 - u for a uniform u in [0, 1), in (0, 1]: exact, as the host's numbers are multiples of
+// 2^-24, so that its logf serves for log1pf (which costs twice as much).
+float one_minus_uniform(MediumRng& rng) { return 1.f - std::min(rng(), 0x1.fffffep-1f); }
+// log(1 - u): minus a unit exponential.
+float log_uniform(MediumRng& rng) { return std::log(one_minus_uniform(rng)); }
 
 // Majorants are a hair above the largest value: interpolation rounding never exceeds them.
 constexpr float kMajorantMargin = 1.0001f;
@@ -106,7 +108,7 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rn
     MediumEvent ev;
     if (kind == Kind::Homogeneous && !spectral_) { // the exponential, drawn exactly
         float st = scale * sigma_t.constant.x;
-        float one_minus_u = 1.f - std::min(rng(), 0x1.fffffep-1f); // exp(-st (t - tmin))
+        float one_minus_u = one_minus_uniform(rng); // exp(-st (t - tmin))
         float t = tmin - std::log(one_minus_u) / st;
         if (st > 0.f && t < tmax) {
             ev.scattered = true;

@@ -128,6 +128,13 @@ inline gl_hit lane_hit(const gl_lanes& l, uint32_t i) {
     return h;
 }
 
+// Lane i's point (p, ng, p_error): what next-event queries start from; a medium point has a
+// zero normal and error bound.
+inline gl_point lane_point(const gl_lanes& l, uint32_t i) {
+    return {
+        {l.px[i], l.py[i], l.pz[i]}, {l.ngx[i], l.ngy[i], l.ngz[i]}, {l.ex[i], l.ey[i], l.ez[i]}};
+}
+
 // A hit record into lane i (what trace_lanes writes where it falls back to the per-hit code).
 inline void put_lane_hit(gl_lanes& l, uint32_t i, const gl_hit& h) {
     l.px[i] = h.p.x, l.py[i] = h.p.y, l.pz[i] = h.p.z;
