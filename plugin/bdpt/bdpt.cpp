@@ -6,6 +6,7 @@
 // delta tracking, making medium vertices that every strategy connects to like surface ones,
 // with the phase function for the BSDF; walks pass null boundaries without a vertex, and each
 // connection carries the transmittance of its segment through media and null boundaries.
+#include "host_model.hpp"
 #include "mis_weight.hpp"
 
 #include <gilab/media.hpp>
@@ -35,95 +36,6 @@ constexpr int kMaxVertices = 1024;
 constexpr int kInitialVertices = 16;
 constexpr int kMaxNullCrossings = 256; // per walk: a stack of index-matched sheets ends it
 constexpr int kStrategyImageDepth = 6;
-
-// The densities of endpoints (emission, camera) and the conversion to area measure, answered
-// by the host; a surface's scattering densities come with its BSDF values (Bdpt::scatter).
-class HostModel {
-  public:
-    explicit HostModel(const Host& host) : host_(host) {
-        for (uint32_t i = 0; i < host.emitter_count(); ++i) {
-            uint32_t f = host.emitter_flags(int32_t(i));
-            if ((f & GL_EMITTER_INFINITE) && !(f & GL_EMITTER_DELTA_DIRECTION))
-                environment_.push_back(int32_t(i));
-        }
-    }
-
-    // The factors that turn solid-angle densities at one end of the segment a-b into area
-    // densities at the other: |cos| at the far end over the squared distance (1 toward an
-    // infinite light, whose densities stay in solid angle). Both share one square root.
-    struct Geometry {
-        Vec3 w{0.f}; // unit direction from a to b
-        float to_b = 0.f, to_a = 0.f;
-    };
-    Geometry geometry(const Vertex& a, const Vertex& b) const {
-        Geometry g;
-        float inv_d2;
-        if (!direction(a, b, g.w, inv_d2)) return g;
-        auto at = [&](const Vertex& v) {
-            if (v.is_infinite_light()) return 1.f;
-            return v.on_surface() ? std::abs(glm::dot(v.ng, g.w)) * inv_d2 : inv_d2;
-        };
-        g.to_b = at(b);
-        g.to_a = at(a);
-        return g;
-    }
-
-    // Density that the camera at `cam` sends a ray toward `next`, in area measure at `next`.
-    float pdf_camera(const Vertex& cam, const Vertex& next) const {
-        Geometry g = geometry(cam, next);
-        if (g.to_b == 0.f) return 0.f;
-        float pp, pdf_sa;
-        host_.sensor_pdf(cam.point(), g.w, pp, pdf_sa);
-        return pdf_sa * g.to_b;
-    }
-
-    // The two densities of the light vertex `cur` emitting toward `next`, from one host query
-    // where the light has a position: `origin`, of `cur` as the start of a light path (area
-    // measure; for infinite lights the solid-angle density of the direction, all environments
-    // summed), and `toward`, of the emitted ray reaching `next` (area measure at `next`).
-    struct Emission {
-        float origin = 0.f, toward = 0.f;
-    };
-    Emission emission(const Vertex& cur, const Vertex& next) const {
-        Emission e;
-        Vec3 w;
-        float inv_d2;
-        if (!direction(cur, next, w, inv_d2)) return e;
-        gl_point at = cur.point();
-        float pp, pd;
-        if (cur.is_infinite_light()) {
-            // w is the direction light travels in, away from the environment
-            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
-            e.toward = pp; // rays from infinity start on a disk: its area density, no 1/d^2
-            for (int32_t env : environment_) {
-                host_.api()->emitter_pdf_ray(host_.api()->ctx, env, &at, to_gl(w), &pp, &pd);
-                e.origin += host_.emitter_pmf(env) * pd;
-            }
-        } else {
-            host_.api()->emitter_pdf_ray(host_.api()->ctx, cur.emitter, &at, to_gl(w), &pp, &pd);
-            e.origin = host_.emitter_pmf(cur.emitter) * pp;
-            e.toward = pd * inv_d2;
-        }
-        if (next.on_surface()) e.toward *= std::abs(glm::dot(next.ng, w));
-        return e;
-    }
-
-  private:
-    // Unit direction from a to b and their inverse squared distance, from one division;
-    // false where the two coincide.
-    static bool direction(const Vertex& a, const Vertex& b, Vec3& w, float& inv_d2) {
-        w = b.p - a.p;
-        float d2 = glm::dot(w, w);
-        if (!(d2 > 0.f)) return false;
-        float inv_len = 1.f / std::sqrt(d2);
-        w *= inv_len;
-        inv_d2 = inv_len * inv_len;
-        return true;
-    }
-
-    const Host& host_;
-    std::vector<int32_t> environment_;
-};
 
 class Bdpt final : public Integrator {
   public:
@@ -471,12 +383,6 @@ class Bdpt final : public Integrator {
         return f;
     }
 
-    // The medium a segment from v toward `to` starts in: a surface may be a medium boundary.
-    int32_t medium_toward(const Vertex& v, const Vertex& to) const {
-        if (!media_ || v.type != VertexType::Surface) return v.medium;
-        return host_.medium_after(v.hit, to.p - v.p, v.medium);
-    }
-
     // Radiance the light vertex v emits toward `to`.
     Color le(const Vertex& v, const Vertex& to) const {
         if (v.is_infinite_light()) {
@@ -509,13 +415,14 @@ class Bdpt final : public Integrator {
                 reset(v);
                 v.type = VertexType::Camera;
                 v.p = to_vec(ss.at.p);
+                v.medium = host_.sensor_medium();
                 v.beta = to_color(ss.weight);
                 c.has_sampled = true;
                 L = qs.beta * scatter(qs, v, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
                     v.beta;
                 c.from = qs.point();
                 c.to = ss.at;
-                c.medium = medium_toward(qs, v);
+                c.medium = model_.medium_toward(qs, v);
                 c.raster = Vec2(ss.film_x, ss.film_y);
             }
         } else if (s == 1) {
@@ -537,7 +444,7 @@ class Bdpt final : public Integrator {
                 L = pt.beta * scatter(pt, v, GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) * v.beta;
                 c.from = pt.point();
                 c.to = es.at;
-                c.medium = medium_toward(pt, v);
+                c.medium = model_.medium_toward(pt, v);
             }
         } else {
             const Vertex& qs = light[s - 1];
@@ -548,7 +455,7 @@ class Bdpt final : public Integrator {
                 if (!is_black(L)) L *= 1.f / glm::dot(d, d); // the cosines are inside f
                 c.from = qs.point();
                 c.to = pt.point();
-                c.medium = medium_toward(qs, pt);
+                c.medium = model_.medium_toward(qs, pt);
             }
         }
         c.test = s > 0;

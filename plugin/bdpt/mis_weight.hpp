@@ -11,9 +11,10 @@
 //                              (emission or camera density when `cur` is an endpoint)
 //   pdf_light(cur, next):      density that the light at `cur` emits toward `next`
 //   pdf_light_origin(cur, next): density of `cur` as the start of a light path toward `next`
-// In media, the densities leave out the distances that delta tracking drew and the null
-// boundaries a walk passed. The weights are then the heuristic's over other functions of the
-// path, which still sum to 1 over the strategies that can make it: each strategy's
+// In media, the densities include the distances that delta tracking drew only where the
+// model gives them in closed form (grey homogeneous media, host_model.hpp), and never the null
+// boundaries a walk passed. Elsewhere the weights are the heuristic's over other functions of
+// the path, which still sum to 1 over the strategies that can make it: each strategy's
 // contribution stays unbiased, and only how well the weights choose suffers (as in pbrt-v3).
 #pragma once
 

@@ -1,7 +1,7 @@
 // Path vertices of the bidirectional path tracer. Densities are stored in area measure (solid
 // angle for infinite lights, which have no position), forward along the subpath that created
-// the vertex and reverse, as MIS needs both. A medium vertex's densities leave out the
-// distance sampling that put it there (mis_weight.hpp says why that is unbiased).
+// the vertex and reverse, as MIS needs both. In grey homogeneous media they include the
+// density of the distance that put the vertex there (host_model.hpp).
 #pragma once
 
 #include <gilab/gilab_api.h>
