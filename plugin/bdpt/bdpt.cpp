@@ -87,7 +87,8 @@ class Bdpt final : public Integrator {
         bool has_sampled = false; // s = 1 and t = 1 sample a vertex of their own
         bool test = false;        // the segment from -> to must be unoccluded
         gl_point from{}, to{};
-        int32_t medium = -1; // the medium the segment leaves `from` in
+        int32_t medium = -1;   // the medium the segment leaves `from` in
+        HostModel::Geometry g; // of the segment, from its light-side end to its camera-side one
         Vertex sampled;
     };
     // Strategies are connected in batches whose shadow rays go to the host in one query.
@@ -319,6 +320,7 @@ class Bdpt final : public Integrator {
             v.medium = medium;
             v.beta = beta;
             v.smooth = (host_.bsdf_flags(hit) & GL_BSDF_SMOOTH) != 0;
+            model_.set_sides(v);
             float cos_in = std::abs(glm::dot(v.ng, ray.dir));
             if (!place(prev, v, pdf_fwd, from_infinity && n == 0, cos_in, n, max_new)) break;
             if (!media_) sample_bsdf();
@@ -332,7 +334,7 @@ class Bdpt final : public Integrator {
             }
             beta *= to_color(bs.weight);
             prev.pdf_rev = pdf_rev * v.to_prev;
-            medium = host_.medium_after(hit, wi, medium);
+            if (media_) medium = glm::dot(wi, v.ng) > 0.f ? v.front : v.back;
             ray = host_.spawn(hit, wi);
             if (!survives(beta, n, u_rr)) break;
         }
@@ -367,9 +369,9 @@ class Bdpt final : public Integrator {
     // own subpath, as if the path had arrived from `next`. One host query for all three; the
     // walk that made v measured the segment to its predecessor (Vertex::to_prev).
     // At a medium vertex, the phase function stands for f |cos| and for both densities.
-    Color scatter(const Vertex& v, const Vertex& next, int mode, float& to_next,
+    // g is geometry(v, next).
+    Color scatter(const Vertex& v, const HostModel::Geometry& g, int mode, float& to_next,
                   float& to_prev) const {
-        HostModel::Geometry g = model_.geometry(v, next);
         if (v.type == VertexType::Medium) {
             float p = host_.phase_eval(v.medium, v.wo, g.w);
             to_next = p * g.to_b;
@@ -418,7 +420,8 @@ class Bdpt final : public Integrator {
                 v.medium = host_.sensor_medium();
                 v.beta = to_color(ss.weight);
                 c.has_sampled = true;
-                L = qs.beta * scatter(qs, v, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
+                c.g = model_.geometry(qs, v);
+                L = qs.beta * scatter(qs, c.g, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
                     v.beta;
                 c.from = qs.point();
                 c.to = ss.at;
@@ -441,7 +444,10 @@ class Bdpt final : public Integrator {
                 v.light_flags = es.flags;
                 v.beta = to_color(es.weight);
                 c.has_sampled = true;
-                L = pt.beta * scatter(pt, v, GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) * v.beta;
+                c.g = model_.geometry(v, pt);
+                L = pt.beta *
+                    scatter(pt, c.g.reversed(), GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) *
+                    v.beta;
                 c.from = pt.point();
                 c.to = es.at;
                 c.medium = model_.medium_toward(pt, v);
@@ -449,8 +455,10 @@ class Bdpt final : public Integrator {
         } else {
             const Vertex& qs = light[s - 1];
             if (qs.connectible() && pt.connectible()) {
-                L = qs.beta * scatter(qs, pt, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
-                    scatter(pt, qs, GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) * pt.beta;
+                c.g = model_.geometry(qs, pt);
+                L = qs.beta * scatter(qs, c.g, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
+                    scatter(pt, c.g.reversed(), GL_MODE_RADIANCE, c.pdfs.qs, c.pdfs.pt_minus) *
+                    pt.beta;
                 Vec3 d = qs.p - pt.p;
                 if (!is_black(L)) L *= 1.f / glm::dot(d, d); // the cosines are inside f
                 c.from = qs.point();
@@ -472,11 +480,11 @@ class Bdpt final : public Integrator {
             c.pdfs.pt = e.origin;
             c.pdfs.pt_minus = e.toward;
         } else if (s == 1) {
-            HostModel::Emission e = model_.emission(c.sampled, pt);
+            HostModel::Emission e = model_.emission(c.sampled, pt, c.g);
             c.sampled.pdf_fwd = e.origin;
             c.pdfs.pt = e.toward;
         } else if (t == 1) {
-            c.pdfs.qs = model_.pdf_camera(c.sampled, light[s - 1]);
+            c.pdfs.qs = model_.pdf_camera(c.sampled, c.g.reversed());
         }
         static const Vertex kNone{};
         return float(mis_weight(light, cam, c.has_sampled ? c.sampled : kNone, s, t, c.pdfs));

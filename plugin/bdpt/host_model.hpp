@@ -33,8 +33,10 @@ class HostModel {
                 environment_.push_back(int32_t(i));
         }
         if (media_)
-            for (uint32_t m = 0; m < host.api()->medium_count; ++m)
+            for (uint32_t m = 0; m < host.api()->medium_count; ++m) {
                 sigma_t_.push_back(grey_extinction(int32_t(m)));
+                grey_media_ = grey_media_ || sigma_t_.back() > 0.f;
+            }
     }
 
     // The factors that turn solid-angle densities at one end of the segment a-b into area
@@ -44,24 +46,28 @@ class HostModel {
     struct Geometry {
         Vec3 w{0.f}; // unit direction from a to b
         float to_b = 0.f, to_a = 0.f;
+        Geometry reversed() const { return {-w, to_a, to_b}; } // of b-a
     };
     Geometry geometry(const Vertex& a, const Vertex& b) const {
         Geometry g;
-        float inv_d2;
-        if (!direction(a, b, g.w, inv_d2)) return g;
+        float inv_d2, len;
+        if (!direction(a, b, g.w, inv_d2, len)) return g;
         auto at = [&](const Vertex& v) {
             if (v.is_infinite_light()) return 1.f;
             return v.on_surface() ? std::abs(glm::dot(v.ng, g.w)) * inv_d2 : inv_d2;
         };
         g.to_b = at(b);
         g.to_a = at(a);
-        if (media_) distance_densities(a, b, inv_d2, g);
+        if (grey_media_) distance_densities(a, b, len, g);
         return g;
     }
 
     // Density that the camera at `cam` sends a ray toward `next`, in area measure at `next`.
+    // g: geometry(cam, next), where the caller has it.
     float pdf_camera(const Vertex& cam, const Vertex& next) const {
-        Geometry g = geometry(cam, next);
+        return pdf_camera(cam, geometry(cam, next));
+    }
+    float pdf_camera(const Vertex& cam, const Geometry& g) const {
         if (g.to_b == 0.f) return 0.f;
         float pp, pdf_sa;
         host_.sensor_pdf(cam.point(), g.w, pp, pdf_sa);
@@ -76,8 +82,10 @@ class HostModel {
         float origin = 0.f, toward = 0.f;
     };
     Emission emission(const Vertex& cur, const Vertex& next) const {
+        return emission(cur, next, geometry(cur, next));
+    }
+    Emission emission(const Vertex& cur, const Vertex& next, const Geometry& g) const {
         Emission e;
-        Geometry g = geometry(cur, next);
         if (glm::dot(g.w, g.w) == 0.f) return e; // the two coincide
         gl_point at = cur.point();
         float pp, pd;
@@ -100,19 +108,26 @@ class HostModel {
     // The medium a segment from v toward `to` starts in: a surface may be a medium boundary.
     int32_t medium_toward(const Vertex& v, const Vertex& to) const {
         if (!media_ || v.type != VertexType::Surface) return v.medium;
-        return host_.medium_after(v.hit, to.p - v.p, v.medium);
+        return glm::dot(to.p - v.p, v.ng) > 0.f ? v.front : v.back;
+    }
+    // Gives the surface vertex v its front and back media (the host's medium_after, once).
+    void set_sides(Vertex& v) const {
+        if (!media_) return;
+        v.front = host_.medium_after(v.hit, v.ng, v.medium);
+        v.back = host_.medium_after(v.hit, -v.ng, v.medium);
     }
 
   private:
     // Unit direction from a to b and their inverse squared distance, from one division;
     // false where the two coincide.
-    static bool direction(const Vertex& a, const Vertex& b, Vec3& w, float& inv_d2) {
+    static bool direction(const Vertex& a, const Vertex& b, Vec3& w, float& inv_d2, float& len) {
         w = b.p - a.p;
         float d2 = glm::dot(w, w);
         if (!(d2 > 0.f)) return false;
         float inv_len = 1.f / std::sqrt(d2);
         w *= inv_len;
         inv_d2 = inv_len * inv_len;
+        len = d2 * inv_len;
         return true;
     }
 
@@ -138,19 +153,20 @@ class HostModel {
     }
 
     // Multiplies the distance densities of the segment a-b into g (the header says which).
-    void distance_densities(const Vertex& a, const Vertex& b, float inv_d2, Geometry& g) const {
+    void distance_densities(const Vertex& a, const Vertex& b, float len, Geometry& g) const {
         if (a.is_infinite_light() || b.is_infinite_light()) return;
         int32_t m = segment_medium(a, b);
         if (m < 0 || m != segment_medium(b, a)) return;
         float sigma = sigma_t_[size_t(m)];
         if (!(sigma > 0.f)) return;
-        float tr = std::exp(-sigma / std::sqrt(inv_d2));
+        float tr = std::exp(-sigma * len);
         g.to_b *= b.type == VertexType::Medium ? sigma * tr : tr;
         g.to_a *= a.type == VertexType::Medium ? sigma * tr : tr;
     }
 
     const Host& host_;
     bool media_;
+    bool grey_media_ = false; // some medium is grey and homogeneous: distances have densities
     std::vector<int32_t> environment_;
     std::vector<float> sigma_t_; // per medium: grey_extinction
 };

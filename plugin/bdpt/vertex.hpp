@@ -27,10 +27,12 @@ struct Vertex {
     bool delta = false;   // scattered by a delta lobe
     bool smooth = true;   // the BSDF has a non-delta lobe: connections can end here
     double mis_sum = 0.0; // ratio sum of this vertex and those before it (mis_weight.hpp)
-    uint32_t light_flags = 0; // gl_emitter_flags of a Light vertex
-    int32_t emitter = -1;     // Light vertex: its emitter; Surface: the area emitter on it
-    int32_t medium = -1;      // the medium the vertex was reached in (the camera's, a light's)
-    gl_hit hit{};             // Surface vertices
+    uint32_t light_flags = 0;      // gl_emitter_flags of a Light vertex
+    int32_t emitter = -1;          // Light vertex: its emitter; Surface: the area emitter on it
+    int32_t medium = -1;           // the medium the vertex was reached in (the camera's, a light's)
+    int32_t front = -1, back = -1; // Surface vertices in media: the media on the side ng points
+                                   // to and on the other (a boundary's exterior and interior)
+    gl_hit hit{};                  // Surface vertices
 
     bool on_surface() const {
         return type == VertexType::Surface ||
