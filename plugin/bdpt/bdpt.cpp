@@ -6,6 +6,8 @@
 // delta tracking, making medium vertices that every strategy connects to like surface ones,
 // with the phase function for the BSDF; walks pass null boundaries without a vertex, and each
 // connection carries the transmittance of its segment through media and null boundaries.
+// There, too, an area emitter the camera sees is also lit by (1, 1) (lens_to_light), and the
+// weights count the distances tracking drew in grey homogeneous media (host_model.hpp).
 #include "host_model.hpp"
 #include "mis_weight.hpp"
 
@@ -49,7 +51,7 @@ class Bdpt final : public Integrator {
             for (int len = 1; len <= depth; ++len)
                 for (int s = 0; s <= len + 1; ++s) {
                     int t = len + 1 - s;
-                    if (t < 1 || (s == 1 && t == 1)) continue;
+                    if (t < 1 || (s == 1 && t == 1 && !media_)) continue;
                     std::string n = "s" + std::to_string(s) + "_t" + std::to_string(t);
                     images_.push_back({s, t, host_.aux_image((n + "_weighted").c_str()),
                                        host_.aux_image((n + "_unweighted").c_str())});
@@ -122,9 +124,10 @@ class Bdpt final : public Integrator {
         for (int t = 1; t <= n_cam; ++t)
             for (int s = 0; s <= n_light; ++s) {
                 int depth = s + t - 1; // segments
-                if ((s == 1 && t == 1) || (t == 1 && s == 0) ||
+                if ((s == 1 && t == 1 && !lens_to_light(light[0])) || (t == 1 && s == 0) ||
                     (max_depth_ >= 0 && depth > max_depth_))
                     continue;
+                if (hide_emitters_ && s == 1 && t == 1) continue;
                 if (hide_emitters_ && s == 0 && t == 2) continue;
                 if (!prepare(light, cam, s, t, film, smp, sc.batch[pending])) continue;
                 if (++pending == kBatch) {
@@ -385,6 +388,14 @@ class Bdpt final : public Integrator {
         return f;
     }
 
+    // Whether the emitter at `v` (a light subpath's start, or the camera's hit on it) is seen by
+    // two strategies: (0, 2), the camera's hit, and (1, 1), its point connected to the lens.
+    // In vacuum (0, 2) is exact and alone. In media a camera ray reaches the emitter or not,
+    // by the tracking's draw, and (1, 1) gives the transmittance in closed form from every
+    // light path (Mitsuba 0.6's bdpt weighs both too): the emitters that fog hides are seen
+    // without that draw's noise. Area emitters only: an environment has no point to connect.
+    bool lens_to_light(const Vertex& v) const { return media_ && v.is_light() && v.on_surface(); }
+
     // Radiance the light vertex v emits toward `to`.
     Color le(const Vertex& v, const Vertex& to) const {
         if (v.is_infinite_light()) {
@@ -421,8 +432,13 @@ class Bdpt final : public Integrator {
                 v.beta = to_color(ss.weight);
                 c.has_sampled = true;
                 c.g = model_.geometry(qs, v);
-                L = qs.beta * scatter(qs, c.g, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
-                    v.beta;
+                if (s == 1) { // (1, 1): qs's emission (its radiance is in beta) toward the lens
+                    float cos_l = glm::dot(qs.ng, c.g.w);
+                    L = cos_l > 0.f ? qs.beta * cos_l * v.beta : Color(0.f);
+                } else {
+                    L = qs.beta * scatter(qs, c.g, GL_MODE_IMPORTANCE, c.pdfs.pt, c.pdfs.qs_minus) *
+                        v.beta;
+                }
                 c.from = qs.point();
                 c.to = ss.at;
                 c.medium = model_.medium_toward(qs, v);
@@ -479,7 +495,7 @@ class Bdpt final : public Integrator {
             HostModel::Emission e = model_.emission(pt, cam[t - 2]);
             c.pdfs.pt = e.origin;
             c.pdfs.pt_minus = e.toward;
-        } else if (s == 1) {
+        } else if (s == 1 && t > 1) {
             HostModel::Emission e = model_.emission(c.sampled, pt, c.g);
             c.sampled.pdf_fwd = e.origin;
             c.pdfs.pt = e.toward;
@@ -487,7 +503,9 @@ class Bdpt final : public Integrator {
             c.pdfs.qs = model_.pdf_camera(c.sampled, c.g.reversed());
         }
         static const Vertex kNone{};
-        return float(mis_weight(light, cam, c.has_sampled ? c.sampled : kNone, s, t, c.pdfs));
+        bool direct_pair = s + t == 2 && lens_to_light(s == 0 ? pt : light[0]);
+        return float(
+            mis_weight(light, cam, c.has_sampled ? c.sampled : kNone, s, t, c.pdfs, direct_pair));
     }
 
     Host host_;

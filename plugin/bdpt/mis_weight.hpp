@@ -68,10 +68,15 @@ inline void accumulate_mis_sums(Vertex* path, int n, bool light_path) {
 // The weight, given the connection's reverse densities (which the caller may have obtained
 // together with the BSDF values it needed anyway) and subpaths whose sums are accumulated.
 // The connection vertices are never delta; their reverse densities are the other side's.
+// An emitter seen by the camera is the camera's hit (0, 2) alone, unless `lens_to_light`: then
+// (1, 1), the light's own point connected to the lens, competes (bdpt.cpp says where).
 inline double mis_weight(const Vertex* light, const Vertex* cam, const Vertex& sampled, int s,
-                         int t, const ConnectionPdfs& conn) {
-    if (s + t == 2) return 1.0;
-    auto vl = [&](int i) -> const Vertex& { return (s == 1 && i == 0) ? sampled : light[i]; };
+                         int t, const ConnectionPdfs& conn, bool lens_to_light = false) {
+    if (s + t == 2 && !lens_to_light) return 1.0;
+    // the sampled vertex: the light's where s = 1 (but for (1, 1)), the camera's where t = 1
+    auto vl = [&](int i) -> const Vertex& {
+        return (s == 1 && t > 1 && i == 0) ? sampled : light[i];
+    };
     auto vc = [&](int i) -> const Vertex& { return (t == 1 && i == 0) ? sampled : cam[i]; };
     double sum = 0.0;
     if (t > 1) { // camera vertices t-1 down to 1
@@ -100,12 +105,14 @@ inline double mis_weight(const Vertex* light, const Vertex* cam, const Vertex& s
 // The weight with every density query answered by the model.
 template <class Model>
 double mis_weight(const Model& m, const Vertex* light, const Vertex* cam, const Vertex& sampled,
-                  int s, int t) {
-    auto vl = [&](int i) -> const Vertex* { return (s == 1 && i == 0) ? &sampled : &light[i]; };
+                  int s, int t, bool lens_to_light = false) {
+    auto vl = [&](int i) -> const Vertex* {
+        return (s == 1 && t > 1 && i == 0) ? &sampled : &light[i];
+    };
     auto vc = [&](int i) -> const Vertex* { return (t == 1 && i == 0) ? &sampled : &cam[i]; };
     ConnectionPdfs c = connection_pdfs(m, s > 0 ? vl(s - 1) : nullptr, s > 1 ? vl(s - 2) : nullptr,
                                        t > 0 ? vc(t - 1) : nullptr, t > 1 ? vc(t - 2) : nullptr);
-    return mis_weight(light, cam, sampled, s, t, c);
+    return mis_weight(light, cam, sampled, s, t, c, lens_to_light);
 }
 
 } // namespace gilab::bdpt

@@ -69,7 +69,7 @@ Vertex light_vertex(const Path& p) {
 }
 
 // Subpaths with the densities the random walks would have stored, then mis_weight(s, t).
-double pbrt_style_weight(const Path& p, int s) {
+double pbrt_style_weight(const Path& p, int s, bool lens_to_light = false) {
     const SyntheticModel m;
     int k = p.k(), t = k + 1 - s;
     std::vector<Vertex> light(std::max(s, 1)), cam(std::max(t, 1));
@@ -93,7 +93,7 @@ double pbrt_style_weight(const Path& p, int s) {
     accumulate_mis_sums(light.data(), s, true);
     accumulate_mis_sums(cam.data(), t, false);
     Vertex sampled;
-    if (s == 1) {
+    if (s == 1 && t > 1) {
         sampled = light_vertex(p);
         sampled.pdf_fwd = m.pdf_light_origin(sampled, cam[t - 1]);
     } else if (t == 1) {
@@ -101,7 +101,7 @@ double pbrt_style_weight(const Path& p, int s) {
         sampled.type = VertexType::Camera;
         sampled.emitter = -1;
     }
-    return mis_weight(m, light.data(), cam.data(), sampled, s, t);
+    return mis_weight(m, light.data(), cam.data(), sampled, s, t, lens_to_light);
 }
 
 // The same weight from full path densities: p_s^2 / sum over possible strategies of p_s'^2.
@@ -149,6 +149,21 @@ TEST(BdptMis, WeightsMatchFullPathDensitiesAndSumToOne) {
                 }
                 EXPECT_NEAR(sum, 1.0, 1e-5) << "k=" << k << " delta=" << delta;
             }
+}
+
+// An emitter the camera sees, where (1, 1) competes with the camera's hit (bdpt in media): the
+// two weights are the full densities' and sum to 1; without it the hit alone has weight 1.
+TEST(BdptMis, SeenEmitterWeighsTheHitAgainstTheLensConnection) {
+    std::mt19937 rng(11);
+    for (int trial = 0; trial < 50; ++trial) {
+        Path p = make_path(1, rng, false);
+        double hit = pbrt_style_weight(p, 0, true), lens = pbrt_style_weight(p, 1, true);
+        EXPECT_NEAR(hit, explicit_weight(p, 0), 1e-5);
+        EXPECT_NEAR(lens, explicit_weight(p, 1), 1e-5);
+        EXPECT_GT(lens, 0.0);
+        EXPECT_NEAR(hit + lens, 1.0, 1e-5);
+        EXPECT_EQ(pbrt_style_weight(p, 0, false), 1.0);
+    }
 }
 
 TEST(BdptMis, LongPathsStayFinite) {
