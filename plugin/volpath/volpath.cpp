@@ -6,6 +6,10 @@
 // gilab's host already samples distances in chromatic media with spectral MIS (one channel's
 // exponential, weighed by the mean density of all three), which is what Mitsuba 3's
 // volpathmis adds to its volpath.
+// One estimate differs from Mitsuba's, not its expected value: an emitter at the end of a
+// segment inside a medium gives its light times the segment's transmittance (exact where the
+// medium is homogeneous), where the tracking would let it through or not; a visible light in
+// fog is seen without that draw's noise.
 #include "volpath_lanes.hpp"
 
 #include <gilab/media.hpp>
@@ -82,7 +86,24 @@ class VolPath final : public Integrator {
                 throughput /= q;
             }
             if (!deeper_allowed(depth) || is_black(throughput)) break;
-            Segment seg = trace_segment(host_, ray, medium, smp, throughput);
+            bool visible = !(depth == 0 && hide_emitters_);
+            gl_hit first;
+            bool first_found = host_.intersect(ray, first);
+            // An emitter at the end of a segment in a medium: its light times the segment's
+            // transmittance, which the tracking below would have drawn as pass or not.
+            bool expected_light = medium >= 0 && first_found && first.emitter >= 0;
+            if (expected_light && visible) {
+                Color le = host_.emitter_eval(first, -ray.dir);
+                if (!is_black(le)) {
+                    Ray r = ray;
+                    r.tmax = first.t;
+                    Color tr = host_.medium_transmittance(medium, r, smp);
+                    float w = last.emitter_hit_weight(host_, first.emitter, point_of(first));
+                    result += host_.checked(throughput * tr * le * w, film, depth + 1,
+                                            "emitter hit through a medium");
+                }
+            }
+            Segment seg = trace_segment(host_, ray, medium, smp, throughput, &first, first_found);
             const gl_hit& hit = seg.hit;
             bool found = seg.found;
             if (seg.scattered) {
@@ -108,7 +129,6 @@ class VolPath final : public Integrator {
                 ray = {to_vec(here.p), wi, 0.f, kInfinity};
                 continue;
             }
-            bool visible = !(depth == 0 && hide_emitters_);
             if (!found) {
                 int32_t env = -1;
                 Color le = host_.environment(ray.dir, &env);
@@ -120,7 +140,7 @@ class VolPath final : public Integrator {
             }
             Vec3 wo = -ray.dir;
             gl_point here = point_of(hit);
-            if (hit.emitter >= 0 && visible) {
+            if (hit.emitter >= 0 && visible && !expected_light) {
                 Color le = host_.emitter_eval(hit, wo);
                 if (!is_black(le)) {
                     float w = last.emitter_hit_weight(host_, hit.emitter, here);

@@ -42,6 +42,7 @@ class VolPathLanes {
         int32_t prev_delta[GL_LANES];
         int32_t depth[GL_LANES]; // scattering events so far
         int32_t scat[GL_LANES], surf[GL_LANES], nee[GL_LANES], query[GL_LANES], mask[GL_LANES];
+        int32_t expected[GL_LANES]; // the ray ends on an emitter in a medium (expected_light)
         int32_t light_medium[GL_LANES];
         uint32_t lobes[GL_LANES];
         float u0[GL_LANES], u1[GL_LANES], u2[GL_LANES], pdf[GL_LANES], phase[GL_LANES];
@@ -69,6 +70,7 @@ class VolPathLanes {
             roulette(s, live);
             if (!any_lane(l.active, live)) break;
             q_.trace(l, first);
+            expected_light(s, live);
             track(s, live);
             escaped(s, live);
             emitter_hits(s, live);
@@ -135,6 +137,30 @@ class VolPathLanes {
                           lane_not_black(s.tr[i], s.tg[i], s.tb[i]);
     }
 
+    // Lanes whose ray ends on an emitter inside a medium: its light times the segment's
+    // transmittance, which the tracking would draw as pass or not (radiance()'s order: before
+    // the tracking; emitter_hits then leaves these lanes out).
+    void expected_light(State& s, uint32_t n) const {
+        gl_lanes& l = s.l;
+        for (uint32_t i = 0; i < n; ++i) {
+            s.expected[i] = l.active[i] && s.m.medium[i] >= 0 && l.found[i] && l.emitter[i] >= 0;
+            s.mask[i] = s.expected[i] && visible(s, i);
+        }
+        if (!any_lane(s.mask, n)) return;
+        with_active(l, s.mask, n,
+                    [&] { q_.emitter_hit(l, s.prev_x, s.prev_y, s.prev_z, s.f, s.pdf); });
+        for (uint32_t i = 0; i < n; ++i) {
+            if (!s.mask[i]) continue;
+            Color le(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
+            if (is_black(le)) continue;
+            Ray r{{l.ox[i], l.oy[i], l.oz[i]}, {l.dx[i], l.dy[i], l.dz[i]}, l.tmin[i], l.t[i]};
+            Color tr = host_.medium_transmittance(s.m.medium[i], r, s.smp[i]);
+            float w = s.prev_delta[i] ? 1.f : power_heuristic(s.prev_pdf[i], s.pdf[i]);
+            add(s, i, Color(s.tr[i], s.tg[i], s.tb[i]) * tr * le * w, s.depth[i] + 1,
+                "emitter hit through a medium");
+        }
+    }
+
     // Delta tracking up to each lane's hit; the lanes that scattered become medium points.
     void track(State& s, uint32_t n) const {
         gl_lanes& l = s.l;
@@ -193,7 +219,7 @@ class VolPathLanes {
     void emitter_hits(State& s, uint32_t n) const {
         gl_lanes& l = s.l;
         for (uint32_t i = 0; i < n; ++i)
-            s.mask[i] = s.surf[i] && l.emitter[i] >= 0 && visible(s, i);
+            s.mask[i] = s.surf[i] && l.emitter[i] >= 0 && visible(s, i) && !s.expected[i];
         if (!any_lane(s.mask, n)) return;
         with_active(l, s.mask, n,
                     [&] { q_.emitter_hit(l, s.prev_x, s.prev_y, s.prev_z, s.f, s.pdf); });
