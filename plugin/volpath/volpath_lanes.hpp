@@ -146,19 +146,7 @@ class VolPathLanes {
             s.expected[i] = l.active[i] && s.m.medium[i] >= 0 && l.found[i] && l.emitter[i] >= 0;
             s.mask[i] = s.expected[i] && visible(s, i);
         }
-        if (!any_lane(s.mask, n)) return;
-        with_active(l, s.mask, n,
-                    [&] { q_.emitter_hit(l, s.prev_x, s.prev_y, s.prev_z, s.f, s.pdf); });
-        for (uint32_t i = 0; i < n; ++i) {
-            if (!s.mask[i]) continue;
-            Color le(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
-            if (is_black(le)) continue;
-            Ray r{{l.ox[i], l.oy[i], l.oz[i]}, {l.dx[i], l.dy[i], l.dz[i]}, l.tmin[i], l.t[i]};
-            Color tr = host_.medium_transmittance(s.m.medium[i], r, s.smp[i]);
-            float w = s.prev_delta[i] ? 1.f : power_heuristic(s.prev_pdf[i], s.pdf[i]);
-            add(s, i, Color(s.tr[i], s.tg[i], s.tb[i]) * tr * le * w, s.depth[i] + 1,
-                "emitter hit through a medium");
-        }
+        emitter_light(s, n, true);
     }
 
     // Delta tracking up to each lane's hit; the lanes that scattered become medium points.
@@ -217,18 +205,29 @@ class VolPathLanes {
 
     // Surface lanes on an emitter: its radiance, MIS-weighted against next-event estimation.
     void emitter_hits(State& s, uint32_t n) const {
-        gl_lanes& l = s.l;
         for (uint32_t i = 0; i < n; ++i)
-            s.mask[i] = s.surf[i] && l.emitter[i] >= 0 && visible(s, i) && !s.expected[i];
+            s.mask[i] = s.surf[i] && s.l.emitter[i] >= 0 && visible(s, i) && !s.expected[i];
+        emitter_light(s, n, false);
+    }
+
+    // The light of the emitters the lanes in s.mask hit, MIS-weighted against next-event
+    // estimation; `through_medium`: times the transmittance up to them (expected_light).
+    void emitter_light(State& s, uint32_t n, bool through_medium) const {
         if (!any_lane(s.mask, n)) return;
+        gl_lanes& l = s.l;
         with_active(l, s.mask, n,
                     [&] { q_.emitter_hit(l, s.prev_x, s.prev_y, s.prev_z, s.f, s.pdf); });
         for (uint32_t i = 0; i < n; ++i) {
             if (!s.mask[i]) continue;
             Color le(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
             if (is_black(le)) continue;
+            if (through_medium) {
+                Ray r{{l.ox[i], l.oy[i], l.oz[i]}, {l.dx[i], l.dy[i], l.dz[i]}, l.tmin[i], l.t[i]};
+                le *= host_.medium_transmittance(s.m.medium[i], r, s.smp[i]);
+            }
             float w = s.prev_delta[i] ? 1.f : power_heuristic(s.prev_pdf[i], s.pdf[i]);
-            add(s, i, Color(s.tr[i], s.tg[i], s.tb[i]) * le * w, s.depth[i] + 1, "emitter hit");
+            add(s, i, Color(s.tr[i], s.tg[i], s.tb[i]) * le * w, s.depth[i] + 1,
+                through_medium ? "emitter hit through a medium" : "emitter hit");
         }
     }
 
