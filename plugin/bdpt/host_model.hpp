@@ -50,15 +50,15 @@ class HostModel {
     };
     Geometry geometry(const Vertex& a, const Vertex& b) const {
         Geometry g;
-        float inv_d2, len;
-        if (!direction(a, b, g.w, inv_d2, len)) return g;
+        float inv_d2;
+        if (!direction(a, b, g.w, inv_d2)) return g;
         auto at = [&](const Vertex& v) {
             if (v.is_infinite_light()) return 1.f;
             return v.on_surface() ? std::abs(glm::dot(v.ng, g.w)) * inv_d2 : inv_d2;
         };
         g.to_b = at(b);
         g.to_a = at(a);
-        if (grey_media_) distance_densities(a, b, len, g);
+        if (grey_media_) distance_densities(a, b, inv_d2, g);
         return g;
     }
 
@@ -120,14 +120,13 @@ class HostModel {
   private:
     // Unit direction from a to b and their inverse squared distance, from one division;
     // false where the two coincide.
-    static bool direction(const Vertex& a, const Vertex& b, Vec3& w, float& inv_d2, float& len) {
+    static bool direction(const Vertex& a, const Vertex& b, Vec3& w, float& inv_d2) {
         w = b.p - a.p;
         float d2 = glm::dot(w, w);
         if (!(d2 > 0.f)) return false;
         float inv_len = 1.f / std::sqrt(d2);
         w *= inv_len;
         inv_d2 = inv_len * inv_len;
-        len = d2 * inv_len;
         return true;
     }
 
@@ -153,13 +152,14 @@ class HostModel {
     }
 
     // Multiplies the distance densities of the segment a-b into g (the header says which).
-    void distance_densities(const Vertex& a, const Vertex& b, float len, Geometry& g) const {
+    [[gnu::noinline]] void distance_densities(const Vertex& a, const Vertex& b, float inv_d2,
+                                              Geometry& g) const {
         if (a.is_infinite_light() || b.is_infinite_light()) return;
         int32_t m = segment_medium(a, b);
         if (m < 0 || m != segment_medium(b, a)) return;
         float sigma = sigma_t_[size_t(m)];
         if (!(sigma > 0.f)) return;
-        float tr = std::exp(-sigma * len);
+        float tr = std::exp(-sigma / std::sqrt(inv_d2));
         g.to_b *= b.type == VertexType::Medium ? sigma * tr : tr;
         g.to_a *= a.type == VertexType::Medium ? sigma * tr : tr;
     }
