@@ -6,6 +6,7 @@
 #pragma once
 
 #include <gilab/lanes.hpp>
+#include <gilab/media.hpp>
 #include <gilab/mis.hpp>
 #include <gilab/scratch.hpp>
 
@@ -268,7 +269,7 @@ class VolPathLanes {
                          lane_not_black(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
             if (!s.query[i]) continue;
             s.light_medium[i] = s.m.medium[i];
-            if (s.surf[i])
+            if (s.surf[i] && boundary(l, i))
                 s.light_medium[i] = host_.medium_after(
                     lane_hit(l, i), Vec3(s.ls.wix[i], s.ls.wiy[i], s.ls.wiz[i]), s.m.medium[i]);
         }
@@ -314,19 +315,25 @@ class VolPathLanes {
                 s.prev_pdf[i] = b.pdf[i], s.prev_delta[i] = !s.nee[i];
             } else {
                 s.tr[i] *= b.wr[i], s.tg[i] *= b.wg[i], s.tb[i] *= b.wb[i];
-                gl_hit h = lane_hit(l, i);
                 if (!(b.flags[i] & GL_BSDF_NULL)) { // a scattering event; a null boundary is none
                     ++s.depth[i];
                     s.prev_x[i] = o.x, s.prev_y[i] = o.y, s.prev_z[i] = o.z;
                     s.prev_pdf[i] = b.pdf[i], s.prev_delta[i] = (b.flags[i] & GL_BSDF_DELTA) != 0;
                 }
-                s.m.medium[i] = host_.medium_after(h, wi, s.m.medium[i]);
-                o = host_.spawn(h, wi).org;
+                if (boundary(l, i))
+                    s.m.medium[i] = host_.medium_after(lane_hit(l, i), wi, s.m.medium[i]);
+                o = offset_ray_origin(o, Vec3(l.ex[i], l.ey[i], l.ez[i]),
+                                      Vec3(l.ngx[i], l.ngy[i], l.ngz[i]), wi); // as Host::spawn
             }
             l.ox[i] = o.x, l.oy[i] = o.y, l.oz[i] = o.z;
             l.dx[i] = wi.x, l.dy[i] = wi.y, l.dz[i] = wi.z;
             l.tmin[i] = 0.f, l.tmax[i] = kInfinity;
         }
+    }
+
+    // Whether lane i's surface is a medium boundary (the medium after it may differ).
+    bool boundary(const gl_lanes& l, uint32_t i) const {
+        return boundaries_.at(l.shape[i], [&] { return lane_hit(l, i); });
     }
 
     Vec2 film(const State& s, uint32_t i) const { return {s.pix.film_x[i], s.pix.film_y[i]}; }
@@ -339,6 +346,7 @@ class VolPathLanes {
     LaneQueries q_;
     PathSettings p_;
     Scratch& scratch_;
+    mutable MediumBoundaries boundaries_{host_}; // learned over the tile
 };
 
 } // namespace gilab

@@ -6,6 +6,8 @@
 
 #include "plugin.hpp"
 
+#include <vector>
+
 namespace gilab {
 
 // One segment of a walk through media: the ray's closest hit and, where the ray travels in a
@@ -88,6 +90,32 @@ inline LightFound first_light(const Host& host, Ray ray, int32_t medium, gl_samp
     }
     return out;
 }
+
+// Which shapes are medium boundaries, learned per shape the first time one is hit: whether a
+// shape is one is a property of the shape (medium_after answers `current` off boundaries), so
+// a walk in media asks the host for the medium after a surface only at boundaries.
+class MediumBoundaries {
+  public:
+    explicit MediumBoundaries(const Host& host) : host_(host) {}
+    // Whether `shape` is one; hit() gives a gl_hit on it, made only when the host is asked.
+    template <class Hit> bool at(uint32_t shape, Hit&& hit) {
+        if (shape >= kMaxShapes) return true; // not cached: the host is asked each time
+        if (shape >= known_.size()) known_.resize(size_t(shape) + 1, kUnknown);
+        int8_t& k = known_[shape];
+        if (k == kUnknown) {
+            gl_hit h = hit();
+            k = host_.medium_after(h, to_vec(h.ng), kNoBoundary) != kNoBoundary ? 1 : 0;
+        }
+        return k != 0;
+    }
+
+  private:
+    static constexpr int32_t kNoBoundary = -2; // not a medium handle
+    static constexpr int8_t kUnknown = -1;
+    static constexpr uint32_t kMaxShapes = 1u << 20;
+    const Host& host_;
+    std::vector<int8_t> known_;
+};
 
 // The medium a light path leaving `emitter` along `ray` starts in: the emitter's own where the
 // scene gives it one (a nested medium, an area emitter's exterior); otherwise the side facing
