@@ -127,8 +127,7 @@ class Bdpt final : public Integrator {
                 if ((s == 1 && t == 1 && !lens_to_light(light[0])) || (t == 1 && s == 0) ||
                     (max_depth_ >= 0 && depth > max_depth_))
                     continue;
-                if (hide_emitters_ && s == 1 && t == 1) continue;
-                if (hide_emitters_ && s == 0 && t == 2) continue;
+                if (hide_emitters_ && s + t == 2) continue; // (0, 2) and (1, 1) see emitters
                 if (!prepare(light, cam, s, t, film, smp, sc.batch[pending])) continue;
                 if (++pending == kBatch) {
                     finish(light, cam, sc, pending, smp, sum);

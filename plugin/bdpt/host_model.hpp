@@ -62,11 +62,8 @@ class HostModel {
         return g;
     }
 
-    // Density that the camera at `cam` sends a ray toward `next`, in area measure at `next`.
-    // g: geometry(cam, next), where the caller has it.
-    float pdf_camera(const Vertex& cam, const Vertex& next) const {
-        return pdf_camera(cam, geometry(cam, next));
-    }
+    // Density that the camera at `cam` sends a ray toward `next`, in area measure at `next`
+    // (g: geometry(cam, next)).
     float pdf_camera(const Vertex& cam, const Geometry& g) const {
         if (g.to_b == 0.f) return 0.f;
         float pp, pdf_sa;
@@ -110,7 +107,7 @@ class HostModel {
         if (!media_ || v.type != VertexType::Surface) return v.medium;
         return glm::dot(to.p - v.p, v.ng) > 0.f ? v.front : v.back;
     }
-    // Gives the surface vertex v its front and back media (the host's medium_after, once).
+    // Gives the surface vertex v its front and back media (two medium_after queries, made once).
     void set_sides(Vertex& v) const {
         if (!media_) return;
         v.front = host_.medium_after(v.hit, v.ng, v.medium);

@@ -10,6 +10,10 @@
 
 namespace gilab {
 
+// Not a medium handle: passed to medium_after as `current`, it comes back unchanged exactly
+// where the surface bounds no medium.
+constexpr int32_t kNoBoundary = -2;
+
 // One segment of a walk through media: the ray's closest hit and, where the ray travels in a
 // medium, the host's delta tracking up to it; `beta` takes the tracking's weight either way.
 struct Segment {
@@ -110,7 +114,6 @@ class MediumBoundaries {
     }
 
   private:
-    static constexpr int32_t kNoBoundary = -2; // not a medium handle
     static constexpr int8_t kUnknown = -1;
     static constexpr uint32_t kMaxShapes = 1u << 20;
     const Host& host_;
@@ -136,7 +139,6 @@ inline LightStart light_start_medium(const Host& host, int32_t emitter, Ray ray)
     out.medium = host.emitter_medium(emitter);
     if (out.medium >= 0 || !host.has_media()) return out;
     constexpr int kMaxSurfaces = 64;
-    constexpr int32_t kNoBoundary = -2; // medium_after answers `current` off boundaries
     for (int k = 0; k < kMaxSurfaces; ++k) {
         gl_hit hit;
         bool found = host.intersect(ray, hit);
