@@ -3,6 +3,10 @@
 // three kinds: scattered in a medium, on a surface, or escaped. Each lane draws its random
 // numbers in VolPath::radiance's order and adds to the film in its order, so that the image is
 // radiance's to float rounding.
+// As in path_lanes.hpp, the steps between queries are loops over arrays with selects instead of
+// branches, which the compiler vectorizes; the host is asked per lane only where a lane needs
+// what no lanes query gives (the environment, a boundary's medium, an emitter's transmittance),
+// and what depends on a handle alone (a medium's flags, a BSDF's lobes) is asked once a tile.
 #pragma once
 
 #include <gilab/lanes.hpp>
@@ -19,7 +23,12 @@ class VolPathLanes {
     using Scratch = ScratchPool<State>;
 
     VolPathLanes(const Host& host, PathSettings p, Scratch& scratch)
-        : host_(host), q_(host), p_(p), scratch_(scratch) {}
+        : host_(host), q_(host), p_(p), scratch_(scratch) {
+        uint32_t media = host_.has_media() ? host_.api()->medium_count : 0u;
+        for (uint32_t k = 0; k < media; ++k)
+            medium_nee_.push_back(
+                (host_.medium_flags(int32_t(k)) & GL_MEDIUM_SAMPLE_EMITTERS) != 0 ? 1 : 0);
+    }
 
     void render_tile(const gl_tile& tile, uint32_t first, uint32_t count) {
         Scratch::Lease state = scratch_.take();
@@ -44,27 +53,22 @@ class VolPathLanes {
         int32_t depth[GL_LANES]; // scattering events so far
         int32_t scat[GL_LANES], surf[GL_LANES], nee[GL_LANES], query[GL_LANES], mask[GL_LANES];
         int32_t expected[GL_LANES]; // the ray ends on an emitter in a medium (expected_light)
-        int32_t light_medium[GL_LANES];
-        uint32_t lobes[GL_LANES];
+        int32_t light_medium[GL_LANES], smooth[GL_LANES];
+        uint32_t index[GL_LANES]; // the lanes of a mask, for the per-lane host queries
         float u0[GL_LANES], u1[GL_LANES], u2[GL_LANES], pdf[GL_LANES], phase[GL_LANES];
         float f[3 * GL_LANES], trn[3 * GL_LANES];
     };
 
-    bool deeper_allowed(int depth) const { return p_.max_depth < 0 || depth < p_.max_depth; }
+    // What the kernels need of the settings: max_depth < 0 is unbounded.
+    static int deeper_allowed(int max_depth, int depth) {
+        return (max_depth < 0 ? 1 : 0) | (depth < max_depth ? 1 : 0);
+    }
 
     void batch(State& s, const gl_tile& tile, uint32_t n) {
         gl_lanes& l = s.l;
         l.n = n;
         q_.camera(s.pix, s.smp, l);
-        int32_t sensor = host_.sensor_medium();
-        for (uint32_t i = 0; i < n; ++i) {
-            s.rr[i] = s.rg[i] = s.rb[i] = 0.f;
-            s.tr[i] = s.tg[i] = s.tb[i] = 1.f;
-            s.prev_pdf[i] = 0.f, s.prev_delta[i] = 1;
-            s.prev_x[i] = s.prev_y[i] = s.prev_z[i] = 0.f;
-            s.depth[i] = 0;
-            s.m.medium[i] = sensor;
-        }
+        start(s, n, host_.sensor_medium());
         uint32_t live = n; // lanes below it may be active; the others have ended
         for (bool first = true;; first = false) {
             l.n = live;
@@ -84,6 +88,27 @@ class VolPathLanes {
         for (uint32_t i = 0; i < n; ++i)
             s.rr[i] *= s.pix.wr[i], s.rg[i] *= s.pix.wg[i], s.rb[i] *= s.pix.wb[i];
         q_.film_add(tile, s.pix, s.rr, s.rg, s.rb, n);
+    }
+
+    static void start(State& s, uint32_t n, int32_t sensor_medium) {
+        for (uint32_t i = 0; i < n; ++i) {
+            s.rr[i] = s.rg[i] = s.rb[i] = 0.f;
+            s.tr[i] = s.tg[i] = s.tb[i] = 1.f;
+            s.prev_pdf[i] = 0.f, s.prev_delta[i] = 1;
+            s.prev_x[i] = s.prev_y[i] = s.prev_z[i] = 0.f;
+            s.depth[i] = 0;
+            s.m.medium[i] = sensor_medium;
+        }
+    }
+
+    // The lanes of `mask` as a list of indices (branch-free), for the queries asked per lane.
+    static uint32_t lanes_of(const int32_t* mask, uint32_t n, uint32_t* index) {
+        uint32_t k = 0;
+        for (uint32_t i = 0; i < n; ++i) {
+            index[k] = i;
+            k += mask[i] != 0 ? 1u : 0u;
+        }
+        return k;
     }
 
     // Long paths leave few lanes active (media scatter many times): once half of them have
@@ -118,80 +143,92 @@ class VolPathLanes {
 
     // Russian roulette past rr_depth, then the lanes that may not go deeper end.
     void roulette(State& s, uint32_t n) const {
-        gl_lanes& l = s.l;
         for (uint32_t i = 0; i < n; ++i)
-            s.mask[i] = l.active[i] && s.depth[i] > p_.rr_depth;
-        if (any_lane(s.mask, n)) {
-            q_.next_1d(s.smp, s.mask, n, s.u0);
-            for (uint32_t i = 0; i < n; ++i) {
-                if (!s.mask[i]) continue;
-                float qq = std::min(std::max(s.tr[i], std::max(s.tg[i], s.tb[i])), 0.95f);
-                if (!(s.u0[i] < qq)) {
-                    l.active[i] = 0;
-                    continue;
-                }
-                s.tr[i] /= qq, s.tg[i] /= qq, s.tb[i] /= qq;
-            }
-        }
-        for (uint32_t i = 0; i < n; ++i)
-            l.active[i] = l.active[i] && deeper_allowed(s.depth[i]) &&
-                          lane_not_black(s.tr[i], s.tg[i], s.tb[i]);
+            s.mask[i] = (s.l.active[i] != 0 ? 1 : 0) & (s.depth[i] > p_.rr_depth ? 1 : 0);
+        if (any_lane(s.mask, n)) q_.next_1d(s.smp, s.mask, n, s.u0);
+        roulette_kernel(s, n, p_.max_depth);
     }
+    __attribute__((target_clones("avx512f", "avx2", "default"))) static void
+    roulette_kernel(State& __restrict s, uint32_t n, int max_depth) {
+        gl_lanes& l = s.l;
+        for (uint32_t i = 0; i < n; ++i) {
+            float qq = std::min(std::max(s.tr[i], std::max(s.tg[i], s.tb[i])), 0.95f);
+            int rolled = s.mask[i] != 0 ? 1 : 0;
+            int on = (l.active[i] != 0 ? 1 : 0) & ((1 - rolled) | (s.u0[i] < qq ? 1 : 0));
+            float inv = rolled & on ? 1.f / qq : 1.f;
+            s.tr[i] *= inv, s.tg[i] *= inv, s.tb[i] *= inv;
+            l.active[i] = on & deeper_allowed(max_depth, s.depth[i]) &
+                          lane_not_black(s.tr[i], s.tg[i], s.tb[i]);
+        }
+    }
+
+    int visible(int depth) const { return (depth != 0 ? 1 : 0) | (p_.hide_emitters ? 0 : 1); }
 
     // Lanes whose ray ends on an emitter inside a medium: its light times the segment's
     // transmittance, which the tracking would draw as pass or not (radiance()'s order: before
     // the tracking; emitter_hits then leaves these lanes out).
     void expected_light(State& s, uint32_t n) const {
-        gl_lanes& l = s.l;
+        const gl_lanes& l = s.l;
         for (uint32_t i = 0; i < n; ++i) {
-            s.expected[i] = l.active[i] && s.m.medium[i] >= 0 && l.found[i] && l.emitter[i] >= 0;
-            s.mask[i] = s.expected[i] && visible(s, i);
+            s.expected[i] = (l.active[i] != 0 ? 1 : 0) & (s.m.medium[i] >= 0 ? 1 : 0) &
+                            (l.found[i] != 0 ? 1 : 0) & (l.emitter[i] >= 0 ? 1 : 0);
+            s.mask[i] = s.expected[i] & visible(s.depth[i]);
         }
         emitter_light(s, n, true);
     }
 
     // Delta tracking up to each lane's hit; the lanes that scattered become medium points.
     void track(State& s, uint32_t n) const {
-        gl_lanes& l = s.l;
-        gl_medium_lanes& m = s.m;
         for (uint32_t i = 0; i < n; ++i)
-            s.mask[i] = l.active[i] && m.medium[i] >= 0;
-        if (any_lane(s.mask, n)) with_active(l, s.mask, n, [&] { q_.medium_sample(l, s.smp, m); });
-        for (uint32_t i = 0; i < n; ++i) {
-            s.scat[i] = s.surf[i] = 0;
-            if (!l.active[i]) continue;
-            if (m.medium[i] >= 0) {
-                s.tr[i] *= m.wr[i], s.tg[i] *= m.wg[i], s.tb[i] *= m.wb[i];
-                s.scat[i] = m.scattered[i] != 0;
-            }
-            s.surf[i] = !s.scat[i] && l.found[i];
-            if (!s.scat[i]) continue;
-            if (!deeper_allowed(++s.depth[i])) {
-                l.active[i] = s.scat[i] = 0;
-                continue;
-            }
-            // a medium point: no normal, no error bound, no BSDF
-            l.px[i] = m.px[i], l.py[i] = m.py[i], l.pz[i] = m.pz[i];
-            l.ngx[i] = l.ngy[i] = l.ngz[i] = l.nsx[i] = l.nsy[i] = l.nsz[i] = 0.f;
-            l.ex[i] = l.ey[i] = l.ez[i] = 0.f;
-            l.bsdf[i] = l.emitter[i] = -1;
-        }
+            s.mask[i] = (s.l.active[i] != 0 ? 1 : 0) & (s.m.medium[i] >= 0 ? 1 : 0);
+        if (any_lane(s.mask, n))
+            with_active(s.l, s.mask, n, [&] { q_.medium_sample(s.l, s.smp, s.m); });
+        track_kernel(s, n, p_.max_depth);
     }
-
-    bool visible(const State& s, uint32_t i) const {
-        return !(s.depth[i] == 0 && p_.hide_emitters);
+    __attribute__((target_clones("avx512f", "avx2", "default"))) static void
+    track_kernel(State& __restrict s, uint32_t n, int max_depth) {
+        gl_lanes& l = s.l;
+        const gl_medium_lanes& m = s.m;
+        for (uint32_t i = 0; i < n; ++i) {
+            int on = l.active[i] != 0 ? 1 : 0, in = on & (m.medium[i] >= 0 ? 1 : 0);
+            s.tr[i] *= in ? m.wr[i] : 1.f;
+            s.tg[i] *= in ? m.wg[i] : 1.f;
+            s.tb[i] *= in ? m.wb[i] : 1.f;
+            int scat = in & (m.scattered[i] != 0 ? 1 : 0);
+            s.surf[i] = on & (1 - scat) & (l.found[i] != 0 ? 1 : 0);
+            s.depth[i] += scat;
+            int cut = scat & (1 - deeper_allowed(max_depth, s.depth[i]));
+            l.active[i] = on & (1 - cut);
+            scat = scat & (1 - cut);
+            s.scat[i] = scat;
+            // a medium point: no normal, no error bound, no BSDF
+            l.px[i] = scat ? m.px[i] : l.px[i];
+            l.py[i] = scat ? m.py[i] : l.py[i];
+            l.pz[i] = scat ? m.pz[i] : l.pz[i];
+            auto zero = [scat](float& v) { v = scat ? 0.f : v; }; // (a miss's may be NaN)
+            zero(l.ngx[i]), zero(l.ngy[i]), zero(l.ngz[i]);
+            zero(l.nsx[i]), zero(l.nsy[i]), zero(l.nsz[i]);
+            zero(l.ex[i]), zero(l.ey[i]), zero(l.ez[i]);
+            l.bsdf[i] = scat ? -1 : l.bsdf[i];
+            l.emitter[i] = scat ? -1 : l.emitter[i];
+        }
     }
 
     // Lanes whose ray left the scene: the environment, MIS-weighted, and the lane ends.
     void escaped(State& s, uint32_t n) const {
         gl_lanes& l = s.l;
         for (uint32_t i = 0; i < n; ++i) {
-            if (!l.active[i] || s.scat[i] || s.surf[i]) continue;
-            l.active[i] = 0;
+            int out = (l.active[i] != 0 ? 1 : 0) & (1 - s.scat[i]) & (1 - s.surf[i]);
+            s.mask[i] = out;
+            l.active[i] = l.active[i] & (1 - out);
+        }
+        uint32_t k = lanes_of(s.mask, n, s.index);
+        for (uint32_t j = 0; j < k; ++j) {
+            uint32_t i = s.index[j];
             int32_t env = -1;
             Vec3 dir(l.dx[i], l.dy[i], l.dz[i]);
             Color le = host_.environment(dir, &env);
-            if (env < 0 || !visible(s, i)) continue;
+            if (env < 0 || !visible(s.depth[i])) continue;
             Vec3 prev(s.prev_x[i], s.prev_y[i], s.prev_z[i]);
             gl_point from{to_gl(prev), {0, 0, 0}, {0, 0, 0}};
             gl_point far{to_gl(prev + dir), {0, 0, 0}, {0, 0, 0}};
@@ -207,7 +244,8 @@ class VolPathLanes {
     // Surface lanes on an emitter: its radiance, MIS-weighted against next-event estimation.
     void emitter_hits(State& s, uint32_t n) const {
         for (uint32_t i = 0; i < n; ++i)
-            s.mask[i] = s.surf[i] && s.l.emitter[i] >= 0 && visible(s, i) && !s.expected[i];
+            s.mask[i] = s.surf[i] & (s.l.emitter[i] >= 0 ? 1 : 0) & visible(s.depth[i]) &
+                        (1 - s.expected[i]);
         emitter_light(s, n, false);
     }
 
@@ -218,17 +256,30 @@ class VolPathLanes {
         gl_lanes& l = s.l;
         with_active(l, s.mask, n,
                     [&] { q_.emitter_hit(l, s.prev_x, s.prev_y, s.prev_z, s.f, s.pdf); });
-        for (uint32_t i = 0; i < n; ++i) {
-            if (!s.mask[i]) continue;
-            Color le(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
-            if (is_black(le)) continue;
-            if (through_medium) {
+        for (uint32_t i = 0; i < n; ++i)
+            s.mask[i] &= lane_not_black(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
+        if (through_medium) { // per lane: the host's transmittance draws in the lane's order
+            uint32_t k = lanes_of(s.mask, n, s.index);
+            for (uint32_t j = 0; j < k; ++j) {
+                uint32_t i = s.index[j];
                 Ray r{{l.ox[i], l.oy[i], l.oz[i]}, {l.dx[i], l.dy[i], l.dz[i]}, l.tmin[i], l.t[i]};
-                le *= host_.medium_transmittance(s.m.medium[i], r, s.smp[i]);
+                Color tr = host_.medium_transmittance(s.m.medium[i], r, s.smp[i]);
+                s.f[3 * i] *= tr.x, s.f[3 * i + 1] *= tr.y, s.f[3 * i + 2] *= tr.z;
             }
-            float w = s.prev_delta[i] ? 1.f : power_heuristic(s.prev_pdf[i], s.pdf[i]);
-            add(s, i, Color(s.tr[i], s.tg[i], s.tb[i]) * le * w, s.depth[i] + 1,
-                through_medium ? "emitter hit through a medium" : "emitter hit");
+        }
+        emitter_kernel(s, n);
+        add(s, n, s.mask, [&](uint32_t i, Color c) {
+            host_.checked(c, film(s, i), s.depth[i] + 1,
+                          through_medium ? "emitter hit through a medium" : "emitter hit");
+        });
+    }
+    __attribute__((target_clones("avx512f", "avx2", "default"))) static void
+    emitter_kernel(State& __restrict s, uint32_t n) {
+        for (uint32_t i = 0; i < n; ++i) {
+            float w = s.prev_delta[i] ? 1.f : power_heuristic_lanes(s.prev_pdf[i], s.pdf[i]);
+            s.cr[i] = s.tr[i] * s.f[3 * i] * w;
+            s.cg[i] = s.tg[i] * s.f[3 * i + 1] * w;
+            s.cb[i] = s.tb[i] * s.f[3 * i + 2] * w;
         }
     }
 
@@ -236,15 +287,12 @@ class VolPathLanes {
     // with the transmittance toward the light, MIS-weighted against the sampled direction.
     void next_event(State& s, uint32_t n) const {
         gl_lanes& l = s.l;
+        learn_lobes(s, n);
         for (uint32_t i = 0; i < n; ++i) {
-            s.nee[i] = 0;
-            s.lobes[i] = 0u;
-            if (s.scat[i]) {
-                s.nee[i] = (host_.medium_flags(s.m.medium[i]) & GL_MEDIUM_SAMPLE_EMITTERS) != 0;
-            } else if (s.surf[i]) {
-                s.lobes[i] = host_.bsdf_flags(lane_hit(l, i));
-                s.nee[i] = (s.lobes[i] & GL_BSDF_SMOOTH) && deeper_allowed(s.depth[i] + 1);
-            }
+            size_t medium = size_t(uint32_t(s.m.medium[i])); // vacuum: past the table
+            int in_nee = medium < medium_nee_.size() ? medium_nee_[medium] : 0;
+            s.nee[i] = (s.scat[i] & in_nee) |
+                       (s.surf[i] & s.smooth[i] & deeper_allowed(p_.max_depth, s.depth[i] + 1));
         }
         if (!any_lane(s.nee, n)) return;
         q_.next_1d(s.smp, s.nee, n, s.u0);
@@ -252,42 +300,75 @@ class VolPathLanes {
         if (host_.emitter_count() == 0) return;
         with_active(l, s.nee, n, [&] { q_.sample_emitter(l, s.u0, s.u1, s.u2, s.ls); });
         for (uint32_t i = 0; i < n; ++i) {
-            int on = s.nee[i] && s.ls.ok[i] && s.ls.pdf[i] > 0.f;
-            s.query[i] = on && s.scat[i];
-            s.mask[i] = on && s.surf[i];
+            int on = s.nee[i] & (s.ls.ok[i] != 0 ? 1 : 0) & (s.ls.pdf[i] > 0.f ? 1 : 0);
+            s.query[i] = on & s.scat[i];
+            s.mask[i] = on & s.surf[i];
         }
         // (a query may write any lane: the phase function's values go to their own array)
-        with_active(l, s.query, n,
-                    [&] { q_.phase_eval(l, s.m, s.ls.wix, s.ls.wiy, s.ls.wiz, s.phase); });
-        with_active(l, s.mask, n, [&] {
-            q_.bsdf_eval_pdf(l, s.ls.wix, s.ls.wiy, s.ls.wiz, GL_MODE_RADIANCE, s.f, s.pdf);
-        });
-        for (uint32_t i = 0; i < n; ++i)
-            if (s.query[i]) s.f[3 * i] = s.f[3 * i + 1] = s.f[3 * i + 2] = s.pdf[i] = s.phase[i];
+        if (any_lane(s.query, n))
+            with_active(l, s.query, n,
+                        [&] { q_.phase_eval(l, s.m, s.ls.wix, s.ls.wiy, s.ls.wiz, s.phase); });
+        if (any_lane(s.mask, n))
+            with_active(l, s.mask, n, [&] {
+                q_.bsdf_eval_pdf(l, s.ls.wix, s.ls.wiy, s.ls.wiz, GL_MODE_RADIANCE, s.f, s.pdf);
+            });
         for (uint32_t i = 0; i < n; ++i) {
-            s.query[i] = (s.query[i] || s.mask[i]) &&
-                         lane_not_black(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
-            if (!s.query[i]) continue;
+            int in = s.query[i];
+            float ph = s.phase[i];
+            s.f[3 * i] = in ? ph : s.f[3 * i];
+            s.f[3 * i + 1] = in ? ph : s.f[3 * i + 1];
+            s.f[3 * i + 2] = in ? ph : s.f[3 * i + 2];
+            s.pdf[i] = in ? ph : s.pdf[i];
+            s.query[i] =
+                (in | s.mask[i]) & lane_not_black(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
             s.light_medium[i] = s.m.medium[i];
-            if (s.surf[i] && boundary(l, i))
+            s.mask[i] = s.query[i] & s.surf[i];
+        }
+        // the medium toward the light, where the surface is a medium boundary
+        uint32_t k = lanes_of(s.mask, n, s.index);
+        for (uint32_t j = 0; j < k; ++j) {
+            uint32_t i = s.index[j];
+            if (boundary(l, i))
                 s.light_medium[i] = host_.medium_after(
                     lane_hit(l, i), Vec3(s.ls.wix[i], s.ls.wiy[i], s.ls.wiz[i]), s.m.medium[i]);
         }
+        if (!any_lane(s.query, n)) return;
         with_active(l, s.query, n,
                     [&] { q_.transmittance(l, s.ls, s.light_medium, s.smp, s.trn); });
+        light_kernel(s, n);
+        add(s, n, s.query, [&](uint32_t i, Color c) {
+            host_.checked(c, film(s, i), s.depth[i] + (s.scat[i] ? 1 : 2),
+                          s.scat[i] ? "medium next-event estimation" : "next-event estimation");
+        });
+    }
+    // Light samples seen through the media (query): f * transmittance * weight, MIS-weighted
+    // against the sampled direction.
+    __attribute__((target_clones("avx512f", "avx2", "default"))) static void
+    light_kernel(State& __restrict s, uint32_t n) {
         for (uint32_t i = 0; i < n; ++i) {
-            if (!s.query[i]) continue;
-            Color tr(s.trn[3 * i], s.trn[3 * i + 1], s.trn[3 * i + 2]);
-            if (is_black(tr)) continue;
+            float trr = s.trn[3 * i], trg = s.trn[3 * i + 1], trb = s.trn[3 * i + 2];
+            s.query[i] &= lane_not_black(trr, trg, trb);
             bool delta =
                 (s.ls.flags[i] & (GL_EMITTER_DELTA_POSITION | GL_EMITTER_DELTA_DIRECTION)) != 0;
-            float w = delta ? 1.f : power_heuristic(s.ls.pdf[i], s.pdf[i]);
-            Color fv(s.f[3 * i], s.f[3 * i + 1], s.f[3 * i + 2]);
-            Color c = Color(s.tr[i], s.tg[i], s.tb[i]) *
-                      (fv * tr * Color(s.ls.wr[i], s.ls.wg[i], s.ls.wb[i]) * w);
-            add(s, i, c, s.depth[i] + (s.scat[i] ? 1 : 2),
-                s.scat[i] ? "medium next-event estimation" : "next-event estimation");
+            float w = delta ? 1.f : power_heuristic_lanes(s.ls.pdf[i], s.pdf[i]);
+            s.cr[i] = s.tr[i] * (s.f[3 * i] * trr * s.ls.wr[i] * w);
+            s.cg[i] = s.tg[i] * (s.f[3 * i + 1] * trg * s.ls.wg[i] * w);
+            s.cb[i] = s.tb[i] * (s.f[3 * i + 2] * trb * s.ls.wb[i] * w);
         }
+    }
+
+    // Whether each surface lane's BSDF has a smooth lobe (s.smooth): the lobes are a BSDF's
+    // (gl_hit.bsdf's), learned from the host the first time a tile meets each.
+    void learn_lobes(State& s, uint32_t n) const {
+        const gl_lanes& l = s.l;
+        for (uint32_t i = 0; i < n; ++i) {
+            size_t b = size_t(l.bsdf[i] + 1);
+            if (!s.surf[i] || (b < smooth_.size() && smooth_[b] >= 0)) continue;
+            if (b >= smooth_.size()) smooth_.resize(b + 1, -1);
+            smooth_[b] = (host_.bsdf_flags(lane_hit(l, i)) & GL_BSDF_SMOOTH) != 0 ? 1 : 0;
+        }
+        for (uint32_t i = 0; i < n; ++i)
+            s.smooth[i] = s.surf[i] ? smooth_[size_t(l.bsdf[i] + 1)] : 0;
     }
 
     // The next direction: the phase function at medium points, the BSDF at surfaces; the next
@@ -295,39 +376,60 @@ class VolPathLanes {
     void scatter(State& s, uint32_t n) const {
         gl_lanes& l = s.l;
         for (uint32_t i = 0; i < n; ++i)
-            s.mask[i] = s.scat[i] || s.surf[i];
+            s.mask[i] = s.scat[i] | s.surf[i];
         if (!any_lane(s.mask, n)) return;
         q_.next_1d(s.smp, s.mask, n, s.u0);
         q_.next_2d(s.smp, s.mask, n, s.u1, s.u2);
-        with_active(l, s.scat, n, [&] { q_.phase_sample(l, s.m, s.u0, s.u1, s.u2, s.ps); });
-        with_active(l, s.surf, n,
-                    [&] { q_.bsdf_sample(l, s.u0, s.u1, s.u2, GL_MODE_RADIANCE, s.bs); });
+        if (any_lane(s.scat, n))
+            with_active(l, s.scat, n, [&] { q_.phase_sample(l, s.m, s.u0, s.u1, s.u2, s.ps); });
+        if (any_lane(s.surf, n))
+            with_active(l, s.surf, n,
+                        [&] { q_.bsdf_sample(l, s.u0, s.u1, s.u2, GL_MODE_RADIANCE, s.bs); });
+        // the medium after a surface, where it is a medium boundary (before the rays move on)
+        uint32_t k = lanes_of(s.surf, n, s.index);
+        for (uint32_t j = 0; j < k; ++j) {
+            uint32_t i = s.index[j];
+            if (s.bs.ok[i] && boundary(l, i))
+                s.m.medium[i] = host_.medium_after(
+                    lane_hit(l, i), Vec3(s.bs.wix[i], s.bs.wiy[i], s.bs.wiz[i]), s.m.medium[i]);
+        }
+        scatter_kernel(s, n);
+    }
+    __attribute__((target_clones("avx512f", "avx2", "default"))) static void
+    scatter_kernel(State& __restrict s, uint32_t n) {
+        gl_lanes& l = s.l;
+        const gl_bsdf_lanes &ps = s.ps, &bs = s.bs;
         for (uint32_t i = 0; i < n; ++i) {
-            if (!s.mask[i]) continue;
-            const gl_bsdf_lanes& b = s.scat[i] ? s.ps : s.bs;
-            if (!b.ok[i]) {
-                l.active[i] = 0;
-                continue;
-            }
-            Vec3 wi(b.wix[i], b.wiy[i], b.wiz[i]), o(l.px[i], l.py[i], l.pz[i]);
-            if (s.scat[i]) {
-                s.prev_x[i] = o.x, s.prev_y[i] = o.y, s.prev_z[i] = o.z;
-                s.prev_pdf[i] = b.pdf[i], s.prev_delta[i] = !s.nee[i];
-            } else {
-                s.tr[i] *= b.wr[i], s.tg[i] *= b.wg[i], s.tb[i] *= b.wb[i];
-                if (!(b.flags[i] & GL_BSDF_NULL)) { // a scattering event; a null boundary is none
-                    ++s.depth[i];
-                    s.prev_x[i] = o.x, s.prev_y[i] = o.y, s.prev_z[i] = o.z;
-                    s.prev_pdf[i] = b.pdf[i], s.prev_delta[i] = (b.flags[i] & GL_BSDF_DELTA) != 0;
-                }
-                if (boundary(l, i))
-                    s.m.medium[i] = host_.medium_after(lane_hit(l, i), wi, s.m.medium[i]);
-                o = offset_ray_origin(o, Vec3(l.ex[i], l.ey[i], l.ez[i]),
-                                      Vec3(l.ngx[i], l.ngy[i], l.ngz[i]), wi); // as Host::spawn
-            }
-            l.ox[i] = o.x, l.oy[i] = o.y, l.oz[i] = o.z;
-            l.dx[i] = wi.x, l.dy[i] = wi.y, l.dz[i] = wi.z;
-            l.tmin[i] = 0.f, l.tmax[i] = kInfinity;
+            int scat = s.scat[i], surf = s.surf[i];
+            int ok = (scat & (ps.ok[i] != 0 ? 1 : 0)) | (surf & (bs.ok[i] != 0 ? 1 : 0));
+            l.active[i] = (l.active[i] != 0 ? 1 : 0) & ((1 - (scat | surf)) | ok);
+            float wix = scat ? ps.wix[i] : bs.wix[i], wiy = scat ? ps.wiy[i] : bs.wiy[i],
+                  wiz = scat ? ps.wiz[i] : bs.wiz[i];
+            // a surface scales the throughput; a null boundary is no scattering event
+            int event = scat | (surf & ((bs.flags[i] & GL_BSDF_NULL) == 0 ? 1 : 0));
+            s.tr[i] *= surf ? bs.wr[i] : 1.f;
+            s.tg[i] *= surf ? bs.wg[i] : 1.f;
+            s.tb[i] *= surf ? bs.wb[i] : 1.f;
+            s.depth[i] += surf & event & ok;
+            int last = event & ok;
+            s.prev_x[i] = last ? l.px[i] : s.prev_x[i];
+            s.prev_y[i] = last ? l.py[i] : s.prev_y[i];
+            s.prev_z[i] = last ? l.pz[i] : s.prev_z[i];
+            s.prev_pdf[i] = last ? (scat ? ps.pdf[i] : bs.pdf[i]) : s.prev_pdf[i];
+            int delta = scat ? 1 - s.nee[i] : ((bs.flags[i] & GL_BSDF_DELTA) != 0 ? 1 : 0);
+            s.prev_delta[i] = last ? delta : s.prev_delta[i];
+            // spawned past the hit's error bound on wi's side, as Host::spawn does (a medium
+            // point, with no normal and no bound, stays where it is)
+            Vec3 o =
+                offset_ray_origin(Vec3(l.px[i], l.py[i], l.pz[i]), Vec3(l.ex[i], l.ey[i], l.ez[i]),
+                                  Vec3(l.ngx[i], l.ngy[i], l.ngz[i]), Vec3(wix, wiy, wiz));
+            int move = ok;
+            l.ox[i] = move ? o.x : l.ox[i], l.oy[i] = move ? o.y : l.oy[i];
+            l.oz[i] = move ? o.z : l.oz[i];
+            l.dx[i] = move ? wix : l.dx[i], l.dy[i] = move ? wiy : l.dy[i];
+            l.dz[i] = move ? wiz : l.dz[i];
+            l.tmin[i] = move ? 0.f : l.tmin[i];
+            l.tmax[i] = move ? kInfinity : l.tmax[i];
         }
     }
 
@@ -336,16 +438,33 @@ class VolPathLanes {
         return boundaries_.at(l.shape[i], [&] { return lane_hit(l, i); });
     }
 
-    Vec2 film(const State& s, uint32_t i) const { return {s.pix.film_x[i], s.pix.film_y[i]}; }
-    void add(State& s, uint32_t i, Color c, int depth, const char* term) const {
-        c = host_.checked(c, film(s, i), depth, term);
-        s.rr[i] += c.x, s.rg[i] += c.y, s.rb[i] += c.z;
+    // The contributions (cr, cg, cb) of the lanes in `on` into the radiance; non-finite ones
+    // also reported, by report(lane, contribution).
+    template <class Report>
+    void add(State& s, uint32_t n, const int32_t* on, Report&& report) const {
+        int bad = 0;
+        for (uint32_t i = 0; i < n; ++i) {
+            int finite = (std::abs(s.cr[i]) < kInfinity ? 1 : 0) &
+                         (std::abs(s.cg[i]) < kInfinity ? 1 : 0) &
+                         (std::abs(s.cb[i]) < kInfinity ? 1 : 0);
+            bad |= (on[i] != 0 ? 1 : 0) & (1 - finite);
+            s.rr[i] += on[i] ? s.cr[i] : 0.f;
+            s.rg[i] += on[i] ? s.cg[i] : 0.f;
+            s.rb[i] += on[i] ? s.cb[i] : 0.f;
+        }
+        if (!bad) return;
+        for (uint32_t i = 0; i < n; ++i)
+            if (on[i]) report(i, Color(s.cr[i], s.cg[i], s.cb[i]));
     }
+
+    Vec2 film(const State& s, uint32_t i) const { return {s.pix.film_x[i], s.pix.film_y[i]}; }
 
     const Host& host_;
     LaneQueries q_;
     PathSettings p_;
     Scratch& scratch_;
+    std::vector<int32_t> medium_nee_;     // per medium: whether it samples emitters
+    mutable std::vector<int32_t> smooth_; // per BSDF + 1: a smooth lobe (1), none (0), unknown
     mutable MediumBoundaries boundaries_{host_}; // learned over the tile
 };
 
