@@ -237,7 +237,7 @@ TEST(Xml, MitsubaMaterialsLoadWithTheirDefaults) {
     EXPECT_EQ(s.bsdfs[1]->flags(), uint32_t(GL_BSDF_DELTA));
     EXPECT_EQ(s.bsdfs[2]->flags(), uint32_t(GL_BSDF_DELTA));
     // a mask's transparency is a null lobe: light passes on unchanged
-    EXPECT_EQ(s.bsdfs[4]->flags(), uint32_t(GL_BSDF_DIFFUSE | GL_BSDF_DELTA | GL_BSDF_NULL));
+    EXPECT_EQ(s.bsdfs[4]->flags(), uint32_t(GL_BSDF_DIFFUSE | GL_BSDF_DELTA) | GL_BSDF_NULL);
     EXPECT_EQ(s.bsdfs[1]->diffuse_reflectance(), nullptr);
 }
 

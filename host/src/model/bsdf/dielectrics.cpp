@@ -12,7 +12,7 @@ class Dielectric final : public BsdfNode {
     Dielectric(float eta, TexturePtr sr, TexturePtr st, Roughness r, bool thin)
         : eta_(eta), sr_(std::move(sr)), st_(std::move(st)), r_(std::move(r)), thin_(thin) {}
     uint32_t flags() const override {
-        if (thin_) return GL_BSDF_DELTA | GL_BSDF_NULL;
+        if (thin_) return uint32_t(GL_BSDF_DELTA) | GL_BSDF_NULL;
         return r_.rough ? GL_BSDF_GLOSSY | GL_BSDF_TRANSMISSION : GL_BSDF_DELTA;
     }
     // a thin sheet's transmission leaves the direction alone: media see an index-matched
@@ -139,7 +139,7 @@ class Dielectric final : public BsdfNode {
             out.wi = -wo;
             out.pdf = 1.f - R;
             out.weight = st_->eval(sp);
-            out.flags = GL_BSDF_DELTA | GL_BSDF_NULL;
+            out.flags = uint32_t(GL_BSDF_DELTA) | GL_BSDF_NULL;
         }
         return out.pdf > 0.f;
     }

@@ -48,7 +48,7 @@ class TwoSided final : public BsdfNode {
 // Light passes straight through: a delta lobe that does not change the direction.
 class Null final : public BsdfNode {
   public:
-    uint32_t flags() const override { return GL_BSDF_DELTA | GL_BSDF_NULL; }
+    uint32_t flags() const override { return uint32_t(GL_BSDF_DELTA) | GL_BSDF_NULL; }
     Color null_transmission(const ShadingPoint&, Vec3) const override { return Color(1.f); }
     Color eval(const ShadingPoint&, Vec3, Vec3) const override { return Color(0.f); }
     float bound(const ShadingPoint&, Vec3, Vec3, float, float) const override { return 0.f; }
@@ -57,7 +57,7 @@ class Null final : public BsdfNode {
         out.wi = -wo;
         out.weight = Color(1.f);
         out.pdf = 1.f;
-        out.flags = GL_BSDF_DELTA | GL_BSDF_NULL;
+        out.flags = uint32_t(GL_BSDF_DELTA) | GL_BSDF_NULL;
         return true;
     }
     Color albedo(const ShadingPoint&) const override { return Color(0.f); }
