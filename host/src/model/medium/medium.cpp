@@ -4,7 +4,13 @@ namespace gilab {
 
 namespace {
 
+// The channel arithmetic of the tracking loops, for a colour or one grey value.
 float mean(Color c) { return (c.x + c.y + c.z) * (1.f / 3.f); }
+float mean(float v) { return v; }
+float max_of(Color c) { return max_component(c); }
+float max_of(float v) { return v; }
+Color not_negative(Color c) { return glm::max(c, Color(0.f)); }
+float not_negative(float v) { return std::max(v, 0.f); }
 
 // 1 - u for a uniform u in [0, 1), in (0, 1]: exact, as the host's numbers are multiples of
 // 2^-24, so that its logf serves for log1pf (which costs twice as much).
@@ -22,6 +28,7 @@ constexpr int kMaxCollisions = 1 << 20;
 
 void Medium::prepare() {
     spectral_ = false;
+    grey_ = false;
     if (!sigma_t.grid) {
         Color c = sigma_t.constant;
         spectral_ = c.x != c.y || c.y != c.z;
@@ -31,6 +38,7 @@ void Medium::prepare() {
             spectral_ = v[i] != v[i + 1] || v[i + 1] != v[i + 2];
     }
     if (kind == Kind::Homogeneous) return; // sampled in closed form: no majorant
+    grey_ = !spectral_ && (!sigma_t.grid || sigma_t.grid->channels == 1);
     if (!sigma_t.grid) {
         cells_ = glm::ivec3(1);
         cell_major_.assign(1, scale * max_component(sigma_t.constant) * kMajorantMargin);
@@ -53,54 +61,60 @@ void Medium::prepare() {
 
 template <class F> void Medium::march(const LocalRay& r, float tmin, float tmax, F&& visit) const {
     const Vec3 &lo = r.o, &ld = r.d;
+    // 1 / d once: the clip and the traversal multiply by it (six divisions were a tenth of
+    // the tracking's time)
+    Vec3 inv;
     float t0 = tmin, t1 = tmax;
     for (int a = 0; a < 3; ++a) {
         if (ld[a] == 0.f) {
             if (lo[a] < 0.f || lo[a] > 1.f) return;
+            inv[a] = 0.f;
             continue;
         }
-        float ta = (0.f - lo[a]) / ld[a], tb = (1.f - lo[a]) / ld[a];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
+        inv[a] = 1.f / ld[a];
+        float ta = -lo[a] * inv[a], tb = (1.f - lo[a]) * inv[a];
+        t0 = std::max(t0, std::min(ta, tb));
+        t1 = std::min(t1, std::max(ta, tb));
     }
     if (!(t1 > t0)) return;
     if (cell_major_.size() == 1) {
         visit(t0, t1, cell_major_[0]);
         return;
     }
-    // Amanatides and Woo's traversal of the majorant cells
+    // Amanatides and Woo's traversal of the majorant cells, its state in registers: the next
+    // face's t on each axis, the index step across it, and the cells left before the grid ends
     Vec3 n(cells_);
     Vec3 start = glm::clamp((lo + t0 * ld) * n, Vec3(0.f), n - 1e-3f);
     glm::ivec3 cell = glm::ivec3(glm::floor(start));
-    glm::ivec3 step;
-    Vec3 t_next, t_delta;
+    const glm::ivec3 stride(1, cells_.x, cells_.x * cells_.y);
+    float t_next[3], t_delta[3];
+    int jump[3], left[3];
     for (int a = 0; a < 3; ++a) {
-        float da = ld[a] * n[a];
-        if (da > 0.f) {
-            step[a] = 1;
-            t_delta[a] = 1.f / da;
-            t_next[a] = t0 + (float(cell[a] + 1) - start[a]) / da;
-        } else if (da < 0.f) {
-            step[a] = -1;
-            t_delta[a] = -1.f / da;
-            t_next[a] = t0 + (float(cell[a]) - start[a]) / da;
-        } else {
-            step[a] = 0;
-            t_delta[a] = kInfinity;
-            t_next[a] = kInfinity;
-        }
+        float per_cell = inv[a] / n[a]; // t per cell along the axis, signed
+        int step = ld[a] > 0.f ? 1 : (ld[a] < 0.f ? -1 : 0);
+        float face = float(cell[a] + (step > 0 ? 1 : 0));
+        t_delta[a] = step != 0 ? std::abs(per_cell) : kInfinity;
+        t_next[a] = step != 0 ? t0 + (face - start[a]) * per_cell : kInfinity;
+        jump[a] = step * stride[a];
+        left[a] = step > 0 ? cells_[a] - 1 - cell[a] : (step < 0 ? cell[a] : 1 << 30);
     }
+    float tx = t_next[0], ty = t_next[1], tz = t_next[2];
+    int lx = left[0], ly = left[1], lz = left[2];
+    int index = cell.x + cell.y * stride.y + cell.z * stride.z;
     float t = t0;
     while (t < t1) {
-        int a = t_next.x < t_next.y ? (t_next.x < t_next.z ? 0 : 2) : (t_next.y < t_next.z ? 1 : 2);
-        float end = std::min(t_next[a], t1);
-        float m = cell_major_[(size_t(cell.z) * cells_.y + cell.y) * cells_.x + cell.x];
-        if (end > t && !visit(t, end, m)) return;
+        float face = std::min(tx, std::min(ty, tz));
+        float end = std::min(face, t1);
+        if (end > t && !visit(t, end, cell_major_[size_t(index)])) return;
         t = end;
-        cell[a] += step[a];
-        if (cell[a] < 0 || cell[a] >= cells_[a]) return;
-        t_next[a] += t_delta[a];
+        // across the first face, without branches (which axis it is is a coin toss)
+        int ax = tx == face ? 1 : 0, ay = (1 - ax) & (ty == face ? 1 : 0), az = 1 - ax - ay;
+        index += ax * jump[0] + ay * jump[1] + az * jump[2];
+        lx -= ax, ly -= ay, lz -= az;
+        if ((lx | ly | lz) < 0) return;
+        tx += ax ? t_delta[0] : 0.f;
+        ty += ay ? t_delta[1] : 0.f;
+        tz += az ? t_delta[2] : 0.f;
     }
 }
 
@@ -140,16 +154,27 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rn
         }
         return ev;
     }
-    // delta tracking with null collisions: a tentative collision at the majorant's rate is
-    // real with probability mean(sigma_t) / majorant
-    float tau = -log_uniform(rng);
-    Color w(1.f);
+    if (grey_)
+        return delta_track<float>(o, d, tmin, tmax, rng, [this](Vec3 u) { return sigma_grey(u); });
+    return delta_track<Color>(o, d, tmin, tmax, rng, [this](Vec3 u) { return sigma_t_local(u); });
+}
+
+// Delta tracking with null collisions: a tentative collision at the majorant's rate is real
+// with probability mean(sigma_t) / majorant. S: float where sigma_t is grey (one lookup, no
+// colour arithmetic), else Color.
+template <class S, class Sigma>
+MediumEvent Medium::delta_track(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng,
+                                Sigma&& sigma) const {
+    MediumEvent ev;
+    float tau = -1.f; // drawn at the first cell: most rays miss the region
+    S w(1.f);
     int collisions = 0;
     LocalRay lr = local(o, d);
     march(lr, tmin, tmax, [&](float t0, float t1, float m) {
+        if (tau < 0.f) tau = -log_uniform(rng);
         while (m > 0.f) {
             if (++collisions > kMaxCollisions) {
-                w = Color(0.f);
+                w = S(0.f);
                 return false;
             }
             float t = t0 + tau / m;
@@ -157,15 +182,15 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rn
                 tau -= m * (t1 - t0);
                 return true;
             }
-            Color st = sigma_t_local(lr.o + t * lr.d);
+            S st = sigma(lr.o + t * lr.d);
             float p_real = std::clamp(mean(st) / m, 0.f, 1.f);
             if (rng() < p_real) {
                 ev.scattered = true;
                 ev.t = t;
-                ev.weight = w * st * albedo.eval(o + t * d) / mean(st);
+                ev.weight = Color(w * st / mean(st)) * albedo.eval(o + t * d);
                 return false;
             }
-            w *= glm::max(Color(m) - st, Color(0.f)) / (m * (1.f - p_real));
+            w *= not_negative(S(m) - st) / (m * (1.f - p_real));
             t0 = t;
             tau = -log_uniform(rng);
         }
@@ -173,7 +198,7 @@ MediumEvent Medium::sample(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rn
     });
     if (!ev.scattered) {
         ev.t = tmax;
-        ev.weight = w;
+        ev.weight = Color(w);
     }
     return ev;
 }
@@ -187,26 +212,44 @@ Color Medium::transmittance(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& r
         if (!spectral_) return Color(std::exp(-st.x * (tmax - tmin))); // one exponential
         return glm::exp(-st * (tmax - tmin));
     }
-    // ratio tracking: the product of the null fractions at tentative collisions
-    Color tr(1.f);
+    if (grey_)
+        return Color(
+            ratio_track<float>(o, d, tmin, tmax, rng, [this](Vec3 u) { return sigma_grey(u); }));
+    return ratio_track<Color>(o, d, tmin, tmax, rng, [this](Vec3 u) { return sigma_t_local(u); });
+}
+
+// Ratio tracking: the product of the null fractions at tentative collisions. The optical depth
+// to the next one carries over from cell to cell (the exponential is memoryless): one
+// logarithm a collision, not one a cell (most cells of a shadow ray see none).
+template <class S, class Sigma>
+S Medium::ratio_track(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng, Sigma&& sigma) const {
+    S tr(1.f);
     int collisions = 0;
+    float tau = -1.f; // drawn at the first cell: many shadow rays miss the region
     LocalRay lr = local(o, d);
     march(lr, tmin, tmax, [&](float t0, float t1, float m) {
-        if (!(m > 0.f)) return true;
-        for (float t = t0 - log_uniform(rng) / m; t < t1; t -= log_uniform(rng) / m) {
+        if (tau < 0.f) tau = -log_uniform(rng);
+        while (m > 0.f) {
+            float t = t0 + tau / m;
+            if (!(t < t1)) {
+                tau -= m * (t1 - t0);
+                return true;
+            }
             if (++collisions > kMaxCollisions) {
-                tr = Color(0.f);
+                tr = S(0.f);
                 return false;
             }
-            tr *= glm::max(Color(m) - sigma_t_local(lr.o + t * lr.d), Color(0.f)) / m;
-            float big = max_component(tr);
+            tr *= not_negative(S(m) - sigma(lr.o + t * lr.d)) / m;
+            float big = max_of(tr);
             if (big < 0.1f) { // Russian roulette on what is left
                 if (rng() >= big) {
-                    tr = Color(0.f);
+                    tr = S(0.f);
                     return false;
                 }
                 tr /= big;
             }
+            t0 = t;
+            tau = -log_uniform(rng);
         }
         return true;
     });

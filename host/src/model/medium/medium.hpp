@@ -75,8 +75,19 @@ class Medium {
     // Heterogeneous media: calls visit(t0, t1, majorant) for the pieces of (tmin, tmax) inside
     // the medium's region, cell by cell of the majorant grid, while it returns true.
     template <class F> void march(const LocalRay& r, float tmin, float tmax, F&& visit) const;
+    // sigma_t where it is grey (grey_): one value, one grid channel
+    float sigma_grey(Vec3 u) const {
+        return scale * (sigma_t.grid ? sigma_t.grid->lookup_grey(u) : sigma_t.constant.x);
+    }
+    // Heterogeneous media's tracking, with sigma_t as S: Color, or float where grey_.
+    template <class S, class Sigma>
+    MediumEvent delta_track(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng,
+                            Sigma&& sigma) const;
+    template <class S, class Sigma>
+    S ratio_track(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng, Sigma&& sigma) const;
 
     bool spectral_ = false;
+    bool grey_ = false;             // heterogeneous, and sigma_t one channel everywhere
     glm::ivec3 cells_{1};           // heterogeneous: the majorant grid over sigma_t's region
     std::vector<float> cell_major_; // ((z * ny + y) * nx + x)
 };

@@ -25,12 +25,46 @@ struct VoxelGrid {
     Color voxel(int x, int y, int z) const;
     // The trilinear value at unit-cube point u, clamped to the grid's edges.
     Color lookup(Vec3 u) const;
+    // The same for a one-channel grid, as one value (inline: the tracking loops' lookup).
+    float lookup_grey(Vec3 u) const;
     // The largest channel of every value trilinear interpolation can give inside the box
     // [lo, hi] of the unit cube: the largest voxel of those that weigh on it.
     float max_over(Vec3 lo, Vec3 hi) const;
     // Voxel coordinates (continuous, before clamping) of unit-cube point u.
-    Vec3 to_voxel(Vec3 u) const;
+    Vec3 to_voxel(Vec3 u) const {
+        Vec3 r(res);
+        return corner_aligned ? u * (r - 1.f) : u * r - 0.5f;
+    }
+
+    // The eight voxels around a point (clamped to the grid's edges) and the weights of
+    // trilinear interpolation between them.
+    struct Corners {
+        size_t x0, x1, y0, y1, z0, z1; // offsets into the values
+        Vec3 f;                        // the weights of the upper corners
+        // The interpolation of at(offset), a voxel's value (a float or a colour).
+        template <class At> auto mix(At&& at) const {
+            auto along_x = [&](size_t yz) { return glm::mix(at(yz + x0), at(yz + x1), f.x); };
+            auto c0 = glm::mix(along_x(y0 + z0), along_x(y1 + z0), f.y);
+            auto c1 = glm::mix(along_x(y0 + z1), along_x(y1 + z1), f.y);
+            return glm::mix(c0, c1, f.z);
+        }
+    };
+    Corners corners(Vec3 u) const {
+        Vec3 x = glm::clamp(to_voxel(u), Vec3(0.f), Vec3(res - 1));
+        // x >= 0: truncation is the floor. The upper corners are clamped to the grid (where
+        // their weight is zero anyway).
+        glm::ivec3 i0 = glm::min(glm::ivec3(x), res - 1);
+        glm::ivec3 i1 = glm::min(i0 + 1, res - 1);
+        size_t c = size_t(channels), sy = size_t(res.x) * c, sz = sy * size_t(res.y);
+        return {size_t(i0.x) * c,  size_t(i1.x) * c,  size_t(i0.y) * sy, size_t(i1.y) * sy,
+                size_t(i0.z) * sz, size_t(i1.z) * sz, x - Vec3(i0)};
+    }
 };
+
+inline float VoxelGrid::lookup_grey(Vec3 u) const {
+    if (nearest) return lookup(u).x;
+    return corners(u).mix([&](size_t o) { return values[o]; });
+}
 
 // The first three rows of m (v, w), written out: glm's mat4 product stayed a call in the
 // tracking queries, two a query, and took 9 % of volpath in the peer smoke.
