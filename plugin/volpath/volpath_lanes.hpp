@@ -361,14 +361,18 @@ class VolPathLanes {
     // (gl_hit.bsdf's), learned from the host the first time a tile meets each.
     void learn_lobes(State& s, uint32_t n) const {
         const gl_lanes& l = s.l;
+        const int32_t* known = smooth_.data();
+        size_t size = smooth_.size();
         for (uint32_t i = 0; i < n; ++i) {
-            size_t b = size_t(l.bsdf[i] + 1);
-            if (!s.surf[i] || (b < smooth_.size() && smooth_[b] >= 0)) continue;
-            if (b >= smooth_.size()) smooth_.resize(b + 1, -1);
-            smooth_[b] = (host_.bsdf_flags(lane_hit(l, i)) & GL_BSDF_SMOOTH) != 0 ? 1 : 0;
+            size_t b = size_t(uint32_t(l.bsdf[i] + 1)); // (a medium point's -1 reads entry 0)
+            int32_t smooth = b < size ? known[b] : -1;
+            if (s.surf[i] && smooth < 0) { // a BSDF the tile has not met yet
+                if (b >= size) smooth_.resize(b + 1, -1);
+                smooth_[b] = (host_.bsdf_flags(lane_hit(l, i)) & GL_BSDF_SMOOTH) != 0 ? 1 : 0;
+                known = smooth_.data(), size = smooth_.size(), smooth = smooth_[b];
+            }
+            s.smooth[i] = s.surf[i] & std::max(smooth, 0);
         }
-        for (uint32_t i = 0; i < n; ++i)
-            s.smooth[i] = s.surf[i] ? smooth_[size_t(l.bsdf[i] + 1)] : 0;
     }
 
     // The next direction: the phase function at medium points, the BSDF at surfaces; the next
