@@ -11,8 +11,10 @@
 #include "host_model.hpp"
 #include "mis_weight.hpp"
 
+#include <gilab/lanes.hpp>
 #include <gilab/media.hpp>
 #include <gilab/plugin.hpp>
+#include <gilab/scratch.hpp>
 
 #include <cstdio>
 #include <string>
@@ -45,6 +47,9 @@ class Bdpt final : public Integrator {
         : host_(host), model_(host_), max_depth_(int(p.get_int("max_depth"))),
           rr_depth_(int(p.get_int("rr_depth"))), hide_emitters_(p.get_bool("hide_emitters")),
           media_(host_.has_media()) {
+        media_lanes_ = media_ && host_.has_medium_lanes();
+        for (uint32_t m = 0; media_lanes_ && m < host_.api()->medium_count; ++m)
+            media_lanes_ = (host_.medium_flags(int32_t(m)) & GL_MEDIUM_HOMOGENEOUS) != 0;
         if (p.get_bool("strategy_images")) {
             int depth =
                 max_depth_ < 0 ? kStrategyImageDepth : std::min(max_depth_, kStrategyImageDepth);
@@ -63,7 +68,7 @@ class Bdpt final : public Integrator {
         // Room for short paths; the walks grow these as far as max_depth lets them. (Sized for
         // 1024 vertices up front, every tile would map and fault in fresh pages.)
         int cap = max_depth_ < 0 ? kInitialVertices : std::min(max_depth_ + 1, kInitialVertices);
-        Scratch scratch;
+        Scratch scratch{{}, {}, {}, {}, {}, {}, lane_scratch_.take()};
         scratch.cam.resize(size_t(cap) + 1);
         scratch.light.resize(size_t(cap) + 1);
         render_pixels_from_hits(host_, tile, first, count,
@@ -95,11 +100,20 @@ class Bdpt final : public Integrator {
     };
     // Strategies are connected in batches whose shadow rays go to the host in one query.
     static constexpr int kBatch = 32;
+    // A batch's segments as lanes, for the host's transmittance over lanes (media_lanes_).
+    struct SegmentLanes {
+        gl_lanes from;
+        gl_light_lanes to;
+        int32_t medium[kBatch];
+        gl_sampler smp[kBatch];
+        float tr[3 * kBatch];
+    };
     struct Scratch {
         std::vector<Vertex> cam, light;
         Connection batch[kBatch];
         gl_point from[kBatch], to[kBatch];
         int32_t occluded[kBatch];
+        ScratchPool<SegmentLanes>::Lease lanes;
     };
 
     // A camera ray with its closest hit, traced with its neighbours (render_pixels_from_hits).
@@ -144,19 +158,26 @@ class Bdpt final : public Integrator {
                 Color& sum) const {
         uint32_t tests = 0;
         for (int i = 0; i < n; ++i)
-            if (sc.batch[i].test && !media_) {
+            if (sc.batch[i].test) {
                 sc.from[tests] = sc.batch[i].from;
                 sc.to[tests++] = sc.batch[i].to;
             }
-        if (tests > 0) host_.occluded_n(sc.from, sc.to, sc.occluded, tests);
+        if (tests > 0 && !media_) host_.occluded_n(sc.from, sc.to, sc.occluded, tests);
+        if (tests > 0 && media_lanes_) transmittance_lanes(sc, n, smp);
         uint32_t k = 0;
         for (int i = 0; i < n; ++i) {
             Connection& c = sc.batch[i];
-            if (c.test && media_) {
-                c.L *= host_.transmittance(c.from, c.to, c.medium, smp);
+            if (c.test) {
+                uint32_t j = k++;
+                if (media_lanes_) {
+                    const float* tr = &sc.lanes->tr[3 * j];
+                    c.L *= Color(tr[0], tr[1], tr[2]);
+                } else if (media_) {
+                    c.L *= host_.transmittance(c.from, c.to, c.medium, smp);
+                } else if (sc.occluded[j]) {
+                    continue;
+                }
                 if (is_black(c.L)) continue;
-            } else if (c.test && sc.occluded[k++]) {
-                continue;
             }
             Color unweighted = c.L;
             Color v = unweighted * weight(light, cam, c);
@@ -173,6 +194,31 @@ class Bdpt final : public Integrator {
             }
             record(c.s, c.t, c.raster, v, unweighted);
         }
+    }
+
+    // The transmittance of the batch's tested segments, in order, into sc.lanes->tr: one query
+    // over lanes, whose shadow rays the host streams. Only where every medium is homogeneous:
+    // their transmittance draws no numbers, so each lane may take a copy of the path's sampler.
+    void transmittance_lanes(Scratch& sc, int n, const gl_sampler& smp) const {
+        SegmentLanes& b = *sc.lanes;
+        uint32_t k = 0;
+        for (int i = 0; i < n; ++i) {
+            const Connection& c = sc.batch[i];
+            if (!c.test) continue;
+            const gl_point &a = c.from, &z = c.to;
+            b.from.active[k] = 1;
+            b.from.px[k] = a.p.x, b.from.py[k] = a.p.y, b.from.pz[k] = a.p.z;
+            b.from.ngx[k] = a.n.x, b.from.ngy[k] = a.n.y, b.from.ngz[k] = a.n.z;
+            b.from.ex[k] = a.p_error.x, b.from.ey[k] = a.p_error.y, b.from.ez[k] = a.p_error.z;
+            b.to.px[k] = z.p.x, b.to.py[k] = z.p.y, b.to.pz[k] = z.p.z;
+            b.to.nx[k] = z.n.x, b.to.ny[k] = z.n.y, b.to.nz[k] = z.n.z;
+            b.to.ex[k] = z.p_error.x, b.to.ey[k] = z.p_error.y, b.to.ez[k] = z.p_error.z;
+            b.medium[k] = c.medium;
+            b.smp[k] = smp;
+            ++k;
+        }
+        b.from.n = k;
+        LaneQueries(host_).transmittance(b.from, b.to, b.medium, b.smp, b.tr);
     }
 
     void record(int s, int t, Vec2 raster, Color weighted, Color unweighted) const {
@@ -511,7 +557,9 @@ class Bdpt final : public Integrator {
     HostModel model_;
     int max_depth_, rr_depth_;
     bool hide_emitters_;
-    bool media_; // the scene has participating media
+    bool media_;               // the scene has participating media
+    bool media_lanes_ = false; // ... all homogeneous, and the host has transmittance over lanes
+    mutable ScratchPool<SegmentLanes> lane_scratch_;
     std::vector<StrategyImage> images_;
 };
 
