@@ -427,3 +427,27 @@ TEST(Queries, MortonAndSahBvhsAnswerAlike) {
         EXPECT_GT(blocked, 100) << file;
     }
 }
+
+// A process renders many scenes one after another (the Python module, a host embedding
+// gilab): more accelerators than the system has thread-specific keys (1024), each built and
+// queried. Embree 3 keeps a key per device it makes; one device per accelerator failed here
+// after about a thousand.
+TEST(Queries, ManyAcceleratorsInOneProcess) {
+    Scene s = load_scene(std::string(GILAB_SOURCE_DIR) + "/scenes/cornell-box.xml", {});
+    Scene empty;
+    empty.finalize();
+    Accel first(s, BvhChoice::Sah);
+    gl_ray ray{to_gl(Vec3(0.f, 1.f, 3.f)), to_gl(Vec3(0.f, 0.f, -1.f)), 0.f, kInfinity};
+    gl_hit want;
+    ASSERT_TRUE(first.intersect(ray, want));
+    for (int i = 0; i < 1100; ++i) {
+        Accel a(empty, BvhChoice::Sah);
+        gl_hit h;
+        ASSERT_FALSE(a.intersect(ray, h)) << "accelerator " << i;
+    }
+    Accel last(s, BvhChoice::Sah); // and scenes built after them still answer
+    gl_hit h;
+    ASSERT_TRUE(last.intersect(ray, h));
+    EXPECT_EQ(h.t, want.t);
+    EXPECT_EQ(h.shape, want.shape);
+}

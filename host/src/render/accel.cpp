@@ -157,18 +157,43 @@ size_t triangle_count(const Shape& s) {
 }
 } // namespace
 
+namespace {
+// One Embree device for the process, made at the first Accel and kept. Embree 3 takes a
+// thread-specific key for each device that releasing it does not give back: a process that
+// made one per render (the Python module, an embedding host) could make none after about a
+// thousand renders, the system's 1024 keys. Its memory monitor counts what the device holds.
+struct SharedDevice {
+    RTCDevice device = nullptr;
+    std::atomic<int64_t> bytes{0};
+};
+SharedDevice& shared_device() {
+    static SharedDevice* shared = [] {
+        auto* d = new SharedDevice; // never freed: its scenes may outlive static destructors
+        d->device = rtcNewDevice(nullptr);
+        if (!d->device) return d;
+        rtcSetDeviceErrorFunction(d->device, nullptr, nullptr);
+        rtcSetDeviceMemoryMonitorFunction(
+            d->device,
+            [](void* user, ssize_t bytes, bool) {
+                static_cast<std::atomic<int64_t>*>(user)->fetch_add(int64_t(bytes));
+                return true;
+            },
+            &d->bytes);
+        return d;
+    }();
+    return *shared;
+}
+} // namespace
+
 Accel::Accel(const Scene& scene, BvhChoice choice)
     : impl_(std::make_unique<Impl>()), scene_(scene) {
-    impl_->device = rtcNewDevice(nullptr);
-    if (!impl_->device) throw Error("Embree: cannot create a device");
-    rtcSetDeviceErrorFunction(impl_->device, nullptr, nullptr);
-    rtcSetDeviceMemoryMonitorFunction(
-        impl_->device,
-        [](void* user, ssize_t bytes, bool) {
-            static_cast<std::atomic<int64_t>*>(user)->fetch_add(int64_t(bytes));
-            return true;
-        },
-        &impl_->embree_bytes);
+    SharedDevice& shared = shared_device();
+    if (!shared.device) throw Error("Embree: cannot create a device");
+    impl_->device = shared.device;
+    rtcRetainDevice(impl_->device); // released with the Accel; the shared reference stays
+    // what this Accel's scenes hold: what the device gained while it built them (builds in
+    // one process at the same time would count each other's)
+    int64_t bytes_before = shared.bytes.load();
     impl_->scene = new_scene(impl_->device, scene.robust_intersections);
     size_t total = 0;
     for (const Shape& s : scene.shapes) {
@@ -251,6 +276,7 @@ Accel::Accel(const Scene& scene, BvhChoice choice)
         if (bvh.morton) std::swap(impl_->scene, morton);
         rtcReleaseScene(morton); // the slower of the two
     }
+    impl_->embree_bytes = shared.bytes.load() - bytes_before;
     impl_->kernels = measure_ray_kernels(impl_->scene, scene);
     impl_->kernels.bvh = bvh;
     for (uint32_t shape : impl_->geom_to_shape) {
@@ -279,8 +305,7 @@ size_t Accel::memory_bytes() const {
         records += triangle_count(s);
     for (const Shape& s : scene_.prototypes)
         records += triangle_count(s);
-    return size_t(std::max<int64_t>(impl_->embree_bytes.load(), 0)) +
-           records * sizeof(TriangleRecord);
+    return size_t(std::max<int64_t>(impl_->embree_bytes, 0)) + records * sizeof(TriangleRecord);
 }
 
 namespace {

@@ -82,7 +82,7 @@ RTCGeometry sdf_geometry(RTCDevice device, const Shape& s);
 inline Vec3 embree_ng(const RTCHit& h) { return {h.Ng_x, h.Ng_y, h.Ng_z}; }
 
 struct Accel::Impl {
-    std::atomic<int64_t> embree_bytes{0}; // what Embree holds, from its memory monitor
+    int64_t embree_bytes = 0; // what Embree holds for this scene, from its memory monitor
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
     std::vector<uint32_t> geom_to_shape; // an instance's geometry: its first member's shape
