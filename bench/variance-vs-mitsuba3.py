@@ -11,12 +11,20 @@ same estimator). This benchmark compares like with like: Mitsuba's variance back
 gilab's per-sample variance of X, Y and Z, estimated from BATCHES independent renders of
 BATCH_SPP samples each (the variance of a batch mean times BATCH_SPP).
 
-Each scene is rendered with the files' settings (max_depth 2). The table gives, over the lit
-pixels with noise (Mitsuba's mean above 0.01 in some channel, its per-sample standard
-deviation above a tenth of the mean: below, its float rounding), the median of gilab's
-per-sample variance over Mitsuba's, pixel by pixel with the three channels summed, and in
-brackets the 2.5-97.5 % range of that median over pixel bootstraps, the estimate's own spread. A ratio of 1.3 means
-1.3x Mitsuba's variance, that is 1.3x the time to equal error at equal speed.
+Each scene is rendered with the files' settings (max_depth 2). Over the lit pixels with noise
+(Mitsuba's mean above 0.01 in some channel, its per-sample standard deviation above a tenth of
+the mean: below, its float rounding), the three channels summed, the table gives gilab's
+per-sample variance over Mitsuba's as the ratio of their means, each pixel's variance taken
+relative to its squared mean (as relMSE weighs the error), and in brackets the 2.5-97.5 % range
+of that ratio over pixel bootstraps, the estimate's own spread. A ratio of 1.3 means 1.3x
+Mitsuba's variance, that is 1.3x the time to equal error at equal speed.
+
+Both means are unbiased. The median of the pixels' ratios, which this benchmark reported
+before and still prints beside, is not where the two variance estimates have different
+noise: Mitsuba's are moments of single samples, gilab's spreads of batch means, and their
+skews differ most where samples are heavy-tailed (glossy highlights). Set against a moment
+estimate of its own variance (512 single-sample renders), gilab's batch estimate read 1.023
+[1.001-1.043] by the median on roughplastic_linear, and 1.014 [0.999-1.030] by the mean.
 
 Usage: PYTHONPATH=BUILD/python bench/variance-vs-mitsuba3.py [INTEGRATOR ...] (default path)
 Environment: SHARED (default ../shared beside the checkout), ONLY (a regular expression over
@@ -67,6 +75,24 @@ def per_sample_variance_xyz(scene, integrator):
     return (s2 / BATCHES - mean * mean) * (BATCHES / (BATCHES - 1.0)) * BATCH_SPP
 
 
+def mean_ratio(var_xyz, ref, ref_var_xyz, rng):
+    """gilab's per-sample variance over Mitsuba's as the ratio of their means over the lit
+    pixels with noise, each pixel's relative to its squared mean (relMSE's weighting): both
+    means are unbiased, whatever the two estimates' noise. With the 2.5-97.5 % range of the
+    ratio over pixel bootstraps."""
+    ref_xyz = xyz(ref).sum(axis=2)
+    v_ref = ref_var_xyz.sum(axis=2)
+    noisy = (ref.max(axis=2) > 0.01) & (v_ref > 1e-2 * ref_xyz * ref_xyz)
+    norm = ref_xyz[noisy] ** 2
+    g, m = var_xyz.sum(axis=2)[noisy] / norm, v_ref[noisy] / norm
+    boot = []
+    for _ in range(200):
+        i = rng.integers(0, g.size, g.size)
+        boot.append(g[i].sum() / m[i].sum())
+    lo, hi = np.percentile(boot, [2.5, 97.5])
+    return float(g.sum() / m.sum()), float(lo), float(hi), int(noisy.sum())
+
+
 def median_ratio(var_xyz, ref, ref_var_xyz, rng):
     # Lit pixels with noise to compare: Mitsuba's variance, m2 - m1^2 in float, is rounding
     # (about 2e-4 at a mean of 1) where the estimator has none, as on a constant background.
@@ -90,9 +116,10 @@ def main():
     integrators = sys.argv[1:] or ["path"]
     only = re.compile(os.environ.get("ONLY", ""))
     rng = np.random.default_rng(1)
-    print("variance-vs-mitsuba3: gilab per-sample variance (XYZ) / Mitsuba 3's, median over "
-          "lit pixels [2.5-97.5 %% bootstrap], %d batches of %d spp" % (BATCHES, BATCH_SPP))
-    print("%-36s" % "scene" + "".join("%-34s" % i for i in integrators))
+    print("variance-vs-mitsuba3: gilab per-sample variance (XYZ) / Mitsuba 3's, the ratio of "
+          "their means over lit pixels (relative variance) [2.5-97.5 %% bootstrap], and the "
+          "median of the pixels' ratios; %d batches of %d spp" % (BATCHES, BATCH_SPP))
+    print("%-36s" % "scene" + "".join("%-44s" % i for i in integrators))
     worst = {}
     for name in SCENES:
         if not only.search(name):
@@ -104,11 +131,14 @@ def main():
         for integ in integrators:
             t0 = time.time()
             spec = integ + ("," if ":" in integ else ":") + "max_depth=2"
-            m, lo, hi, n = median_ratio(per_sample_variance_xyz(scene, spec), ref, ref_var, rng)
-            worst[integ] = max(worst.get(integ, 0.0), m)
-            row += "%-34s" % ("%.3f [%.3f-%.3f] %4d px %.0fs" % (m, lo, hi, n, time.time() - t0))
+            var = per_sample_variance_xyz(scene, spec)
+            m, lo, hi, n = mean_ratio(var, ref, ref_var, rng)
+            med = median_ratio(var, ref, ref_var, rng)[0]
+            worst[integ] = max(worst.get(integ, 0.0), lo)
+            row += "%-44s" % ("%.3f [%.3f-%.3f] (median %.3f) %4d px %.0fs" %
+                              (m, lo, hi, med, n, time.time() - t0))
         print(row, flush=True)
-    print("worst: " + ", ".join("%s %.3f" % kv for kv in worst.items()))
+    print("largest lower bound: " + ", ".join("%s %.3f" % kv for kv in worst.items()))
     return 0
 
 

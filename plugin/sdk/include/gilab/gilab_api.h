@@ -369,7 +369,8 @@ typedef struct gl_host_api {
     gl_color (*bsdf_eval_pdf)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 wi, int mode,
                               float* pdf, float* pdf_rev);
     /* v6: gl_bsdf_flags of every lobe of the hit's BSDF (GL_BSDF_DIFFUSE for a hit without
-     * one). bsdf_eval and bsdf_pdf cover the non-delta lobes; a delta lobe is only sampled.
+     * one), a function of hit->bsdf alone, which integrators may ask once per BSDF.
+     * bsdf_eval and bsdf_pdf cover the non-delta lobes; a delta lobe is only sampled.
      * NULL when the host does not offer it (then every BSDF is diffuse). */
     uint32_t (*bsdf_flags)(void* ctx, const gl_hit* hit);
     /* v8: gl_sensor_flags of the scene's sensor (0: a lens, neither position nor direction is
