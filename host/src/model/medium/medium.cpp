@@ -166,12 +166,15 @@ template <class S, class Sigma>
 MediumEvent Medium::delta_track(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng,
                                 Sigma&& sigma) const {
     MediumEvent ev;
-    float tau = -1.f; // drawn at the first cell: most rays miss the region
+    // the optical depth to the next tentative collision, drawn at the first cell (most rays
+    // miss the region); a flag, not a sign: rounding may leave a carried depth a hair below 0
+    float tau = 0.f;
+    bool drawn = false;
     S w(1.f);
     int collisions = 0;
     LocalRay lr = local(o, d);
     march(lr, tmin, tmax, [&](float t0, float t1, float m) {
-        if (tau < 0.f) tau = -log_uniform(rng);
+        if (!drawn) tau = -log_uniform(rng), drawn = true;
         while (m > 0.f) {
             if (++collisions > kMaxCollisions) {
                 w = S(0.f);
@@ -225,10 +228,11 @@ template <class S, class Sigma>
 S Medium::ratio_track(Vec3 o, Vec3 d, float tmin, float tmax, MediumRng& rng, Sigma&& sigma) const {
     S tr(1.f);
     int collisions = 0;
-    float tau = -1.f; // drawn at the first cell: many shadow rays miss the region
+    float tau = 0.f; // drawn at the first cell, as in delta_track
+    bool drawn = false;
     LocalRay lr = local(o, d);
     march(lr, tmin, tmax, [&](float t0, float t1, float m) {
-        if (tau < 0.f) tau = -log_uniform(rng);
+        if (!drawn) tau = -log_uniform(rng), drawn = true;
         while (m > 0.f) {
             float t = t0 + tau / m;
             if (!(t < t1)) {
