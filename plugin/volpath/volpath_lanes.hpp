@@ -446,17 +446,7 @@ class VolPathLanes {
     // also reported, by report(lane, contribution).
     template <class Report>
     void add(State& s, uint32_t n, const int32_t* on, Report&& report) const {
-        int bad = 0;
-        for (uint32_t i = 0; i < n; ++i) {
-            int finite = (std::abs(s.cr[i]) < kInfinity ? 1 : 0) &
-                         (std::abs(s.cg[i]) < kInfinity ? 1 : 0) &
-                         (std::abs(s.cb[i]) < kInfinity ? 1 : 0);
-            bad |= (on[i] != 0 ? 1 : 0) & (1 - finite);
-            s.rr[i] += on[i] ? s.cr[i] : 0.f;
-            s.rg[i] += on[i] ? s.cg[i] : 0.f;
-            s.rb[i] += on[i] ? s.cb[i] : 0.f;
-        }
-        if (!bad) return;
+        if (!add_lane_contributions(on, n, s.cr, s.cg, s.cb, s.rr, s.rg, s.rb)) return;
         for (uint32_t i = 0; i < n; ++i)
             if (on[i]) report(i, Color(s.cr[i], s.cg[i], s.cb[i]));
     }

@@ -5,6 +5,7 @@
 
 #include "plugin.hpp"
 
+#include <cmath>
 #include <utility>
 
 namespace gilab {
@@ -99,6 +100,22 @@ void for_each_lane_batch(const gl_tile& tile, uint32_t first, uint32_t count, gl
 // 1 where a colour is not black, without a branch (for loops the compiler vectorizes).
 inline int lane_not_black(float r, float g, float b) {
     return (r != 0.f ? 1 : 0) | (g != 0.f ? 1 : 0) | (b != 0.f ? 1 : 0);
+}
+// Adds the contributions (cr, cg, cb) of the lanes in `on` to the radiance (rr, rg, rb)
+// without a branch per lane; returns whether any of those contributions is not finite, for
+// the caller to report lane by lane (Host::checked).
+inline bool add_lane_contributions(const int32_t* on, uint32_t n, const float* cr, const float* cg,
+                                   const float* cb, float* rr, float* rg, float* rb) {
+    int bad = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        int finite = (std::abs(cr[i]) < kInfinity ? 1 : 0) & (std::abs(cg[i]) < kInfinity ? 1 : 0) &
+                     (std::abs(cb[i]) < kInfinity ? 1 : 0);
+        bad |= (on[i] != 0 ? 1 : 0) & (1 - finite);
+        rr[i] += on[i] ? cr[i] : 0.f;
+        rg[i] += on[i] ? cg[i] : 0.f;
+        rb[i] += on[i] ? cb[i] : 0.f;
+    }
+    return bad != 0;
 }
 inline bool any_lane(const int32_t* a, uint32_t n) {
     int on = 0;
