@@ -12,7 +12,8 @@ const gl_param_def kParams[] = {
     {"max_depth", GL_PARAM_INT, "-1", -1, 1e9,
      "Longest path, in segments (1: visible emitters only, 2: direct light); -1 = unbounded."},
     {"rr_depth", GL_PARAM_INT, "5", 1, 1e9,
-     "Path depth at which Russian roulette starts to terminate paths."},
+     "Russian roulette may end paths from vertex rr_depth + 1 on, once the light that vertex "
+     "emits is counted (Mitsuba 0.6's order)."},
     {"hide_emitters", GL_PARAM_BOOL, "false", 0, 1,
      "Hide emitters that the camera sees directly (their light still reaches the scene)."},
     {"lanes", GL_PARAM_BOOL, "true", 0, 1,
@@ -71,6 +72,14 @@ class PathTracer final : public Integrator {
                 }
             }
             if (max_depth_ >= 0 && depth >= max_depth_) break;
+            // Russian roulette on the way out of a vertex past rr_depth, once the light that
+            // the last BSDF sample found is in (Mitsuba 0.6's order): the same depth in every
+            // sample, so dimensions stay aligned.
+            if (depth > rr_depth_) {
+                float q = std::min(max_component(throughput), 0.95f);
+                if (!(host_.next_1d(smp) < q)) break;
+                throughput /= q;
+            }
 
             // Next-event estimation. Always draw the same number of dimensions.
             float u_pick = host_.next_1d(smp);
@@ -97,11 +106,6 @@ class PathTracer final : public Integrator {
             prev = {here, bs.pdf, (bs.flags & GL_BSDF_DELTA) != 0};
             ray = host_.spawn(hit, to_vec(bs.wi));
 
-            if (depth >= rr_depth_) { // the same depth in every sample: dimensions stay aligned
-                float q = std::min(max_component(throughput), 0.95f);
-                if (!(host_.next_1d(smp) < q)) break;
-                throughput /= q;
-            }
             if (is_black(throughput)) break;
         }
         return result;

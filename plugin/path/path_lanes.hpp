@@ -56,6 +56,13 @@ class PathLanes {
                 add(s, n, s.query, depth, "emitter hit");
             }
             if (p_.max_depth >= 0 && depth >= p_.max_depth) break;
+            // Russian roulette on the way out of a vertex past rr_depth, once the light that
+            // the last BSDF sample found is in (Mitsuba 0.6's order): the same depth in every
+            // sample, so dimensions stay aligned.
+            if (depth > p_.rr_depth) {
+                q_.next_1d(s.smp, l.active, n, s.u0);
+                roulette(s, n);
+            }
             if (!any_lane(l.active, n)) break;
 
             // Next-event estimation, with the per-path draws: u_pick, then u_light.
@@ -83,10 +90,6 @@ class PathLanes {
             q_.next_2d(s.smp, l.active, n, s.u1, s.u2);
             q_.bsdf_sample(l, s.u0, s.u1, s.u2, GL_MODE_RADIANCE, s.bs);
             continue_paths(s, n);
-            if (depth >= p_.rr_depth) { // the same depth in every sample: dimensions stay aligned
-                q_.next_1d(s.smp, l.active, n, s.u0);
-                roulette(s, n);
-            }
             if (!any_lane(l.active, n)) break;
         }
         film(s, tile, n);
