@@ -200,7 +200,7 @@ int cmd_render(const RenderArgs& a, Cluster& cluster, const std::vector<std::str
     bool ready = agree_on_setup(cluster, [&] {
         scene = load_scene(a.scene, load_options(a, parse_defines(a.defines)));
         plugins.find_or_load(scene.integrator.type, PluginRegistry::search_path(a.plugin_paths));
-        if (!root) return inputs_digest(argv, scene.source_files);
+        if (!root) return setup_digest(cluster, argv, scene.source_files);
         // OIIO loads while the scene renders. Its 260 libraries hold the dynamic loader's lock
         // for 0.3 s, so the plugin is loaded first (and TBB's libraries, by the call). A scene
         // with textures has loaded OIIO already.
@@ -219,7 +219,7 @@ int cmd_render(const RenderArgs& a, Cluster& cluster, const std::vector<std::str
         // A display the user chose must be usable before the render is spent on it; gilab's
         // own config is checked when the image is written, not to wait for OCIO here.
         if (!a.no_png && user_display(a.display)) check_display(a.display);
-        return inputs_digest(argv, scene.source_files);
+        return setup_digest(cluster, argv, scene.source_files);
     });
     if (!ready) return 1;
     std::signal(SIGINT, on_signal);
@@ -279,7 +279,7 @@ int cmd_animate(const RenderArgs& a, int frames, Cluster& cluster,
         first = load_scene(a.scene, load_options(a, defines.at(0, frames)));
         plugins.find_or_load(first->integrator.type, PluginRegistry::search_path(a.plugin_paths));
         if (root && !a.no_png) check_display(a.display);
-        return inputs_digest(argv, first->source_files);
+        return setup_digest(cluster, argv, first->source_files);
     });
     if (!ready) return 1;
     std::signal(SIGINT, on_signal);

@@ -332,7 +332,7 @@ int run_compare(const CompareArgs& a, const std::string& command_line,
             if (access(out.c_str(), W_OK) != 0)
                 throw Error("cannot write into the report folder '" + out.string() + "'");
         }
-        return inputs_digest({command_line}, scene.source_files);
+        return setup_digest(cluster, {command_line}, scene.source_files);
     });
     if (!ready) return 1;
 

@@ -19,6 +19,12 @@ std::string error_line(const std::exception& e);
 // A digest of what a rank renders: its arguments and the content of the given files.
 std::string inputs_digest(const std::vector<std::string>& args,
                           const std::vector<std::string>& files);
+// What a set-up returns to agree on: the inputs' digest when there are ranks to compare it
+// with; a single process does not read the scene's files again (110 MB for a kitchen).
+inline std::string setup_digest(const Cluster& cluster, const std::vector<std::string>& args,
+                                const std::vector<std::string>& files) {
+    return cluster.size() > 1 ? inputs_digest(args, files) : std::string();
+}
 
 // Runs `setup`, then agrees: true on every rank when it returned on every rank with the same
 // digest; false on every rank otherwise, rank 0 having printed the failures (once when every

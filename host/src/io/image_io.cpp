@@ -12,6 +12,8 @@
 
 #include <dlfcn.h>
 
+#include <array>
+
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -103,9 +105,17 @@ void start_loading_image_io() {
 
 void wait_for_image_io() { io(); }
 
+TexturePixels read_texture_pixels(const std::string& path, const SourceLoc& loc) {
+    return io().read_texture(path, loc);
+}
+
 DecodedTexture load_texture_image(const std::string& path, const TextureDecode& decode,
                                   const SourceLoc& loc) {
-    TexturePixels px = io().read_texture(path, loc);
+    return decode_texture(read_texture_pixels(path, loc), decode, path, loc);
+}
+
+DecodedTexture decode_texture(const TexturePixels& px, const TextureDecode& decode,
+                              const std::string& path, const SourceLoc& loc) {
     // The channel's index as 0.6 finds it by name: a grey image has y (and a), a colour image
     // r, g, b (or x, y, z) and a; alpha comes last
     int channel = -1;
@@ -142,8 +152,20 @@ DecodedTexture load_texture_image(const std::string& path, const TextureDecode& 
     using Curve = TextureDecode::Curve;
     Curve curve =
         decode.curve == Curve::FromFile ? (px.srgb ? Curve::Srgb : Curve::Linear) : decode.curve;
+    // 8-bit files hold 256 values: their sRGB decoding from a table, the very floats that
+    // srgb_to_linear gives (a value the table does not hold, 16-bit data, is computed).
+    static const std::array<std::pair<float, float>, 256> k8bit = [] {
+        std::array<std::pair<float, float>, 256> t;
+        for (int k = 0; k < 256; ++k)
+            t[k] = {float(k) / 255.f, srgb_to_linear(float(k) / 255.f)};
+        return t;
+    }();
     auto linear = [&](float v) {
-        if (curve == Curve::Srgb) return srgb_to_linear(v);
+        if (curve == Curve::Srgb) {
+            float k = v * 255.f + 0.5f;
+            if (k >= 0.f && k < 256.f && k8bit[int(k)].first == v) return k8bit[int(k)].second;
+            return srgb_to_linear(v);
+        }
         if (curve == Curve::Power) return std::copysign(std::pow(std::abs(v), decode.gamma), v);
         return v;
     };

@@ -38,6 +38,11 @@ struct DecodedTexture {
 };
 DecodedTexture load_texture_image(const std::string& path, const TextureDecode& decode,
                                   const SourceLoc& loc);
+// The two halves of load_texture_image: the file's pixels as stored (what the loader reads
+// ahead, load/prefetch.hpp), then made linear.
+TexturePixels read_texture_pixels(const std::string& path, const SourceLoc& loc);
+DecodedTexture decode_texture(const TexturePixels& px, const TextureDecode& decode,
+                              const std::string& path, const SourceLoc& loc);
 
 // Linear EXR of `img` with the options' channels, precision and metadata.
 void write_exr(const std::string& path, const Image& img, const ExrOptions& opts);

@@ -16,13 +16,6 @@ namespace gilab {
 
 constexpr uint32_t kImageIoModuleVersion = 1;
 
-// A texture file's pixels as stored, converted to float; `srgb`: 8- or 16-bit data.
-struct TexturePixels {
-    int width = 0, height = 0, channels = 0;
-    bool srgb = false;
-    std::vector<float> data;
-};
-
 struct ImageIoModule {
     uint32_t version;
     TexturePixels (*read_texture)(const std::string& path, const SourceLoc& loc);

@@ -16,6 +16,13 @@ struct Image {
     const float* at(int x, int y) const { return &data[(size_t(y) * width + x) * channels]; }
 };
 
+// A texture file's pixels as stored, converted to float; `srgb`: 8- or 16-bit data.
+struct TexturePixels {
+    int width = 0, height = 0, channels = 0;
+    bool srgb = false;
+    std::vector<float> data;
+};
+
 // Linear image with metadata (string attributes "gilab:<key>").
 struct ExrOptions {
     bool half = true;

@@ -178,7 +178,7 @@ const std::vector<EmitterR> kEmitters = {
          if (!p.has("filename")) throw SceneError(b.node.loc, "envmap needs a filename");
          std::string file =
              b.loader.resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
-         Texture image = bitmap(load_texture_image(file, {}, p.loc_of("filename")));
+         Texture image = bitmap(b.loader.texture_image(file, {}, p.loc_of("filename")));
          float scale = p.get_float("scale", 1.f);
          if (!(scale >= 0.f)) throw SceneError(p.loc_of("scale"), "envmap scale must be >= 0");
          p.get_bool("mis_compensation", false);
@@ -240,7 +240,7 @@ const std::vector<TextureR> kTextures = {
          if (p.get_bool("raw", false)) decode.curve = TextureDecode::Curve::Linear;
          std::string filter = p.get_string("filter_type", p.legacy() ? "ewa" : "bilinear");
          if (p.legacy()) b.loader.legacy_bitmap(p, filter, decode);
-         b.tex = bitmap(load_texture_image(file, decode, p.loc_of("filename")));
+         b.tex = bitmap(b.loader.texture_image(file, decode, p.loc_of("filename")));
          if (filter != "bilinear" && filter != "nearest")
              throw SceneError(p.loc_of("filter_type"), "filter_type must be bilinear or nearest");
          b.tex.nearest = filter == "nearest";

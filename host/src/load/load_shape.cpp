@@ -128,13 +128,19 @@ void mesh_from_file(ShapeBuild& b, MeshFile format) {
     std::string file = b.loader.resolve_file(p.get_string("filename", ""), p.loc_of("filename"));
     bool flat = false;
     s.name = file;
+    using Kind = FilePrefetch::Kind;
     if (format == MeshFile::Obj) {
-        s.mesh = load_obj(file, p.loc_of("filename"));
+        auto read = b.loader.prefetch().mesh(Kind::Obj, file, 0, nullptr);
+        s.mesh = read ? std::move(*read) : load_obj(file, p.loc_of("filename"));
     } else if (format == MeshFile::Ply) {
-        s.mesh = load_ply(file, p.loc_of("filename"));
+        auto read = b.loader.prefetch().mesh(Kind::Ply, file, 0, nullptr);
+        s.mesh = read ? std::move(*read) : load_ply(file, p.loc_of("filename"));
     } else {
-        s.mesh = load_serialized(file, p.get_int("shape_index", 0), p.loc_of("filename"), &flat);
-        s.name = file + "@" + std::to_string(p.get_int("shape_index", 0));
+        int index = p.get_int("shape_index", 0);
+        auto read = b.loader.prefetch().mesh(Kind::Serialized, file, index, &flat);
+        s.mesh =
+            read ? std::move(*read) : load_serialized(file, index, p.loc_of("filename"), &flat);
+        s.name = file + "@" + std::to_string(index);
     }
     bool face_normals = p.get_bool("face_normals", flat);
     if (p.legacy() && p.has("max_smooth_angle")) {

@@ -1,5 +1,6 @@
 #include "load/loader_internal.hpp"
 
+#include "io/image_io.hpp"
 #include "util/log.hpp"
 
 #include <algorithm>
@@ -11,7 +12,7 @@ namespace fs = std::filesystem;
 namespace gilab {
 
 Loader::Loader(const XmlScene& xml, const LoadOptions& opts, Scene& scene)
-    : xml_(xml), opts_(opts), scene_(scene) {
+    : xml_(xml), opts_(opts), scene_(scene), prefetch_(xml) {
     scene_.source_files = xml.files;
     collect_ids(xml.root);
     refuse_reference_cycles(xml.root);
@@ -64,6 +65,12 @@ void Loader::refuse_reference_cycles(const XmlNode& root) const {
         done.insert(&n);
     };
     walk(root);
+}
+
+DecodedTexture Loader::texture_image(const std::string& file, const TextureDecode& decode,
+                                     const SourceLoc& loc) {
+    std::optional<TexturePixels> read = prefetch_.pixels(file);
+    return read ? decode_texture(*read, decode, file, loc) : load_texture_image(file, decode, loc);
 }
 
 std::string Loader::resolve_file(const std::string& name, const SourceLoc& loc) const {

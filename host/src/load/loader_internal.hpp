@@ -1,8 +1,10 @@
 // Shared between the loader's translation units; not part of the loader's interface.
 #pragma once
 
+#include "io/image_io.hpp"
 #include "load/element_types.hpp"
 #include "load/loader.hpp"
+#include "load/prefetch.hpp"
 #include "load/properties.hpp"
 #include "model/bsdf/bsdfs.hpp"
 
@@ -10,8 +12,6 @@
 #include <set>
 
 namespace gilab {
-
-struct TextureDecode;
 
 // A copy of t with every value times s, baked into its texels (0.6's scale texture).
 std::shared_ptr<const Texture> scaled(const Texture& t, Color s);
@@ -163,6 +163,11 @@ class Loader {
     void build_integrator(const XmlNode& node);
 
     std::string resolve_file(const std::string& name, const SourceLoc& loc) const;
+    // The scene's mesh and image files, read ahead on the other cores (prefetch.hpp).
+    FilePrefetch& prefetch() { return prefetch_; }
+    // A texture file's linear texels, read ahead where it could be.
+    DecodedTexture texture_image(const std::string& file, const TextureDecode& decode,
+                                 const SourceLoc& loc);
     Properties props(const XmlNode& node) const { return Properties(node, ids_); }
     void finish(const Properties& p) const { p.check_unused(opts_.allow_unused); }
 
@@ -181,6 +186,7 @@ class Loader {
     std::set<std::string> fallback_warned_;
     bool have_sensor_ = false, have_integrator_ = false;
     const XmlNode* environment_ = nullptr; // the constant or envmap emitter, if any
+    FilePrefetch prefetch_;                // last: stopped first, while the rest is alive
 };
 
 } // namespace gilab

@@ -2,6 +2,7 @@
 // scattering of Mitsuba's model (the base's light reflected back down by the coat, summed as
 // a geometric series: linear in the base's albedo, or `nonlinear` per channel).
 #include "model/bsdf/bsdfs.hpp"
+#include "util/parallel.hpp"
 
 #include <gilab/sampling.hpp>
 
@@ -59,13 +60,20 @@ const CoatTable& coat_table(Microfacet::Type type, float alpha, float eta) {
     Microfacet mf{type, alpha, alpha};
     CoatTable t;
     t.transmittance.resize(kTable);
-    double internal = 0.0;
-    for (int i = 0; i < kTable; ++i) {
-        float mu = std::max(1e-6f, float(i) / (kTable - 1));
-        t.transmittance[i] = rough_interface(mf, mu, eta, true);
-        internal += rough_interface(mf, mu, 1.f / eta, false) * mu;
-    }
-    t.internal = float(2.0 * internal / kTable);
+    // A table is 1.3 million lookups (a fifth of a second): the cosines go to all cores, and
+    // the internal reflectance is summed in order afterwards, the same on any number of them.
+    std::vector<double> internal(kTable);
+    parallel_for_chunks(kTable, 0, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            float mu = std::max(1e-6f, float(i) / (kTable - 1));
+            t.transmittance[i] = rough_interface(mf, mu, eta, true);
+            internal[i] = rough_interface(mf, mu, 1.f / eta, false) * mu;
+        }
+    });
+    double sum = 0.0;
+    for (double v : internal)
+        sum += v;
+    t.internal = float(2.0 * sum / kTable);
     return tables.emplace(key, std::move(t)).first->second; // map nodes do not move
 }
 
