@@ -4,6 +4,7 @@
 #include "load/mesh_io.hpp"
 
 #include <algorithm>
+#include <system_error>
 
 namespace gilab {
 
@@ -36,11 +37,15 @@ FilePrefetch::FilePrefetch(const XmlScene& xml) : xml_(xml) {
         start_loading_image_io(); // its 0.3 s overlap the meshes
     unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     size_t readers = std::min<size_t>(std::max(1u, cores - 1), items_.size());
-    for (size_t r = 0; r < readers; ++r)
-        readers_.emplace_back([this] {
-            for (size_t i; !stop_ && (i = next_.fetch_add(1)) < items_.size();)
-                run(*items_[i]);
-        });
+    try {
+        for (size_t r = 0; r < readers; ++r)
+            readers_.emplace_back([this] {
+                for (size_t i; !stop_ && (i = next_.fetch_add(1)) < items_.size();)
+                    run(*items_[i]);
+            });
+    } catch (const std::system_error&) {
+        // no more threads to be had: the walk reads what the readers started do not
+    }
 }
 
 FilePrefetch::~FilePrefetch() {
