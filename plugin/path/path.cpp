@@ -49,6 +49,7 @@ class PathTracer final : public Integrator {
     // The radiance along the camera ray `ray`, whose closest hit is given.
     Color radiance(Ray ray, gl_hit hit, bool found, gl_sampler& smp, Vec2 film) const {
         Color result(0.f), throughput(1.f);
+        float eta = 1.f;    // the relative IORs crossed: the roulette sees throughput * eta^2
         ScatterVertex prev; // the last BSDF sample's vertex; camera rays and delta lobes: no MIS
         for (int depth = 1;; ++depth) {
             bool visible_emitter = !(depth == 1 && hide_emitters_);
@@ -76,7 +77,7 @@ class PathTracer final : public Integrator {
             // the last BSDF sample found is in (Mitsuba 0.6's order): the same depth in every
             // sample, so dimensions stay aligned.
             if (depth > rr_depth_) {
-                float q = std::min(max_component(throughput), 0.95f);
+                float q = std::min(max_component(throughput) * eta * eta, 0.95f);
                 if (!(host_.next_1d(smp) < q)) break;
                 throughput /= q;
             }
@@ -103,6 +104,8 @@ class PathTracer final : public Integrator {
             gl_bsdf_sample bs;
             if (!host_.bsdf_sample(hit, wo, u_lobe, u_dir, bs)) break;
             throughput *= to_color(bs.weight);
+            if (glm::dot(wo, to_vec(hit.ng)) * glm::dot(to_vec(bs.wi), to_vec(hit.ng)) < 0.f)
+                eta *= host_.bsdf_eta(hit, wo, to_vec(bs.wi)); // refracted (or passed)
             prev = {here, bs.pdf, (bs.flags & GL_BSDF_DELTA) != 0};
             ray = host_.spawn(hit, to_vec(bs.wi));
 

@@ -35,6 +35,7 @@ class PathLanes {
         gl_pixel_lanes pix; // the pixels, film positions and camera rays' weights
         float rr[GL_LANES], rg[GL_LANES], rb[GL_LANES]; // the radiance so far
         float tr[GL_LANES], tg[GL_LANES], tb[GL_LANES]; // the throughput
+        float eta[GL_LANES]; // the relative IORs crossed: the roulette sees throughput * eta^2
         float cr[GL_LANES], cg[GL_LANES], cb[GL_LANES]; // this step's contribution
         float prev_pdf[GL_LANES], prev_x[GL_LANES], prev_y[GL_LANES], prev_z[GL_LANES];
         int32_t prev_delta[GL_LANES], occ[GL_LANES], query[GL_LANES];
@@ -89,6 +90,7 @@ class PathLanes {
             q_.next_1d(s.smp, l.active, n, s.u0);
             q_.next_2d(s.smp, l.active, n, s.u1, s.u2);
             q_.bsdf_sample(l, s.u0, s.u1, s.u2, GL_MODE_RADIANCE, s.bs);
+            refractions(s, n);
             continue_paths(s, n);
             if (!any_lane(l.active, n)) break;
         }
@@ -109,6 +111,7 @@ class PathLanes {
         for (uint32_t i = 0; i < n; ++i) {
             s.rr[i] = s.rg[i] = s.rb[i] = 0.f;
             s.tr[i] = s.tg[i] = s.tb[i] = 1.f;
+            s.eta[i] = 1.f;
             s.prev_pdf[i] = 0.f;
             s.prev_delta[i] = 1;
             s.prev_x[i] = s.prev_y[i] = s.prev_z[i] = 0.f;
@@ -126,11 +129,7 @@ class PathLanes {
             escapes[i] = on & (1 - hit);
             l.active[i] = on & hit;
         }
-        uint32_t out[GL_LANES], m = 0;
-        for (uint32_t i = 0; i < n; ++i) {
-            out[m] = i;
-            m += uint32_t(escapes[i]);
-        }
+        uint32_t out[GL_LANES], m = lanes_of(escapes, n, out);
         for (uint32_t k = 0; k < m; ++k) {
             uint32_t i = out[k];
             int32_t env = -1;
@@ -210,11 +209,32 @@ class PathLanes {
         }
     }
 
+    // The relative IOR of each lane whose BSDF sample crossed the surface, asked of the host
+    // lane by lane (few lanes: those that refracted or passed through). Before continue_paths,
+    // while the lanes hold the hit and the ray that reached it.
+    void refractions(State& s, uint32_t n) const {
+        gl_lanes& l = s.l;
+        const gl_bsdf_lanes& b = s.bs;
+        for (uint32_t i = 0; i < n; ++i) {
+            float o = l.dx[i] * l.ngx[i] + l.dy[i] * l.ngy[i] + l.dz[i] * l.ngz[i];
+            float w = b.wix[i] * l.ngx[i] + b.wiy[i] * l.ngy[i] + b.wiz[i] * l.ngz[i];
+            s.query[i] =
+                (l.active[i] != 0 ? 1 : 0) & (b.ok[i] != 0 ? 1 : 0) & (o * w > 0.f ? 1 : 0);
+        }
+        uint32_t index[GL_LANES], m = lanes_of(s.query, n, index);
+        for (uint32_t k = 0; k < m; ++k) {
+            uint32_t i = index[k];
+            s.eta[i] *= host_.bsdf_eta(lane_hit(l, i), -Vec3(l.dx[i], l.dy[i], l.dz[i]),
+                                       Vec3(b.wix[i], b.wiy[i], b.wiz[i]));
+        }
+    }
+
     // Russian roulette (u0: the draw): survivors' throughput divided by their chance.
     static void roulette(State& s, uint32_t n) {
         gl_lanes& l = s.l;
         for (uint32_t i = 0; i < n; ++i) {
-            float qq = std::min(std::max(s.tr[i], std::max(s.tg[i], s.tb[i])), 0.95f);
+            float qq = std::min(std::max(s.tr[i], std::max(s.tg[i], s.tb[i])) * s.eta[i] * s.eta[i],
+                                0.95f);
             int on = (l.active[i] != 0 ? 1 : 0) & (s.u0[i] < qq ? 1 : 0);
             l.active[i] = on;
             float inv = on ? 1.f / qq : 1.f;

@@ -76,12 +76,13 @@ class VolPath final : public Integrator {
 
     Color radiance(Ray ray, gl_sampler& smp, Vec2 film) const {
         Color result(0.f), throughput(1.f);
+        float eta = 1.f; // the relative IORs crossed: the roulette sees throughput * eta^2
         int32_t medium = host_.sensor_medium();
         int depth = 0;      // scattering events so far
         ScatterVertex last; // the last one, for MIS at emitters hit
         for (;;) {
             if (depth > rr_depth_) { // Russian roulette
-                float q = std::min(max_component(throughput), 0.95f);
+                float q = std::min(max_component(throughput) * eta * eta, 0.95f);
                 if (!(host_.next_1d(smp) < q)) break;
                 throughput /= q;
             }
@@ -165,7 +166,9 @@ class VolPath final : public Integrator {
             if (!host_.bsdf_sample(hit, wo, u_lobe, u, bs)) break;
             throughput *= to_color(bs.weight);
             Vec3 wi = to_vec(bs.wi);
-            if (!(bs.flags & GL_BSDF_NULL)) { // a scattering event; a null boundary is none
+            if (glm::dot(wo, to_vec(hit.ng)) * glm::dot(wi, to_vec(hit.ng)) < 0.f)
+                eta *= host_.bsdf_eta(hit, wo, wi); // refracted (or passed)
+            if (!(bs.flags & GL_BSDF_NULL)) {       // a scattering event; a null boundary is none
                 ++depth;
                 last = {here, bs.pdf, (bs.flags & GL_BSDF_DELTA) != 0};
             }

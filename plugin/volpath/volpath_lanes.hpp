@@ -46,6 +46,7 @@ class VolPathLanes {
         gl_pixel_lanes pix;
         float rr[GL_LANES], rg[GL_LANES], rb[GL_LANES]; // the radiance so far
         float tr[GL_LANES], tg[GL_LANES], tb[GL_LANES]; // the throughput
+        float eta[GL_LANES]; // the relative IORs crossed: the roulette sees throughput * eta^2
         float cr[GL_LANES], cg[GL_LANES], cb[GL_LANES]; // this step's contribution
         // the last scattering vertex, for MIS at light found by the sampled direction
         float prev_pdf[GL_LANES], prev_x[GL_LANES], prev_y[GL_LANES], prev_z[GL_LANES];
@@ -94,21 +95,12 @@ class VolPathLanes {
         for (uint32_t i = 0; i < n; ++i) {
             s.rr[i] = s.rg[i] = s.rb[i] = 0.f;
             s.tr[i] = s.tg[i] = s.tb[i] = 1.f;
+            s.eta[i] = 1.f;
             s.prev_pdf[i] = 0.f, s.prev_delta[i] = 1;
             s.prev_x[i] = s.prev_y[i] = s.prev_z[i] = 0.f;
             s.depth[i] = 0;
             s.m.medium[i] = sensor_medium;
         }
-    }
-
-    // The lanes of `mask` as a list of indices (branch-free), for the queries asked per lane.
-    static uint32_t lanes_of(const int32_t* mask, uint32_t n, uint32_t* index) {
-        uint32_t k = 0;
-        for (uint32_t i = 0; i < n; ++i) {
-            index[k] = i;
-            k += mask[i] != 0 ? 1u : 0u;
-        }
-        return k;
     }
 
     // Long paths leave few lanes active (media scatter many times): once half of them have
@@ -137,7 +129,7 @@ class VolPathLanes {
         sw(l.tmin), sw(l.tmax), sw(s.m.medium), sw(s.smp);
         gl_pixel_lanes& p = s.pix;
         sw(p.x), sw(p.y), sw(p.index), sw(p.film_x), sw(p.film_y), sw(p.wr), sw(p.wg), sw(p.wb);
-        sw(s.rr), sw(s.rg), sw(s.rb), sw(s.tr), sw(s.tg), sw(s.tb);
+        sw(s.rr), sw(s.rg), sw(s.rb), sw(s.tr), sw(s.tg), sw(s.tb), sw(s.eta);
         sw(s.prev_pdf), sw(s.prev_x), sw(s.prev_y), sw(s.prev_z), sw(s.prev_delta), sw(s.depth);
     }
 
@@ -152,7 +144,8 @@ class VolPathLanes {
     roulette_kernel(State& __restrict s, uint32_t n, int max_depth) {
         gl_lanes& l = s.l;
         for (uint32_t i = 0; i < n; ++i) {
-            float qq = std::min(std::max(s.tr[i], std::max(s.tg[i], s.tb[i])), 0.95f);
+            float qq = std::min(std::max(s.tr[i], std::max(s.tg[i], s.tb[i])) * s.eta[i] * s.eta[i],
+                                0.95f);
             int rolled = s.mask[i] != 0 ? 1 : 0;
             int on = (l.active[i] != 0 ? 1 : 0) & ((1 - rolled) | (s.u0[i] < qq ? 1 : 0));
             float inv = rolled & on ? 1.f / qq : 1.f;
@@ -389,13 +382,18 @@ class VolPathLanes {
         if (any_lane(s.surf, n))
             with_active(l, s.surf, n,
                         [&] { q_.bsdf_sample(l, s.u0, s.u1, s.u2, GL_MODE_RADIANCE, s.bs); });
-        // the medium after a surface, where it is a medium boundary (before the rays move on)
+        // the medium after a surface, where it is a medium boundary, and the relative IOR
+        // where the sample crossed it (before the rays move on)
         uint32_t k = lanes_of(s.surf, n, s.index);
         for (uint32_t j = 0; j < k; ++j) {
             uint32_t i = s.index[j];
-            if (s.bs.ok[i] && boundary(l, i))
-                s.m.medium[i] = host_.medium_after(
-                    lane_hit(l, i), Vec3(s.bs.wix[i], s.bs.wiy[i], s.bs.wiz[i]), s.m.medium[i]);
+            if (!s.bs.ok[i]) continue;
+            Vec3 wi(s.bs.wix[i], s.bs.wiy[i], s.bs.wiz[i]), d(l.dx[i], l.dy[i], l.dz[i]),
+                ng(l.ngx[i], l.ngy[i], l.ngz[i]);
+            if (boundary(l, i))
+                s.m.medium[i] = host_.medium_after(lane_hit(l, i), wi, s.m.medium[i]);
+            if (glm::dot(d, ng) * glm::dot(wi, ng) > 0.f)
+                s.eta[i] *= host_.bsdf_eta(lane_hit(l, i), -d, wi);
         }
         scatter_kernel(s, n);
     }

@@ -2,6 +2,7 @@
 // record, batched occlusion agrees with single (in batches large and small), and a hit's error
 // bound covers the exact point at its barycentrics.
 #include "model/geometry.hpp"
+#include "model/shading.hpp"
 #include "render/accel.hpp"
 #include "render/context.hpp"
 #include "render/film.hpp"
@@ -450,4 +451,42 @@ TEST(Queries, ManyAcceleratorsInOneProcess) {
     ASSERT_TRUE(last.intersect(ray, h));
     EXPECT_EQ(h.t, want.t);
     EXPECT_EQ(h.shape, want.shape);
+}
+
+// bsdf_eta (interface 14), which Russian roulette multiplies out of the throughput as Mitsuba
+// does: the IOR on wi's side over wo's where the pair refracts, 1 where it reflects, and 1 for
+// surfaces that do not refract (thin sheets, masks' transparency, opaque BSDFs); wrappers give
+// their refracting member's.
+TEST(Queries, BsdfEtaIsTheRelativeIorThePairCrosses) {
+    Scene s = load_str(scene3(R"(
+      <bsdf type="dielectric" id="glass"><float name="int_ior" value="1.5"/></bsdf>
+      <bsdf type="roughdielectric" id="rough"><float name="alpha" value="0.2"/>
+        <float name="int_ior" value="1.33"/></bsdf>
+      <bsdf type="thindielectric" id="thin"><float name="int_ior" value="1.5"/></bsdf>
+      <bsdf type="principled" id="principled"><float name="spec_trans" value="0.8"/>
+        <float name="eta" value="1.4"/></bsdf>
+      <bsdf type="mask" id="mask"><float name="opacity" value="0.5"/><ref id="glass"/></bsdf>
+      <bsdf type="bumpmap" id="bumped"><texture type="checkerboard" name="arg"/><ref id="rough"/></bsdf>
+      <bsdf type="diffuse" id="diffuse"/>
+      <shape type="sphere"><ref id="glass"/></shape> <shape type="sphere"><ref id="rough"/></shape>
+      <shape type="sphere"><ref id="thin"/></shape> <shape type="sphere"><ref id="principled"/></shape>
+      <shape type="sphere"><ref id="mask"/></shape> <shape type="sphere"><ref id="bumped"/></shape>
+      <shape type="sphere"><ref id="diffuse"/></shape>)"));
+    const std::pair<const char*, float> want[] = {
+        {"glass", 1.5f}, {"rough", 1.33f},  {"thin", 1.f},   {"principled", 1.4f},
+        {"mask", 1.5f},  {"bumped", 1.33f}, {"diffuse", 1.f}};
+    for (const auto& [name, ior] : want) {
+        gl_hit h{};
+        h.ng = h.ns = {0.f, 0.f, 1.f};
+        h.bsdf = -1;
+        for (size_t i = 0; i < s.bsdfs.size(); ++i)
+            if (s.bsdfs[i]->name == name) h.bsdf = int32_t(i);
+        ASSERT_GE(h.bsdf, 0) << name;
+        Vec3 up = glm::normalize(Vec3(0.3f, 0.f, 1.f)),
+             down = glm::normalize(Vec3(-0.2f, 0.f, -1.f));
+        // (exterior: air's 1.000277, Mitsuba's default)
+        EXPECT_NEAR(bsdf_eta(s, h, up, down), ior, 1e-3f * ior) << name << ": entering";
+        EXPECT_NEAR(bsdf_eta(s, h, down, up), 1.f / ior, 1e-3f / ior) << name << ": leaving";
+        EXPECT_EQ(bsdf_eta(s, h, up, Vec3(-up.x, 0.f, up.z)), 1.f) << name << ": reflected";
+    }
 }

@@ -19,6 +19,8 @@ Color bsdf_albedo(const Scene& sc, const gl_hit& h);
 bool bsdf_is_diffuse(const Scene& sc, int32_t bsdf);
 // What passes straight through the hit's surface (BsdfNode::null_transmission).
 Color bsdf_null_transmission(const Scene& sc, const gl_hit& h, Vec3 wo);
+// The relative IOR the pair crosses: the IOR on wi's side over wo's (gl_host_api::bsdf_eta).
+float bsdf_eta(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi);
 // gl_bsdf_flags of every lobe of the hit's BSDF.
 uint32_t bsdf_flags(const Scene& sc, const gl_hit& h);
 // An upper bound on the largest channel of bsdf_eval(wo, wi) over wi within acos(cos_beta) of

@@ -110,6 +110,9 @@ gl_color eval_pdf_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi, int m
 gl_color albedo(void* ctx, const gl_hit* h) { return to_gl_color(bsdf_albedo(C(ctx).scene, *h)); }
 int is_diffuse(void* ctx, int32_t b) { return bsdf_is_diffuse(C(ctx).scene, b); }
 uint32_t flags_bsdf(void* ctx, const gl_hit* h) { return bsdf_flags(C(ctx).scene, *h); }
+float eta_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 wi) {
+    return bsdf_eta(C(ctx).scene, *h, to_vec(wo), to_vec(wi));
+}
 float bound_bsdf(void* ctx, const gl_hit* h, gl_vec3 wo, gl_vec3 axis, float cos_half) {
     return bsdf_bound(C(ctx).scene, *h, to_vec(wo), to_vec(axis), cos_half);
 }
@@ -258,6 +261,7 @@ RenderContext::RenderContext(const Scene& s, const Accel& a, Film& f, const Samp
     h.bsdf_albedo = albedo;
     h.bsdf_is_diffuse = is_diffuse;
     h.bsdf_flags = flags_bsdf;
+    h.bsdf_eta = eta_bsdf;
     h.film_width = uint32_t(f.width());
     h.film_height = uint32_t(f.height());
     h.samples_per_pixel = spp;

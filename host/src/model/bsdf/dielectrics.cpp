@@ -97,6 +97,7 @@ class Dielectric final : public BsdfNode {
     }
 
     Color albedo(const ShadingPoint& sp) const override { return sr_->eval(sp); }
+    float ior() const override { return thin_ ? 1.f : eta_; }
 
   private:
     struct Lobe {

@@ -169,6 +169,7 @@ class Principled final : public BsdfNode {
     }
 
     Color albedo(const ShadingPoint& sp) const override { return p_.base_color->eval(sp); }
+    float ior() const override { return p_.eta; }
 
   private:
     struct Values {

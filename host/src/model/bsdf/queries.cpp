@@ -256,6 +256,17 @@ Color bsdf_null_transmission(const Scene& sc, const gl_hit& h, Vec3 wo) {
     return b.null_transmission(sp, sp.frame.to_local(wo));
 }
 
+// Mitsuba's BSDFSample::eta for the pair: a refraction from the side the shading normal points
+// to crosses into the BSDF's IOR, one from the other side out of it.
+float bsdf_eta(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
+    float ior = node_of(sc, h).ior();
+    if (ior == 1.f) return 1.f;
+    Vec3 ns = to_vec(h.ns);
+    float co = glm::dot(wo, ns), ci = glm::dot(wi, ns);
+    if (!(co * ci < 0.f)) return 1.f;
+    return co > 0.f ? ior : 1.f / ior;
+}
+
 float bsdf_bound(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 axis, float cos_beta) {
     cos_beta = std::clamp(cos_beta, -1.f, 1.f);
     float sin_beta = sin_of(cos_beta);

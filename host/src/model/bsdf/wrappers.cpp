@@ -36,6 +36,7 @@ class TwoSided final : public BsdfNode {
         return back_->bound(sp, flip_z(wo), flip_z(axis), cb, sb);
     }
     Color albedo(const ShadingPoint& sp) const override { return front_->albedo(sp); }
+    float ior() const override { return front_->ior(); }
     Color null_transmission(const ShadingPoint& sp, Vec3 wo) const override {
         return wo.z >= 0.f ? front_->null_transmission(sp, wo)
                            : back_->null_transmission(sp, flip_z(wo));
@@ -106,6 +107,8 @@ class Blend final : public BsdfNode {
         float w = weight(sp);
         return (1.f - w) * a_->albedo(sp) + w * b_->albedo(sp);
     }
+    // the member that refracts (a mask's nested BSDF; of two that refract, the first)
+    float ior() const override { return a_->ior() != 1.f ? a_->ior() : b_->ior(); }
     Color null_transmission(const ShadingPoint& sp, Vec3 wo) const override {
         float w = weight(sp);
         return (1.f - w) * a_->null_transmission(sp, wo) + w * b_->null_transmission(sp, wo);
@@ -164,6 +167,7 @@ class Perturbed : public BsdfNode {
         return true;
     }
     Color albedo(const ShadingPoint& sp) const override { return nested_->albedo(sp); }
+    float ior() const override { return nested_->ior(); }
 
   protected:
     // The perturbed normal in the unperturbed frame's coordinates, before any flip.

@@ -67,6 +67,9 @@
  *      transmittance_lanes answer lane i as medium_sample, phase_sample, phase_eval and
  *      transmittance answer one path (gl_medium_lanes), so that volumetric paths step in
  *      lockstep as surface paths do. NULL when not offered.
+ *  14  bsdf_eta: the relative index of refraction a pair of directions crosses (Mitsuba's
+ *      BSDFSample::eta), which Russian roulette multiplies out of the throughput (squared)
+ *      as Mitsuba does, so that a path inside glass is not ended for the radiance's 1/eta^2.
  * The table only grows at its end, so a host runs plugins built for any version from 1 to its
  * own; a plugin built for a newer host is refused.
  */
@@ -80,7 +83,7 @@
 extern "C" {
 #endif
 
-#define GILAB_API_VERSION 13u
+#define GILAB_API_VERSION 14u
 
 typedef struct gl_vec3 {
     float x, y, z;
@@ -460,6 +463,11 @@ typedef struct gl_host_api {
                              const float* wix, const float* wiy, const float* wiz, float* value);
     void (*transmittance_lanes)(void* ctx, const gl_lanes* from, const gl_light_lanes* to,
                                 const int32_t* medium, gl_sampler* s, float* tr_rgb);
+
+    /* v14: the IOR on wi's side of the surface over the IOR on wo's side where wo and wi lie
+     * on opposite sides and the BSDF refracts (a dielectric, a principled BSDF's
+     * transmission); 1 for every other pair and BSDF (thin sheets, null lobes, masks). */
+    float (*bsdf_eta)(void* ctx, const gl_hit* hit, gl_vec3 wo, gl_vec3 wi);
 } gl_host_api;
 
 /* ---- what a plugin provides ---- */

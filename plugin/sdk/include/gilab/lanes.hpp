@@ -132,6 +132,16 @@ template <class F> void with_active(gl_lanes& l, int32_t* mask, uint32_t n, F&& 
         std::swap(l.active[i], mask[i]);
 }
 
+// The lanes of `mask` as a list of indices (branch-free), for the queries asked lane by lane.
+inline uint32_t lanes_of(const int32_t* mask, uint32_t n, uint32_t* index) {
+    uint32_t k = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        index[k] = i;
+        k += mask[i] != 0 ? 1u : 0u;
+    }
+    return k;
+}
+
 // Lane i's hit record as gl_hit, and its point (for the per-path queries a lane falls back to).
 inline gl_hit lane_hit(const gl_lanes& l, uint32_t i) {
     gl_hit h;

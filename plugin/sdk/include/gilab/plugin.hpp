@@ -144,6 +144,11 @@ class Host {
         if (!has_media()) return Color(occluded(a, b) ? 0.f : 1.f);
         return to_color(api_->transmittance(ctx_, &a, &b, medium, &s));
     }
+    // The relative IOR the pair (wo, wi) crosses (1 before interface 14: no refraction known).
+    float bsdf_eta(const gl_hit& h, Vec3 wo, Vec3 wi) const {
+        if (api_->version < 14 || !api_->bsdf_eta) return 1.f;
+        return api_->bsdf_eta(ctx_, &h, to_gl(wo), to_gl(wi));
+    }
     Color bsdf_null_transmission(const gl_hit& h, Vec3 wo) const {
         if (api_->version < 12) return Color(0.f);
         return to_color(api_->bsdf_null_transmission(ctx_, &h, to_gl(wo)));
