@@ -293,6 +293,9 @@ class Bdpt final : public Integrator {
                     const gl_hit* first_hit = nullptr, bool first_found = false) const {
         int n = 0, nulls = 0;
         int32_t medium = path[0].medium;
+        // Camera subpaths: the relative IORs crossed, which the roulette multiplies out of
+        // beta (squared) as Mitsuba 0.6's bdpt does; radiance alone is scaled by refraction.
+        float eta = 1.f;
         while (n < max_new && !is_black(beta)) {
             if (path.size() < size_t(n) + 2) path.resize(2 * path.size());
             Vertex& prev = path[n];
@@ -317,7 +320,7 @@ class Bdpt final : public Integrator {
                     break;
                 prev.pdf_rev = pdf_fwd * v.to_prev; // phase functions are reciprocal
                 ray = {v.p, wi, 0.f, kInfinity};
-                if (!survives(beta, n, u_rr)) break;
+                if (!survives(beta, eta, n, u_rr)) break;
                 continue;
             }
             if (is_black(beta)) break;
@@ -381,10 +384,12 @@ class Bdpt final : public Integrator {
                 pdf_fwd = pdf_rev = 0.f;
             }
             beta *= to_color(bs.weight);
+            if (mode == GL_MODE_RADIANCE && glm::dot(v.wo, v.ng) * glm::dot(wi, v.ng) < 0.f)
+                eta *= host_.bsdf_eta(hit, v.wo, wi);
             prev.pdf_rev = pdf_rev * v.to_prev;
             if (media_) medium = glm::dot(wi, v.ng) > 0.f ? v.front : v.back;
             ray = host_.spawn(hit, wi);
-            if (!survives(beta, n, u_rr)) break;
+            if (!survives(beta, eta, n, u_rr)) break;
         }
         return n;
     }
@@ -402,10 +407,11 @@ class Bdpt final : public Integrator {
         return ++n < max_new;
     }
 
-    // Russian roulette once the walk has n vertices; beta grows by the survival odds.
-    bool survives(Color& beta, int n, float u_rr) const {
+    // Russian roulette once the walk has n vertices, on beta x eta^2; beta grows by the
+    // survival odds.
+    bool survives(Color& beta, float eta, int n, float u_rr) const {
         if (n < rr_depth_) return true;
-        float q = std::min(max_component(beta), 0.95f);
+        float q = std::min(max_component(beta) * eta * eta, 0.95f);
         if (!(u_rr < q)) return false;
         beta /= q;
         return true;
