@@ -4,6 +4,7 @@
 #include "load/mesh_io.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <system_error>
 
 namespace gilab {

@@ -8,7 +8,7 @@
 // its place in the scene and reports the error as ever: errors never come from here.
 #pragma once
 
-#include "io/image_io_module.hpp"
+#include "io/image_types.hpp"
 #include "load/xml.hpp"
 #include "model/scene.hpp"
 
