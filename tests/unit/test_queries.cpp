@@ -468,10 +468,12 @@ TEST(Queries, BsdfEtaIsTheRelativeIorThePairCrosses) {
       <bsdf type="mask" id="mask"><float name="opacity" value="0.5"/><ref id="glass"/></bsdf>
       <bsdf type="bumpmap" id="bumped"><texture type="checkerboard" name="arg"/><ref id="rough"/></bsdf>
       <bsdf type="diffuse" id="diffuse"/>
+      <bsdf type="twosided" id="twosided"><ref id="glass"/></bsdf>
       <shape type="sphere"><ref id="glass"/></shape> <shape type="sphere"><ref id="rough"/></shape>
       <shape type="sphere"><ref id="thin"/></shape> <shape type="sphere"><ref id="principled"/></shape>
       <shape type="sphere"><ref id="mask"/></shape> <shape type="sphere"><ref id="bumped"/></shape>
-      <shape type="sphere"><ref id="diffuse"/></shape>)"));
+      <shape type="sphere"><ref id="diffuse"/></shape>
+      <shape type="sphere"><ref id="twosided"/></shape>)"));
     const std::pair<const char*, float> want[] = {
         {"glass", 1.5f}, {"rough", 1.33f},  {"thin", 1.f},   {"principled", 1.4f},
         {"mask", 1.5f},  {"bumped", 1.33f}, {"diffuse", 1.f}};
@@ -489,4 +491,12 @@ TEST(Queries, BsdfEtaIsTheRelativeIorThePairCrosses) {
         EXPECT_NEAR(bsdf_eta(s, h, down, up), 1.f / ior, 1e-3f / ior) << name << ": leaving";
         EXPECT_EQ(bsdf_eta(s, h, up, Vec3(-up.x, 0.f, up.z)), 1.f) << name << ": reflected";
     }
+    // a twosided dielectric is glass seen from either side: entered from the back too
+    gl_hit h{};
+    h.ng = h.ns = {0.f, 0.f, 1.f};
+    for (size_t i = 0; i < s.bsdfs.size(); ++i)
+        if (s.bsdfs[i]->name == "twosided") h.bsdf = int32_t(i);
+    Vec3 up = glm::normalize(Vec3(0.3f, 0.f, 1.f)), down = glm::normalize(Vec3(-0.2f, 0.f, -1.f));
+    EXPECT_NEAR(bsdf_eta(s, h, up, down), 1.5f, 1.5e-3f);
+    EXPECT_NEAR(bsdf_eta(s, h, down, up), 1.5f, 1.5e-3f);
 }

@@ -51,9 +51,9 @@ class BsdfNode {
     // null, the transmitted fraction of a thin dielectric, 1 - opacity for a mask. Shadow rays
     // in media cross such surfaces (index-matched boundaries) weighted by it.
     virtual Color null_transmission(const ShadingPoint&, Vec3 /*wo*/) const { return Color(0.f); }
-    // The IOR inside over the IOR outside that light refracting through the surface crosses
-    // (Mitsuba's BSDFSample::eta as the front side sees it); 1 where nothing refracts.
-    virtual float ior() const { return 1.f; }
+    // The IOR on wi's side over the IOR on wo's side where the pair refracts (Mitsuba's
+    // BSDFSample::eta); 1 for reflections and where nothing refracts.
+    virtual float eta(const ShadingPoint&, Vec3 /*wo*/, Vec3 /*wi*/) const { return 1.f; }
     // A diffuse-equivalent reflectance, for integrators that need one (rsm's senders).
     virtual Color albedo(const ShadingPoint& sp) const = 0;
     // The reflectance texture of a diffuse BSDF (null for others): what a scene asked for.

@@ -97,7 +97,10 @@ class Dielectric final : public BsdfNode {
     }
 
     Color albedo(const ShadingPoint& sp) const override { return sr_->eval(sp); }
-    float ior() const override { return thin_ ? 1.f : eta_; }
+    float eta(const ShadingPoint&, Vec3 wo, Vec3 wi) const override {
+        if (thin_ || wo.z * wi.z >= 0.f) return 1.f;
+        return wo.z > 0.f ? eta_ : 1.f / eta_;
+    }
 
   private:
     struct Lobe {

@@ -53,10 +53,14 @@ struct CoatTable {
 const CoatTable& coat_table(Microfacet::Type type, float alpha, float eta) {
     static std::mutex mutex;
     static std::map<std::tuple<int, float, float>, CoatTable> tables;
-    std::lock_guard<std::mutex> lock(mutex);
     auto key = std::make_tuple(int(type), alpha, eta);
-    auto it = tables.find(key);
-    if (it != tables.end()) return it->second;
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        auto it = tables.find(key);
+        if (it != tables.end()) return it->second;
+    }
+    // Computed without the lock: its parallel loop's thread may take up other work meanwhile,
+    // which may want a table too. Two threads that compute the same table keep the first.
     Microfacet mf{type, alpha, alpha};
     CoatTable t;
     t.transmittance.resize(kTable);
@@ -74,6 +78,7 @@ const CoatTable& coat_table(Microfacet::Type type, float alpha, float eta) {
     for (double v : internal)
         sum += v;
     t.internal = float(2.0 * sum / kTable);
+    std::lock_guard<std::mutex> lock(mutex);
     return tables.emplace(key, std::move(t)).first->second; // map nodes do not move
 }
 

@@ -169,7 +169,10 @@ class Principled final : public BsdfNode {
     }
 
     Color albedo(const ShadingPoint& sp) const override { return p_.base_color->eval(sp); }
-    float ior() const override { return p_.eta; }
+    float eta(const ShadingPoint&, Vec3 wo, Vec3 wi) const override {
+        if (wo.z * wi.z >= 0.f) return 1.f;
+        return wo.z > 0.f ? p_.eta : 1.f / p_.eta;
+    }
 
   private:
     struct Values {

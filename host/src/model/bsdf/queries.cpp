@@ -256,15 +256,11 @@ Color bsdf_null_transmission(const Scene& sc, const gl_hit& h, Vec3 wo) {
     return b.null_transmission(sp, sp.frame.to_local(wo));
 }
 
-// Mitsuba's BSDFSample::eta for the pair: a refraction from the side the shading normal points
-// to crosses into the BSDF's IOR, one from the other side out of it.
+// Mitsuba's BSDFSample::eta for the pair, as the BSDF sees it in its frame (a twosided
+// dielectric is entered from either side, a bump map's from its perturbed normal's).
 float bsdf_eta(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
-    float ior = node_of(sc, h).ior();
-    if (ior == 1.f) return 1.f;
-    Vec3 ns = to_vec(h.ns);
-    float co = glm::dot(wo, ns), ci = glm::dot(wi, ns);
-    if (!(co * ci < 0.f)) return 1.f;
-    return co > 0.f ? ior : 1.f / ior;
+    Query q(sc, h, wo, GL_MODE_RADIANCE);
+    return q.b.eta(q.sp, q.wo_local, q.sp.frame.to_local(wi));
 }
 
 float bsdf_bound(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 axis, float cos_beta) {

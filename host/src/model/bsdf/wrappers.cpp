@@ -36,7 +36,10 @@ class TwoSided final : public BsdfNode {
         return back_->bound(sp, flip_z(wo), flip_z(axis), cb, sb);
     }
     Color albedo(const ShadingPoint& sp) const override { return front_->albedo(sp); }
-    float ior() const override { return front_->ior(); }
+    float eta(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {
+        if (wo.z >= 0.f) return front_->eta(sp, wo, wi);
+        return back_->eta(sp, flip_z(wo), flip_z(wi));
+    }
     Color null_transmission(const ShadingPoint& sp, Vec3 wo) const override {
         return wo.z >= 0.f ? front_->null_transmission(sp, wo)
                            : back_->null_transmission(sp, flip_z(wo));
@@ -108,7 +111,10 @@ class Blend final : public BsdfNode {
         return (1.f - w) * a_->albedo(sp) + w * b_->albedo(sp);
     }
     // the member that refracts (a mask's nested BSDF; of two that refract, the first)
-    float ior() const override { return a_->ior() != 1.f ? a_->ior() : b_->ior(); }
+    float eta(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {
+        float a = a_->eta(sp, wo, wi);
+        return a != 1.f ? a : b_->eta(sp, wo, wi);
+    }
     Color null_transmission(const ShadingPoint& sp, Vec3 wo) const override {
         float w = weight(sp);
         return (1.f - w) * a_->null_transmission(sp, wo) + w * b_->null_transmission(sp, wo);
@@ -167,7 +173,11 @@ class Perturbed : public BsdfNode {
         return true;
     }
     Color albedo(const ShadingPoint& sp) const override { return nested_->albedo(sp); }
-    float ior() const override { return nested_->ior(); }
+    float eta(const ShadingPoint& sp, Vec3 wo, Vec3 wi) const override {
+        ShadingPoint psp;
+        Frame f = frame(sp, wo, psp);
+        return nested_->eta(psp, f.to_local(wo), f.to_local(wi));
+    }
 
   protected:
     // The perturbed normal in the unperturbed frame's coordinates, before any flip.
