@@ -46,3 +46,36 @@ TEST(PathAnalytic, RouletteSparesTheLightTheLastBsdfSampleFound) {
         EXPECT_NE(five, render_xml(xml, deeper).image.data) << "lanes=" << lanes;
     }
 }
+
+// The roulette rolls on throughput x eta^2 (interface 14's bsdf_eta), as Mitsuba does. A glass
+// cube under a uniform sky is a furnace: every path returns the sky's radiance 1, so the
+// per-sample variance is the roulette's alone. Inside the glass the radiance throughput is
+// 1/1.5^2; rolled on it, (1 - q)/q would be 1.25 per roll, rolled on throughput x eta^2 it is
+// 0.05 (q = 0.95). Per path and over lanes, with the mean still 1.
+TEST(PathAnalytic, RouletteInsideGlassRollsOnThroughputTimesEtaSquared) {
+    const std::string xml = R"(<scene version="3.0.0"><integrator type="path"/>
+      <sensor type="perspective"><float name="fov" value="20"/>
+        <transform name="to_world"><lookat origin="0.1, 0.2, -4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="256"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/>
+          <rfilter type="box"/></film></sensor>
+      <shape type="cube"><bsdf type="dielectric"><float name="int_ior" value="1.5"/>
+        <float name="ext_ior" value="1"/></bsdf></shape>
+      <emitter type="constant"><rgb name="radiance" value="1"/></emitter></scene>)";
+    for (const char* lanes : {"true", "false"}) {
+        LoadOptions lo;
+        lo.integrator = std::string("path:max_depth=64,rr_depth=1,lanes=") + lanes;
+        RenderResult r = render_xml(xml, lo);
+        double mean = 0, rel_var = 0;
+        size_t n = r.image.data.size();
+        for (size_t i = 0; i < n; ++i) {
+            mean += r.image.data[i];
+            rel_var += r.variance.data[i] * 256.0 /
+                       std::max(1e-6, double(r.image.data[i]) * r.image.data[i]);
+        }
+        mean /= double(n);
+        rel_var /= double(n);
+        EXPECT_NEAR(mean, 1.0, 0.02) << "lanes=" << lanes;
+        EXPECT_LT(rel_var, 0.3) << "lanes=" << lanes << ": per-sample relative variance";
+    }
+}
