@@ -2,8 +2,8 @@
 // paper, cloth), two-sided. Its specular lobes (weighted by spec_trans) reflect off GGX
 // micro-normals and pass straight through the sheet on a narrower lobe whose roughness
 // scales with eta; the diffuse part reflects (with retro-reflection, flatness and sheen) or is
-// transmitted diffusely by diff_trans. eval follows Mitsuba's terms; the lobe choice is by
-// the macro normal, so that pdf is the exact density of sample.
+// transmitted diffusely by diff_trans. eval follows Mitsuba's terms, and so does the lobe
+// choice; pdf is the exact density of sample.
 #include "model/bsdf/bsdfs.hpp"
 #include "model/bsdf/principled_common.hpp"
 
@@ -77,7 +77,7 @@ class PrincipledThin final : public BsdfNode {
         float side = wo_in.z > 0.f ? 1.f : -1.f;
         Vec3 wo = wo_in * side, wi = wi_in * side;
         Values v = values(sp);
-        Lobes l = lobes(v, wo.z);
+        Lobes l = lobes(v);
         Vec3 wi_r(wi.x, wi.y, std::abs(wi.z));
         Vec3 wh = glm::normalize(wo + wi_r);
         float jac = 1.f / (4.f * glm::dot(wi_r, wh));
@@ -99,7 +99,7 @@ class PrincipledThin final : public BsdfNode {
         float side = wo_in.z > 0.f ? 1.f : -1.f;
         Vec3 wo = wo_in * side;
         Values v = values(sp);
-        Lobes l = lobes(v, wo.z);
+        Lobes l = lobes(v);
         Vec3 wi;
         bool diffuse = false;
         if (u_lobe < l.spec_reflect) {
@@ -149,14 +149,15 @@ class PrincipledThin final : public BsdfNode {
     struct Lobes {
         float spec_reflect = 0.f, spec_trans = 0.f, diff_reflect = 0.f, diff_trans = 0.f;
     };
-    // By the macro normal: spec_trans splits into reflection and transmission by Fresnel, the
-    // rest into diffuse reflection and transmission by diff_trans.
-    Lobes lobes(const Values& v, float cos_o) const {
+    // As Mitsuba 3 chooses: spec_trans split evenly into reflection and transmission, the rest
+    // into diffuse reflection and transmission by diff_trans. (A split by the macro normal's
+    // Fresnel, floored at 5 %, had 1.005 [1.002-1.007] of Mitsuba's variance per sample on
+    // its textured sheet; this one has 1.000 [0.998-1.002].)
+    Lobes lobes(const Values& v) const {
         Lobes l;
-        float F = fresnel_dielectric(cos_o, v.eta);
         float s = p_.spec_trans ? v.spec_trans : 0.f;
-        l.spec_reflect = s * std::max(F, 0.05f);
-        l.spec_trans = s * std::max(1.f - F, 0.05f);
+        l.spec_reflect = s * 0.5f;
+        l.spec_trans = s * 0.5f;
         float d = 1.f - s;
         l.diff_reflect = d * (1.f - v.diff_trans);
         l.diff_trans = p_.diff_trans ? d * v.diff_trans : 0.f;
