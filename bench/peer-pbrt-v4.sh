@@ -31,10 +31,12 @@ fi
 echo "peer-pbrt-v4: $(date -u +%F), $(lscpu | sed -n 's/^Model name: *//p' | head -1)," \
     "$(nproc) cores, $THREADS threads, $SPP spp, $ROUNDS rounds"
 
-# name|pbrt-v4 scene|gilab scene|gilab integrator|spp|pbrt-v4's reference|gilab's|more for gilab
+# pbrt-v4's command (its output @OUT@) for a scene and spp
+pbrt() { echo "$PBRT --quiet --nthreads $THREADS --spp $2 --outfile @OUT@ $1"; }
+# name|pbrt-v4's command|gilab scene|gilab integrator|spp|pbrt-v4's reference|gilab's|more for gilab
 CASES=(
-    "path|$HERE/scenes/peer/pbrt-v4/cbox-path.pbrt|$CBOX|path|$SPP|$REF|$REF|"
-    "bdpt|$HERE/scenes/peer/pbrt-v4/cbox-bdpt.pbrt|$CBOX|bdpt|$SPP|$REF|$REF|"
+    "path|$(pbrt "$HERE/scenes/peer/pbrt-v4/cbox-path.pbrt" "$SPP")|$CBOX|path|$SPP|$REF|$REF|"
+    "bdpt|$(pbrt "$HERE/scenes/peer/pbrt-v4/cbox-bdpt.pbrt" "$SPP")|$CBOX|bdpt|$SPP|$REF|$REF|"
 )
 # The textured production scene: Bitterli's kitchen made comparable as for Mitsuba 0.6
 # (tests/mitsuba06/compare.py: path at depth 8, a constant sky, 350 x 200, 16 spp), and written
@@ -54,46 +56,11 @@ if [ -n "$KITCHEN_DIR" ] && [[ "kitchen" =~ ${ONLY:-.} ]]; then
         --seed 1000003 --no-png -o "$OUT/ref_gilab_kitchen.exr"
     echo "kitchen references ($KREF spp) against each other: $("$GILAB" diff \
         "$OUT/ref_pbrt_kitchen.exr" "$OUT/ref_gilab_kitchen.exr")"
-    CASES+=("kitchen|$OUT/pbrt-kitchen/scene.pbrt|$OUT/kitchen-compared.xml|path|16|$OUT/ref_pbrt_kitchen.exr|$OUT/ref_gilab_kitchen.exr|-a $KITCHEN_DIR")
+    CASES+=("kitchen|$(pbrt "$OUT/pbrt-kitchen/scene.pbrt" 16)|$OUT/kitchen-compared.xml|path|16|$OUT/ref_pbrt_kitchen.exr|$OUT/ref_gilab_kitchen.exr|-a $KITCHEN_DIR")
 elif [ -z "$KITCHEN_DIR" ]; then
     echo "peer-pbrt-v4: the kitchen is not laid out (tools/layout-external-scenes.sh); its case is skipped"
 fi
-if [ -n "${ONLY:-}" ]; then
-    mapfile -t CASES < <(printf '%s\n' "${CASES[@]}" | grep -E "^[^|]*(${ONLY})[^|]*\|")
-fi
+only_cases
 
-declare -A T_P T_G E_P E_G Q
-for round in $(seq 1 "$ROUNDS"); do
-    for c in "${CASES[@]}"; do
-        IFS='|' read -r name pscene gscene integ spp pref gref gdefs <<<"$c"
-        p=$OUT/pbrt.exr g=$OUT/gilab.exr
-        rm -f "$p" "$g"
-        tp=$(seconds "$PBRT" --quiet --nthreads "$THREADS" --spp "$spp" --outfile "$p" "$pscene")
-        [ -f "$p" ] || { echo "pbrt-v4 wrote no image for $name" >&2; exit 1; }
-        # shellcheck disable=SC2086
-        tg=$(seconds "$GILAB" render "$gscene" -D integrator="$integ" -D spp="$spp" $gdefs \
-            --allow-unused --threads "$THREADS" -q --no-png -o "$g")
-        read -r ep bp <<<"$("$GILAB" diff "$p" "$pref" | awk '{print $2, $6}')"
-        read -r eg bg <<<"$("$GILAB" diff "$g" "$gref" | awk '{print $2, $6}')"
-        E_P[$name]="$ep (bias $bp)" E_G[$name]="$eg (bias $bg)"
-        T_P[$name]+="$tp " T_G[$name]+="$tg "
-        # at equal error: error falls as 1/time, so time ratio x error ratio
-        Q[$name]+="$(echo "$tp $tg $ep $eg" | awk '{print $1 / $2 * $3 / $4}') "
-        printf "round %d  %-8s pbrt-v4 %7.2f s   gilab %7.2f s   speed-up %5.2fx   relMSE %s / %s\n" \
-            "$round" "$name" "$tp" "$tg" "$(echo "$tp $tg" | awk '{print $1 / $2}')" "$ep" "$eg"
-    done
-done
-
-echo
-echo "summary (wall seconds over the rounds; speed-up = pbrt-v4's time / gilab's, per round;"
-echo "relMSE against each renderer's reference, the last round's; at equal error = speed-up x"
-echo "pbrt-v4's relMSE / gilab's, per round)"
-printf "  %-8s %-14s %-14s %-13s %-15s %s\n" case pbrt-v4 gilab speed-up "at equal error" \
-    "relMSE pbrt-v4 / gilab"
-for c in "${CASES[@]}"; do
-    IFS='|' read -r name _ <<<"$c"
-    read -r tp tg speedup <<<"$(time_columns "${T_P[$name]}" "${T_G[$name]}")"
-    # shellcheck disable=SC2086 # one number per word
-    printf "  %-8s %-14s %-14s %-13s %-15s %s / %s\n" "$name" "$tp" "$tg" "$speedup" \
-        "$(range ${Q[$name]})x" "${E_P[$name]}" "${E_G[$name]}"
-done
+peer_rounds pbrt-v4
+peer_summary pbrt-v4
