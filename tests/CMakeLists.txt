@@ -116,6 +116,12 @@ if(NOT GILAB_SANITIZE AND NOT GILAB_FUZZ)
   set_tests_properties(sdk_install_and_out_of_tree_plugins PROPERTIES TIMEOUT 300)
 endif()
 
+# The peer box in Mitsuba 3's format is the peer benchmark's box, to the bit (tests/peer).
+add_test(NAME peer_box_in_mitsuba3_format
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/peer/same-box.sh $<TARGET_FILE:gilab>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(peer_box_in_mitsuba3_format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 # The plugin interface's ABI against the committed baseline (libabigail): breaks fail, members
 # appended to the growable tables pass; both shown on edited copies of the header.
 add_test(NAME plugin_abi_matches_baseline
