@@ -11,6 +11,7 @@
 #include "scene_helpers.hpp"
 
 #include <gilab/lanes.hpp>
+#include <gilab/sampling.hpp>
 
 #include <cstring>
 #include <memory>
@@ -499,4 +500,67 @@ TEST(Queries, BsdfEtaIsTheRelativeIorThePairCrosses) {
     Vec3 up = glm::normalize(Vec3(0.3f, 0.f, 1.f)), down = glm::normalize(Vec3(-0.2f, 0.f, -1.f));
     EXPECT_NEAR(bsdf_eta(s, h, up, down), 1.5f, 1.5e-3f);
     EXPECT_NEAR(bsdf_eta(s, h, down, up), 1.5f, 1.5e-3f);
+}
+
+// A twosided wrapper of one diffuse BSDF takes the world-space Lambert path on either side
+// (BsdfNode::lambert_two_sided); it answers as the general path through TwoSided and the
+// shading frame does, here for the same BSDF given as two equal members (which the fast path
+// does not take): front and back, shading normals bent off the geometric one, wi on either
+// side, radiance and importance.
+TEST(Queries, TwoSidedDiffuseFastPathAnswersAsTheGeneralOne) {
+    Scene s = load_str(scene3(R"(
+      <bsdf type="diffuse" id="d"><rgb name="reflectance" value="0.7, 0.4, 0.2"/></bsdf>
+      <bsdf type="diffuse" id="d2"><rgb name="reflectance" value="0.7, 0.4, 0.2"/></bsdf>
+      <bsdf type="twosided" id="fast"><ref id="d"/></bsdf>
+      <bsdf type="twosided" id="general"><ref id="d"/><ref id="d2"/></bsdf>
+      <shape type="sphere"><ref id="fast"/></shape> <shape type="sphere"><ref id="general"/></shape>)"));
+    auto index = [&](const char* name) {
+        for (size_t i = 0; i < s.bsdfs.size(); ++i)
+            if (s.bsdfs[i]->name == name) return int32_t(i);
+        return int32_t(-1);
+    };
+    ASSERT_GE(index("fast"), 0);
+    ASSERT_GE(index("general"), 0);
+    ASSERT_TRUE(s.bsdfs[index("fast")]->lambert_two_sided);
+    ASSERT_FALSE(s.bsdfs[index("general")]->lambert_two_sided);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> U(0.f, 1.f);
+    auto dir = [&] { return square_to_uniform_sphere({U(rng), U(rng)}); };
+    int answered = 0, sampled = 0;
+    for (int k = 0; k < 4000; ++k) {
+        gl_hit fast{}, general{};
+        Vec3 ng = dir(), ns = glm::normalize(ng + 0.3f * dir());
+        fast.ng = general.ng = {ng.x, ng.y, ng.z};
+        fast.ns = general.ns = {ns.x, ns.y, ns.z};
+        fast.bsdf = index("fast"), general.bsdf = index("general");
+        Vec3 wo = dir(), wi = dir();
+        for (int mode : {GL_MODE_RADIANCE, GL_MODE_IMPORTANCE}) {
+            Color a = bsdf_eval(s, fast, wo, wi, mode), b = bsdf_eval(s, general, wo, wi, mode);
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(a[c], b[c], 2e-5f * (1.f + b[c])) << k;
+            float pa = 0.f, pb = 0.f, ra = 0.f, rb = 0.f;
+            a = bsdf_eval_pdf(s, fast, wo, wi, mode, pa, &ra);
+            b = bsdf_eval_pdf(s, general, wo, wi, mode, pb, &rb);
+            ASSERT_NEAR(a.x, b.x, 2e-5f * (1.f + b.x)) << k;
+            ASSERT_NEAR(pa, pb, 2e-5f * (1.f + pb)) << k;
+            ASSERT_NEAR(ra, rb, 2e-5f * (1.f + rb)) << k;
+            answered += b.x > 0.f;
+            // the two build different frames, so the same numbers give other directions: each
+            // sample is judged by the general path's density and value at its direction
+            gl_bsdf_sample out{};
+            if (bsdf_sample(s, fast, wo, U(rng), {U(rng), U(rng)}, mode, out)) {
+                Vec3 w = to_vec(out.wi);
+                float p = bsdf_pdf(s, general, wo, w);
+                Color f = bsdf_eval(s, general, wo, w, mode);
+                ASSERT_NEAR(out.pdf, p, 2e-5f * (1.f + p)) << k;
+                ASSERT_NEAR(out.weight.r, f.x / p, 2e-4f * (1.f + f.x / p)) << k;
+                ++sampled;
+            }
+        }
+        ASSERT_NEAR(bsdf_bound(s, fast, wo, wi, 0.9f), bsdf_bound(s, general, wo, wi, 0.9f), 1e-5f)
+            << k;
+    }
+    // both sides answered: about a quarter of random pairs lie on one side of both normals
+    EXPECT_GT(answered, 1200);
+    EXPECT_GT(sampled, 3000);
 }

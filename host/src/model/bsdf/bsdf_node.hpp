@@ -61,9 +61,12 @@ class BsdfNode {
     // True when the BSDF reads the tangent frame (anisotropy, normal and bump maps).
     virtual bool needs_tangents() const { return false; }
 
-    // Set for the plain one-sided diffuse BSDF, by far the most common: render/bsdf.cpp answers
-    // it in world space without building a shading frame or calling through the vtable.
+    // Set for the plain one-sided diffuse BSDF, by far the most common: the host's queries
+    // (bsdf/queries.cpp) answer it in world space without building a shading frame or calling
+    // through the vtable. lambert_two_sided: the same for a twosided wrapper of one such BSDF
+    // on both sides (0.x scenes wrap nearly every diffuse BSDF so), answered on wo's side.
     const Texture* lambert = nullptr;
+    const Texture* lambert_two_sided = nullptr;
     std::string name;      // id or type, for messages
     std::string signature; // the parameters as written, to tell two scenes' BSDFs apart
 };

@@ -121,11 +121,15 @@ bool consistent(Vec3 w, float local_z, Vec3 ng) {
     return den > 0.f ? num / den : 0.f;
 }
 
-// The plain diffuse BSDF in world space (BsdfNode::lambert): both directions above both normals.
+// The plain diffuse BSDF in world space (BsdfNode::lambert): both directions above both normals;
+// twosided (BsdfNode::lambert_two_sided), the normals turned to wo's side of the surface first.
 struct Lambert {
-    const Texture& r;
+    const Texture* r;
     Vec3 ng, ns;
-    Lambert(const Texture& t, const gl_hit& h) : r(t), ng(to_vec(h.ng)), ns(to_vec(h.ns)) {}
+    Lambert(const BsdfNode& b, const gl_hit& h, Vec3 wo)
+        : r(b.lambert ? b.lambert : b.lambert_two_sided), ng(to_vec(h.ng)), ns(to_vec(h.ns)) {
+        if (!b.lambert && glm::dot(wo, ng) < 0.f) ng = -ng, ns = -ns;
+    }
     bool above(Vec3 w) const { return glm::dot(w, ng) > 0.f && glm::dot(w, ns) > 0.f; }
 };
 
@@ -188,10 +192,9 @@ struct Query {
 } // namespace
 
 Color bsdf_eval(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode) {
-    if (const Texture* t = node_of(sc, h).lambert) {
-        Lambert l(*t, h);
+    if (Lambert l(node_of(sc, h), h, wo); l.r) {
         if (!l.above(wo) || !l.above(wi)) return Color(0.f);
-        Color f = t->eval(h.u, h.v) * (kInvPi * glm::dot(wi, l.ns));
+        Color f = l.r->eval(h.u, h.v) * (kInvPi * glm::dot(wi, l.ns));
         if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, l.ns, l.ng);
         return f;
     }
@@ -200,13 +203,12 @@ Color bsdf_eval(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode) {
 
 bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u, int mode,
                  gl_bsdf_sample& out) {
-    if (const Texture* t = node_of(sc, h).lambert) {
-        Lambert l(*t, h);
+    if (Lambert l(node_of(sc, h), h, wo); l.r) {
         if (!l.above(wo)) return false;
         Vec3 local = square_to_cosine_hemisphere(u);
         Vec3 wi = Frame(l.ns).to_world(local);
         if (!l.above(wi) || local.z <= 0.f) return false;
-        Color w = t->eval(h.u, h.v);
+        Color w = l.r->eval(h.u, h.v);
         if (mode == GL_MODE_IMPORTANCE) w *= adjoint_factor(wo, wi, l.ns, l.ng);
         out.wi = to_gl(wi);
         out.pdf = local.z * kInvPi;
@@ -218,10 +220,8 @@ bool bsdf_sample(const Scene& sc, const gl_hit& h, Vec3 wo, float u_lobe, Vec2 u
 }
 
 float bsdf_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
-    if (const Texture* t = node_of(sc, h).lambert) {
-        Lambert l(*t, h);
+    if (Lambert l(node_of(sc, h), h, wo); l.r)
         return l.above(wo) && l.above(wi) ? glm::dot(wi, l.ns) * kInvPi : 0.f;
-    }
     return pdf_general(sc, h, wo, wi);
 }
 
@@ -229,13 +229,12 @@ Color bsdf_eval_pdf(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi, int mode
                     float* pdf_rev) {
     pdf = 0.f;
     if (pdf_rev) *pdf_rev = 0.f;
-    if (const Texture* t = node_of(sc, h).lambert) {
-        Lambert l(*t, h);
+    if (Lambert l(node_of(sc, h), h, wo); l.r) {
         if (!l.above(wo) || !l.above(wi)) return Color(0.f);
         float cos_i = glm::dot(wi, l.ns);
         pdf = cos_i * kInvPi;
         if (pdf_rev) *pdf_rev = glm::dot(wo, l.ns) * kInvPi;
-        Color f = t->eval(h.u, h.v) * (kInvPi * cos_i);
+        Color f = l.r->eval(h.u, h.v) * (kInvPi * cos_i);
         if (mode == GL_MODE_IMPORTANCE) f *= adjoint_factor(wo, wi, l.ns, l.ng);
         return f;
     }
@@ -266,10 +265,9 @@ float bsdf_eta(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 wi) {
 float bsdf_bound(const Scene& sc, const gl_hit& h, Vec3 wo, Vec3 axis, float cos_beta) {
     cos_beta = std::clamp(cos_beta, -1.f, 1.f);
     float sin_beta = sin_of(cos_beta);
-    if (const Texture* t = node_of(sc, h).lambert) {
-        Lambert l(*t, h);
+    if (Lambert l(node_of(sc, h), h, wo); l.r) {
         if (!l.above(wo)) return 0.f;
-        return max_component(t->eval(h.u, h.v)) * kInvPi *
+        return max_component(l.r->eval(h.u, h.v)) * kInvPi *
                cone_cos_max(l.ns, axis, cos_beta, sin_beta);
     }
     Query q(sc, h, wo, GL_MODE_RADIANCE);

@@ -11,7 +11,9 @@ Vec3 flip_z(Vec3 w) { return {w.x, w.y, -w.z}; }
 // Mitsuba's twosided: a one-sided BSDF on each face, the back one mirrored through the surface.
 class TwoSided final : public BsdfNode {
   public:
-    TwoSided(const BsdfNode* front, const BsdfNode* back) : front_(front), back_(back) {}
+    TwoSided(const BsdfNode* front, const BsdfNode* back) : front_(front), back_(back) {
+        if (front == back) lambert_two_sided = front->lambert;
+    }
     uint32_t flags() const override { return front_->flags() | back_->flags(); }
     bool needs_tangents() const override {
         return front_->needs_tangents() || back_->needs_tangents();
