@@ -80,9 +80,11 @@ only_cases
 
 if printf '%s\n' "${CASES[@]}" | grep -q "^kitchen"; then
     KREF=${KITCHEN_REF_SPP:-1024}
-    fastest=llvm_ad_rgb
-    [[ " $VARIANTS " == *" llvm_ad_rgb "* ]] || fastest=${VARIANTS%% *}
-    refcmd=$(mitsuba3 "$fastest" "$KITCHEN3" "$KREF" -a "$KITCHEN_DIR" -D seed=1000003)
+    # the reference by the llvm variant where it is run (it renders many samples fastest):
+    # both variants render the same model, as their errors against it show
+    ref_variant=llvm_ad_rgb
+    [[ " $VARIANTS " == *" llvm_ad_rgb "* ]] || ref_variant=${VARIANTS%% *}
+    refcmd=$(mitsuba3 "$ref_variant" "$KITCHEN3" "$KREF" -a "$KITCHEN_DIR" -D seed=1000003)
     # shellcheck disable=SC2086 # the command's words
     (cd "$OUT" && ${refcmd//@OUT@/$OUT/ref_m3_kitchen.exr} >"$OUT/log" 2>&1) ||
         { cat "$OUT/log" >&2; exit 1; }

@@ -68,11 +68,12 @@ SCENE = """<scene version="0.6.0">
   <shape type="obj">
     <string name="filename" value="quad.obj"/>
     <bsdf type="roughconductor">
-      <float name="alpha" value="0.2"/>
+      <float name="alpha" value="0.2"/><string name="distribution" value="ggx"/>
       <rgb name="specularReflectance" value="0.5, 0.5, 0.5"/>
       <rgb name="eta" value="2, 2, 2"/><rgb name="k" value="3, 3, 3"/>
     </bsdf>
   </shape>
+  <shape type="rectangle"><ref id="Blinds"/></shape>
   <emitter type="constant"><spectrum name="radiance" value="5"/></emitter>
 </scene>
 """
@@ -139,6 +140,12 @@ def test_meshes_become_ply_with_their_normals_unless_face_normals(converted):
     assert flat_faces == [(0, 1, 2), (0, 2, 3)]
     shape = lines.index('  Shape "plymesh" "string filename" "mesh1.ply"')
     assert np.allclose(matrix(lines[shape - 1]), np.diag([2, 2, 2, 1]))
+    # the third shape names the first one's mesh again: written once
+    assert lines.count('  Shape "plymesh" "string filename" "mesh1.ply"') == 2
+    assert not (tmp / "out" / "mesh3.ply").exists()
+    # a rectangle's uv as Mitsuba's: v runs down the image, pbrt's t up it
+    assert any('"point3 P" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] "point2 uv" [0 1 1 1 1 0 0 0]' in l
+               for l in lines)
 
 
 def test_materials_are_pbrts_nearest(converted):
@@ -157,20 +164,36 @@ def test_materials_are_pbrts_nearest(converted):
     assert 'LightSource "infinite" "rgb L" [5.0 5.0 5.0]' in text
 
 
-@pytest.mark.parametrize("change, message", [
-    ('<string name="distribution" value="ggx"/>', "GGX only"),
-    ('<float name="intIOR" value="1.5"/>', "property unknownProperty"),
-    ('<shape type="obj">', "not translated to pbrt-v4"),
+@pytest.mark.parametrize("change, replacement, at, message", [
+    ('<string name="distribution" value="ggx"/>', '<string name="distribution" value="beckmann"/>',
+     '<bsdf type="roughplastic">', "GGX only"),
+    # left out, the distribution is Mitsuba's default, beckmann: refused, not taken as GGX
+    ('<float name="alpha" value="0.2"/><string name="distribution" value="ggx"/>',
+     '<float name="alpha" value="0.2"/>', '<bsdf type="roughconductor">', "default is beckmann"),
+    ('<float name="intIOR" value="1.5"/>', '<float name="unknownProperty" value="1"/>',
+     '<float name="unknownProperty"', 'not translated for <bsdf type="roughplastic">'),
+    ('<float name="intIOR" value="1.5"/>', '<string name="intIOR" value="bk7"/>',
+     '<string name="intIOR"', "expected numbers, found 'bk7'"),
+    ('<shape type="obj">', '<shape type="cylinder">', '<shape type="cylinder">',
+     "not translated to pbrt-v4"),
+    ('<ref id="Blinds"/>', '<ref id="Nothing"/>', '<ref id="Nothing"',
+     "no element has the id 'Nothing'"),
+    ('<float name="fov" value="60"/>', '', '<sensor type="perspective">', "needs its fov"),
+    ('<scene version="0.6.0">', '<scene version="3.0.0">', '<scene', "only 0.x files"),
+    ('</scene>', '', None, "not well-formed XML"),
 ])
-def test_what_it_cannot_state_is_refused_with_the_element_named(tmp_path, change, message):
-    replacement = {"GGX only": '<string name="distribution" value="beckmann"/>',
-                   "property unknownProperty": '<float name="unknownProperty" value="1"/>',
-                   "not translated to pbrt-v4": '<shape type="cylinder">'}[message]
+def test_what_it_cannot_state_is_refused_with_the_element_named(tmp_path, change, replacement,
+                                                                at, message):
+    text = SCENE.replace(change, replacement, 1)
     (tmp_path / "quad.obj").write_text(OBJ)
     (tmp_path / "wood.png").write_bytes(b"")
-    (tmp_path / "scene.xml").write_text(SCENE.replace(change, replacement, 1))
+    (tmp_path / "scene.xml").write_text(text)
     run = subprocess.run([sys.executable, os.path.join(SOURCE, "bench", "mitsuba_to_pbrt.py"),
                           str(tmp_path / "scene.xml"), str(tmp_path / "out")],
                          capture_output=True, text=True)
     assert run.returncode != 0
     assert str(tmp_path / "scene.xml") in run.stderr and message in run.stderr
+    assert "Traceback" not in run.stderr
+    if at:  # the file's line of the element the error is about
+        line = next(i for i, l in enumerate(text.splitlines(), 1) if at in l)
+        assert f"scene.xml:{line}: {at}" in run.stderr, run.stderr

@@ -126,8 +126,11 @@ bool consistent(Vec3 w, float local_z, Vec3 ng) {
 struct Lambert {
     const Texture* r;
     Vec3 ng, ns;
+    // r is null for every other BSDF, which the general path answers: nothing read for those
     Lambert(const BsdfNode& b, const gl_hit& h, Vec3 wo)
-        : r(b.lambert ? b.lambert : b.lambert_two_sided), ng(to_vec(h.ng)), ns(to_vec(h.ns)) {
+        : r(b.lambert ? b.lambert : b.lambert_two_sided) {
+        if (!r) return;
+        ng = to_vec(h.ng), ns = to_vec(h.ns);
         if (!b.lambert && glm::dot(wo, ng) < 0.f) ng = -ng, ns = -ns;
     }
     bool above(Vec3 w) const { return glm::dot(w, ng) > 0.f && glm::dot(w, ns) > 0.f; }
